@@ -1,0 +1,156 @@
+//! The soil-model trait and the data that a wheel hands to it.
+
+use std::fmt::Debug;
+use std::sync::Arc;
+
+use crate::ParamError;
+
+/// How often and how hard the soil under the wheel has been driven over before
+/// (Holm's multi-pass effect, paper Section 2, eqs 10–12).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassHistory {
+    /// Number of earlier passes over this soil, `n_p` (0 = virgin soil).
+    pub n_passes: u32,
+    /// Slip of the previous pass, `s0` [-] (0 for a towed pass). Ignored when `n_passes == 0`.
+    pub previous_slip: f64,
+}
+
+impl PassHistory {
+    /// Virgin soil: no earlier pass.
+    pub const VIRGIN: Self = Self {
+        n_passes: 0,
+        previous_slip: 0.0,
+    };
+
+    /// Soil that has seen `n_passes` earlier passes, the last one at slip `previous_slip`.
+    pub fn new(n_passes: u32, previous_slip: f64) -> Self {
+        Self {
+            n_passes,
+            previous_slip,
+        }
+    }
+}
+
+/// Multiplicative changes of the virgin soil properties left by earlier passes.
+/// `1.0` everywhere means virgin soil. Soil models apply the factors to their own parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SoilCondition {
+    /// Factor on the bulk unit weight `γ_s` (and the density) [-] (paper eq 10).
+    pub unit_weight: f64,
+    /// Factor on the cohesion `c` [-] (paper eq 11).
+    pub cohesion: f64,
+    /// Factor on the shear deformation modulus `k_x` [-] (paper eq 12).
+    pub shear_modulus: f64,
+}
+
+impl SoilCondition {
+    /// Virgin soil: every factor 1.
+    pub const VIRGIN: Self = Self {
+        unit_weight: 1.0,
+        cohesion: 1.0,
+        shear_modulus: 1.0,
+    };
+
+    /// The product of two conditions (applying `other` on top of `self`).
+    #[must_use]
+    pub fn then(self, other: Self) -> Self {
+        Self {
+            unit_weight: self.unit_weight * other.unit_weight,
+            cohesion: self.cohesion * other.cohesion,
+            shear_modulus: self.shear_modulus * other.shear_modulus,
+        }
+    }
+}
+
+/// What a wheel tells the soil about the contact it is asking about. Built once per contact
+/// solve with [`SoilLoading::new`] and passed through [`SoilModel::prepare`], then reused for
+/// every quadrature node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SoilLoading {
+    /// Width of the loaded area `b` [m]: the smaller plate dimension of Reece's law, the tire
+    /// width for a wheel.
+    pub width_m: f64,
+    /// Slip of the wheel `s` [-], for slip-dependent laws (slip-sinkage, paper eq 8).
+    pub slip: f64,
+    /// Earlier passes over this soil, not yet folded into `condition`.
+    pub history: PassHistory,
+    /// Changes of the virgin soil already resolved from the history.
+    pub condition: SoilCondition,
+}
+
+impl SoilLoading {
+    /// A loading of width `width_m` [m] at slip `slip` [-] over soil with the given history,
+    /// with no condition resolved yet.
+    pub fn new(width_m: f64, slip: f64, history: PassHistory) -> Self {
+        Self {
+            width_m,
+            slip,
+            history,
+            condition: SoilCondition::VIRGIN,
+        }
+    }
+}
+
+/// A soil model: the normal stress under a local sinkage and the shear stress that a given
+/// normal stress and shear displacement mobilise.
+///
+/// Implementations are pure (`&self`, no interior mutability) and, once constructed from
+/// validated parameters, infallible: they return finite values for every finite
+/// `sinkage_m ≥ 0`, `normal_stress_pa ≥ 0` and finite shear displacement. The conformance
+/// checks in [`crate::testing::check_soil_model`] state the contract as tests.
+pub trait SoilModel: Debug + Send + Sync {
+    /// Normal (pressure) stress `σ` [Pa] at local sinkage `sinkage_m` [m] ≥ 0 below the soil
+    /// surface. Zero at zero sinkage and non-decreasing in sinkage.
+    fn normal_stress(&self, sinkage_m: f64, at: &SoilLoading) -> f64;
+
+    /// Shear stress `τ` [Pa] mobilised by normal stress `normal_stress_pa` [Pa] after shear
+    /// displacement `shear_displacement_m` [m]. Odd in the displacement, bounded in magnitude
+    /// by the soil's shear strength.
+    fn shear_stress(
+        &self,
+        normal_stress_pa: f64,
+        shear_displacement_m: f64,
+        at: &SoilLoading,
+    ) -> f64;
+
+    /// Resolves whatever of `loading.history` this model handles into `loading.condition`
+    /// and returns the loading that the stress calls must be given. A wheel calls it once
+    /// per contact solve; the stress methods read only `condition`, never `history`, which
+    /// keeps the per-node calls cheap. The default handles nothing. Decorators such as
+    /// [`crate::MultiPass`] fold the history in and mark it consumed. Errors when the history
+    /// is outside what the model can represent.
+    fn prepare(&self, loading: SoilLoading) -> Result<SoilLoading, ParamError> {
+        Ok(loading)
+    }
+
+    /// A short human-readable name of the model.
+    fn name(&self) -> String {
+        std::any::type_name::<Self>().to_owned()
+    }
+}
+
+macro_rules! forward_soil_model {
+    ($($ptr:ty),*) => {$(
+        impl<S: SoilModel + ?Sized> SoilModel for $ptr {
+            fn normal_stress(&self, sinkage_m: f64, at: &SoilLoading) -> f64 {
+                (**self).normal_stress(sinkage_m, at)
+            }
+            fn shear_stress(
+                &self,
+                normal_stress_pa: f64,
+                shear_displacement_m: f64,
+                at: &SoilLoading,
+            ) -> f64 {
+                (**self).shear_stress(normal_stress_pa, shear_displacement_m, at)
+            }
+            fn prepare(&self, loading: SoilLoading) -> Result<SoilLoading, ParamError> {
+                (**self).prepare(loading)
+            }
+            fn name(&self) -> String {
+                (**self).name()
+            }
+        }
+    )*};
+}
+
+forward_soil_model!(&S, Box<S>, Arc<S>);

@@ -1,0 +1,32 @@
+//! # tire: wheel and tire models on deformable soil
+//!
+//! The tire side of Senatore & Sandu (2011): a [`TireModel`] trait that solves the
+//! steady-state contact of one wheel on a [`terrain::SoilModel`] — its own sinkage from the
+//! vertical load, then drawbar pull, torque and tractive efficiency — and the Wong–Reece
+//! [`RigidWheel`].
+//!
+//! ## Conventions
+//! * Angles `θ` from the downward vertical through the axle, positive forward; entry angle
+//!   `θ_e > 0`, exit angle `θ_b ≤ 0` (spec S-1).
+//! * Slip `s = 1 − V/(ω R_l)` ∈ [−0.9, 0.9], positive driving.
+//! * Forces act on the wheel: drawbar pull `F_x` positive forward and net of compaction
+//!   resistance; torque `T` positive in the driving sense; SI units (N, N·m, m, rad, Pa).
+//! * No hidden state: the pass history is in the [`ContactQuery`], the warm start of the
+//!   sinkage solve is a [`WarmStart`] value returned with each solution.
+//!
+//! The crate depends on `terrain`'s traits only and never names a concrete soil
+//! (architecture invariant 2).
+
+mod model;
+mod params;
+mod quadrature;
+mod rigid;
+pub mod roots;
+mod solve;
+pub mod testing;
+
+pub use model::{ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart};
+pub use params::{DeflectionMode, FlexibleParams, RigidParams, TireParams};
+pub use quadrature::GaussLegendre;
+pub use rigid::{COARSE_NODES, DEFAULT_NODES, RigidWheel, StressSample};
+pub use solve::{MAX_ENTRY_ANGLE_RAD, RootSearch, SCAN_POINTS};

@@ -1,0 +1,286 @@
+//! The tire-model trait, the contact query and its solution.
+
+use std::fmt::Debug;
+use std::sync::Arc;
+
+use terrain::{ParamError, PassHistory, SoilModel};
+
+use crate::roots::RootError;
+
+/// Whether a tire behaves as a rigid wheel or deforms (spec S-7.1). Recorded in every output
+/// row as `tire_mode`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TireMode {
+    /// Rigid wheel of radius `R_u` (Wong–Reece).
+    Rigid,
+    /// Flexible tire with the deformed shape of eq (9) (Chan–Sandu).
+    Flexible,
+}
+
+impl TireMode {
+    /// The lower-case name used in tables (`rigid`, `flexible`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Rigid => "rigid",
+            Self::Flexible => "flexible",
+        }
+    }
+}
+
+/// One steady-state contact question: carry `load_n` at slip `slip` on soil with `history`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactQuery {
+    /// Vertical load on the wheel `F_z` [N] > 0.
+    pub load_n: f64,
+    /// Longitudinal slip `s` [-] in [-0.9, 0.9] (eq 4; positive driving).
+    pub slip: f64,
+    /// Earlier passes over the soil under the wheel.
+    pub history: PassHistory,
+}
+
+impl ContactQuery {
+    /// A query on virgin soil.
+    pub fn new(load_n: f64, slip: f64) -> Self {
+        Self {
+            load_n,
+            slip,
+            history: PassHistory::VIRGIN,
+        }
+    }
+
+    /// The same query over soil with the given history.
+    #[must_use]
+    pub fn with_history(self, history: PassHistory) -> Self {
+        Self { history, ..self }
+    }
+}
+
+/// Where the previous solve ended, handed to the next one to start from (data, not state).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WarmStart {
+    /// Entry angle of the previous solution `θ_e` [rad].
+    pub entry_angle_rad: f64,
+    /// `dW/dθ_e` there [N/rad], used for the first Newton step.
+    pub slope_n_per_rad: f64,
+}
+
+/// The steady-state contact solution. All forces act on the wheel (spec S-1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactSolution {
+    /// Which model produced the solution.
+    pub mode: TireMode,
+    /// The query that was solved.
+    pub query: ContactQuery,
+    /// Entry angle `θ_e` [rad] (front end of the contact, on the undisturbed surface).
+    pub entry_angle_rad: f64,
+    /// Exit angle `θ_b` [rad] (rear end of the contact, ≤ 0).
+    pub exit_angle_rad: f64,
+    /// Angle of maximum normal stress `θ_m` [rad].
+    pub max_stress_angle_rad: f64,
+    /// Sinkage `z_0` [m] of the lowest tire point below the (rutted) surface.
+    pub sinkage_m: f64,
+    /// Vertical soil reaction `W` [N] (equals the load to the solver tolerance).
+    pub vertical_force_n: f64,
+    /// Drawbar pull `F_x` [N] (net of compaction resistance; positive forward), eq (14).
+    pub drawbar_pull_n: f64,
+    /// Driving torque `T` [N·m] (positive driving), eq (15).
+    pub torque_nm: f64,
+    /// Peak normal stress `σ(θ_m)` [Pa].
+    pub max_normal_stress_pa: f64,
+    /// Rolling radius `R_l` [m] used in the slip and efficiency definitions.
+    pub rolling_radius_m: f64,
+    /// Tire deflection `δ` [m] (0 for the rigid wheel).
+    pub deflection_m: f64,
+    /// `dW/dθ_e` at the solution [N/rad].
+    pub slope_n_per_rad: f64,
+}
+
+impl ContactSolution {
+    /// Tractive efficiency `η_t = F_x (1 − s) R_l / T` [-], eq (16). Only meaningful when
+    /// driving (`F_x > 0`, `T > 0`); `None` when `T = 0`.
+    pub fn tractive_efficiency(&self) -> Option<f64> {
+        self.motion_efficiency().map(|m| m * self.slip_efficiency())
+    }
+
+    /// Efficiency of motion `η_m = F_x R_l / T` [-], eq (17); `None` when `T = 0`.
+    pub fn motion_efficiency(&self) -> Option<f64> {
+        (self.torque_nm != 0.0)
+            .then(|| self.drawbar_pull_n * self.rolling_radius_m / self.torque_nm)
+    }
+
+    /// Efficiency of slip `η_s = 1 − s` [-], eq (18).
+    pub fn slip_efficiency(&self) -> f64 {
+        1.0 - self.query.slip
+    }
+
+    /// The warm start that the next solve of a nearby query can begin from.
+    pub fn warm_start(&self) -> WarmStart {
+        WarmStart {
+            entry_angle_rad: self.entry_angle_rad,
+            slope_n_per_rad: self.slope_n_per_rad,
+        }
+    }
+}
+
+/// Why a contact solve has no answer. Every variant carries the numbers.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ContactError {
+    /// A query field is non-finite or out of range.
+    #[error("invalid contact query: `{field}` = {value} is outside {range}")]
+    InvalidQuery {
+        /// The field (`load_n`, `slip`, `previous_slip`).
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The valid range.
+        range: &'static str,
+    },
+    /// The soil cannot carry the load before the wheel is buried (entry angle past 89°).
+    #[error(
+        "load {load_n:.1} N cannot be carried before the wheel is buried (entry angle past \
+         89 deg): the most this soil carries is {max_load_n:.1} N"
+    )]
+    Buried {
+        /// The requested load [N].
+        load_n: f64,
+        /// The largest vertical reaction found for entry angles up to 89° [N].
+        max_load_n: f64,
+    },
+    /// The load is smaller than what the smallest resolvable contact already carries.
+    #[error(
+        "load {load_n:e} N is too small to resolve: the smallest contact carries {min_load_n:e} N"
+    )]
+    LoadTooSmall {
+        /// The requested load [N].
+        load_n: f64,
+        /// Vertical reaction at the smallest entry angle of the search [N].
+        min_load_n: f64,
+    },
+    /// The pass history cannot be represented by the soil model.
+    #[error("soil history rejected: {0}")]
+    Soil(#[from] ParamError),
+    /// The soil model returned a non-finite stress.
+    #[error(
+        "soil model `{model}` returned a non-finite {quantity} at entry angle {entry_angle_rad} rad"
+    )]
+    NonFinite {
+        /// The soil model's name.
+        model: String,
+        /// Which integral became non-finite (`W`, `Fx`, `T`).
+        quantity: &'static str,
+        /// Entry angle at which it happened [rad].
+        entry_angle_rad: f64,
+    },
+    /// The root finder failed (should not happen on a valid bracket).
+    #[error("entry-angle solve failed: {0}")]
+    Root(#[from] RootError),
+    /// The tire's deformed shape is invalid for this load (flexible tire).
+    #[error("invalid tire shape: {reason} (deflection {deflection_m} m, radius {radius_m} m)")]
+    InvalidShape {
+        /// What is wrong.
+        reason: &'static str,
+        /// Deflection `δ` [m].
+        deflection_m: f64,
+        /// Undeformed radius `R_u` [m].
+        radius_m: f64,
+    },
+}
+
+impl ContactError {
+    /// A short machine-readable name of the error kind, used in the `status` column.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::InvalidQuery { .. } => "invalid_query",
+            Self::Buried { .. } => "buried",
+            Self::LoadTooSmall { .. } => "load_too_small",
+            Self::Soil(_) => "soil_history",
+            Self::NonFinite { .. } => "non_finite",
+            Self::Root(_) => "no_convergence",
+            Self::InvalidShape { .. } => "invalid_shape",
+        }
+    }
+}
+
+/// A tire (wheel) model: solves the steady-state contact on a soil for a vertical load and a
+/// slip, finding its own sinkage from the vertical force balance (eq 13).
+///
+/// Implementations are pure: any warm start travels in and out as data
+/// ([`WarmStart`], [`ContactSolution::warm_start`]). `tire::testing::check_tire_model` states
+/// the contract as tests.
+pub trait TireModel: Debug + Send + Sync {
+    /// Solves the contact for `query` on `soil`, optionally starting from `warm`. The warm
+    /// start only changes the cost, never which root is returned (spec S-5, S-9).
+    fn solve(
+        &self,
+        soil: &dyn SoilModel,
+        query: &ContactQuery,
+        warm: Option<WarmStart>,
+    ) -> Result<ContactSolution, ContactError>;
+
+    /// Which behaviour this model represents.
+    fn mode(&self) -> TireMode;
+
+    /// Undeformed radius `R_u` [m].
+    fn radius_m(&self) -> f64;
+
+    /// Width `b` [m].
+    fn width_m(&self) -> f64;
+
+    /// A short human-readable name.
+    fn name(&self) -> String {
+        std::any::type_name::<Self>().to_owned()
+    }
+}
+
+macro_rules! forward_tire_model {
+    ($($ptr:ty),*) => {$(
+        impl<T: TireModel + ?Sized> TireModel for $ptr {
+            fn solve(
+                &self,
+                soil: &dyn SoilModel,
+                query: &ContactQuery,
+                warm: Option<WarmStart>,
+            ) -> Result<ContactSolution, ContactError> {
+                (**self).solve(soil, query, warm)
+            }
+            fn mode(&self) -> TireMode {
+                (**self).mode()
+            }
+            fn radius_m(&self) -> f64 {
+                (**self).radius_m()
+            }
+            fn width_m(&self) -> f64 {
+                (**self).width_m()
+            }
+            fn name(&self) -> String {
+                (**self).name()
+            }
+        }
+    )*};
+}
+
+forward_tire_model!(&T, Box<T>, Arc<T>);
+
+/// Validates the query fields common to every tire model.
+pub(crate) fn validate_query(q: &ContactQuery) -> Result<(), ContactError> {
+    let bad = |field, value, range| {
+        Err(ContactError::InvalidQuery {
+            field,
+            value,
+            range,
+        })
+    };
+    if !(q.load_n.is_finite() && q.load_n > 0.0) {
+        return bad("load_n", q.load_n, "(0, inf) N");
+    }
+    if !(q.slip.is_finite() && (-0.9..=0.9).contains(&q.slip)) {
+        return bad("slip", q.slip, "[-0.9, 0.9]");
+    }
+    if q.history.n_passes > 0
+        && !(q.history.previous_slip.is_finite() && q.history.previous_slip.abs() <= 1.0)
+    {
+        return bad("previous_slip", q.history.previous_slip, "[-1, 1]");
+    }
+    Ok(())
+}

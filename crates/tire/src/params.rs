@@ -1,0 +1,122 @@
+//! Tire parameter files: the raw, deserialised form (`...Params`), validated by the models.
+
+use serde::{Deserialize, Serialize};
+use terrain::ParamError;
+
+/// How the flexible tire's deflection is obtained (spec S-7.2, S-10 (iv)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DeflectionMode {
+    /// `δ = F_z / (k_t0 · p_i / p_0)`: deflection from load and inflation pressure (default).
+    Load,
+    /// `δ = δ_nominal` for every load and pressure (the alternative reading).
+    Constant,
+}
+
+/// Rigid-wheel parameters (`[rigid]` table of a tire file).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidParams {
+    /// `c0` of eq (7), `θ_m = (c0 + c1|s|) θ_e` [-] (Table 3: 0.4).
+    pub theta_m_c0: f64,
+    /// `c1` of eq (7) [-] (Table 3: 0.2).
+    pub theta_m_c1: f64,
+    /// Exit (rear) angle `θ_b` [deg], ≤ 0 (spec S-10 (viii): 0, no rebound).
+    pub exit_angle_deg: f64,
+}
+
+/// Flexible-tire parameters (`[flexible]` table of a tire file).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlexibleParams {
+    /// Ring damping-type parameter `ζ` of eq (9) [-] (Table 2: 0.0845).
+    pub zeta: f64,
+    /// Ring stiffness-type parameter `β` of eq (9) [-] (Table 2: 6.3579).
+    pub beta: f64,
+    /// Nominal deflection `δ` [m] (Table 2: 0.0230), used by `deflection_mode = "constant"`.
+    pub deflection_nominal_m: f64,
+    /// Tire vertical stiffness `k_t0` [N/m] at the reference pressure (Table 4: 270 395).
+    pub vertical_stiffness_n_per_m: f64,
+    /// Reference inflation pressure `p_0` of `k_t0` [kPa] (240).
+    pub reference_pressure_kpa: f64,
+    /// Carcass stiffness pressure `p_c` [kPa] of the automatic mode rule (not in the paper: 0).
+    pub carcass_pressure_kpa: f64,
+    /// `c0f` of `θ_m = (c0f + c1f|s|) θ_e` [-] (Table 3: 0.2).
+    pub theta_m_c0: f64,
+    /// `c1f` [-] (Table 3: 0.05).
+    pub theta_m_c1: f64,
+    /// How `δ` is obtained.
+    pub deflection_mode: DeflectionMode,
+}
+
+/// A tire parameter file (e.g. `data/tires/p265_70r17.toml`).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TireParams {
+    /// Human-readable tire name.
+    pub name: String,
+    /// Undeformed radius `R_u` [m], in (0, 5].
+    pub radius_m: f64,
+    /// Width `b` [m], in (0, 5].
+    pub width_m: f64,
+    /// Inflation pressure `p_i` [kPa], in (0, 2000].
+    pub inflation_kpa: f64,
+    /// Rigid-wheel behaviour.
+    pub rigid: RigidParams,
+    /// Flexible-tire behaviour.
+    pub flexible: FlexibleParams,
+}
+
+impl TireParams {
+    /// Validates the fields shared by both models: radius, width, inflation pressure.
+    pub fn validate_common(&self) -> Result<(), ParamError> {
+        check("radius_m", self.radius_m, "(0, 5] m", |v| {
+            v > 0.0 && v <= 5.0
+        })?;
+        check("width_m", self.width_m, "(0, 5] m", |v| v > 0.0 && v <= 5.0)?;
+        check("inflation_kpa", self.inflation_kpa, "(0, 2000] kPa", |v| {
+            v > 0.0 && v <= 2000.0
+        })?;
+        Ok(())
+    }
+
+    /// Inflation pressure `p_i` [Pa].
+    pub fn inflation_pa(&self) -> f64 {
+        self.inflation_kpa * 1e3
+    }
+}
+
+/// Checks that `value` is finite and satisfies `ok`.
+pub(crate) fn check(
+    field: &'static str,
+    value: f64,
+    range: &'static str,
+    ok: impl Fn(f64) -> bool,
+) -> Result<f64, ParamError> {
+    if !value.is_finite() {
+        return Err(ParamError::NonFinite { field, value });
+    }
+    if !ok(value) {
+        return Err(ParamError::OutOfRange {
+            field,
+            value,
+            range,
+        });
+    }
+    Ok(value)
+}
+
+/// Validates a `θ_m` law `(c0 + c1|s|)`: it must stay inside (0, 1) for |s| ≤ 0.9 so that
+/// `θ_b < θ_m < θ_e`.
+pub(crate) fn check_theta_m_law(
+    c0_field: &'static str,
+    c0: f64,
+    c1_field: &'static str,
+    c1: f64,
+) -> Result<(), ParamError> {
+    check(c0_field, c0, "(0, 1)", |v| v > 0.0 && v < 1.0)?;
+    check(c1_field, c1, "[0, 1) with c0 + 0.9 c1 < 1", |v| {
+        v >= 0.0 && c0 + 0.9 * v < 1.0
+    })?;
+    Ok(())
+}

@@ -1,0 +1,342 @@
+//! The entry-angle search shared by every tire model (spec S-5, S-9).
+//!
+//! The spec defines the answer: scan `g(θ_e) = W(θ_e) − F_z` on 45 equally spaced entry
+//! angles from the lower bound (+1e-6 rad) to 89°, take the first sign change from − to +,
+//! refine with Brent to 1e-13 rad. [`RootSearch::Literal`] does exactly that with the fine
+//! quadrature rule. [`RootSearch::Fast`] (the default) returns the same root for less work:
+//! * it screens the scan with a coarse quadrature rule, deciding a grid point's sign with the
+//!   fine rule whenever the coarse value lies within [`COARSE_MARGIN`] of the load;
+//! * where the model guarantees that `W` increases with `θ_e` (driving slip, see
+//!   [`Contact::monotone`]) the first sign change is the only one, so it bisects the grid
+//!   instead of scanning it, and accepts a warm start;
+//! * it refines with a secant iteration on the fine rule started from the coarse root,
+//!   safeguarded by the grid bracket, falling back to Brent.
+//! Tests compare both strategies over the test grid.
+
+use crate::model::ContactError;
+use crate::roots::brent;
+
+/// Number of scan points of the literal search (spec S-5).
+pub const SCAN_POINTS: usize = 45;
+/// Largest entry angle of the search, 89° [rad] (spec S-5).
+pub const MAX_ENTRY_ANGLE_RAD: f64 = 89.0 * std::f64::consts::PI / 180.0;
+/// Offset of the first scan point above the lower bound [rad] (spec S-5).
+pub const LOWER_OFFSET_RAD: f64 = 1e-6;
+/// Relative band around the load in which the coarse rule's sign is not trusted.
+pub const COARSE_MARGIN: f64 = 0.05;
+/// Abscissa tolerance of the refinement [rad] (spec S-5).
+pub const ANGLE_TOL_RAD: f64 = 1e-13;
+
+/// How the entry angle is searched for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RootSearch {
+    /// Coarse screening, bisection where monotone, secant refinement, warm starts.
+    #[default]
+    Fast,
+    /// The literal 45-point scan of spec S-5 with the fine rule, then Brent. The reference.
+    Literal,
+}
+
+/// The force integrals at one entry angle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Integrals {
+    /// Vertical reaction `W` [N], eq (13).
+    pub w: f64,
+    /// Drawbar pull `F_x` [N], eq (14).
+    pub fx: f64,
+    /// Torque `T` [N·m], eq (15).
+    pub t: f64,
+}
+
+/// What a tire model offers the search: its integrals at a given entry angle.
+pub(crate) trait Contact {
+    /// Smallest admissible entry angle (exclusive) [rad].
+    fn lower_bound(&self) -> f64;
+    /// Whether `W(θ_e)` is guaranteed to increase with `θ_e` for this query.
+    fn monotone(&self) -> bool;
+    /// `W` by the coarse rule.
+    fn coarse_w(&self, theta_e: f64) -> f64;
+    /// All integrals by the fine rule.
+    fn fine(&self, theta_e: f64) -> Integrals;
+    /// Name of the soil model, for errors.
+    fn soil_name(&self) -> String;
+}
+
+/// A converged entry angle with the fine integrals there.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Root {
+    pub theta_e: f64,
+    pub integrals: Integrals,
+    pub slope: f64,
+}
+
+fn checked<C: Contact>(c: &C, theta_e: f64) -> Result<Integrals, ContactError> {
+    let i = c.fine(theta_e);
+    for (q, v) in [("W", i.w), ("Fx", i.fx), ("T", i.t)] {
+        if !v.is_finite() {
+            return Err(ContactError::NonFinite {
+                model: c.soil_name(),
+                quantity: q,
+                entry_angle_rad: theta_e,
+            });
+        }
+    }
+    Ok(i)
+}
+
+fn grid(c: &impl Contact) -> (f64, f64) {
+    let lo = c.lower_bound() + LOWER_OFFSET_RAD;
+    let step = (MAX_ENTRY_ANGLE_RAD - lo) / (SCAN_POINTS - 1) as f64;
+    (lo, step)
+}
+
+/// Solves `W(θ_e) = load` for the first root from below.
+pub(crate) fn solve_entry_angle<C: Contact>(
+    c: &C,
+    load: f64,
+    search: RootSearch,
+    warm: Option<crate::WarmStart>,
+) -> Result<Root, ContactError> {
+    match search {
+        RootSearch::Literal => literal(c, load),
+        RootSearch::Fast => {
+            if c.monotone() {
+                if let Some(w) = warm {
+                    if let Some(root) = warm_secant(c, load, w)? {
+                        return Ok(root);
+                    }
+                }
+            }
+            fast(c, load)
+        }
+    }
+}
+
+/// The literal S-5 algorithm with the fine rule.
+fn literal<C: Contact>(c: &C, load: f64) -> Result<Root, ContactError> {
+    let (lo, step) = grid(c);
+    let t = |k: usize| {
+        if k == SCAN_POINTS - 1 {
+            MAX_ENTRY_ANGLE_RAD
+        } else {
+            lo + step * k as f64
+        }
+    };
+    let mut prev = checked(c, t(0))?.w - load;
+    if prev > 0.0 {
+        return Err(ContactError::LoadTooSmall {
+            load_n: load,
+            min_load_n: prev + load,
+        });
+    }
+    let mut max_w = prev + load;
+    for k in 1..SCAN_POINTS {
+        let g = checked(c, t(k))?.w - load;
+        max_w = max_w.max(g + load);
+        if prev < 0.0 && g >= 0.0 {
+            return refine_brent(c, load, t(k - 1), t(k), prev, g);
+        }
+        prev = g;
+    }
+    Err(ContactError::Buried {
+        load_n: load,
+        max_load_n: max_w,
+    })
+}
+
+fn refine_brent<C: Contact>(
+    c: &C,
+    load: f64,
+    a: f64,
+    b: f64,
+    ga: f64,
+    gb: f64,
+) -> Result<Root, ContactError> {
+    let theta_e = brent(|x| c.fine(x).w - load, a, b, ga, gb, ANGLE_TOL_RAD, 200)?;
+    let integrals = checked(c, theta_e)?;
+    Ok(Root {
+        theta_e,
+        integrals,
+        slope: (gb - ga) / (b - a),
+    })
+}
+
+/// Sign of `g` at a grid point: the coarse rule unless it is within the margin of the load.
+fn decided_sign<C: Contact>(c: &C, load: f64, theta: f64) -> Result<(f64, bool), ContactError> {
+    let gc = c.coarse_w(theta) - load;
+    if gc.abs() > COARSE_MARGIN * load.max((gc + load).abs()) {
+        return Ok((gc, gc > 0.0));
+    }
+    let gf = checked(c, theta)?.w - load;
+    Ok((gf, gf >= 0.0))
+}
+
+fn fast<C: Contact>(c: &C, load: f64) -> Result<Root, ContactError> {
+    let (lo, step) = grid(c);
+    let t = |k: usize| {
+        if k == SCAN_POINTS - 1 {
+            MAX_ENTRY_ANGLE_RAD
+        } else {
+            lo + step * k as f64
+        }
+    };
+    let (g0, pos0) = decided_sign(c, load, t(0))?;
+    if pos0 && g0 > 0.0 {
+        let w = checked(c, t(0))?.w;
+        if w > load {
+            return Err(ContactError::LoadTooSmall {
+                load_n: load,
+                min_load_n: w,
+            });
+        }
+    }
+    // Index of the first grid point with g >= 0, and g at it and at the point before.
+    let (k, g_lo, g_hi) = if c.monotone() {
+        let (g_top, pos_top) = decided_sign(c, load, t(SCAN_POINTS - 1))?;
+        if !pos_top {
+            let w = checked(c, t(SCAN_POINTS - 1))?.w;
+            return Err(ContactError::Buried {
+                load_n: load,
+                max_load_n: w,
+            });
+        }
+        // Invariant: sign(lo_k) negative, sign(hi_k) positive.
+        let (mut lo_k, mut hi_k, mut g_lo, mut g_hi) = (0usize, SCAN_POINTS - 1, g0, g_top);
+        while hi_k - lo_k > 1 {
+            let mid = (lo_k + hi_k) / 2;
+            let (g, pos) = decided_sign(c, load, t(mid))?;
+            if pos {
+                hi_k = mid;
+                g_hi = g;
+            } else {
+                lo_k = mid;
+                g_lo = g;
+            }
+        }
+        (hi_k, g_lo, g_hi)
+    } else {
+        let mut prev = g0;
+        let mut found = None;
+        let mut max_w = f64::NEG_INFINITY;
+        let mut arg_max = 0;
+        for k in 1..SCAN_POINTS {
+            let (g, pos) = decided_sign(c, load, t(k))?;
+            if g + load > max_w {
+                max_w = g + load;
+                arg_max = k;
+            }
+            if pos {
+                found = Some((k, prev, g));
+                break;
+            }
+            prev = g;
+        }
+        match found {
+            Some(f) => f,
+            None => {
+                let w = checked(c, t(arg_max))?.w;
+                return Err(ContactError::Buried {
+                    load_n: load,
+                    max_load_n: w,
+                });
+            }
+        }
+    };
+    let (a, b) = (t(k - 1), t(k));
+    // Coarse root inside the bracket (if the coarse rule brackets it), then the fine secant.
+    let ca = c.coarse_w(a) - load;
+    let cb = c.coarse_w(b) - load;
+    let slope_guess = if g_hi > g_lo {
+        (g_hi - g_lo) / (b - a)
+    } else {
+        (cb - ca) / (b - a)
+    };
+    let start = if ca < 0.0 && cb > 0.0 {
+        brent(|x| c.coarse_w(x) - load, a, b, ca, cb, 1e-10, 100).unwrap_or(0.5 * (a + b))
+    } else {
+        0.5 * (a + b)
+    };
+    if let Some(root) = secant(c, load, start, slope_guess, (a, b))? {
+        return Ok(root);
+    }
+    let ga = checked(c, a)?.w - load;
+    let gb = checked(c, b)?.w - load;
+    refine_brent(c, load, a, b, ga, gb)
+}
+
+fn warm_secant<C: Contact>(
+    c: &C,
+    load: f64,
+    warm: crate::WarmStart,
+) -> Result<Option<Root>, ContactError> {
+    let lo = c.lower_bound() + LOWER_OFFSET_RAD;
+    let ok = warm.entry_angle_rad.is_finite()
+        && warm.entry_angle_rad > lo
+        && warm.entry_angle_rad < MAX_ENTRY_ANGLE_RAD
+        && warm.slope_n_per_rad.is_finite()
+        && warm.slope_n_per_rad > 0.0;
+    if !ok {
+        return Ok(None);
+    }
+    secant(
+        c,
+        load,
+        warm.entry_angle_rad,
+        warm.slope_n_per_rad,
+        (lo, MAX_ENTRY_ANGLE_RAD),
+    )
+}
+
+/// Secant iteration on the fine rule from `x0` with an initial slope, kept inside `bounds`.
+/// `None` when it leaves the bounds or does not converge (the caller falls back).
+fn secant<C: Contact>(
+    c: &C,
+    load: f64,
+    x0: f64,
+    slope0: f64,
+    bounds: (f64, f64),
+) -> Result<Option<Root>, ContactError> {
+    let residual_tol = 1e-13 * load;
+    let mut x = x0;
+    let mut i = checked(c, x)?;
+    let mut g = i.w - load;
+    let mut slope = slope0;
+    for _ in 0..30 {
+        if g.abs() <= residual_tol {
+            return Ok(Some(Root {
+                theta_e: x,
+                integrals: i,
+                slope,
+            }));
+        }
+        if !(slope.is_finite() && slope > 0.0) {
+            return Ok(None);
+        }
+        let x_new = x - g / slope;
+        if !(x_new > bounds.0 && x_new <= bounds.1) {
+            return Ok(None);
+        }
+        let i_new = checked(c, x_new)?;
+        let g_new = i_new.w - load;
+        let dx = x_new - x;
+        if dx != 0.0 && g_new != g {
+            slope = (g_new - g) / dx;
+        }
+        x = x_new;
+        i = i_new;
+        g = g_new;
+        if dx.abs() <= ANGLE_TOL_RAD {
+            return Ok(Some(Root {
+                theta_e: x,
+                integrals: i,
+                slope,
+            }));
+        }
+    }
+    // Stalled at the noise floor of the quadrature sum: accept a residual of 1e-9 of the load.
+    Ok((g.abs() <= 1e-9 * load).then_some(Root {
+        theta_e: x,
+        integrals: i,
+        slope,
+    }))
+}

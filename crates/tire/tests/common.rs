@@ -1,0 +1,66 @@
+//! Soils and tires of the paper's Tables 1-3, built in code for the tire tests.
+#![allow(dead_code, clippy::unwrap_used)] // shared by several test binaries; test setup may unwrap
+
+use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams};
+use tire::RigidWheel;
+
+pub const HOLM: MultiPassParams = MultiPassParams {
+    k1: 0.1178,
+    k2: 0.1672,
+    k3: 0.0348,
+};
+
+pub fn sand_params() -> BekkerReeceParams {
+    BekkerReeceParams {
+        name: "dry sand".into(),
+        cohesive_modulus: 34.0,
+        frictional_modulus: 49.68,
+        sinkage_exponent: 0.70,
+        cohesion_pa: 1150.0,
+        friction_angle_deg: 31.1,
+        shear_modulus_m: 0.015,
+        unit_weight_n_per_m3: 15696.0,
+        slip_sinkage_n0: 0.8,
+        slip_sinkage_n1: 0.6,
+        exponent_reading: ExponentReading::SlipSinkage,
+    }
+}
+
+pub fn loam_params() -> BekkerReeceParams {
+    BekkerReeceParams {
+        name: "moist loam".into(),
+        cohesive_modulus: 24.45,
+        frictional_modulus: 96.34,
+        sinkage_exponent: 0.97,
+        cohesion_pa: 3300.0,
+        friction_angle_deg: 33.7,
+        shear_modulus_m: 0.0076,
+        unit_weight_n_per_m3: 15196.0,
+        slip_sinkage_n0: 0.8,
+        slip_sinkage_n1: 0.6,
+        exponent_reading: ExponentReading::SlipSinkage,
+    }
+}
+
+pub fn sand() -> MultiPass<BekkerReece> {
+    MultiPass::new(BekkerReece::try_from(sand_params()).unwrap(), HOLM).unwrap()
+}
+
+pub fn sand_kphi_g() -> MultiPass<BekkerReece> {
+    let mut p = sand_params();
+    p.frictional_modulus = 49.68 * 9.81;
+    MultiPass::new(BekkerReece::try_from(p).unwrap(), HOLM).unwrap()
+}
+
+pub fn loam() -> MultiPass<BekkerReece> {
+    MultiPass::new(BekkerReece::try_from(loam_params()).unwrap(), HOLM).unwrap()
+}
+
+pub fn rigid() -> RigidWheel {
+    RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap()
+}
+
+/// Relative error with an absolute floor.
+pub fn rel(a: f64, b: f64, floor: f64) -> f64 {
+    (a - b).abs() / b.abs().max(floor)
+}

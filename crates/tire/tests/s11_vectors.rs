@@ -1,0 +1,178 @@
+//! The S-11 test vectors of the tire–soil spec (independent reference implementation):
+//! relative error ≤ 1e-6 on θ_e, z0, Fx, T, η_t and σ_max.
+#![allow(clippy::unwrap_used)]
+
+mod common;
+
+use common::*;
+use terrain::{PassHistory, SoilModel};
+use tire::{ContactQuery, ContactSolution, RigidWheel, TireModel};
+
+struct Row {
+    load: f64,
+    slip: f64,
+    theta_e: f64,
+    z0: f64,
+    fx: f64,
+    t: f64,
+    eta: Option<f64>,
+    sigma_max: f64,
+}
+
+fn check(label: &str, sol: &ContactSolution, r: &Row) {
+    let cases = [
+        ("theta_e", sol.entry_angle_rad, r.theta_e),
+        ("z0", sol.sinkage_m, r.z0),
+        ("Fx", sol.drawbar_pull_n, r.fx),
+        ("T", sol.torque_nm, r.t),
+        ("sigma_max", sol.max_normal_stress_pa, r.sigma_max),
+    ];
+    for (q, got, want) in cases {
+        let e = rel(got, want, 1e-300);
+        assert!(
+            e <= 1e-6,
+            "{label}: {q} = {got}, reference {want}, rel. error {e:e}"
+        );
+    }
+    if let Some(eta) = r.eta {
+        let got = sol.tractive_efficiency().unwrap();
+        assert!(rel(got, eta, 1e-300) <= 1e-6, "{label}: eta {got} vs {eta}");
+    }
+    assert!(
+        (sol.vertical_force_n - r.load).abs() <= 1e-6 * r.load,
+        "{label}: W = {}",
+        sol.vertical_force_n
+    );
+}
+
+fn solve(
+    wheel: &RigidWheel,
+    soil: &dyn SoilModel,
+    load: f64,
+    slip: f64,
+    h: PassHistory,
+) -> ContactSolution {
+    wheel
+        .solve(soil, &ContactQuery::new(load, slip).with_history(h), None)
+        .unwrap()
+}
+
+#[test]
+fn sand_rigid_first_pass_7000_n_driving() {
+    let r = Row {
+        load: 7000.0,
+        slip: 0.2,
+        theta_e: 0.882876827,
+        z0: 0.146027509,
+        fx: 793.999498,
+        t: 1472.308505,
+        eta: Some(0.17257242),
+        sigma_max: 115123.39,
+    };
+    check(
+        "sand 7 kN s=0.2",
+        &solve(&rigid(), &sand(), r.load, r.slip, PassHistory::VIRGIN),
+        &r,
+    );
+}
+
+#[test]
+fn sand_rigid_9000_n_braking() {
+    let r = Row {
+        load: 9000.0,
+        slip: -0.5,
+        theta_e: 1.150699673,
+        z0: 0.236860518,
+        fx: -4980.634378,
+        t: 281.335728,
+        eta: None,
+        sigma_max: 153203.25,
+    };
+    check(
+        "sand 9 kN s=-0.5",
+        &solve(&rigid(), &sand(), r.load, r.slip, PassHistory::VIRGIN),
+        &r,
+    );
+}
+
+#[test]
+fn sand_rigid_second_pass_after_driven() {
+    let r = Row {
+        load: 7000.0,
+        slip: 0.2,
+        theta_e: 0.831700507,
+        z0: 0.130552029,
+        fx: 993.188120,
+        t: 1483.055404,
+        eta: Some(0.21430096),
+        sigma_max: 121819.32,
+    };
+    check(
+        "sand 2nd pass driven",
+        &solve(&rigid(), &sand(), r.load, r.slip, PassHistory::new(1, 0.2)),
+        &r,
+    );
+}
+
+#[test]
+fn sand_rigid_second_pass_after_towed() {
+    let r = Row {
+        load: 7000.0,
+        slip: 0.2,
+        theta_e: 0.871533223,
+        z0: 0.142538439,
+        fx: 836.673970,
+        t: 1474.064326,
+        eta: Some(0.18163093),
+        sigma_max: 116545.78,
+    };
+    check(
+        "sand 2nd pass towed",
+        &solve(&rigid(), &sand(), r.load, r.slip, PassHistory::new(1, 0.0)),
+        &r,
+    );
+}
+
+#[test]
+fn loam_forced_rigid() {
+    let r = Row {
+        load: 7000.0,
+        slip: 0.2,
+        theta_e: 0.690062612,
+        z0: 0.091517537,
+        fx: 1936.621089,
+        t: 1666.291150,
+        eta: Some(0.37191505),
+        sigma_max: 143521.61,
+    };
+    check(
+        "loam forced rigid",
+        &solve(&rigid(), &loam(), r.load, r.slip, PassHistory::VIRGIN),
+        &r,
+    );
+}
+
+#[test]
+fn sand_kphi_g_reading() {
+    let r = Row {
+        load: 7000.0,
+        slip: 0.2,
+        theta_e: 0.417446093,
+        z0: 0.034349062,
+        fx: 1472.018284,
+        t: 1142.054879,
+        eta: Some(0.41245465),
+        sigma_max: 258066.08,
+    };
+    check(
+        "sand k'phi x g",
+        &solve(
+            &rigid(),
+            &sand_kphi_g(),
+            r.load,
+            r.slip,
+            PassHistory::VIRGIN,
+        ),
+        &r,
+    );
+}
