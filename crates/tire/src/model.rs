@@ -227,6 +227,13 @@ pub trait TireModel: Debug + Send + Sync {
     /// Width `b` [m].
     fn width_m(&self) -> f64;
 
+    /// Rolling radius `R_l` [m] under vertical load `load_n` [N], the radius of the slip
+    /// definition (eq 4): `R_u` for a rigid wheel, `R_u − δ(F_z)` for a flexible tire.
+    fn rolling_radius_m(&self, load_n: f64) -> f64 {
+        let _ = load_n;
+        self.radius_m()
+    }
+
     /// A short human-readable name.
     fn name(&self) -> String {
         std::any::type_name::<Self>().to_owned()
@@ -252,6 +259,9 @@ macro_rules! forward_tire_model {
             }
             fn width_m(&self) -> f64 {
                 (**self).width_m()
+            }
+            fn rolling_radius_m(&self, load_n: f64) -> f64 {
+                (**self).rolling_radius_m(load_n)
             }
             fn name(&self) -> String {
                 (**self).name()
