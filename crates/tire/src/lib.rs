@@ -2,8 +2,8 @@
 //!
 //! The tire side of Senatore & Sandu (2011): a [`TireModel`] trait that solves the
 //! steady-state contact of one wheel on a [`terrain::SoilModel`] — its own sinkage from the
-//! vertical load, then drawbar pull, torque and tractive efficiency — and the Wong–Reece
-//! [`RigidWheel`].
+//! vertical load, then drawbar pull, torque and tractive efficiency — the Wong–Reece
+//! [`RigidWheel`] and the Chan–Sandu flexible tire [`ChanSandu`].
 //!
 //! ## Conventions
 //! * Angles `θ` from the downward vertical through the axle, positive forward; entry angle
@@ -17,6 +17,7 @@
 //! The crate depends on `terrain`'s traits only and never names a concrete soil
 //! (architecture invariant 2).
 
+mod flexible;
 mod model;
 mod params;
 mod quadrature;
@@ -25,6 +26,7 @@ pub mod roots;
 mod solve;
 pub mod testing;
 
+pub use flexible::{ChanSandu, TireShape};
 pub use model::{ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart};
 pub use params::{DeflectionMode, FlexibleParams, RigidParams, TireParams};
 pub use quadrature::GaussLegendre;

@@ -64,3 +64,15 @@ pub fn rigid() -> RigidWheel {
 pub fn rel(a: f64, b: f64, floor: f64) -> f64 {
     (a - b).abs() / b.abs().max(floor)
 }
+
+pub fn tire_params() -> tire::TireParams {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/tires/p265_70r17.toml"
+    );
+    toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+pub fn flexible() -> tire::ChanSandu {
+    tire::ChanSandu::from_params(&tire_params()).unwrap()
+}

@@ -176,3 +176,94 @@ fn sand_kphi_g_reading() {
         &r,
     );
 }
+
+fn check_flex(
+    label: &str,
+    tire: &tire::ChanSandu,
+    r: &Row,
+    delta: f64,
+    theta_f: f64,
+    theta_r: f64,
+) {
+    let shape = tire.shape(r.load).unwrap();
+    for (q, got, want) in [
+        ("delta", shape.deflection_m, delta),
+        ("theta_f", shape.theta_f_rad, theta_f),
+        ("theta_r", shape.theta_r_rad, theta_r),
+    ] {
+        assert!(
+            rel(got, want, 1e-300) <= 1e-6,
+            "{label}: {q} = {got} vs {want}"
+        );
+    }
+    let sol = tire
+        .solve(&loam(), &ContactQuery::new(r.load, r.slip), None)
+        .unwrap();
+    check(label, &sol, r);
+}
+
+#[test]
+fn loam_flexible_nominal() {
+    let r = Row {
+        load: 7000.0,
+        slip: 0.2,
+        theta_e: 0.625564292,
+        z0: 0.050696575,
+        fx: 3397.422122,
+        t: 1735.798016,
+        eta: Some(0.58578991),
+        sigma_max: 102337.27,
+    };
+    check_flex(
+        "loam flexible 240 kPa",
+        &flexible(),
+        &r,
+        0.025888053,
+        0.247720770,
+        -0.232285312,
+    );
+}
+
+#[test]
+fn loam_flexible_168_kpa() {
+    let r = Row {
+        load: 7000.0,
+        slip: 0.2,
+        theta_e: 0.644742040,
+        z0: 0.044801196,
+        fx: 3624.423506,
+        t: 1727.766743,
+        eta: Some(0.60921538),
+        sigma_max: 91335.57,
+    };
+    check_flex(
+        "loam flexible 168 kPa",
+        &flexible().with_inflation_pa(168e3).unwrap(),
+        &r,
+        0.036982932,
+        0.316110151,
+        -0.299462602,
+    );
+}
+
+#[test]
+fn loam_flexible_5000_n_braking() {
+    let r = Row {
+        load: 5000.0,
+        slip: -0.3,
+        theta_e: 0.614713541,
+        z0: 0.055231224,
+        fx: -4516.385256,
+        t: -1412.969575,
+        eta: None,
+        sigma_max: 100785.89,
+    };
+    check_flex(
+        "loam flexible 5 kN s=-0.3",
+        &flexible(),
+        &r,
+        0.018491466,
+        0.195134250,
+        -0.181064003,
+    );
+}

@@ -1,0 +1,587 @@
+//! # Flexible tire (Chan–Sandu)
+//!
+//! A pneumatic tire that flattens under load: between the angles `θ_r` and `θ_f` its
+//! periphery is a flat section at depth `R_u − δ` below the axle, joined to the round carcass
+//! by two logarithmic spirals (paper eq 9). The contact stresses act on this deformed shape.
+//!
+//! ## Equations (spec S-7)
+//! * Deflection (S-7.2): `δ = F_z / (k_t0 · p_i / p_0)`, or `δ = δ_nominal` with
+//!   [`DeflectionMode::Constant`].
+//! * Shape (eq 9, S-7.3), `λ_f = β(√(1+ζ²) + ζ)`, `λ_r = β(√(1+ζ²) − ζ)`:
+//!   flat `R_eff = (R_u − δ)/cos θ` on `[θ_r, θ_f]`;
+//!   front spiral `R_eff = R_u − a_f e^{−λ_f(θ − θ_f)}`, `a_f = R_u − (R_u − δ)/cos θ_f`;
+//!   rear spiral `R_eff = R_u − a_r e^{λ_r(θ − θ_r)}`. `θ_f`, `θ_r` make the spirals leave
+//!   the flat tangentially: `(R_u − δ) tan t = λ (R_u cos t − (R_u − δ))`.
+//! * Contact (S-7.4): exit `θ_b = θ_r`; entry `θ_e ∈ (θ_f, 89°]`; surface depth
+//!   `h = R_eff(θ_e) cos θ_e`; sinkage `z_0 = R_u − δ − h`; local sinkage
+//!   `z(θ) = max(0, R_eff(θ) cos θ − h)`; `σ = σ_soil(z(θ))` in front of
+//!   `θ_m = (c0f + c1f|s|)θ_e` and `σ_soil(z(θ*))` behind it (θ* of eq 6); `θ_eff = 0` on the
+//!   flat, `θ` on the spirals.
+//! * Shear displacement: eq (3) with `R_eff` inside the integral, in closed form.
+//! * Forces (13)–(15) with `R_eff`, `θ_eff`; rolling radius `R_l = R_u − δ` in (4), (16).
+//!
+//! Note on `T` (S-7.4): eq (15), `b∫R_eff²τ dθ`, is kept as the paper writes it; it is not
+//! the full moment of the contact stresses about the axle, so `T − R_l F_x` is not a physical
+//! rolling-resistance moment for this model.
+//!
+//! ## Parameters
+//! The tire file's radius, width, inflation pressure and `[flexible]` table
+//! ([`crate::FlexibleParams`]): `ζ ≥ 0`, `β > 0`, `k_t0 > 0`, `p_0 > 0`, `δ < R_u`.
+//!
+//! ## Assumptions and limits
+//! Steady state, planar. The shape depends only on `(R_u, δ, β, ζ)`, not on the soil or the
+//! slip. No rebound: the rut bottom is at the level of the flat section.
+//!
+//! ## References
+//! Chan, B. J. (2008), Development of an off-road capable tire model for vehicle dynamics
+//! simulations, PhD thesis, Virginia Tech; Senatore & Sandu (2011), eq (9), Table 2.
+//!
+//! ## Example
+//! ```
+//! use terrain::{BekkerReece, BekkerReeceParams, ExponentReading};
+//! use tire::{ChanSandu, ContactQuery, TireModel};
+//! let loam = BekkerReece::try_from(BekkerReeceParams { name: "moist loam".into(),
+//!     cohesive_modulus: 24.45, frictional_modulus: 96.34, sinkage_exponent: 0.97,
+//!     cohesion_pa: 3300.0, friction_angle_deg: 33.7, shear_modulus_m: 0.0076,
+//!     unit_weight_n_per_m3: 15196.0, slip_sinkage_n0: 0.8, slip_sinkage_n1: 0.6,
+//!     exponent_reading: ExponentReading::SlipSinkage })?;
+//! let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tires/p265_70r17.toml"))?;
+//! let tire = ChanSandu::from_params(&toml::from_str(&text)?)?;
+//! let sol = tire.solve(&loam, &ContactQuery::new(7000.0, 0.2), None)?;
+//! assert!(sol.sinkage_m > 0.0 && sol.deflection_m > 0.02);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use terrain::{ParamError, SoilLoading, SoilModel};
+
+use crate::model::{
+    ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart, validate_query,
+};
+use crate::params::{DeflectionMode, TireParams, check, check_theta_m_law};
+use crate::quadrature::GaussLegendre;
+use crate::rigid::{COARSE_NODES, DEFAULT_NODES, StressSample};
+use crate::roots::brent;
+use crate::solve::{Contact, Integrals, MAX_ENTRY_ANGLE_RAD, RootSearch, solve_entry_angle};
+
+/// The deformed shape of eq (9) for one deflection: flat section and two spirals.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TireShape {
+    /// Undeformed radius `R_u` [m].
+    pub radius_m: f64,
+    /// Deflection `δ` [m].
+    pub deflection_m: f64,
+    /// Front end of the flat section `θ_f` [rad] > 0.
+    pub theta_f_rad: f64,
+    /// Rear end of the flat section `θ_r` [rad] < 0.
+    pub theta_r_rad: f64,
+    /// Front spiral exponent `λ_f` [-].
+    pub lambda_f: f64,
+    /// Rear spiral exponent `λ_r` [-].
+    pub lambda_r: f64,
+    /// Front spiral amplitude `a_f` [m].
+    pub a_f: f64,
+    /// Rear spiral amplitude `a_r` [m].
+    pub a_r: f64,
+}
+
+impl TireShape {
+    /// Builds the shape for radius `radius_m`, deflection `deflection_m` and the ring
+    /// parameters `ζ`, `β` (spec S-7.3); errors on an impossible shape.
+    pub fn new(
+        radius_m: f64,
+        deflection_m: f64,
+        zeta: f64,
+        beta: f64,
+    ) -> Result<Self, ContactError> {
+        let invalid = |reason| ContactError::InvalidShape {
+            reason,
+            deflection_m,
+            radius_m,
+        };
+        if !(deflection_m.is_finite() && deflection_m > 0.0) {
+            return Err(invalid("deflection must be > 0"));
+        }
+        if deflection_m >= radius_m {
+            return Err(invalid("deflection must be smaller than the radius"));
+        }
+        if !(beta.is_finite() && beta > 0.0) {
+            return Err(invalid("beta must be > 0"));
+        }
+        if !(zeta.is_finite() && zeta >= 0.0) {
+            return Err(invalid("zeta must be >= 0"));
+        }
+        let root = (1.0 + zeta * zeta).sqrt();
+        let lambda_f = beta * (root + zeta);
+        let lambda_r = beta * (root - zeta);
+        if lambda_r <= 0.0 {
+            return Err(invalid("beta (sqrt(1 + zeta^2) - zeta) must be > 0"));
+        }
+        let rd = radius_m - deflection_m;
+        let t_max = (rd / radius_m).acos();
+        let tangency = |lambda: f64| -> Result<f64, ContactError> {
+            let h = |t: f64| rd * t.tan() - lambda * (radius_m * t.cos() - rd);
+            brent(h, 0.0, t_max, h(0.0), h(t_max), 1e-14, 200)
+                .map_err(|_| invalid("no tangent flat section"))
+        };
+        let theta_f = tangency(lambda_f)?;
+        let t_r = tangency(lambda_r)?;
+        Ok(Self {
+            radius_m,
+            deflection_m,
+            theta_f_rad: theta_f,
+            theta_r_rad: -t_r,
+            lambda_f,
+            lambda_r,
+            a_f: radius_m - rd / theta_f.cos(),
+            a_r: radius_m - rd / t_r.cos(),
+        })
+    }
+
+    /// Effective radius `R_eff(θ)` [m] of eq (9), for `θ ∈ (−π, π]`.
+    pub fn effective_radius(&self, theta: f64) -> f64 {
+        if theta > self.theta_f_rad {
+            self.radius_m - self.a_f * (-self.lambda_f * (theta - self.theta_f_rad)).exp()
+        } else if theta < self.theta_r_rad {
+            self.radius_m - self.a_r * (self.lambda_r * (theta - self.theta_r_rad)).exp()
+        } else {
+            (self.radius_m - self.deflection_m) / theta.cos()
+        }
+    }
+
+    /// `dR_eff/dθ` [m/rad].
+    pub fn effective_radius_slope(&self, theta: f64) -> f64 {
+        if theta > self.theta_f_rad {
+            self.lambda_f * self.a_f * (-self.lambda_f * (theta - self.theta_f_rad)).exp()
+        } else if theta < self.theta_r_rad {
+            -self.lambda_r * self.a_r * (self.lambda_r * (theta - self.theta_r_rad)).exp()
+        } else {
+            (self.radius_m - self.deflection_m) * theta.sin() / (theta.cos() * theta.cos())
+        }
+    }
+
+    /// Rolling radius `R_l = R_u − δ` [m].
+    pub fn rolling_radius_m(&self) -> f64 {
+        self.radius_m - self.deflection_m
+    }
+
+    /// Antiderivative `A(t)` of `R_eff(t)(1 − q cos t)`, continuous across `θ_f` (spec S-7.4),
+    /// for `t ≥ θ_r` (the contact never reaches the rear spiral).
+    fn shear_antiderivative(&self, t: f64, q: f64) -> f64 {
+        let rd = self.rolling_radius_m();
+        let flat = |t: f64| rd * (t.sin().atanh() - q * t);
+        if t <= self.theta_f_rad {
+            return flat(t);
+        }
+        let (r, l, a) = (self.radius_m, self.lambda_f, self.a_f);
+        let front = |t: f64| {
+            let e = (-l * (t - self.theta_f_rad)).exp();
+            let (st, ct) = t.sin_cos();
+            r * (t - q * st) + a * e / l + a * q * e * (-l * ct + st) / (l * l + 1.0)
+        };
+        flat(self.theta_f_rad) + front(t) - front(self.theta_f_rad)
+    }
+}
+
+/// The Chan–Sandu flexible tire (see the module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChanSandu {
+    radius_m: f64,
+    width_m: f64,
+    inflation_pa: f64,
+    zeta: f64,
+    beta: f64,
+    deflection_mode: DeflectionMode,
+    deflection_nominal_m: f64,
+    stiffness_n_per_m: f64,
+    reference_pressure_pa: f64,
+    carcass_pressure_pa: f64,
+    c0: f64,
+    c1: f64,
+    fine: GaussLegendre,
+    coarse: GaussLegendre,
+    search: RootSearch,
+}
+
+impl ChanSandu {
+    /// The flexible tire of a tire file.
+    pub fn from_params(p: &TireParams) -> Result<Self, ParamError> {
+        p.validate_common()?;
+        let f = &p.flexible;
+        check("flexible.zeta", f.zeta, "[0, 10]", |v| {
+            (0.0..=10.0).contains(&v)
+        })?;
+        check("flexible.beta", f.beta, "(0, 100]", |v| {
+            v > 0.0 && v <= 100.0
+        })?;
+        check(
+            "flexible.deflection_nominal_m",
+            f.deflection_nominal_m,
+            "(0, radius_m)",
+            |v| v > 0.0 && v < p.radius_m,
+        )?;
+        check(
+            "flexible.vertical_stiffness_n_per_m",
+            f.vertical_stiffness_n_per_m,
+            "(0, 1e9] N/m",
+            |v| v > 0.0 && v <= 1e9,
+        )?;
+        check(
+            "flexible.reference_pressure_kpa",
+            f.reference_pressure_kpa,
+            "(0, 2000] kPa",
+            |v| v > 0.0 && v <= 2000.0,
+        )?;
+        check(
+            "flexible.carcass_pressure_kpa",
+            f.carcass_pressure_kpa,
+            "[0, 2000] kPa",
+            |v| (0.0..=2000.0).contains(&v),
+        )?;
+        check_theta_m_law(
+            "flexible.theta_m_c0",
+            f.theta_m_c0,
+            "flexible.theta_m_c1",
+            f.theta_m_c1,
+        )?;
+        Ok(Self {
+            radius_m: p.radius_m,
+            width_m: p.width_m,
+            inflation_pa: p.inflation_pa(),
+            zeta: f.zeta,
+            beta: f.beta,
+            deflection_mode: f.deflection_mode,
+            deflection_nominal_m: f.deflection_nominal_m,
+            stiffness_n_per_m: f.vertical_stiffness_n_per_m,
+            reference_pressure_pa: f.reference_pressure_kpa * 1e3,
+            carcass_pressure_pa: f.carcass_pressure_kpa * 1e3,
+            c0: f.theta_m_c0,
+            c1: f.theta_m_c1,
+            fine: GaussLegendre::new(DEFAULT_NODES),
+            coarse: GaussLegendre::new(COARSE_NODES),
+            search: RootSearch::Fast,
+        })
+    }
+
+    /// The same tire with another radius [m] and width [m] (e.g. the larger-tire cases of
+    /// Fig. 7); errors outside (0, 5] m or when the nominal deflection no longer fits.
+    pub fn with_size(mut self, radius_m: f64, width_m: f64) -> Result<Self, ParamError> {
+        check(
+            "radius_m",
+            radius_m,
+            "(0, 5] m, > nominal deflection",
+            |v| v > self.deflection_nominal_m && v <= 5.0,
+        )?;
+        check("width_m", width_m, "(0, 5] m", |v| v > 0.0 && v <= 5.0)?;
+        self.radius_m = radius_m;
+        self.width_m = width_m;
+        Ok(self)
+    }
+
+    /// The same tire at another inflation pressure [Pa].
+    pub fn with_inflation_pa(mut self, inflation_pa: f64) -> Result<Self, ParamError> {
+        check("inflation_kpa", inflation_pa * 1e-3, "(0, 2000] kPa", |v| {
+            v > 0.0 && v <= 2000.0
+        })?;
+        self.inflation_pa = inflation_pa;
+        Ok(self)
+    }
+
+    /// The same tire with another deflection rule.
+    #[must_use]
+    pub fn with_deflection_mode(mut self, mode: DeflectionMode) -> Self {
+        self.deflection_mode = mode;
+        self
+    }
+
+    /// The same tire with `n` Gauss–Legendre nodes per piece (default 48).
+    #[must_use]
+    pub fn with_nodes(mut self, n: usize) -> Self {
+        self.fine = GaussLegendre::new(n.max(2));
+        self
+    }
+
+    /// The same tire with another entry-angle search strategy.
+    #[must_use]
+    pub fn with_search(mut self, search: RootSearch) -> Self {
+        self.search = search;
+        self
+    }
+
+    /// Inflation pressure `p_i` [Pa].
+    pub fn inflation_pa(&self) -> f64 {
+        self.inflation_pa
+    }
+
+    /// Carcass stiffness pressure `p_c` [Pa] of the automatic mode rule (S-7.1).
+    pub fn carcass_pressure_pa(&self) -> f64 {
+        self.carcass_pressure_pa
+    }
+
+    /// Vertical stiffness `k_t(p_i) = k_t0 p_i / p_0` [N/m] (S-7.2).
+    pub fn vertical_stiffness_n_per_m(&self) -> f64 {
+        self.stiffness_n_per_m * self.inflation_pa / self.reference_pressure_pa
+    }
+
+    /// Deflection `δ` [m] under `load_n` [N] (S-7.2).
+    pub fn deflection_m(&self, load_n: f64) -> f64 {
+        match self.deflection_mode {
+            DeflectionMode::Load => load_n / self.vertical_stiffness_n_per_m(),
+            DeflectionMode::Constant => self.deflection_nominal_m,
+        }
+    }
+
+    /// The deformed shape under `load_n` [N].
+    pub fn shape(&self, load_n: f64) -> Result<TireShape, ContactError> {
+        TireShape::new(
+            self.radius_m,
+            self.deflection_m(load_n),
+            self.zeta,
+            self.beta,
+        )
+    }
+
+    /// `θ_m` [rad] for an entry angle and slip.
+    pub fn max_stress_angle(&self, theta_e: f64, slip: f64) -> f64 {
+        (self.c0 + self.c1 * slip.abs()) * theta_e
+    }
+
+    /// Normal and shear stress at `n_points` equally spaced angles from `θ_b` to `θ_e` of a
+    /// solution. Allocates; not for the force path.
+    pub fn stress_profile(
+        &self,
+        soil: &dyn SoilModel,
+        solution: &ContactSolution,
+        n_points: usize,
+    ) -> Result<Vec<StressSample>, ContactError> {
+        let q = solution.query;
+        let at = soil.prepare(SoilLoading::new(self.width_m, q.slip, q.history))?;
+        let shape = self.shape(q.load_n)?;
+        let c = FlexContact {
+            tire: self,
+            soil,
+            at,
+            shape,
+        };
+        let (tb, te) = (shape.theta_r_rad, solution.entry_angle_rad);
+        let n = n_points.max(2);
+        Ok((0..n)
+            .map(|i| {
+                let theta = tb + (te - tb) * i as f64 / (n - 1) as f64;
+                let (sigma, tau) = c.stresses(theta, te);
+                StressSample {
+                    theta_rad: theta,
+                    normal_stress_pa: sigma,
+                    shear_stress_pa: tau,
+                }
+            })
+            .collect())
+    }
+}
+
+impl TryFrom<&TireParams> for ChanSandu {
+    type Error = ParamError;
+    fn try_from(p: &TireParams) -> Result<Self, ParamError> {
+        Self::from_params(p)
+    }
+}
+
+struct FlexContact<'a> {
+    tire: &'a ChanSandu,
+    soil: &'a dyn SoilModel,
+    at: SoilLoading,
+    shape: TireShape,
+}
+
+/// What one entry angle fixes: the surface depth, `θ_m`, the shear antiderivative at `θ_e`.
+struct AtEntry {
+    theta_e: f64,
+    theta_m: f64,
+    depth: f64,
+    a_e: f64,
+}
+
+impl FlexContact<'_> {
+    fn at_entry(&self, theta_e: f64) -> AtEntry {
+        let q = 1.0 - self.at.slip;
+        AtEntry {
+            theta_e,
+            theta_m: self.tire.max_stress_angle(theta_e, self.at.slip),
+            depth: self.shape.effective_radius(theta_e) * theta_e.cos(),
+            a_e: self.shape.shear_antiderivative(theta_e, q),
+        }
+    }
+
+    /// Local sinkage `z(θ)` [m] (S-7.4).
+    fn local_sinkage(&self, theta: f64, e: &AtEntry) -> f64 {
+        (self.shape.effective_radius(theta) * theta.cos() - e.depth).max(0.0)
+    }
+
+    /// Normal stress at `θ` (generalised eqs 5, 6).
+    fn sigma(&self, theta: f64, e: &AtEntry) -> f64 {
+        let tb = self.shape.theta_r_rad;
+        let theta_star = if theta >= e.theta_m {
+            theta
+        } else {
+            e.theta_e - (theta - tb) / (e.theta_m - tb) * (e.theta_e - e.theta_m)
+        };
+        let z = if theta_star <= self.shape.theta_f_rad {
+            // Flat section: the local sinkage is the sinkage z0 itself.
+            (self.shape.rolling_radius_m() - e.depth).max(0.0)
+        } else {
+            self.local_sinkage(theta_star, e)
+        };
+        self.soil.normal_stress(z, &self.at)
+    }
+
+    fn stresses(&self, theta: f64, theta_e: f64) -> (f64, f64) {
+        if theta > theta_e || theta < self.shape.theta_r_rad {
+            return (0.0, 0.0);
+        }
+        let e = self.at_entry(theta_e);
+        let sigma = self.sigma(theta, &e);
+        let j = e.a_e - self.shape.shear_antiderivative(theta, 1.0 - self.at.slip);
+        (sigma, self.soil.shear_stress(sigma, j, &self.at))
+    }
+
+    fn integrals(&self, rule: &GaussLegendre, theta_e: f64) -> Integrals {
+        let e = self.at_entry(theta_e);
+        let sh = &self.shape;
+        let tb = sh.theta_r_rad;
+        let q = 1.0 - self.at.slip;
+        // Breakpoints {θ_b, θ_m, θ_e} plus 0 and θ_f where inside (spec S-9).
+        let mut cuts = [tb, e.theta_m, theta_e, 0.0, sh.theta_f_rad];
+        let mut n_cuts = 3;
+        for extra in [0.0, sh.theta_f_rad] {
+            if extra > tb && extra < theta_e && (extra - e.theta_m).abs() > 0.0 {
+                cuts[n_cuts] = extra;
+                n_cuts += 1;
+            }
+        }
+        let cuts = &mut cuts[..n_cuts];
+        cuts.sort_by(f64::total_cmp);
+        let (mut iw, mut ifx, mut it) = (0.0, 0.0, 0.0);
+        for piece in cuts.windows(2) {
+            let (a, b) = (piece[0], piece[1]);
+            let half = 0.5 * (b - a);
+            let mid = 0.5 * (a + b);
+            let flat = b <= sh.theta_f_rad;
+            for (&x, &wt) in rule.nodes().iter().zip(rule.weights()) {
+                let theta = mid + half * x;
+                let r_eff = sh.effective_radius(theta);
+                let sigma = self.sigma(theta, &e);
+                let j = e.a_e - sh.shear_antiderivative(theta, q);
+                let tau = self.soil.shear_stress(sigma, j, &self.at);
+                let w = wt * half * r_eff;
+                if flat {
+                    // θ_eff = 0: the flat section's normal is vertical.
+                    iw += w * sigma;
+                    ifx += w * tau;
+                } else {
+                    let (s, c) = theta.sin_cos();
+                    iw += w * (sigma * c + tau * s);
+                    ifx += w * (tau * c - sigma * s);
+                }
+                it += w * r_eff * tau;
+            }
+        }
+        let b = self.tire.width_m;
+        Integrals {
+            w: b * iw,
+            fx: b * ifx,
+            t: b * it,
+        }
+    }
+}
+
+impl Contact for FlexContact<'_> {
+    fn lower_bound(&self) -> f64 {
+        self.shape.theta_f_rad
+    }
+
+    fn monotone(&self) -> bool {
+        // θ_eff ≥ 0 over the whole contact and j ≥ 0 for s ≥ 0: every integrand of (13) is
+        // non-negative and grows with θ_e.
+        self.at.slip >= 0.0
+    }
+
+    fn coarse_w(&self, theta_e: f64) -> f64 {
+        self.integrals(&self.tire.coarse, theta_e).w
+    }
+
+    fn fine(&self, theta_e: f64) -> Integrals {
+        self.integrals(&self.tire.fine, theta_e)
+    }
+
+    fn soil_name(&self) -> String {
+        self.soil.name()
+    }
+}
+
+impl TireModel for ChanSandu {
+    fn solve(
+        &self,
+        soil: &dyn SoilModel,
+        query: &ContactQuery,
+        warm: Option<WarmStart>,
+    ) -> Result<ContactSolution, ContactError> {
+        validate_query(query)?;
+        let shape = self.shape(query.load_n)?;
+        if shape.theta_f_rad >= MAX_ENTRY_ANGLE_RAD {
+            return Err(ContactError::InvalidShape {
+                reason: "flat section reaches past 89 deg",
+                deflection_m: shape.deflection_m,
+                radius_m: shape.radius_m,
+            });
+        }
+        let at = soil.prepare(SoilLoading::new(self.width_m, query.slip, query.history))?;
+        let contact = FlexContact {
+            tire: self,
+            soil,
+            at,
+            shape,
+        };
+        let root = solve_entry_angle(&contact, query.load_n, self.search, warm)?;
+        let e = contact.at_entry(root.theta_e);
+        let sigma_max = contact.sigma(e.theta_m, &e);
+        Ok(ContactSolution {
+            mode: TireMode::Flexible,
+            query: *query,
+            entry_angle_rad: root.theta_e,
+            exit_angle_rad: shape.theta_r_rad,
+            max_stress_angle_rad: e.theta_m,
+            sinkage_m: shape.rolling_radius_m() - e.depth,
+            vertical_force_n: root.integrals.w,
+            drawbar_pull_n: root.integrals.fx,
+            torque_nm: root.integrals.t,
+            max_normal_stress_pa: sigma_max,
+            rolling_radius_m: shape.rolling_radius_m(),
+            deflection_m: shape.deflection_m,
+            slope_n_per_rad: root.slope,
+        })
+    }
+
+    fn mode(&self) -> TireMode {
+        TireMode::Flexible
+    }
+
+    fn radius_m(&self) -> f64 {
+        self.radius_m
+    }
+
+    fn width_m(&self) -> f64 {
+        self.width_m
+    }
+
+    fn rolling_radius_m(&self, load_n: f64) -> f64 {
+        self.radius_m - self.deflection_m(load_n)
+    }
+
+    fn name(&self) -> String {
+        format!(
+            "flexible tire R = {} m, b = {} m, p = {} kPa",
+            self.radius_m,
+            self.width_m,
+            self.inflation_pa * 1e-3
+        )
+    }
+}
