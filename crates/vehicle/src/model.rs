@@ -1,0 +1,410 @@
+//! The 14-DOF vehicle: forces, moments and the state derivative (V-5 to V-7, V-10).
+
+use nalgebra::Vector3;
+use terrain::{PassHistory, SoilModel};
+use tire::TireModel;
+
+use crate::control::{PiSpeedController, TorqueSplit};
+use crate::error::{ParamError, VehicleError};
+use crate::kinematics::{dcm, euler_rates};
+use crate::load::{LoadProblem, MIN_LOAD_N, WheelHint, kinematic_slip};
+use crate::params::{Chassis, RunConfig};
+use crate::rut::RutMap;
+use crate::state::{self as ix, State, WHEEL_NAMES};
+
+/// What one wheel does at one right-hand-side evaluation (forces on the wheel, V-6.5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelState {
+    /// Whether the wheel carries at least 10 N (V-6.5).
+    pub in_contact: bool,
+    /// Terrain-normal load `F_z` [N].
+    pub load_n: f64,
+    /// Drawbar pull `F_x` [N] along the contact frame's `x_K`, positive forward.
+    pub drawbar_pull_n: f64,
+    /// Lateral force `F_y` [N] along `y_K` (stabiliser of V-6.5).
+    pub lateral_force_n: f64,
+    /// Soil torque `T_s` [N m], positive resisting forward rotation.
+    pub soil_torque_nm: f64,
+    /// Drive torque `T_d` [N m] from the driveline.
+    pub drive_torque_nm: f64,
+    /// Sinkage `z0` [m] below the surface the wheel rolls on.
+    pub sinkage_m: f64,
+    /// Rolling radius `R_l` [m].
+    pub rolling_radius_m: f64,
+    /// Kinematic slip `s` [-] (eq 4, unclamped).
+    pub slip: f64,
+    /// Whether the slip passed to the tire model was clamped to [−0.8, 0.9].
+    pub slip_clamped: bool,
+    /// Slip angle `α` [rad] (regularised, V-5.3).
+    pub slip_angle_rad: f64,
+    /// Contact-frame longitudinal speed of the wheel centre `V_x` [m/s].
+    pub vx_m_per_s: f64,
+    /// Along-slope position of the wheel centre `X_w` [m].
+    pub x_m: f64,
+    /// Terrain-normal position of the wheel centre `Z_w` [m] (positive deeper).
+    pub z_m: f64,
+    /// Depth of the surface the wheel rolls on `Z_surf` [m] (0 = virgin, rut depth for rear).
+    pub surface_depth_m: f64,
+    /// Overlap `Δ` [m] of the undeformed wheel with that surface (V-5.4).
+    pub overlap_m: f64,
+    /// Soil history the wheel was given (virgin for front wheels, V-8).
+    pub history: PassHistory,
+    /// Wheel spin `ω` [rad/s].
+    pub omega_rad_per_s: f64,
+    /// Warm start for the next solve.
+    pub hint: WheelHint,
+}
+
+/// Everything one right-hand-side evaluation computes besides the derivative.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// Per-wheel quantities, FL, FR, RL, RR.
+    pub wheels: [WheelState; 4],
+    /// Total drive torque `T_tot` [N m] (V-9).
+    pub torque_total_nm: f64,
+    /// Aerodynamic drag `D` [N] (positive resisting forward motion).
+    pub drag_n: f64,
+}
+
+impl Evaluation {
+    /// Driveline power `Σ T_d,i ω_i` [W] (V-12.5).
+    pub fn drive_power_w(&self) -> f64 {
+        self.wheels
+            .iter()
+            .map(|w| w.drive_torque_nm * w.omega_rad_per_s)
+            .sum()
+    }
+
+    /// Soil power `Σ T_s,i ω_i` [W] (V-12.5).
+    pub fn soil_power_w(&self) -> f64 {
+        self.wheels
+            .iter()
+            .map(|w| w.soil_torque_nm * w.omega_rad_per_s)
+            .sum()
+    }
+}
+
+/// The 14-DOF vehicle of VEHICLE_MODEL.md on one soil per wheel, with one tire model for
+/// all four wheels. It sees only the [`TireModel`] and [`SoilModel`] traits.
+///
+/// Wheel order FL, FR, RL, RR; body frame SAE (x forward, y right, z down); the earth frame
+/// is aligned with the terrain plane, `X` uphill, `Z` into the ground (V-1.1).
+#[derive(Debug, Clone)]
+pub struct Vehicle<'a> {
+    pub(crate) chassis: Chassis,
+    pub(crate) run: RunConfig,
+    pub(crate) tire: &'a dyn TireModel,
+    pub(crate) soils: [&'a dyn SoilModel; 4],
+    pub(crate) split: TorqueSplit,
+    pub(crate) pi: PiSpeedController,
+    pub(crate) target_speed: f64,
+    /// Tire stiffness `k_t(p)` [N/m].
+    pub(crate) kt: f64,
+    /// `R_u` [m].
+    pub(crate) r_u: f64,
+    /// `e = h_cg − R_u` [m].
+    pub(crate) e: f64,
+    /// Design positions `A_i` [m], body frame.
+    pub(crate) attach: [Vector3<f64>; 4],
+    /// Preloads `F0_i` [N].
+    pub(crate) preload: [f64; 4],
+    /// `(k_i, c_i)` per wheel.
+    pub(crate) spring: [(f64, f64); 4],
+    /// Gravity in E [m/s²].
+    pub(crate) g_e: Vector3<f64>,
+    /// Upper end of the load bracket `5 m_t g` [N].
+    pub(crate) f_hi: f64,
+}
+
+impl<'a> Vehicle<'a> {
+    /// A vehicle with `chassis` on `soils` (FL, FR, RL, RR; usually the same soil four times,
+    /// wrapped in `terrain::MultiPass` so that the rear wheels' history matters) with tire
+    /// model `tire`, for the run `run`. Errors when the sprung CG is not above the wheel
+    /// centres (`h_cg ≤ R_u`).
+    pub fn new(
+        chassis: Chassis,
+        run: RunConfig,
+        tire: &'a dyn TireModel,
+        soils: [&'a dyn SoilModel; 4],
+    ) -> Result<Self, ParamError> {
+        let r_u = tire.radius_m();
+        if chassis.h_cg <= r_u {
+            return Err(ParamError::OutOfRange {
+                field: "cg_height_m",
+                value: chassis.h_cg,
+                range: "above the wheel radius R_u (e = h_cg - R_u > 0)",
+            });
+        }
+        let split = TorqueSplit::from_rear_pct(run.split_rear * 100.0)?;
+        let e = chassis.h_cg - r_u;
+        let (a, b, hb) = (chassis.a, chassis.b, 0.5 * chassis.track);
+        let attach = [
+            Vector3::new(a, -hb, e),
+            Vector3::new(a, hb, e),
+            Vector3::new(-b, -hb, e),
+            Vector3::new(-b, hb, e),
+        ];
+        let (pf, pr) = (chassis.preload_n(true), chassis.preload_n(false));
+        let sf = (chassis.k[0], chassis.c[0]);
+        let sr = (chassis.k[1], chassis.c[1]);
+        let (sa, ca) = run.slope_rad.sin_cos();
+        let g = chassis.g;
+        Ok(Self {
+            kt: chassis.tire_stiffness_n_per_m(run.inflation_pa),
+            r_u,
+            e,
+            attach,
+            preload: [pf, pf, pr, pr],
+            spring: [sf, sf, sr, sr],
+            g_e: Vector3::new(-g * sa, 0.0, g * ca),
+            f_hi: 5.0 * chassis.m_t * g,
+            pi: PiSpeedController {
+                kp: chassis.kp,
+                ki: chassis.ki,
+                t_max: chassis.t_max,
+            },
+            target_speed: run.target_speed,
+            split,
+            chassis,
+            run,
+            tire,
+            soils,
+        })
+    }
+
+    /// The chassis.
+    pub fn chassis(&self) -> &Chassis {
+        &self.chassis
+    }
+
+    /// The run settings.
+    pub fn run_config(&self) -> &RunConfig {
+        &self.run
+    }
+
+    /// The torque split.
+    pub fn split(&self) -> TorqueSplit {
+        self.split
+    }
+
+    /// Tire vertical stiffness `k_t(p)` [N/m] at the run's inflation pressure.
+    pub fn tire_stiffness_n_per_m(&self) -> f64 {
+        self.kt
+    }
+
+    /// Distance from the sprung CG down to the wheel centres `e = h_cg − R_u` [m].
+    pub fn cg_above_wheel_centres_m(&self) -> f64 {
+        self.e
+    }
+
+    /// Current set speed `V_set` [m/s].
+    pub fn target_speed(&self) -> f64 {
+        self.target_speed
+    }
+
+    /// Changes the set speed `V_set` [m/s] (e.g. a speed step for a test).
+    pub fn set_target_speed(&mut self, v_m_per_s: f64) {
+        self.target_speed = v_m_per_s;
+    }
+
+    /// State derivative `ẏ` at `(t, y)` into `dy`, with the rut maps `ruts` (left, right)
+    /// and the per-wheel warm starts `hints`. Returns the per-wheel forces. No heap.
+    ///
+    /// Errors when a wheel's load solve fails ([`VehicleError::Contact`]).
+    pub fn evaluate(
+        &self,
+        t: f64,
+        y: &State,
+        ruts: &[RutMap; 2],
+        hints: &[WheelHint; 4],
+        dy: &mut State,
+    ) -> Result<Evaluation, VehicleError> {
+        let ch = &self.chassis;
+        let c = dcm(y[ix::PSI], y[ix::THETA], y[ix::PHI]);
+        let ct = c.transpose();
+        let pos = Vector3::new(y[ix::X], y[ix::Y], y[ix::Z]);
+        let vel = Vector3::new(y[ix::U], y[ix::V], y[ix::W]);
+        let om = Vector3::new(y[ix::P], y[ix::Q], y[ix::R]);
+        let g_b = c * self.g_e;
+
+        // V-1.1: contact frame, heading projected onto the terrain plane (δ = 0).
+        let (sps, cps) = y[ix::PSI].sin_cos();
+        let x_k = Vector3::new(cps, sps, 0.0);
+        let y_k = Vector3::new(-sps, cps, 0.0);
+        let z_k = Vector3::new(0.0, 0.0, 1.0);
+
+        // V-9: PI controller, V-6.4: driveline.
+        let err = self.target_speed - y[ix::U];
+        let (t_tot, i_rate) = self.pi.command(err, y[ix::INTEGRAL]);
+        let t_d = self.split.wheel_torques(t_tot);
+
+        let mut wheels = [WheelState {
+            in_contact: false,
+            load_n: 0.0,
+            drawbar_pull_n: 0.0,
+            lateral_force_n: 0.0,
+            soil_torque_nm: 0.0,
+            drive_torque_nm: 0.0,
+            sinkage_m: 0.0,
+            rolling_radius_m: self.r_u,
+            slip: 0.0,
+            slip_clamped: false,
+            slip_angle_rad: 0.0,
+            vx_m_per_s: 0.0,
+            x_m: 0.0,
+            z_m: 0.0,
+            surface_depth_m: 0.0,
+            overlap_m: 0.0,
+            history: PassHistory::VIRGIN,
+            omega_rad_per_s: 0.0,
+            hint: WheelHint::NONE,
+        }; 4];
+        let mut f_tire_b = [Vector3::<f64>::zeros(); 4];
+        let mut fs = [0.0; 4];
+        for i in 0..4 {
+            let sigma = y[ix::SIGMA + i];
+            let sigma_dot = y[ix::SIGMA_DOT + i];
+            let omega = y[ix::OMEGA + i];
+            let a_i = self.attach[i];
+            // V-5.2: wheel-centre position and velocity.
+            let r_w = Vector3::new(a_i.x, a_i.y, a_i.z + sigma);
+            let p_w = pos + ct * r_w;
+            let v_wb = vel + om.cross(&r_w) + Vector3::new(0.0, 0.0, sigma_dot);
+            let v_we = ct * v_wb;
+            let vx = v_we.dot(&x_k);
+            let vy = v_we.dot(&y_k);
+            // V-8: front wheels on virgin soil, rear wheels in the rut of the same side.
+            let (history, z_surf) = if i < 2 {
+                (PassHistory::VIRGIN, 0.0)
+            } else {
+                let (s_prev, d) = ruts[i - 2].lookup(p_w.x).unwrap_or((0.0, 0.0));
+                // s0 = max(0, s_prev) (V-8); capped at 1, the range of Holm's fit.
+                (PassHistory::new(1, s_prev.clamp(0.0, 1.0)), d)
+            };
+            // V-5.4: overlap of the undeformed wheel with its surface.
+            let overlap = p_w.z + self.r_u - z_surf;
+            // V-5.3: regularised slip angle.
+            let alpha = vy.atan2(vx.abs().max(ch.v_alpha));
+            let w = &mut wheels[i];
+            w.vx_m_per_s = vx;
+            w.x_m = p_w.x;
+            w.z_m = p_w.z;
+            w.surface_depth_m = z_surf;
+            w.overlap_m = overlap;
+            w.history = history;
+            w.omega_rad_per_s = omega;
+            w.drive_torque_nm = t_d[i];
+            w.slip_angle_rad = alpha;
+            w.hint = hints[i];
+            w.slip = kinematic_slip(vx, omega, self.tire.rolling_radius_m(0.0));
+            if overlap > 0.0 {
+                let problem = LoadProblem {
+                    tire: self.tire,
+                    soil: self.soils[i],
+                    history,
+                    overlap_m: overlap,
+                    vx,
+                    omega,
+                    kt: self.kt,
+                    f_hi: self.f_hi,
+                };
+                let sol = problem
+                    .solve(&hints[i])
+                    .map_err(|source| VehicleError::Contact {
+                        wheel: WHEEL_NAMES[i],
+                        t_s: t,
+                        source,
+                    })?;
+                if let Some(s) = sol.filter(|s| s.load_n >= MIN_LOAD_N) {
+                    w.in_contact = true;
+                    w.load_n = s.load_n;
+                    w.drawbar_pull_n = s.contact.drawbar_pull_n;
+                    w.soil_torque_nm = s.contact.torque_nm;
+                    w.sinkage_m = s.contact.sinkage_m;
+                    w.rolling_radius_m = s.contact.rolling_radius_m;
+                    w.slip = s.slip_raw;
+                    w.slip_clamped = s.clamped;
+                    // V-6.5: stabiliser in place of a lateral tire model.
+                    w.lateral_force_n = -ch.c_alpha * alpha;
+                    w.hint = WheelHint {
+                        load_n: s.load_n,
+                        slope_m_per_n: s.slope_m_per_n,
+                        tire: Some(s.contact.warm_start()),
+                    };
+                }
+            }
+            // V-6.5: tire force in the contact frame, to B.
+            let f_e = x_k * w.drawbar_pull_n + y_k * w.lateral_force_n - z_k * w.load_n;
+            f_tire_b[i] = c * f_e;
+            // V-6.3: suspension force on the unsprung mass along +z_B.
+            let (k, damp) = self.spring[i];
+            fs[i] = self.preload[i] - k * sigma - damp * sigma_dot;
+        }
+
+        // V-6.2: drag at the CG.
+        let u = y[ix::U];
+        let drag = ch.drag_factor * u * u.abs();
+
+        // V-7.1: sprung mass, force equations.
+        let (m_s, m_u, m_t) = (ch.m_s, ch.m_u, ch.m_t);
+        let mut sum_f = Vector3::<f64>::zeros();
+        let mut m = Vector3::<f64>::zeros();
+        for i in 0..4 {
+            sum_f += f_tire_b[i];
+            let a_i = self.attach[i];
+            let hx = f_tire_b[i].x + m_u * g_b.x;
+            let hy = f_tire_b[i].y + m_u * g_b.y;
+            let w = &wheels[i];
+            m.x += -self.e * hy - w.rolling_radius_m * w.lateral_force_n - a_i.y * fs[i];
+            m.y += self.e * hx + a_i.x * fs[i] + w.drive_torque_nm;
+            m.z += a_i.x * hy - a_i.y * hx;
+        }
+        let sum_fs: f64 = fs.iter().sum();
+        let (uu, vv, ww) = (y[ix::U], y[ix::V], y[ix::W]);
+        let (p, q, r) = (om.x, om.y, om.z);
+        let u_dot = (sum_f.x + m_t * g_b.x - drag) / m_t - ww * q + vv * r;
+        let v_dot = (sum_f.y + m_t * g_b.y) / m_t - uu * r + ww * p;
+        let a_cg_z = (-sum_fs + m_s * g_b.z) / m_s; // = ẇ + v p − u q
+        let w_dot = a_cg_z - vv * p + uu * q;
+        let [jx, jy, jz] = ch.j;
+        let p_dot = (m.x - (jz - jy) * q * r) / jx;
+        let q_dot = (m.y - (jx - jz) * r * p) / jy;
+        let r_dot = (m.z - (jy - jx) * p * q) / jz;
+
+        // V-5.1: kinematics.
+        let pos_dot = ct * vel;
+        let (psi_dot, theta_dot, phi_dot) = euler_rates(y[ix::THETA], y[ix::PHI], &om);
+        dy[ix::X] = pos_dot.x;
+        dy[ix::Y] = pos_dot.y;
+        dy[ix::Z] = pos_dot.z;
+        dy[ix::PSI] = psi_dot;
+        dy[ix::THETA] = theta_dot;
+        dy[ix::PHI] = phi_dot;
+        dy[ix::U] = u_dot;
+        dy[ix::V] = v_dot;
+        dy[ix::W] = w_dot;
+        dy[ix::P] = p_dot;
+        dy[ix::Q] = q_dot;
+        dy[ix::R] = r_dot;
+
+        // V-7.2: unsprung masses relative to the body; V-7.3: wheel spin.
+        let om2 = om.norm_squared();
+        for i in 0..4 {
+            let a_i = self.attach[i];
+            let a_az =
+                a_cg_z + (p_dot * a_i.y - q_dot * a_i.x) + r * (p * a_i.x + q * a_i.y + r * self.e)
+                    - self.e * om2;
+            dy[ix::SIGMA + i] = y[ix::SIGMA_DOT + i];
+            dy[ix::SIGMA_DOT + i] = (fs[i] + f_tire_b[i].z + m_u * g_b.z) / m_u - a_az;
+            let w = &wheels[i];
+            dy[ix::OMEGA + i] = (w.drive_torque_nm - w.soil_torque_nm) / ch.i_w;
+        }
+        // V-7.4: PI integrator with anti-windup.
+        dy[ix::INTEGRAL] = i_rate;
+        Ok(Evaluation {
+            wheels,
+            torque_total_nm: t_tot,
+            drag_n: drag,
+        })
+    }
+}

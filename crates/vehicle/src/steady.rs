@@ -1,0 +1,1 @@
+//! Direct steady-state solution (V-11).
