@@ -1,1 +1,84 @@
-fn main() {}
+//! Criterion benchmarks of the contact solves (issue targets: rigid cold <= 20 us, warm
+//! <= 5 us; flexible cold <= 40 us, warm <= 10 us, on the 2-core CI machine).
+#![allow(missing_docs, clippy::unwrap_used)] // benchmark harness
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams};
+use tire::{ChanSandu, ContactQuery, RigidWheel, TireModel, TireParams};
+
+const HOLM: MultiPassParams = MultiPassParams {
+    k1: 0.1178,
+    k2: 0.1672,
+    k3: 0.0348,
+};
+
+fn soil(
+    kc: f64,
+    kphi: f64,
+    n: f64,
+    c: f64,
+    phi: f64,
+    kx: f64,
+    gamma: f64,
+) -> MultiPass<BekkerReece> {
+    let p = BekkerReeceParams {
+        name: "bench".into(),
+        cohesive_modulus: kc,
+        frictional_modulus: kphi,
+        sinkage_exponent: n,
+        cohesion_pa: c,
+        friction_angle_deg: phi,
+        shear_modulus_m: kx,
+        unit_weight_n_per_m3: gamma,
+        slip_sinkage_n0: 0.8,
+        slip_sinkage_n1: 0.6,
+        exponent_reading: ExponentReading::SlipSinkage,
+    };
+    MultiPass::new(BekkerReece::try_from(p).unwrap(), HOLM).unwrap()
+}
+
+fn tire_params() -> TireParams {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/tires/p265_70r17.toml"
+    );
+    toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn contact_solves(c: &mut Criterion) {
+    let sand = soil(34.0, 49.68, 0.70, 1150.0, 31.1, 0.015, 15696.0);
+    let loam = soil(24.45, 96.34, 0.97, 3300.0, 33.7, 0.0076, 15196.0);
+    let q = ContactQuery::new(7000.0, 0.2);
+    let rigid = RigidWheel::from_params(&tire_params()).unwrap();
+    let flex = ChanSandu::from_params(&tire_params()).unwrap();
+    let rigid_warm = rigid.solve(&sand, &q, None).unwrap().warm_start();
+    let flex_warm = flex.solve(&loam, &q, None).unwrap().warm_start();
+    // A vehicle-like warm start: the previous call was at a slightly different load and slip.
+    let q_near = ContactQuery::new(7010.0, 0.201);
+
+    let mut g = c.benchmark_group("contact_solve");
+    g.bench_function("rigid_dry_sand_7kN_s0.2_cold", |b| {
+        b.iter(|| rigid.solve(black_box(&sand), black_box(&q), None).unwrap())
+    });
+    g.bench_function("rigid_dry_sand_7kN_s0.2_warm", |b| {
+        b.iter(|| {
+            rigid
+                .solve(black_box(&sand), black_box(&q_near), Some(rigid_warm))
+                .unwrap()
+        })
+    });
+    g.bench_function("flexible_moist_loam_7kN_s0.2_cold", |b| {
+        b.iter(|| flex.solve(black_box(&loam), black_box(&q), None).unwrap())
+    });
+    g.bench_function("flexible_moist_loam_7kN_s0.2_warm", |b| {
+        b.iter(|| {
+            flex.solve(black_box(&loam), black_box(&q_near), Some(flex_warm))
+                .unwrap()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, contact_solves);
+criterion_main!(benches);

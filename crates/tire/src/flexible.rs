@@ -164,21 +164,45 @@ impl TireShape {
         self.radius_m - self.deflection_m
     }
 
+    /// Shear displacement `j(θ)` [m] of eq (3) with `R_eff` inside the integral, in closed
+    /// form (spec S-7.4): `∫_θ^{θ_e} R_eff(t)[1 − (1 − s) cos t] dt`, for `θ_r ≤ θ ≤ θ_e`.
+    pub fn shear_displacement(&self, theta_rad: f64, entry_angle_rad: f64, slip: f64) -> f64 {
+        let q = 1.0 - slip;
+        let shift = self.front_shift(q);
+        self.shear_antiderivative(entry_angle_rad, q, shift)
+            - self.shear_antiderivative(theta_rad, q, shift)
+    }
+
     /// Antiderivative `A(t)` of `R_eff(t)(1 − q cos t)`, continuous across `θ_f` (spec S-7.4),
-    /// for `t ≥ θ_r` (the contact never reaches the rear spiral).
-    fn shear_antiderivative(&self, t: f64, q: f64) -> f64 {
-        let rd = self.rolling_radius_m();
-        let flat = |t: f64| rd * (t.sin().atanh() - q * t);
+    /// for `t ≥ θ_r` (the contact never reaches the rear spiral). `shift` is
+    /// [`Self::front_shift`] for the same `q`.
+    fn shear_antiderivative(&self, t: f64, q: f64, shift: f64) -> f64 {
+        let (st, ct) = t.sin_cos();
         if t <= self.theta_f_rad {
-            return flat(t);
+            self.flat_antiderivative(st, t, q)
+        } else {
+            let e = (-self.lambda_f * (t - self.theta_f_rad)).exp();
+            self.front_antiderivative(st, ct, e, t, q) + shift
         }
+    }
+
+    /// Flat-section antiderivative `(R_u − δ)[ln(sec t + tan t) − q t]` from `sin t`
+    /// (`ln(sec t + tan t) = atanh(sin t)`).
+    fn flat_antiderivative(&self, sin_t: f64, t: f64, q: f64) -> f64 {
+        self.rolling_radius_m() * (sin_t.atanh() - q * t)
+    }
+
+    /// Front-spiral antiderivative, given `sin t`, `cos t` and `e = exp(−λ_f (t − θ_f))`.
+    fn front_antiderivative(&self, sin_t: f64, cos_t: f64, e: f64, t: f64, q: f64) -> f64 {
         let (r, l, a) = (self.radius_m, self.lambda_f, self.a_f);
-        let front = |t: f64| {
-            let e = (-l * (t - self.theta_f_rad)).exp();
-            let (st, ct) = t.sin_cos();
-            r * (t - q * st) + a * e / l + a * q * e * (-l * ct + st) / (l * l + 1.0)
-        };
-        flat(self.theta_f_rad) + front(t) - front(self.theta_f_rad)
+        r * (t - q * sin_t) + a * e / l + a * q * e * (-l * cos_t + sin_t) / (l * l + 1.0)
+    }
+
+    /// The constant that joins the front-spiral antiderivative to the flat one at `θ_f`.
+    fn front_shift(&self, q: f64) -> f64 {
+        let (st, ct) = self.theta_f_rad.sin_cos();
+        self.flat_antiderivative(st, self.theta_f_rad, q)
+            - self.front_antiderivative(st, ct, 1.0, self.theta_f_rad, q)
     }
 }
 
@@ -345,6 +369,25 @@ impl ChanSandu {
         (self.c0 + self.c1 * slip.abs()) * theta_e
     }
 
+    /// Normal and shear stress at angle `theta_rad` [rad] of a solution (zero outside the
+    /// contact `[θ_r, θ_e]`).
+    pub fn stresses_at(
+        &self,
+        soil: &dyn SoilModel,
+        solution: &ContactSolution,
+        theta_rad: f64,
+    ) -> Result<StressSample, ContactError> {
+        let q = solution.query;
+        let at = soil.prepare(SoilLoading::new(self.width_m, q.slip, q.history))?;
+        let c = FlexContact::new(self, soil, at, self.shape(q.load_n)?);
+        let (sigma, tau) = c.stresses(theta_rad, solution.entry_angle_rad);
+        Ok(StressSample {
+            theta_rad,
+            normal_stress_pa: sigma,
+            shear_stress_pa: tau,
+        })
+    }
+
     /// Normal and shear stress at `n_points` equally spaced angles from `θ_b` to `θ_e` of a
     /// solution. Allocates; not for the force path.
     pub fn stress_profile(
@@ -356,12 +399,7 @@ impl ChanSandu {
         let q = solution.query;
         let at = soil.prepare(SoilLoading::new(self.width_m, q.slip, q.history))?;
         let shape = self.shape(q.load_n)?;
-        let c = FlexContact {
-            tire: self,
-            soil,
-            at,
-            shape,
-        };
+        let c = FlexContact::new(self, soil, at, shape);
         let (tb, te) = (shape.theta_r_rad, solution.entry_angle_rad);
         let n = n_points.max(2);
         Ok((0..n)
@@ -390,47 +428,69 @@ struct FlexContact<'a> {
     soil: &'a dyn SoilModel,
     at: SoilLoading,
     shape: TireShape,
+    /// `1 − s`.
+    q: f64,
+    /// [`TireShape::front_shift`] at this `q`.
+    shift: f64,
 }
 
-/// What one entry angle fixes: the surface depth, `θ_m`, the shear antiderivative at `θ_e`.
+/// What one entry angle fixes: `θ_m`, the surface depth, the flat-section pressure and the
+/// shear antiderivative at `θ_e`.
 struct AtEntry {
     theta_e: f64,
     theta_m: f64,
     depth: f64,
+    sigma_flat: f64,
     a_e: f64,
 }
 
-impl FlexContact<'_> {
-    fn at_entry(&self, theta_e: f64) -> AtEntry {
-        let q = 1.0 - self.at.slip;
-        AtEntry {
-            theta_e,
-            theta_m: self.tire.max_stress_angle(theta_e, self.at.slip),
-            depth: self.shape.effective_radius(theta_e) * theta_e.cos(),
-            a_e: self.shape.shear_antiderivative(theta_e, q),
+impl<'a> FlexContact<'a> {
+    fn new(
+        tire: &'a ChanSandu,
+        soil: &'a dyn SoilModel,
+        at: SoilLoading,
+        shape: TireShape,
+    ) -> Self {
+        let q = 1.0 - at.slip;
+        let shift = shape.front_shift(q);
+        Self {
+            tire,
+            soil,
+            at,
+            shape,
+            q,
+            shift,
         }
     }
 
-    /// Local sinkage `z(θ)` [m] (S-7.4).
-    fn local_sinkage(&self, theta: f64, e: &AtEntry) -> f64 {
-        (self.shape.effective_radius(theta) * theta.cos() - e.depth).max(0.0)
+    fn at_entry(&self, theta_e: f64) -> AtEntry {
+        let depth = self.shape.effective_radius(theta_e) * theta_e.cos();
+        let z0 = (self.shape.rolling_radius_m() - depth).max(0.0);
+        AtEntry {
+            theta_e,
+            theta_m: self.tire.max_stress_angle(theta_e, self.at.slip),
+            depth,
+            sigma_flat: self.soil.normal_stress(z0, &self.at),
+            a_e: self.shape.shear_antiderivative(theta_e, self.q, self.shift),
+        }
     }
 
-    /// Normal stress at `θ` (generalised eqs 5, 6).
+    /// Normal stress at `θ` (generalised eqs 5, 6; S-7.4): `σ_soil(z(θ))` in front of `θ_m`,
+    /// `σ_soil(z(θ*))` behind it; on the flat section the local sinkage is `z_0` itself.
     fn sigma(&self, theta: f64, e: &AtEntry) -> f64 {
-        let tb = self.shape.theta_r_rad;
+        let sh = &self.shape;
         let theta_star = if theta >= e.theta_m {
             theta
         } else {
-            e.theta_e - (theta - tb) / (e.theta_m - tb) * (e.theta_e - e.theta_m)
+            e.theta_e
+                - (theta - sh.theta_r_rad) / (e.theta_m - sh.theta_r_rad) * (e.theta_e - e.theta_m)
         };
-        let z = if theta_star <= self.shape.theta_f_rad {
-            // Flat section: the local sinkage is the sinkage z0 itself.
-            (self.shape.rolling_radius_m() - e.depth).max(0.0)
+        if theta_star <= sh.theta_f_rad {
+            e.sigma_flat
         } else {
-            self.local_sinkage(theta_star, e)
-        };
-        self.soil.normal_stress(z, &self.at)
+            let z = sh.effective_radius(theta_star) * theta_star.cos() - e.depth;
+            self.soil.normal_stress(z.max(0.0), &self.at)
+        }
     }
 
     fn stresses(&self, theta: f64, theta_e: f64) -> (f64, f64) {
@@ -439,7 +499,7 @@ impl FlexContact<'_> {
         }
         let e = self.at_entry(theta_e);
         let sigma = self.sigma(theta, &e);
-        let j = e.a_e - self.shape.shear_antiderivative(theta, 1.0 - self.at.slip);
+        let j = e.a_e - self.shape.shear_antiderivative(theta, self.q, self.shift);
         (sigma, self.soil.shear_stress(sigma, j, &self.at))
     }
 
@@ -447,41 +507,62 @@ impl FlexContact<'_> {
         let e = self.at_entry(theta_e);
         let sh = &self.shape;
         let tb = sh.theta_r_rad;
-        let q = 1.0 - self.at.slip;
+        let q = self.q;
         // Breakpoints {θ_b, θ_m, θ_e} plus 0 and θ_f where inside (spec S-9).
-        let mut cuts = [tb, e.theta_m, theta_e, 0.0, sh.theta_f_rad];
+        let mut cuts = [tb, e.theta_m, theta_e, 0.0, 0.0];
         let mut n_cuts = 3;
         for extra in [0.0, sh.theta_f_rad] {
-            if extra > tb && extra < theta_e && (extra - e.theta_m).abs() > 0.0 {
+            if extra > tb && extra < theta_e {
                 cuts[n_cuts] = extra;
                 n_cuts += 1;
             }
         }
         let cuts = &mut cuts[..n_cuts];
         cuts.sort_by(f64::total_cmp);
+        let rd = sh.rolling_radius_m();
         let (mut iw, mut ifx, mut it) = (0.0, 0.0, 0.0);
         for piece in cuts.windows(2) {
             let (a, b) = (piece[0], piece[1]);
             let half = 0.5 * (b - a);
             let mid = 0.5 * (a + b);
-            let flat = b <= sh.theta_f_rad;
-            for (&x, &wt) in rule.nodes().iter().zip(rule.weights()) {
-                let theta = mid + half * x;
-                let r_eff = sh.effective_radius(theta);
-                let sigma = self.sigma(theta, &e);
-                let j = e.a_e - sh.shear_antiderivative(theta, q);
-                let tau = self.soil.shear_stress(sigma, j, &self.at);
-                let w = wt * half * r_eff;
-                if flat {
-                    // θ_eff = 0: the flat section's normal is vertical.
+            if half <= 0.0 {
+                continue;
+            }
+            if b <= sh.theta_f_rad {
+                // Flat section: R_eff = (R_u − δ)/cos θ, θ_eff = 0 (vertical normal).
+                for (&x, &wt) in rule.nodes().iter().zip(rule.weights()) {
+                    let theta = mid + half * x;
+                    let (st, ct) = theta.sin_cos();
+                    let r_eff = rd / ct;
+                    let sigma = self.sigma(theta, &e);
+                    let j = e.a_e - sh.flat_antiderivative(st, theta, q);
+                    let tau = self.soil.shear_stress(sigma, j, &self.at);
+                    let w = wt * half * r_eff;
                     iw += w * sigma;
                     ifx += w * tau;
-                } else {
-                    let (s, c) = theta.sin_cos();
-                    iw += w * (sigma * c + tau * s);
-                    ifx += w * (tau * c - sigma * s);
+                    it += w * r_eff * tau;
                 }
-                it += w * r_eff * tau;
+            } else {
+                // Front spiral: θ_eff = θ (normal approximated as radial).
+                for (&x, &wt) in rule.nodes().iter().zip(rule.weights()) {
+                    let theta = mid + half * x;
+                    let (st, ct) = theta.sin_cos();
+                    let ex = (-sh.lambda_f * (theta - sh.theta_f_rad)).exp();
+                    let r_eff = sh.radius_m - sh.a_f * ex;
+                    // θ ≥ θ_f ≥ θ_m here unless θ_m lies on the spiral.
+                    let sigma = if theta >= e.theta_m {
+                        self.soil
+                            .normal_stress((r_eff * ct - e.depth).max(0.0), &self.at)
+                    } else {
+                        self.sigma(theta, &e)
+                    };
+                    let j = e.a_e - (sh.front_antiderivative(st, ct, ex, theta, q) + self.shift);
+                    let tau = self.soil.shear_stress(sigma, j, &self.at);
+                    let w = wt * half * r_eff;
+                    iw += w * (sigma * ct + tau * st);
+                    ifx += w * (tau * ct - sigma * st);
+                    it += w * r_eff * tau;
+                }
             }
         }
         let b = self.tire.width_m;
@@ -534,12 +615,7 @@ impl TireModel for ChanSandu {
             });
         }
         let at = soil.prepare(SoilLoading::new(self.width_m, query.slip, query.history))?;
-        let contact = FlexContact {
-            tire: self,
-            soil,
-            at,
-            shape,
-        };
+        let contact = FlexContact::new(self, soil, at, shape);
         let root = solve_entry_angle(&contact, query.load_n, self.search, warm)?;
         let e = contact.at_entry(root.theta_e);
         let sigma_max = contact.sigma(e.theta_m, &e);

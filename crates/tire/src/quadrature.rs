@@ -124,7 +124,8 @@ mod tests {
             let rule = GaussLegendre::new(n);
             let x = rule.nodes();
             for i in 0..n {
-                assert_eq!(x[i].to_bits(), (-x[n - 1 - i]).to_bits());
+                assert_eq!(x[i].abs().to_bits(), x[n - 1 - i].abs().to_bits());
+                assert!(x[i] <= 0.0 || i >= n / 2);
             }
             assert!(x.windows(2).all(|w| w[0] < w[1]));
             assert!((rule.weights().iter().sum::<f64>() - 2.0).abs() < 1e-14);

@@ -159,6 +159,26 @@ impl RigidWheel {
         }
     }
 
+    /// Normal and shear stress at angle `theta_rad` [rad] of a solution (zero outside the
+    /// contact `[θ_b, θ_e]`).
+    pub fn stresses_at(
+        &self,
+        soil: &dyn SoilModel,
+        solution: &ContactSolution,
+        theta_rad: f64,
+    ) -> Result<StressSample, ContactError> {
+        let q = solution.query;
+        let at = soil.prepare(SoilLoading::new(self.width_m, q.slip, q.history))?;
+        let (sigma, tau) = self
+            .contact(soil, at)
+            .stresses(theta_rad, solution.entry_angle_rad);
+        Ok(StressSample {
+            theta_rad,
+            normal_stress_pa: sigma,
+            shear_stress_pa: tau,
+        })
+    }
+
     /// The normal and shear stress at `n_points` equally spaced angles from `θ_b` to `θ_e`
     /// of a solution (Fig. 1). Allocates; not for the force path.
     pub fn stress_profile(
@@ -232,33 +252,52 @@ impl RigidContact<'_> {
         let q = 1.0 - s;
         let hf = 0.5 * (theta_e - tm);
         let hr = 0.5 * (tm - tb);
-        let (mut iw, mut ifx, mut it) = (0.0, 0.0, 0.0);
-        // For every node x: the front node θ_m + hf(1 + x) and the rear node θ_b + hr(1 − x)
-        // (the mirror of node −x). Under eq (6) the rear node maps onto the front node, so they
-        // share σ.
-        for (&x, &wt) in rule.nodes().iter().zip(rule.weights()) {
-            let tf = tm + hf * (1.0 + x);
-            let tr = tb + hr * (1.0 - x);
-            let (sin_f, cos_f) = tf.sin_cos();
-            let (sin_r, cos_r) = tr.sin_cos();
-            // Paper eq (5) (front) = eq (6) at the mirrored rear node.
-            let sigma = self
-                .soil
-                .normal_stress((r * (cos_f - cos_e)).max(0.0), &self.at);
+        let (cf, cr) = (tm + hf, tb + hr);
+        let (sin_cf, cos_cf) = cf.sin_cos();
+        let (sin_cr, cos_cr) = cr.sin_cos();
+        let mut acc = [0.0f64; 3];
+        // One node of the front piece at angle θ with stress σ, weight wt (already scaled).
+        let mut node = |theta: f64, sin_t: f64, cos_t: f64, sigma: f64, wt: f64| {
             // Paper eq (3), closed form for the rigid wheel, then eq (2).
-            let jf = r * ((theta_e - tf) - q * (sin_e - sin_f));
-            let jr = r * ((theta_e - tr) - q * (sin_e - sin_r));
-            let tau_f = self.soil.shear_stress(sigma, jf, &self.at);
-            let tau_r = self.soil.shear_stress(sigma, jr, &self.at);
-            let (wf, wr) = (wt * hf, wt * hr);
-            iw += wf * (sigma * cos_f + tau_f * sin_f) + wr * (sigma * cos_r + tau_r * sin_r);
-            ifx += wf * (tau_f * cos_f - sigma * sin_f) + wr * (tau_r * cos_r - sigma * sin_r);
-            it += wf * tau_f + wr * tau_r;
+            let j = r * ((theta_e - theta) - q * (sin_e - sin_t));
+            let tau = self.soil.shear_stress(sigma, j, &self.at);
+            acc[0] += wt * (sigma * cos_t + tau * sin_t);
+            acc[1] += wt * (tau * cos_t - sigma * sin_t);
+            acc[2] += wt * tau;
+        };
+        let sigma_at = |cos_t: f64| {
+            self.soil
+                .normal_stress((r * (cos_t - cos_e)).max(0.0), &self.at)
+        };
+        // Nodes come in symmetric pairs ±x about each piece's centre, so one sin_cos of the
+        // offset serves both (angle addition). Under eq (6) the rear node θ_b + hr(1 − x) maps
+        // onto the front node θ_m + hf(1 + x): the two share σ (eq 5 = eq 6 there).
+        let nodes = rule.nodes();
+        let weights = rule.weights();
+        let n = nodes.len();
+        for k in n / 2..n {
+            let (x, wt) = (nodes[k], weights[k]);
+            let (sf, cfo) = (hf * x).sin_cos();
+            let (sr, cro) = (hr * x).sin_cos();
+            let paired = x > 0.0;
+            // Front nodes cf ± hf x and rear nodes cr ± hr x.
+            let (sin_fp, cos_fp) = (sin_cf * cfo + cos_cf * sf, cos_cf * cfo - sin_cf * sf);
+            let (sin_rm, cos_rm) = (sin_cr * cro - cos_cr * sr, cos_cr * cro + sin_cr * sr);
+            let sigma_p = sigma_at(cos_fp);
+            node(cf + hf * x, sin_fp, cos_fp, sigma_p, wt * hf);
+            node(cr - hr * x, sin_rm, cos_rm, sigma_p, wt * hr);
+            if paired {
+                let (sin_fm, cos_fm) = (sin_cf * cfo - cos_cf * sf, cos_cf * cfo + sin_cf * sf);
+                let (sin_rp, cos_rp) = (sin_cr * cro + cos_cr * sr, cos_cr * cro - sin_cr * sr);
+                let sigma_m = sigma_at(cos_fm);
+                node(cf - hf * x, sin_fm, cos_fm, sigma_m, wt * hf);
+                node(cr + hr * x, sin_rp, cos_rp, sigma_m, wt * hr);
+            }
         }
         Integrals {
-            w: b * r * iw,
-            fx: b * r * ifx,
-            t: b * r * r * it,
+            w: b * r * acc[0],
+            fx: b * r * acc[1],
+            t: b * r * r * acc[2],
         }
     }
 }

@@ -73,7 +73,10 @@ pub fn brent(
         if e.abs() >= tol1 && fa.abs() > fb.abs() {
             let s = fb / fa;
             let (mut p, mut q);
-            if a == c {
+            // Exact equality: `c` was assigned from `a` (bisection step), not computed.
+            #[allow(clippy::float_cmp)]
+            let secant_only = a == c;
+            if secant_only {
                 p = 2.0 * xm * s;
                 q = 1.0 - s;
             } else {
@@ -117,7 +120,8 @@ mod tests {
 
     #[test]
     fn finds_roots_of_smooth_and_steep_functions() {
-        let cases: [(fn(f64) -> f64, f64, f64, f64); 3] = [
+        type Case = (fn(f64) -> f64, f64, f64, f64);
+        let cases: [Case; 3] = [
             (|x| x * x - 2.0, 0.0, 2.0, std::f64::consts::SQRT_2),
             (|x| x.cos() - x, 0.0, 1.0, 0.739_085_133_215_160_6),
             (|x| (x - 0.3).powi(3), 0.0, 1.0, 0.3),

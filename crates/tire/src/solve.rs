@@ -11,6 +11,7 @@
 //!   instead of scanning it, and accepts a warm start;
 //! * it refines with a secant iteration on the fine rule started from the coarse root,
 //!   safeguarded by the grid bracket, falling back to Brent.
+//!
 //! Tests compare both strategies over the test grid.
 
 use crate::model::ContactError;
@@ -100,12 +101,10 @@ pub(crate) fn solve_entry_angle<C: Contact>(
     match search {
         RootSearch::Literal => literal(c, load),
         RootSearch::Fast => {
-            if c.monotone() {
-                if let Some(w) = warm {
-                    if let Some(root) = warm_secant(c, load, w)? {
-                        return Ok(root);
-                    }
-                }
+            if let Some(w) = warm.filter(|_| c.monotone())
+                && let Some(root) = warm_secant(c, load, w)?
+            {
+                return Ok(root);
             }
             fast(c, load)
         }
@@ -243,18 +242,13 @@ fn fast<C: Contact>(c: &C, load: f64) -> Result<Root, ContactError> {
         }
     };
     let (a, b) = (t(k - 1), t(k));
-    // Coarse root inside the bracket (if the coarse rule brackets it), then the fine secant.
-    let ca = c.coarse_w(a) - load;
-    let cb = c.coarse_w(b) - load;
-    let slope_guess = if g_hi > g_lo {
+    // Root of the coarse rule inside the bracket (Illinois false position), which lies within
+    // the coarse rule's error of the fine root; then the fine secant from there.
+    let (start, slope_coarse) = coarse_root(c, load, a, b);
+    let slope_guess = if slope_coarse.is_finite() && slope_coarse > 0.0 {
+        slope_coarse
+    } else {
         (g_hi - g_lo) / (b - a)
-    } else {
-        (cb - ca) / (b - a)
-    };
-    let start = if ca < 0.0 && cb > 0.0 {
-        brent(|x| c.coarse_w(x) - load, a, b, ca, cb, 1e-10, 100).unwrap_or(0.5 * (a + b))
-    } else {
-        0.5 * (a + b)
     };
     if let Some(root) = secant(c, load, start, slope_guess, (a, b))? {
         return Ok(root);
@@ -262,6 +256,45 @@ fn fast<C: Contact>(c: &C, load: f64) -> Result<Root, ContactError> {
     let ga = checked(c, a)?.w - load;
     let gb = checked(c, b)?.w - load;
     refine_brent(c, load, a, b, ga, gb)
+}
+
+/// Illinois false position on the coarse rule in `[a, b]`; returns the midpoint when the
+/// coarse rule does not bracket a root there. Also returns the last secant slope.
+fn coarse_root<C: Contact>(c: &C, load: f64, a: f64, b: f64) -> (f64, f64) {
+    let (mut a, mut b) = (a, b);
+    let mut fa = c.coarse_w(a) - load;
+    let mut fb = c.coarse_w(b) - load;
+    if !(fa < 0.0 && fb > 0.0) {
+        return (0.5 * (a + b), f64::NAN);
+    }
+    let mut side = 0i8;
+    let mut x = a;
+    for _ in 0..12 {
+        x = (a * fb - b * fa) / (fb - fa);
+        let fx = c.coarse_w(x) - load;
+        if (b - a).abs() <= 1e-10 || fx == 0.0 {
+            break;
+        }
+        if fx < 0.0 {
+            a = x;
+            fa = fx;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = x;
+            fb = fx;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        }
+        if (fx / ((fb - fa) / (b - a))).abs() <= 1e-10 {
+            break;
+        }
+    }
+    (x, (fb - fa) / (b - a))
 }
 
 fn warm_secant<C: Contact>(
@@ -296,42 +329,37 @@ fn secant<C: Contact>(
     slope0: f64,
     bounds: (f64, f64),
 ) -> Result<Option<Root>, ContactError> {
-    let residual_tol = 1e-13 * load;
     let mut x = x0;
     let mut i = checked(c, x)?;
     let mut g = i.w - load;
     let mut slope = slope0;
     for _ in 0..30 {
-        if g.abs() <= residual_tol {
+        if !(slope.is_finite() && slope > 0.0) {
+            return Ok(None);
+        }
+        let step = g / slope;
+        // Converged when the next Newton step would be below the abscissa tolerance (the
+        // criterion of Brent's |Δθ_e| ≤ 1e-13 rad), or the residual is at rounding level.
+        if step.abs() <= ANGLE_TOL_RAD || g.abs() <= 1e-14 * load {
             return Ok(Some(Root {
                 theta_e: x,
                 integrals: i,
                 slope,
             }));
         }
-        if !(slope.is_finite() && slope > 0.0) {
-            return Ok(None);
-        }
-        let x_new = x - g / slope;
+        let x_new = x - step;
         if !(x_new > bounds.0 && x_new <= bounds.1) {
             return Ok(None);
         }
         let i_new = checked(c, x_new)?;
         let g_new = i_new.w - load;
         let dx = x_new - x;
-        if dx != 0.0 && g_new != g {
+        if (g_new - g).abs() > 0.0 {
             slope = (g_new - g) / dx;
         }
         x = x_new;
         i = i_new;
         g = g_new;
-        if dx.abs() <= ANGLE_TOL_RAD {
-            return Ok(Some(Root {
-                theta_e: x,
-                integrals: i,
-                slope,
-            }));
-        }
     }
     // Stalled at the noise floor of the quadrature sum: accept a residual of 1e-9 of the load.
     Ok((g.abs() <= 1e-9 * load).then_some(Root {

@@ -1,1 +1,140 @@
-//! Conformance checks for tire models.
+//! Conformance checks that every [`TireModel`] must pass, ours and users' alike.
+//!
+//! ```
+//! # use terrain::{BekkerReece, BekkerReeceParams, ExponentReading};
+//! # let soil = BekkerReece::try_from(BekkerReeceParams { name: "s".into(), cohesive_modulus: 34.0,
+//! #   frictional_modulus: 487.4, sinkage_exponent: 0.7, cohesion_pa: 1150.0, friction_angle_deg: 31.1,
+//! #   shear_modulus_m: 0.015, unit_weight_n_per_m3: 15696.0, slip_sinkage_n0: 0.8,
+//! #   slip_sinkage_n1: 0.6, exponent_reading: ExponentReading::SlipSinkage }).unwrap();
+//! let wheel = tire::RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
+//! tire::testing::check_tire_model(&wheel, &soil, 7000.0).expect("the rigid wheel conforms");
+//! ```
+
+use terrain::SoilModel;
+
+use crate::model::{ContactQuery, ContactSolution, TireModel};
+
+/// One violated property of the tire-model contract.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("tire model `{model}` fails `{check}`: {detail}")]
+pub struct ConformanceError {
+    /// The model's [`TireModel::name`].
+    pub model: String,
+    /// Which property failed.
+    pub check: &'static str,
+    /// The numbers that show it.
+    pub detail: String,
+}
+
+/// Checks the contract of [`TireModel`] on `soil` at vertical load `load_n` [N] (one the
+/// soil can carry) over slips −0.8 … 0.8:
+/// * every solve succeeds and every output is finite; sinkage and entry angle are positive;
+/// * the vertical balance closes: `|W − F_z| ≤ 1e-6 F_z` (eq 13);
+/// * `θ_b ≤ θ_m ≤ θ_e`; the peak normal stress is positive;
+/// * driving beats braking: `F_x(s) > F_x(−s)` and `T(s) > T(−s)` for `s ∈ (0, 0.8]`, and the
+///   torque is positive when driving. (Drawbar pull need not grow with slip all the way to
+///   0.8: with the slip-sinkage exponent of eq (8) the wheel sinks deeper as it slips and
+///   the compaction resistance eventually wins, as it does for the paper's soils.)
+/// * a warm start from the neighbouring slip returns the same solution (to 1e-9 rad);
+/// * solving twice gives bit-identical results.
+pub fn check_tire_model(
+    tire: &dyn TireModel,
+    soil: &dyn SoilModel,
+    load_n: f64,
+) -> Result<(), ConformanceError> {
+    let fail = |check: &'static str, detail: String| ConformanceError {
+        model: tire.name(),
+        check,
+        detail,
+    };
+    let slips: Vec<f64> = (-16..=16).map(|i| f64::from(i) * 0.05).collect();
+    let mut prev: Option<ContactSolution> = None;
+    let mut braking: Vec<ContactSolution> = Vec::new();
+    for &s in &slips {
+        let q = ContactQuery::new(load_n, s);
+        let sol = tire
+            .solve(soil, &q, None)
+            .map_err(|e| fail("solve succeeds", format!("s = {s}: {e}")))?;
+        let values = [
+            sol.entry_angle_rad,
+            sol.exit_angle_rad,
+            sol.max_stress_angle_rad,
+            sol.sinkage_m,
+            sol.vertical_force_n,
+            sol.drawbar_pull_n,
+            sol.torque_nm,
+            sol.max_normal_stress_pa,
+            sol.rolling_radius_m,
+        ];
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(fail("outputs finite", format!("s = {s}: {sol:?}")));
+        }
+        if sol.sinkage_m <= 0.0 || sol.entry_angle_rad <= 0.0 || sol.max_normal_stress_pa <= 0.0 {
+            return Err(fail(
+                "positive sinkage, entry angle, peak stress",
+                format!("s = {s}: {sol:?}"),
+            ));
+        }
+        if (sol.vertical_force_n - load_n).abs() > 1e-6 * load_n {
+            return Err(fail(
+                "vertical balance",
+                format!("s = {s}: W = {} vs Fz = {load_n}", sol.vertical_force_n),
+            ));
+        }
+        if !(sol.exit_angle_rad <= sol.max_stress_angle_rad
+            && sol.max_stress_angle_rad <= sol.entry_angle_rad)
+        {
+            return Err(fail("angle order", format!("s = {s}: {sol:?}")));
+        }
+        if s > 0.0 && sol.torque_nm <= 0.0 {
+            return Err(fail(
+                "driving torque positive",
+                format!("s = {s}: T = {}", sol.torque_nm),
+            ));
+        }
+        let again = tire
+            .solve(soil, &q, None)
+            .map_err(|e| fail("deterministic", e.to_string()))?;
+        if again.entry_angle_rad.to_bits() != sol.entry_angle_rad.to_bits()
+            || again.drawbar_pull_n.to_bits() != sol.drawbar_pull_n.to_bits()
+        {
+            return Err(fail("deterministic", format!("s = {s}: two solves differ")));
+        }
+        if let Some(p) = prev {
+            let warm = tire
+                .solve(soil, &q, Some(p.warm_start()))
+                .map_err(|e| fail("warm start succeeds", format!("s = {s}: {e}")))?;
+            if (warm.entry_angle_rad - sol.entry_angle_rad).abs() > 1e-9 {
+                return Err(fail(
+                    "warm start returns the same root",
+                    format!(
+                        "s = {s}: {} vs {}",
+                        warm.entry_angle_rad, sol.entry_angle_rad
+                    ),
+                ));
+            }
+        }
+        if s < 0.0 {
+            braking.push(sol);
+        } else if s > 0.0 {
+            // The braking solution at −s, stored in order of increasing slip.
+            let mirror =
+                braking[braking.len() - slips.iter().filter(|&&x| x > 0.0 && x <= s).count()];
+            if !(sol.drawbar_pull_n > mirror.drawbar_pull_n && sol.torque_nm > mirror.torque_nm) {
+                return Err(fail(
+                    "driving beats braking",
+                    format!(
+                        "s = {s}: Fx {} / T {} vs at s = {}: Fx {} / T {}",
+                        sol.drawbar_pull_n,
+                        sol.torque_nm,
+                        mirror.query.slip,
+                        mirror.drawbar_pull_n,
+                        mirror.torque_nm
+                    ),
+                ));
+            }
+        }
+        prev = Some(sol);
+    }
+    Ok(())
+}

@@ -1,5 +1,4 @@
 //! Soils and tires of the paper's Tables 1-3, built in code for the tire tests.
-#![allow(dead_code, clippy::unwrap_used)] // shared by several test binaries; test setup may unwrap
 
 use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams};
 use tire::RigidWheel;

@@ -1,10 +1,6 @@
 //! The S-11 test vectors of the tire–soil spec (independent reference implementation):
 //! relative error ≤ 1e-6 on θ_e, z0, Fx, T, η_t and σ_max.
-#![allow(clippy::unwrap_used)]
-
-mod common;
-
-use common::*;
+use crate::common::*;
 use terrain::{PassHistory, SoilModel};
 use tire::{ContactQuery, ContactSolution, RigidWheel, TireModel};
 

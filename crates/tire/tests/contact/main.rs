@@ -1,0 +1,9 @@
+//! Contact-model tests of the `tire` crate: the spec's reference vectors, physical
+//! properties of both tire models, the conformance kit, and bad inputs.
+#![allow(missing_docs, clippy::unwrap_used)] // test code: setup may unwrap, helpers need no docs
+
+mod bad_inputs;
+mod common;
+mod flexible;
+mod properties;
+mod s11_vectors;
