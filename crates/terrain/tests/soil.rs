@@ -1,0 +1,307 @@
+//! Tests of the soil models: conformance, the equations' limits and the paper's numbers for
+//! the multi-pass factor (spec S-3), and bad parameter files.
+#![allow(missing_docs, clippy::unwrap_used)] // test code: helpers need no docs, setup may unwrap
+
+use terrain::testing::check_soil_model;
+use terrain::{
+    BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams, ParamError, PassHistory,
+    SoilLoading, SoilModel,
+};
+
+const HOLM: MultiPassParams = MultiPassParams {
+    k1: 0.1178,
+    k2: 0.1672,
+    k3: 0.0348,
+};
+
+fn read_soil(stem: &str) -> (BekkerReeceParams, MultiPassParams) {
+    #[derive(serde::Deserialize)]
+    #[allow(dead_code)] // tire_mode is read by the experiments crate, not here
+    struct File {
+        tire_mode: String,
+        bekker_reece: BekkerReeceParams,
+        multi_pass: MultiPassParams,
+    }
+    let path = format!(
+        "{}/../../data/soils/{stem}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let f: File = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    (f.bekker_reece, f.multi_pass)
+}
+
+fn soils() -> Vec<MultiPass<BekkerReece>> {
+    ["dry_sand", "dry_sand_kphi_g", "moist_loam"]
+        .into_iter()
+        .map(|stem| {
+            let (p, m) = read_soil(stem);
+            MultiPass::new(BekkerReece::try_from(p).unwrap(), m).unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn shipped_soils_conform() {
+    for soil in soils() {
+        check_soil_model(&soil).unwrap();
+        check_soil_model(soil.inner()).unwrap();
+        // Through the forwarding impls as well.
+        let boxed: Box<dyn SoilModel> = Box::new(soil.clone());
+        check_soil_model(&boxed).unwrap();
+        check_soil_model(&std::sync::Arc::new(soil)).unwrap();
+    }
+}
+
+#[test]
+fn data_files_hold_table_1_as_printed_and_the_kphi_g_reading() {
+    let (sand, m) = read_soil("dry_sand");
+    assert_eq!(m, HOLM);
+    let (variant, _) = read_soil("dry_sand_kphi_g");
+    assert!((variant.frictional_modulus - sand.frictional_modulus * 9.81).abs() < 1e-9);
+    // Reece's K for the sand as printed and the variant (spec S-10 (vii)): 245.7 kPa, 2.07 MPa.
+    let at = SoilLoading::new(0.265, 0.0, PassHistory::VIRGIN);
+    let k = |p: BekkerReeceParams| BekkerReece::try_from(p).unwrap().pressure_coefficient(&at);
+    assert!((k(sand) - 245.7e3).abs() < 0.1e3);
+    assert!((k(variant) - 2.07e6).abs() < 0.01e6);
+}
+
+/// Reece's law: σ = K (z/b)^n with n = n0 + n1|s| — doubling the sinkage multiplies σ by 2^n,
+/// and the static-exponent reading uses n of Table 1 instead of n0.
+#[test]
+fn reece_law_scales_with_the_slip_dependent_exponent() {
+    let (mut p, _) = read_soil("moist_loam");
+    let soil = BekkerReece::try_from(p.clone()).unwrap();
+    for s in [-0.5, 0.0, 0.3] {
+        let at = soil
+            .prepare(SoilLoading::new(0.265, s, PassHistory::VIRGIN))
+            .unwrap();
+        let ratio = soil.normal_stress(0.1, &at) / soil.normal_stress(0.05, &at);
+        let n = 0.8 + 0.6 * f64::abs(s);
+        assert!((ratio - 2f64.powf(n)).abs() < 1e-12, "s = {s}");
+    }
+    p.exponent_reading = terrain::ExponentReading::StaticExponent;
+    let soil = BekkerReece::try_from(p).unwrap();
+    assert!((soil.exponent(0.2) - (0.97 + 0.12)).abs() < 1e-15);
+}
+
+/// Janosi–Hanamoto: τ → c + σ tan φ for large shear displacement; τ ≈ (c + σ tan φ) j / k_x
+/// for small j; odd in j.
+#[test]
+fn shear_law_limits() {
+    let (p, _) = read_soil("dry_sand");
+    let soil = BekkerReece::try_from(p).unwrap();
+    let at = SoilLoading::new(0.265, 0.2, PassHistory::VIRGIN);
+    let sigma = 50e3;
+    let strength = 1150.0 + sigma * 31.1f64.to_radians().tan();
+    assert!((soil.shear_stress(sigma, 10.0, &at) - strength).abs() < 1e-9 * strength);
+    let j = 1e-6;
+    assert!(
+        (soil.shear_stress(sigma, j, &at) - strength * j / 0.015).abs()
+            < 1e-4 * strength * j / 0.015
+    );
+    assert!(
+        (soil.shear_stress(sigma, -0.01, &at) + soil.shear_stress(sigma, 0.01, &at)).abs() < 1e-12
+    );
+}
+
+/// Eqs (10)–(12) in the reading of spec S-3: the factor magnitudes the spec states, the
+/// direction of each change, and Fig. 3's shape (largest jump at the first pass, driven
+/// passes compact more, densities within the figure's 1.5–2.3 g/cm³ axis).
+#[test]
+fn multi_pass_factor_matches_holm_reading() {
+    let f = |n, s0| HOLM.factor(PassHistory::new(n, s0)).unwrap();
+    assert!(f(0, 0.5).abs() < 1e-15);
+    assert!((f(1, 0.0) - 0.0348).abs() < 1e-12);
+    assert!((f(1, 0.15) - 0.155).abs() < 1e-3);
+    assert!((f(1, 0.5) - 0.199).abs() < 1e-3 && (f(1, 0.9) - (0.1672 + 0.0348)).abs() < 1e-3);
+    let rho0 = 15696.0 / 9.81 / 1000.0;
+    for s0 in [0.0, 0.15, 0.5] {
+        let rho: Vec<f64> = (0..=4)
+            .map(|n| rho0 * HOLM.condition(PassHistory::new(n, s0)).unwrap().unit_weight)
+            .collect();
+        assert!(rho.windows(2).all(|w| w[1] > w[0]));
+        let jumps: Vec<f64> = rho.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(
+            jumps[0] >= jumps[1] - 1e-12 && rho.iter().all(|&r| (1.5..=2.3).contains(&r)),
+            "s0 {s0}: {rho:?}"
+        );
+    }
+    assert!(f(2, 0.5) > f(2, 0.15) && f(2, 0.15) > f(2, 0.0));
+    let c = HOLM.condition(PassHistory::new(1, 0.3)).unwrap();
+    assert!(c.unit_weight > 1.0 && c.cohesion > 1.0 && c.shear_modulus < 1.0);
+}
+
+/// With no earlier pass the decorator is exactly the inner model (bit for bit).
+#[test]
+fn multi_pass_with_zero_passes_is_the_inner_model() {
+    for soil in soils() {
+        for s in [-0.4, 0.0, 0.7] {
+            let history = PassHistory::new(0, 0.6);
+            let outer = soil.prepare(SoilLoading::new(0.3, s, history)).unwrap();
+            let inner = soil
+                .inner()
+                .prepare(SoilLoading::new(0.3, s, history))
+                .unwrap();
+            for z in [0.0, 0.01, 0.1, 0.4] {
+                let (a, b) = (
+                    soil.normal_stress(z, &outer),
+                    soil.inner().normal_stress(z, &inner),
+                );
+                assert_eq!(a.to_bits(), b.to_bits());
+                for j in [-0.02, 0.0, 0.003, 0.2] {
+                    assert_eq!(
+                        soil.shear_stress(a, j, &outer).to_bits(),
+                        soil.inner().shear_stress(b, j, &inner).to_bits()
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// A later pass stiffens the soil: more pressure for the same sinkage, more shear stress for
+/// the same displacement.
+#[test]
+fn multi_pass_stiffens_the_soil() {
+    for soil in soils() {
+        let virgin = soil
+            .prepare(SoilLoading::new(0.265, 0.2, PassHistory::VIRGIN))
+            .unwrap();
+        let passed = soil
+            .prepare(SoilLoading::new(0.265, 0.2, PassHistory::new(1, 0.2)))
+            .unwrap();
+        assert!(soil.normal_stress(0.05, &passed) > soil.normal_stress(0.05, &virgin));
+        assert!(soil.shear_stress(3e4, 0.005, &passed) > soil.shear_stress(3e4, 0.005, &virgin));
+    }
+}
+
+/// Bad soil parameter sets: each is rejected with its own error naming the field, the value
+/// and the valid range (or, for malformed files, the key that is unknown or missing).
+#[test]
+fn bad_soil_parameters_are_rejected() {
+    let base = std::fs::read_to_string(format!(
+        "{}/../../data/soils/dry_sand.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    #[derive(serde::Deserialize, Debug)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)] // only parsed
+    struct File {
+        tire_mode: String,
+        bekker_reece: BekkerReeceParams,
+        multi_pass: MultiPassParams,
+    }
+    let edit = |key: &str, value: &str| -> String {
+        base.lines()
+            .map(|l| {
+                if l.starts_with(&format!("{key} =")) {
+                    format!("{key} = {value}")
+                } else {
+                    l.to_owned()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    let validate = |text: &str| -> Result<(), String> {
+        let f: File = toml::from_str(text).map_err(|e| e.to_string())?;
+        f.multi_pass.validate().map_err(|e| e.to_string())?;
+        MultiPass::new(
+            BekkerReece::try_from(f.bekker_reece).map_err(|e| e.to_string())?,
+            f.multi_pass,
+        )
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+    };
+    let cases: Vec<(&str, String, &[&str])> = vec![
+        (
+            "negative cohesion",
+            edit("cohesion_pa", "-10.0"),
+            &["cohesion_pa", "-10", "[0, 1e6] Pa"],
+        ),
+        (
+            "friction angle 95 deg",
+            edit("friction_angle_deg", "95.0"),
+            &["friction_angle_deg", "95", "[0, 90) deg"],
+        ),
+        (
+            "friction angle exactly 90 deg",
+            edit("friction_angle_deg", "90.0"),
+            &["friction_angle_deg", "[0, 90) deg"],
+        ),
+        (
+            "zero exponent",
+            edit("sinkage_exponent", "0.0"),
+            &["sinkage_exponent", "(0, 2]"],
+        ),
+        (
+            "negative n0",
+            edit("slip_sinkage_n0", "-0.8"),
+            &["slip_sinkage_n0", "-0.8"],
+        ),
+        (
+            "negative n1",
+            edit("slip_sinkage_n1", "-0.1"),
+            &["slip_sinkage_n1", "[0, 2]"],
+        ),
+        (
+            "zero shear modulus",
+            edit("shear_modulus_m", "0.0"),
+            &["shear_modulus_m", "(0, 1] m"],
+        ),
+        (
+            "NaN unit weight",
+            edit("unit_weight_n_per_m3", "nan"),
+            &["unit_weight_n_per_m3", "not finite"],
+        ),
+        (
+            "infinite modulus",
+            edit("frictional_modulus", "inf"),
+            &["frictional_modulus", "not finite"],
+        ),
+        (
+            "soil that carries nothing",
+            edit("frictional_modulus", "0.0").replace("cohesion_pa = 1150.0", "cohesion_pa = 0.0"),
+            &["frictional_modulus", "must carry pressure"],
+        ),
+        ("k1 zero", edit("k1", "0.0"), &["k1", "(0, 10]"]),
+        ("k2 one", edit("k2", "1.0"), &["k2", "[0, 1)"]),
+        (
+            "unknown key",
+            base.replace("[multi_pass]", "[multi_pass]\nk4 = 0.1"),
+            &["unknown field", "k4"],
+        ),
+        (
+            "missing key",
+            edit("cohesion_pa", "1.0").replace("cohesion_pa = 1.0\n", ""),
+            &["missing field", "cohesion_pa"],
+        ),
+        (
+            "wrong type",
+            edit("cohesion_pa", "\"soft\""),
+            &["cohesion_pa", "invalid type"],
+        ),
+        (
+            "bad exponent reading",
+            edit("exponent_reading", "\"bekker\""),
+            &["exponent_reading", "unknown variant"],
+        ),
+    ];
+    assert!(cases.len() >= 15);
+    for (name, text, fragments) in cases {
+        let msg = validate(&text).expect_err(name);
+        for frag in fragments {
+            assert!(msg.contains(frag), "{name}: `{msg}` lacks `{frag}`");
+        }
+    }
+    // The history guard of eq (12).
+    let err = HOLM.factor(PassHistory::new(40, 0.5)).unwrap_err();
+    assert!(matches!(
+        err,
+        ParamError::OutOfRange {
+            field: "n_passes",
+            ..
+        }
+    ));
+}
