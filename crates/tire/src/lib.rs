@@ -3,7 +3,8 @@
 //! The tire side of Senatore & Sandu (2011): a [`TireModel`] trait that solves the
 //! steady-state contact of one wheel on a [`terrain::SoilModel`] — its own sinkage from the
 //! vertical load, then drawbar pull, torque and tractive efficiency — the Wong–Reece
-//! [`RigidWheel`] and the Chan–Sandu flexible tire [`ChanSandu`].
+//! [`RigidWheel`] and the Chan–Sandu flexible tire [`ChanSandu`], and the optional pressure
+//! rule that picks between them per contact ([`AutoTire`], spec S-7.1).
 //!
 //! ## Conventions
 //! * Angles `θ` from the downward vertical through the axle, positive forward; entry angle
@@ -17,6 +18,7 @@
 //! The crate depends on `terrain`'s traits only and never names a concrete soil
 //! (architecture invariant 2).
 
+mod auto;
 mod flexible;
 mod model;
 mod params;
@@ -26,6 +28,7 @@ pub mod roots;
 mod solve;
 pub mod testing;
 
+pub use auto::AutoTire;
 pub use flexible::{ChanSandu, TireShape};
 pub use model::{ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart};
 pub use params::{DeflectionMode, FlexibleParams, RigidParams, TireParams};

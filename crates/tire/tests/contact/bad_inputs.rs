@@ -23,7 +23,13 @@ fn param_case(name: &str, edit: fn(&mut TireParams), flexible: bool, field: &str
 #[test]
 fn bad_tire_parameters_are_rejected_with_the_field() {
     /// (case, edit of the nominal file, flexible model?, field named, message fragment)
-    type Case = (&'static str, fn(&mut TireParams), bool, &'static str, &'static str);
+    type Case = (
+        &'static str,
+        fn(&mut TireParams),
+        bool,
+        &'static str,
+        &'static str,
+    );
     let cases: &[Case] = &[
         (
             "zero radius",

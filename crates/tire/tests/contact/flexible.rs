@@ -222,3 +222,31 @@ fn load_effect_loam_versus_sand() {
         "printed sand: load effect {printed} vs loam {loam}"
     );
 }
+
+/// The optional pressure rule of S-7.1: rigid while the rigid wheel's peak pressure stays at
+/// or below the inflation pressure (p_c = 0), flexible above it. With the S-11 peak stresses
+/// (sand 115 kPa, loam 144 kPa, k'φ × g sand 258 kPa at 7 kN, s = 0.2) and 240 kPa inflation,
+/// the printed sand and the loam stay rigid and the k'φ × g sand deforms — which is why the
+/// rule is not the default (the paper has loam flexible).
+#[test]
+fn auto_mode_applies_the_pressure_rule() {
+    let auto = tire::AutoTire::from_params(&tire_params()).unwrap();
+    let q = ContactQuery::new(7000.0, 0.2);
+    let mode = |soil: &dyn SoilModel| auto.solve(soil, &q, None).unwrap().mode;
+    assert_eq!(mode(&sand()), tire::TireMode::Rigid);
+    assert_eq!(mode(&loam()), tire::TireMode::Rigid);
+    assert_eq!(mode(&sand_kphi_g()), tire::TireMode::Flexible);
+    // The switched solution is the flexible tire's own.
+    let f = flexible().solve(&sand_kphi_g(), &q, None).unwrap();
+    assert_eq!(auto.solve(&sand_kphi_g(), &q, None).unwrap(), f);
+    // Lower inflation pressure lowers the threshold: the loam rigid peak (144 kPa) exceeds
+    // 120 kPa, so the loam switches.
+    let mut p = tire_params();
+    p.inflation_kpa = 120.0;
+    let soft = tire::AutoTire::from_params(&p).unwrap();
+    assert_eq!(
+        soft.solve(&loam(), &q, None).unwrap().mode,
+        tire::TireMode::Flexible
+    );
+    tire::testing::check_tire_model(&auto, &loam(), 7000.0).unwrap();
+}

@@ -1,0 +1,97 @@
+//! # Automatic rigid/flexible choice (spec S-7.1, optional rule)
+//!
+//! The paper: a tire "can be approximated as a rigid wheel if the pressure distribution along
+//! the contact patch does not exceed the carcass stiffness" (plus the inflation pressure).
+//! [`AutoTire`] applies that rule per contact: it solves the rigid wheel first and keeps it
+//! when the rigid wheel's peak normal stress stays at or below `p_i + p_c`; otherwise it
+//! solves the flexible tire. Each solution records the mode it was solved in
+//! ([`crate::ContactSolution::mode`]).
+//!
+//! This is **not** the default for the paper's results: with Table 1 the rule does not
+//! reproduce the paper's statements (the rigid wheel's peak stresses on sand and loam overlap
+//! and stay below 240 kPa for most loads and slips), so the soil file's declared mode is used
+//! there (spec S-7.1).
+
+use terrain::{ParamError, SoilModel};
+
+use crate::flexible::ChanSandu;
+use crate::model::{ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart};
+use crate::params::TireParams;
+use crate::rigid::RigidWheel;
+
+/// The pressure rule of spec S-7.1 over a rigid wheel and a flexible tire of the same size.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AutoTire {
+    rigid: RigidWheel,
+    flexible: ChanSandu,
+}
+
+impl AutoTire {
+    /// Both behaviours of a tire file.
+    pub fn from_params(p: &TireParams) -> Result<Self, ParamError> {
+        Ok(Self {
+            rigid: RigidWheel::from_params(p)?,
+            flexible: ChanSandu::from_params(p)?,
+        })
+    }
+
+    /// The pressure above which the tire deforms, `p_i + p_c` [Pa].
+    pub fn threshold_pa(&self) -> f64 {
+        self.flexible.inflation_pa() + self.flexible.carcass_pressure_pa()
+    }
+
+    /// The rigid behaviour.
+    pub fn rigid(&self) -> &RigidWheel {
+        &self.rigid
+    }
+
+    /// The flexible behaviour.
+    pub fn flexible(&self) -> &ChanSandu {
+        &self.flexible
+    }
+}
+
+impl TireModel for AutoTire {
+    fn solve(
+        &self,
+        soil: &dyn SoilModel,
+        query: &ContactQuery,
+        warm: Option<WarmStart>,
+    ) -> Result<ContactSolution, ContactError> {
+        // A warm start is only meaningful for the behaviour it came from; entry angles of the
+        // two models are close but their lower bounds differ, and the search re-checks it.
+        let rigid = self.rigid.solve(soil, query, warm);
+        match rigid {
+            Ok(sol) if sol.max_normal_stress_pa <= self.threshold_pa() => Ok(sol),
+            // Above the threshold, or buried as a rigid wheel: the carcass deforms.
+            Ok(_) | Err(ContactError::Buried { .. }) => self.flexible.solve(soil, query, warm),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The behaviour tried first; each solution records the one actually used.
+    fn mode(&self) -> TireMode {
+        TireMode::Rigid
+    }
+
+    fn radius_m(&self) -> f64 {
+        self.rigid.radius_m()
+    }
+
+    fn width_m(&self) -> f64 {
+        self.rigid.width_m()
+    }
+
+    /// The rolling radius of the rigid behaviour (the first choice); use the solution's
+    /// `rolling_radius_m` for the one that applied.
+    fn rolling_radius_m(&self, load_n: f64) -> f64 {
+        self.rigid.rolling_radius_m(load_n)
+    }
+
+    fn name(&self) -> String {
+        format!(
+            "automatic rigid/flexible tire (threshold {} kPa)",
+            self.threshold_pa() * 1e-3
+        )
+    }
+}
