@@ -6,4 +6,5 @@ mod bad_inputs;
 mod common;
 mod flexible;
 mod properties;
+mod proptests;
 mod s11_vectors;
