@@ -3,8 +3,9 @@
 //! The soil side of the semi-empirical terramechanics model of Senatore & Sandu (2011):
 //! a [`SoilModel`] trait that a wheel asks for the normal stress under a given local sinkage
 //! and the shear stress for a given normal stress and shear displacement, the Bekker–Reece
-//! soil of the paper ([`BekkerReece`], eqs 1, 2 and 8) and Holm's multi-pass effect as a
-//! decorator over any soil ([`MultiPass`], eqs 10–12).
+//! soil of the paper ([`BekkerReece`], eqs 1, 2 and 8), Bekker's original law for soils
+//! published in that form ([`Bekker`]), and Holm's multi-pass effect as a decorator over any
+//! soil ([`MultiPass`], eqs 10–12).
 //!
 //! ## Conventions
 //! * SI units everywhere: m, N, Pa, rad. Non-SI units appear only in parameter-file keys
@@ -20,12 +21,14 @@
 //! (architecture invariant 1). Parameter structs implement `serde::Deserialize`, so a
 //! caller can read them from TOML; validation happens in `TryFrom`.
 
+mod bekker;
 mod bekker_reece;
 mod error;
 mod multi_pass;
 mod soil;
 pub mod testing;
 
+pub use bekker::{Bekker, BekkerParams};
 pub use bekker_reece::{BekkerReece, BekkerReeceParams, ExponentReading};
 pub use error::ParamError;
 pub use multi_pass::{MultiPass, MultiPassParams};

@@ -305,3 +305,130 @@ fn bad_soil_parameters_are_rejected() {
         }
     ));
 }
+
+fn read_bekker(stem: &str) -> terrain::BekkerParams {
+    #[derive(serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    #[allow(dead_code)] // tire_mode and multi_pass are read by the experiments crate
+    struct File {
+        tire_mode: String,
+        bekker: terrain::BekkerParams,
+        multi_pass: MultiPassParams,
+    }
+    let path = format!(
+        "{}/../../data/soils/bekker/{stem}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let f: File = toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    f.bekker
+}
+
+/// The shipped Bekker-form soils conform, also wrapped in `MultiPass`.
+#[test]
+fn bekker_soils_conform() {
+    for stem in ["lll_dry_sand", "lete_sand", "upland_sandy_loam"] {
+        let soil = terrain::Bekker::try_from(read_bekker(stem)).unwrap();
+        check_soil_model(&soil).unwrap();
+        check_soil_model(&MultiPass::new(soil, HOLM).unwrap()).unwrap();
+    }
+}
+
+/// For n = 1 Bekker's and Reece's laws are the same law: k_c = c·k'_c, k_φ = γ_s·k'_φ, for
+/// every width; the shear laws coincide too.
+#[test]
+fn bekker_and_reece_coincide_for_unit_exponent() {
+    let (mut reece, _) = read_soil("moist_loam");
+    reece.sinkage_exponent = 1.0;
+    reece.slip_sinkage_n0 = 1.0;
+    reece.slip_sinkage_n1 = 0.0;
+    let bekker = terrain::BekkerParams {
+        name: "loam, Bekker form".into(),
+        sinkage_exponent: 1.0,
+        cohesive_modulus_kn: reece.cohesion_pa * reece.cohesive_modulus / 1e3,
+        frictional_modulus_kn: reece.unit_weight_n_per_m3 * reece.frictional_modulus / 1e3,
+        cohesion_kpa: reece.cohesion_pa / 1e3,
+        friction_angle_deg: reece.friction_angle_deg,
+        shear_modulus_m: reece.shear_modulus_m,
+        unit_weight_n_per_m3: reece.unit_weight_n_per_m3,
+    };
+    let (r, b) = (
+        BekkerReece::try_from(reece).unwrap(),
+        terrain::Bekker::try_from(bekker).unwrap(),
+    );
+    for width in [0.1, 0.265, 0.8] {
+        let at = SoilLoading::new(width, 0.3, PassHistory::VIRGIN);
+        for z in [0.001, 0.03, 0.2] {
+            let (sr, sb) = (r.normal_stress(z, &at), b.normal_stress(z, &at));
+            assert!(
+                (sr - sb).abs() <= 1e-12 * sr,
+                "b {width} z {z}: {sr} vs {sb}"
+            );
+            let (tr, tb) = (r.shear_stress(sr, 0.01, &at), b.shear_stress(sr, 0.01, &at));
+            assert!((tr - tb).abs() <= 1e-12 * tr);
+        }
+    }
+}
+
+/// Bad Bekker parameters name the field and range.
+#[test]
+fn bad_bekker_parameters_are_rejected() {
+    let base = read_bekker("lete_sand");
+    type Case = (&'static str, fn(&mut terrain::BekkerParams), &'static str);
+    let cases: [Case; 4] = [
+        (
+            "zero exponent",
+            |p| p.sinkage_exponent = 0.0,
+            "sinkage_exponent",
+        ),
+        (
+            "negative kc",
+            |p| p.cohesive_modulus_kn = -1.0,
+            "cohesive_modulus_kn",
+        ),
+        (
+            "friction angle 95",
+            |p| p.friction_angle_deg = 95.0,
+            "[0, 90) deg",
+        ),
+        (
+            "no pressure",
+            |p| {
+                p.cohesive_modulus_kn = 0.0;
+                p.frictional_modulus_kn = 0.0
+            },
+            "must carry pressure",
+        ),
+    ];
+    for (name, edit, frag) in cases {
+        let mut p = base.clone();
+        edit(&mut p);
+        let msg = terrain::Bekker::try_from(p).unwrap_err().to_string();
+        assert!(msg.contains(frag), "{name}: {msg}");
+    }
+}
+
+/// The evidence of spec S-10 (vii), from the shipped files: at the tire width the LETE sand
+/// (Wong's table, same φ = 31.1° as the paper's sand) carries (k_c/b + k_φ) b^n ≈ 1.99 MPa at
+/// z = b, within a few per cent of Reece's K of the k'φ × g reading (2.07 MPa), while the
+/// printed sand's K (246 kPa) is about eight times smaller.
+#[test]
+fn lete_sand_supports_the_kphi_g_reading() {
+    let b = 0.265;
+    let at = SoilLoading::new(b, 0.0, PassHistory::VIRGIN);
+    let lete = terrain::Bekker::try_from(read_bekker("lete_sand"))
+        .unwrap()
+        .normal_stress(b, &at);
+    let k = |stem| {
+        BekkerReece::try_from(read_soil(stem).0)
+            .unwrap()
+            .pressure_coefficient(&at)
+    };
+    let (printed, variant) = (k("dry_sand"), k("dry_sand_kphi_g"));
+    assert!((lete - 1.99e6).abs() < 0.01e6, "LETE at z = b: {lete}");
+    assert!((variant / lete - 1.0).abs() < 0.05);
+    assert!(
+        (lete / printed - 8.1).abs() < 0.3,
+        "ratio {}",
+        lete / printed
+    );
+}
