@@ -19,8 +19,7 @@
 //! ## Main types
 //! [`VehicleParams`] → [`Chassis`] and [`RunParams`] → [`RunConfig`] (validated with
 //! `TryFrom`), [`Vehicle`] (the right-hand side), [`Simulation`] (RK4 at fixed step with rut
-//! maps and warm starts), [`run_to_outcome`] (steady-state detection and failure statuses),
-//! [`steady::solve_steady_state`] (the direct steady solution of V-11).
+//! maps and warm starts), [`run_to_outcome`] (steady-state detection and failure statuses).
 //!
 //! This crate does no I/O (architecture invariant 4).
 
@@ -35,7 +34,6 @@ mod params;
 mod rut;
 mod sim;
 pub mod state;
-pub mod steady;
 
 pub use control::{PiSpeedController, TorqueSplit};
 pub use error::{LoadSolveError, ParamError, VehicleError};

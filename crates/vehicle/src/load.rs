@@ -88,7 +88,8 @@ impl LoadProblem<'_> {
         let q = ContactQuery::new(f, slip).with_history(self.history);
         let sol = self.tire.solve(self.soil, &q, warm)?;
         let g = f / self.kt + sol.sinkage_m - self.overlap_m;
-        Ok((g, slip_raw, slip_raw != slip, sol))
+        let clamped = !(SLIP_RANGE.0..=SLIP_RANGE.1).contains(&slip_raw);
+        Ok((g, slip_raw, clamped, sol))
     }
 
     /// Solves for the load; `Ok(None)` when the wheel carries less than [`MIN_LOAD_N`].

@@ -1,1 +1,0 @@
-//! Direct steady-state solution (V-11).
