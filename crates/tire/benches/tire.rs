@@ -77,6 +77,27 @@ fn contact_solves(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    let sand_arc: std::sync::Arc<dyn terrain::SoilModel> = std::sync::Arc::new(sand.clone());
+    let table = tire::TabulatedTire::build(
+        std::sync::Arc::new(rigid.clone()),
+        sand_arc.clone(),
+        tire::TableGrid::vehicle_default(),
+    );
+    let q_rear = ContactQuery::new(7010.0, 0.201).with_history(terrain::PassHistory::new(1, 0.2));
+    g.bench_function("tabulated_rigid_dry_sand_7kN_s0.2_virgin", |b| {
+        b.iter(|| {
+            table
+                .solve(black_box(&*sand_arc), black_box(&q_near), None)
+                .unwrap()
+        })
+    });
+    g.bench_function("tabulated_rigid_dry_sand_7kN_s0.2_second_pass", |b| {
+        b.iter(|| {
+            table
+                .solve(black_box(&*sand_arc), black_box(&q_rear), None)
+                .unwrap()
+        })
+    });
     g.finish();
 }
 

@@ -26,6 +26,7 @@ mod quadrature;
 mod rigid;
 pub mod roots;
 mod solve;
+pub mod table;
 pub mod testing;
 
 pub use auto::AutoTire;
@@ -35,3 +36,4 @@ pub use params::{DeflectionMode, FlexibleParams, RigidParams, TireParams};
 pub use quadrature::GaussLegendre;
 pub use rigid::{COARSE_NODES, DEFAULT_NODES, RigidWheel, StressSample};
 pub use solve::{MAX_ENTRY_ANGLE_RAD, RootSearch, SCAN_POINTS};
+pub use table::{TableGrid, TabulatedTire};

@@ -8,3 +8,4 @@ mod flexible;
 mod properties;
 mod proptests;
 mod s11_vectors;
+mod table;

@@ -1,0 +1,371 @@
+//! # Tabulated contact (spec V-10.4)
+//!
+//! A vehicle simulation asks each wheel's contact model for a solution at every Runge–Kutta
+//! stage, several times per load solve: about a million contact solves for a 20 s run. The
+//! vehicle spec allows replacing the direct solve by interpolation in a table of direct
+//! solves over (load, slip, previous slip), validated against the direct model (max relative
+//! error 0.2 % in `F_x` and `T` over the operating range). [`TabulatedTire`] is that table.
+//!
+//! ## Construction
+//! For one tire on one soil it solves the contact on a tensor grid:
+//! * load: uniform knots on `[load_min_n, load_max_n]`;
+//! * slip: knots uniform in `u = asinh(s / slip_scale)`, separately on `[−0.8, 0]` and
+//!   `[0, 0.9]`, dense near 0 where drawbar pull rises steeply; `s = 0` is a table edge
+//!   because `θ_m` (eq 7) and `n` (eq 8) depend on `|s|`, which puts a kink in every output
+//!   there;
+//! * soil history: virgin soil (`n_p = 0`) and one earlier pass (`n_p = 1`) at previous slips
+//!   uniform in `asinh(s0 / s0_scale)` on `[0, 0.9]`.
+//!
+//! ## Lookup
+//! Cubic Lagrange interpolation on four neighbouring knots per dimension (2-D for virgin
+//! soil, 3-D after a pass). A query outside the grid, with another pass count, a negative
+//! previous slip, a stencil that touches a knot where the direct solve failed, or one that
+//! straddles a change of tire mode, is answered by the direct solve — so the table never
+//! answers what the model would not, and never fails where the model would not.
+//!
+//! The table answers only for the soil it was built on (the same object, compared by
+//! pointer); asked about any other soil it solves directly.
+
+use std::fmt::Debug;
+use std::sync::Arc;
+
+use terrain::{PassHistory, SoilModel};
+
+use crate::model::{ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart};
+
+/// Number of tabulated quantities per knot.
+const NV: usize = 10;
+const SLIP_MIN: f64 = -0.8;
+const SLIP_MAX: f64 = 0.9;
+
+/// The grid of a [`TabulatedTire`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TableGrid {
+    /// Smallest tabulated load [N].
+    pub load_min_n: f64,
+    /// Largest tabulated load [N].
+    pub load_max_n: f64,
+    /// Number of load knots (≥ 4).
+    pub load_knots: usize,
+    /// Scale `a` of the slip map `u = asinh(s/a)` [-].
+    pub slip_scale: f64,
+    /// Knots on each side of `s = 0` (≥ 4).
+    pub slip_knots_per_side: usize,
+    /// Scale of the previous-slip map [-].
+    pub previous_slip_scale: f64,
+    /// Previous-slip knots on `[0, 0.9]` (≥ 4); 0 tabulates virgin soil only.
+    pub previous_slip_knots: usize,
+}
+
+impl TableGrid {
+    /// A grid for a passenger-car or SUV wheel: loads 1–16 kN every 500 N, 56 slip knots per
+    /// side (spacing 0.0016 at `s = 0`, 0.012 at `s = −0.15` where braking wheels start to
+    /// shear the soil both ways), 14 previous-slip knots.
+    pub fn vehicle_default() -> Self {
+        Self {
+            load_min_n: 1000.0,
+            load_max_n: 16000.0,
+            load_knots: 31,
+            slip_scale: 0.02,
+            slip_knots_per_side: 56,
+            previous_slip_scale: 0.05,
+            previous_slip_knots: 14,
+        }
+    }
+}
+
+/// Uniform knots `0..n` of one mapped coordinate.
+#[derive(Debug, Clone, Copy)]
+struct Axis {
+    lo: f64,
+    step: f64,
+    n: usize,
+}
+
+impl Axis {
+    fn new(lo: f64, hi: f64, n: usize) -> Self {
+        Self {
+            lo,
+            step: (hi - lo) / (n - 1) as f64,
+            n,
+        }
+    }
+    fn knot(&self, i: usize) -> f64 {
+        if i + 1 == self.n {
+            self.lo + self.step * (self.n - 1) as f64
+        } else {
+            self.lo + self.step * i as f64
+        }
+    }
+    /// First knot of the 4-knot stencil and the Lagrange weights, or `None` outside.
+    fn stencil(&self, x: f64) -> Option<(usize, [f64; 4])> {
+        let u = (x - self.lo) / self.step;
+        let top = (self.n - 1) as f64;
+        if !(u >= -1e-12 && u <= top + 1e-12) {
+            return None;
+        }
+        let start = (u.floor() as isize - 1).clamp(0, self.n as isize - 4) as usize;
+        let t = u - start as f64;
+        Some((start, lagrange4(t)))
+    }
+}
+
+/// Cubic Lagrange weights on knots 0, 1, 2, 3 at `t`.
+fn lagrange4(t: f64) -> [f64; 4] {
+    let (a, b, c, d) = (t, t - 1.0, t - 2.0, t - 3.0);
+    [
+        -b * c * d / 6.0,
+        a * c * d / 2.0,
+        -a * b * d / 2.0,
+        a * b * c / 6.0,
+    ]
+}
+
+/// A tire model answered from a table of its own solutions on one soil (see module docs).
+#[derive(Debug, Clone)]
+pub struct TabulatedTire {
+    tire: Arc<dyn TireModel>,
+    soil: Arc<dyn SoilModel>,
+    grid: TableGrid,
+    load: Axis,
+    /// Mapped slip axes, negative side (`u ≤ 0`) and positive side.
+    slip: [Axis; 2],
+    s0: Option<Axis>,
+    /// `values[((layer * 2 + side) * load_knots + i_load) * slip_knots + i_slip]`.
+    values: Vec<[f64; NV]>,
+}
+
+impl TabulatedTire {
+    /// Builds the table of `tire` on `soil` over `grid`, solving on all available cores.
+    /// Deterministic: the same table whatever the number of threads.
+    pub fn build(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, grid: TableGrid) -> Self {
+        let g = grid;
+        let load = Axis::new(g.load_min_n, g.load_max_n, g.load_knots.max(4));
+        let ns = g.slip_knots_per_side.max(4);
+        let slip = [
+            Axis::new((SLIP_MIN / g.slip_scale).asinh(), 0.0, ns),
+            Axis::new(0.0, (SLIP_MAX / g.slip_scale).asinh(), ns),
+        ];
+        let s0 = (g.previous_slip_knots >= 4).then(|| {
+            Axis::new(
+                0.0,
+                (SLIP_MAX / g.previous_slip_scale).asinh(),
+                g.previous_slip_knots,
+            )
+        });
+        let layers = 1 + s0.map_or(0, |a| a.n);
+        // One unit of work = one (layer, side, load) slip line, solved outward from s = 0
+        // with warm starts: identical whatever thread runs it.
+        let units: Vec<(usize, usize, usize)> = (0..layers)
+            .flat_map(|l| (0..2).flat_map(move |side| (0..load.n).map(move |i| (l, side, i))))
+            .collect();
+        let solve_unit = |&(layer, side, i): &(usize, usize, usize)| -> Vec<[f64; NV]> {
+            let history = match (layer, s0) {
+                (0, _) | (_, None) => PassHistory::VIRGIN,
+                (l, Some(ax)) => PassHistory::new(1, g.previous_slip_scale * ax.knot(l - 1).sinh()),
+            };
+            let f = load.knot(i);
+            let ax = slip[side];
+            let order: Vec<usize> = if side == 0 {
+                (0..ns).rev().collect()
+            } else {
+                (0..ns).collect()
+            };
+            let mut out = vec![[f64::NAN; NV]; ns];
+            let mut warm = None;
+            for k in order {
+                let s = (g.slip_scale * ax.knot(k).sinh()).clamp(SLIP_MIN, SLIP_MAX);
+                let q = ContactQuery::new(f, s).with_history(history);
+                match tire.solve(&*soil, &q, warm) {
+                    Ok(sol) => {
+                        warm = Some(sol.warm_start());
+                        out[k] = pack(&sol);
+                    }
+                    Err(_) => warm = None,
+                }
+            }
+            out
+        };
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(units.len().max(1));
+        let mut results: Vec<Vec<[f64; NV]>> = vec![Vec::new(); units.len()];
+        std::thread::scope(|scope| {
+            let chunks: Vec<(usize, &mut [Vec<[f64; NV]>])> = {
+                let per = units.len().div_ceil(threads);
+                results
+                    .chunks_mut(per)
+                    .enumerate()
+                    .map(|(c, r)| (c * per, r))
+                    .collect()
+            };
+            for (first, slot) in chunks {
+                let units = &units;
+                let solve_unit = &solve_unit;
+                scope.spawn(move || {
+                    for (k, out) in slot.iter_mut().enumerate() {
+                        *out = solve_unit(&units[first + k]);
+                    }
+                });
+            }
+        });
+        let values = results.into_iter().flatten().collect();
+        Self {
+            tire,
+            soil,
+            grid,
+            load,
+            slip,
+            s0,
+            values,
+        }
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> TableGrid {
+        self.grid
+    }
+
+    /// The tabulated model.
+    pub fn inner(&self) -> &Arc<dyn TireModel> {
+        &self.tire
+    }
+
+    /// The soil the table was built on.
+    pub fn soil(&self) -> &Arc<dyn SoilModel> {
+        &self.soil
+    }
+
+    /// Whether `soil` is the very soil object of the table.
+    fn is_own_soil(&self, soil: &dyn SoilModel) -> bool {
+        std::ptr::eq(soil as *const dyn SoilModel, Arc::as_ptr(&self.soil))
+    }
+
+    fn at(&self, layer: usize, side: usize, i_load: usize, i_slip: usize) -> &[f64; NV] {
+        let ns = self.slip[0].n;
+        &self.values[((layer * 2 + side) * self.load.n + i_load) * ns + i_slip]
+    }
+
+    /// Interpolated solution, or `None` where the table does not answer.
+    fn lookup(&self, q: &ContactQuery) -> Option<ContactSolution> {
+        if !(SLIP_MIN..=SLIP_MAX).contains(&q.slip) {
+            return None;
+        }
+        let (li, lw) = self.load.stencil(q.load_n)?;
+        let side = usize::from(q.slip > 0.0);
+        let (si, sw) = self.slip[side].stencil((q.slip / self.grid.slip_scale).asinh())?;
+        let mut layers = [0usize; 4];
+        let mut layer_w = [1.0, 0.0, 0.0, 0.0];
+        let n_layers = match q.history.n_passes {
+            0 => 1,
+            1 if q.history.previous_slip >= 0.0 => {
+                let ax = self.s0?;
+                let (ki, kw) =
+                    ax.stencil((q.history.previous_slip / self.grid.previous_slip_scale).asinh())?;
+                layers = [1 + ki, 2 + ki, 3 + ki, 4 + ki];
+                layer_w = kw;
+                4
+            }
+            _ => return None,
+        };
+        let mut acc = [0.0; NV];
+        let mut mode_bits = None;
+        for (&layer, &wl) in layers.iter().zip(&layer_w).take(n_layers) {
+            for (a, &wa) in lw.iter().enumerate() {
+                for (b, &wb) in sw.iter().enumerate() {
+                    let v = self.at(layer, side, li + a, si + b);
+                    // A failed knot, or a change of mode inside the stencil: no interpolation.
+                    if v[0].is_nan()
+                        || *mode_bits.get_or_insert(v[NV - 1].to_bits()) != v[NV - 1].to_bits()
+                    {
+                        return None;
+                    }
+                    let w = wl * wa * wb;
+                    for (acc_k, v_k) in acc.iter_mut().zip(v) {
+                        *acc_k += w * v_k;
+                    }
+                }
+            }
+        }
+        Some(unpack(&acc, q, self.tire.rolling_radius_m(q.load_n)))
+    }
+}
+
+fn pack(s: &ContactSolution) -> [f64; NV] {
+    [
+        s.entry_angle_rad,
+        s.exit_angle_rad,
+        s.max_stress_angle_rad,
+        s.sinkage_m,
+        s.drawbar_pull_n,
+        s.torque_nm,
+        s.max_normal_stress_pa,
+        s.deflection_m,
+        s.slope_n_per_rad,
+        match s.mode {
+            TireMode::Rigid => 0.0,
+            TireMode::Flexible => 1.0,
+        },
+    ]
+}
+
+fn unpack(v: &[f64; NV], q: &ContactQuery, rolling_radius_m: f64) -> ContactSolution {
+    let mode = if v[NV - 1] > 0.5 {
+        TireMode::Flexible
+    } else {
+        TireMode::Rigid
+    };
+    ContactSolution {
+        mode,
+        query: *q,
+        entry_angle_rad: v[0],
+        exit_angle_rad: v[1],
+        max_stress_angle_rad: v[2],
+        sinkage_m: v[3],
+        // Every knot closes the vertical balance, so does the interpolant.
+        vertical_force_n: q.load_n,
+        drawbar_pull_n: v[4],
+        torque_nm: v[5],
+        max_normal_stress_pa: v[6],
+        rolling_radius_m,
+        deflection_m: v[7],
+        slope_n_per_rad: v[8],
+    }
+}
+
+impl TireModel for TabulatedTire {
+    fn solve(
+        &self,
+        soil: &dyn SoilModel,
+        query: &ContactQuery,
+        warm: Option<WarmStart>,
+    ) -> Result<ContactSolution, ContactError> {
+        if self.is_own_soil(soil) {
+            crate::model::validate_query(query)?;
+            if let Some(sol) = self.lookup(query) {
+                return Ok(sol);
+            }
+        }
+        self.tire.solve(soil, query, warm)
+    }
+
+    fn mode(&self) -> TireMode {
+        self.tire.mode()
+    }
+
+    fn radius_m(&self) -> f64 {
+        self.tire.radius_m()
+    }
+
+    fn width_m(&self) -> f64 {
+        self.tire.width_m()
+    }
+
+    fn rolling_radius_m(&self, load_n: f64) -> f64 {
+        self.tire.rolling_radius_m(load_n)
+    }
+
+    fn name(&self) -> String {
+        format!("{} (tabulated)", self.tire.name())
+    }
+}

@@ -1,0 +1,90 @@
+//! The tabulated contact of spec V-10.4: within 0.2 % of the direct solve in F_x and T over
+//! the operating range of the vehicle runs, exact fallback elsewhere.
+
+use std::sync::Arc;
+
+use crate::common::*;
+use terrain::{PassHistory, SoilModel};
+use tire::{ContactQuery, TableGrid, TabulatedTire, TireModel};
+
+/// A deterministic pseudo-random sequence in [0, 1) (no RNG dependency needed).
+fn lcg(state: &mut u64) -> f64 {
+    *state = state
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    (*state >> 11) as f64 / (1u64 << 53) as f64
+}
+
+fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
+    let t0 = std::time::Instant::now();
+    let table = TabulatedTire::build(tire.clone(), soil.clone(), TableGrid::vehicle_default());
+    eprintln!(
+        "{label}: table built in {:.2} s",
+        t0.elapsed().as_secs_f64()
+    );
+    let mut seed = 42u64;
+    let (mut worst_fx, mut worst_t, mut worst_z) = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..600 {
+        let load = 3000.0 + 8000.0 * lcg(&mut seed);
+        let slip = -0.3 + 1.1 * lcg(&mut seed);
+        let history = if k % 2 == 0 {
+            PassHistory::VIRGIN
+        } else {
+            PassHistory::new(1, 0.9 * lcg(&mut seed))
+        };
+        let q = ContactQuery::new(load, slip.min(0.8)).with_history(history);
+        let Ok(direct) = tire.solve(&*soil, &q, None) else {
+            continue;
+        };
+        let tab = table.solve(&*soil, &q, None).unwrap();
+        // Relative to the value, with floors of 1 % of the load and of R Fz where the value
+        // passes through zero.
+        let e = rel(tab.drawbar_pull_n, direct.drawbar_pull_n, 0.01 * load);
+        worst_fx = worst_fx.max(e);
+        worst_t = worst_t.max(rel(tab.torque_nm, direct.torque_nm, 0.01 * 0.4 * load));
+        worst_z = worst_z.max(rel(tab.sinkage_m, direct.sinkage_m, 1e-3));
+        assert_eq!(tab.mode, direct.mode);
+    }
+    eprintln!("{label}: max rel. error Fx {worst_fx:.2e}, T {worst_t:.2e}, z0 {worst_z:.2e}");
+    assert!(
+        worst_fx <= 2e-3 && worst_t <= 2e-3 && worst_z <= 2e-3,
+        "{label}"
+    );
+    // Outside the grid, and on another soil object, the answer is the direct one.
+    for q in [
+        ContactQuery::new(20_000.0, 0.2),
+        ContactQuery::new(7000.0, 0.2).with_history(PassHistory::new(2, 0.1)),
+    ] {
+        let (a, b) = (tire.solve(&*soil, &q, None), table.solve(&*soil, &q, None));
+        assert_eq!(
+            a.map(|s| s.drawbar_pull_n.to_bits()),
+            b.map(|s| s.drawbar_pull_n.to_bits())
+        );
+    }
+    let other = loam();
+    let q = ContactQuery::new(7000.0, 0.3);
+    assert_eq!(
+        tire.solve(&other, &q, None).unwrap(),
+        table.solve(&other, &q, None).unwrap()
+    );
+}
+
+#[test]
+fn table_matches_direct_rigid_sand_readings() {
+    check(Arc::new(rigid()), Arc::new(sand()), "rigid / printed sand");
+    check(
+        Arc::new(rigid()),
+        Arc::new(sand_kphi_g()),
+        "rigid / k'phi x g sand",
+    );
+}
+
+#[test]
+fn table_matches_direct_flexible_loam() {
+    check(Arc::new(flexible()), Arc::new(loam()), "flexible / loam");
+    check(
+        Arc::new(flexible().with_inflation_pa(168e3).unwrap()),
+        Arc::new(loam()),
+        "flexible 168 kPa / loam",
+    );
+}
