@@ -14,7 +14,7 @@
 //!   because `θ_m` (eq 7) and `n` (eq 8) depend on `|s|`, which puts a kink in every output
 //!   there;
 //! * soil history: virgin soil (`n_p = 0`) and one earlier pass (`n_p = 1`) at previous slips
-//!   uniform in `asinh(s0 / s0_scale)` on `[0, 0.9]`.
+//!   uniform in `asinh(s0 / s0_scale)` on `[0, 1]`.
 //!
 //! ## Lookup
 //! Cubic Lagrange interpolation on four neighbouring knots per dimension (2-D for virgin
@@ -37,6 +37,8 @@ use crate::model::{ContactError, ContactQuery, ContactSolution, TireMode, TireMo
 const NV: usize = 10;
 const SLIP_MIN: f64 = -0.8;
 const SLIP_MAX: f64 = 0.9;
+/// Largest tabulated previous slip (Holm's history accepts |s0| ≤ 1).
+const PREVIOUS_SLIP_MAX: f64 = 1.0;
 
 /// The grid of a [`TabulatedTire`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,7 +55,7 @@ pub struct TableGrid {
     pub slip_knots_per_side: usize,
     /// Scale of the previous-slip map [-].
     pub previous_slip_scale: f64,
-    /// Previous-slip knots on `[0, 0.9]` (≥ 4); 0 tabulates virgin soil only.
+    /// Previous-slip knots on `[0, 1]` (≥ 4); 0 tabulates virgin soil only.
     pub previous_slip_knots: usize,
 }
 
@@ -149,7 +151,7 @@ impl TabulatedTire {
         let s0 = (g.previous_slip_knots >= 4).then(|| {
             Axis::new(
                 0.0,
-                (SLIP_MAX / g.previous_slip_scale).asinh(),
+                (PREVIOUS_SLIP_MAX / g.previous_slip_scale).asinh(),
                 g.previous_slip_knots,
             )
         });
@@ -234,6 +236,12 @@ impl TabulatedTire {
     /// The soil the table was built on.
     pub fn soil(&self) -> &Arc<dyn SoilModel> {
         &self.soil
+    }
+
+    /// Whether the table itself answers `query` on its own soil (otherwise a solve falls back
+    /// to the direct model).
+    pub fn answers(&self, query: &ContactQuery) -> bool {
+        self.lookup(query).is_some()
     }
 
     /// Whether `soil` is the very soil object of the table.

@@ -1,10 +1,13 @@
 //! One RK4 step of the full vehicle (four rigid wheels, 48 nodes per piece) on dry sand
-//! (Table 1 as printed, multi-pass) at 25 km/h, AWD 50 %.
+//! (Table 1 as printed, multi-pass) at 25 km/h, AWD 50 %: direct contact solves, and the
+//! tabulated contact of spec V-10.4.
 #![allow(missing_docs, clippy::unwrap_used)] // benchmark harness; setup may unwrap
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use std::sync::Arc;
+use terrain::SoilModel;
 use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams};
-use tire::RigidWheel;
+use tire::{RigidWheel, TableGrid, TabulatedTire};
 use vehicle::{Chassis, RunConfig, RunParams, Simulation, Vehicle, VehicleParams};
 
 const SUV: &str = include_str!("../tests/common/suv_table4.toml");
@@ -44,13 +47,25 @@ fn bench_step(c: &mut Criterion) {
         t_end_s: 40.0,
     })
     .unwrap();
-    let v = Vehicle::new(chassis, run, &tire, [&sand; 4]).unwrap();
+    let v = Vehicle::new(chassis.clone(), run.clone(), &tire, [&sand; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     // Past the start transient of the warm starts.
     for _ in 0..500 {
         sim.step().unwrap();
     }
-    c.bench_function("rk4_step_dry_sand_25kmh_awd", |b| {
+    c.bench_function("rk4_step_dry_sand_25kmh_awd_direct", |b| {
+        b.iter(|| sim.step().unwrap())
+    });
+
+    // The same step with the tabulated contact of V-10.4 (what the figures use).
+    let soil: Arc<dyn SoilModel> = Arc::new(sand);
+    let table = TabulatedTire::build(Arc::new(tire), soil.clone(), TableGrid::vehicle_default());
+    let v = Vehicle::new(chassis, run, &table, [&*soil; 4]).unwrap();
+    let mut sim = Simulation::new(v).unwrap();
+    for _ in 0..500 {
+        sim.step().unwrap();
+    }
+    c.bench_function("rk4_step_dry_sand_25kmh_awd_tabulated", |b| {
         b.iter(|| sim.step().unwrap())
     });
 }

@@ -30,7 +30,7 @@ fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
         let history = if k % 2 == 0 {
             PassHistory::VIRGIN
         } else {
-            PassHistory::new(1, 0.9 * lcg(&mut seed))
+            PassHistory::new(1, lcg(&mut seed))
         };
         let q = ContactQuery::new(load, slip.min(0.8)).with_history(history);
         let Ok(direct) = tire.solve(&*soil, &q, None) else {
