@@ -64,11 +64,11 @@ pub struct BekkerParams {
     pub cohesive_modulus_kn: f64,
     /// Frictional modulus `k_φ` [kN/m^(n+2)], in [0, 1e7]; with `k_c`, not both zero.
     pub frictional_modulus_kn: f64,
-    /// Cohesion `c` [kPa], in [0, 1000].
+    /// Cohesion `c` \[kPa\], in [0, 1000].
     pub cohesion_kpa: f64,
-    /// Internal friction angle `φ` [deg], in [0, 90).
+    /// Internal friction angle `φ` \[deg\], in [0, 90).
     pub friction_angle_deg: f64,
-    /// Shear deformation modulus `K` [m], in (0, 1].
+    /// Shear deformation modulus `K` \[m\], in (0, 1].
     pub shear_modulus_m: f64,
     /// Bulk unit weight `γ_s` [N/m³], in (0, 1e5]: not used by the pressure law, kept so that
     /// density-based outputs (Fig. 3) and users' extensions have it.
@@ -85,11 +85,11 @@ pub struct Bekker {
     kc: f64,
     /// `k_φ` [N/m^(n+2)].
     kphi: f64,
-    /// `c` [Pa].
+    /// `c` \[Pa\].
     cohesion_pa: f64,
     /// `tan φ` [-].
     tan_phi: f64,
-    /// `K` [m].
+    /// `K` \[m\].
     kx_m: f64,
 }
 

@@ -82,11 +82,11 @@ pub struct BekkerReeceParams {
     pub frictional_modulus: f64,
     /// Static sinkage exponent `n` of Table 1 [-], in (0, 2].
     pub sinkage_exponent: f64,
-    /// Cohesion `c` [Pa], in [0, 1e6].
+    /// Cohesion `c` \[Pa\], in [0, 1e6].
     pub cohesion_pa: f64,
-    /// Internal friction angle `φ` [deg], in [0, 90).
+    /// Internal friction angle `φ` \[deg\], in [0, 90).
     pub friction_angle_deg: f64,
-    /// Shear deformation modulus `k_x` [m], in (0, 1].
+    /// Shear deformation modulus `k_x` \[m\], in (0, 1].
     pub shear_modulus_m: f64,
     /// Bulk unit weight (weight density) `γ_s` [N/m³], in (0, 1e5].
     pub unit_weight_n_per_m3: f64,
@@ -107,11 +107,11 @@ pub struct BekkerReece {
     kc: f64,
     /// `k'_φ` [-].
     kphi: f64,
-    /// Cohesion `c` [Pa].
+    /// Cohesion `c` \[Pa\].
     cohesion_pa: f64,
     /// `tan φ` [-].
     tan_phi: f64,
-    /// `k_x` [m].
+    /// `k_x` \[m\].
     kx_m: f64,
     /// `γ_s` [N/m³].
     gamma: f64,
@@ -132,14 +132,14 @@ impl BekkerReece {
         self.n_base + self.n1 * slip.abs()
     }
 
-    /// Reece's pressure coefficient `K = c·k'_c + γ_s·b·k'_φ` [Pa] for a loading (eq 1),
+    /// Reece's pressure coefficient `K = c·k'_c + γ_s·b·k'_φ` \[Pa\] for a loading (eq 1),
     /// with the loading's condition factors applied.
     pub fn pressure_coefficient(&self, at: &SoilLoading) -> f64 {
         self.cohesion_pa * at.condition.cohesion * self.kc
             + self.gamma * at.condition.unit_weight * at.width_m * self.kphi
     }
 
-    /// Internal friction angle `φ` [rad].
+    /// Internal friction angle `φ` \[rad\].
     pub fn friction_angle_rad(&self) -> f64 {
         self.tan_phi.atan()
     }

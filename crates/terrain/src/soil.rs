@@ -67,7 +67,7 @@ impl SoilCondition {
 /// every quadrature node.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SoilLoading {
-    /// Width of the loaded area `b` [m]: the smaller plate dimension of Reece's law, the tire
+    /// Width of the loaded area `b` \[m\]: the smaller plate dimension of Reece's law, the tire
     /// width for a wheel.
     pub width_m: f64,
     /// Slip of the wheel `s` [-], for slip-dependent laws (slip-sinkage, paper eq 8).
@@ -79,7 +79,7 @@ pub struct SoilLoading {
 }
 
 impl SoilLoading {
-    /// A loading of width `width_m` [m] at slip `slip` [-] over soil with the given history,
+    /// A loading of width `width_m` \[m\] at slip `slip` [-] over soil with the given history,
     /// with no condition resolved yet.
     pub fn new(width_m: f64, slip: f64, history: PassHistory) -> Self {
         Self {
@@ -99,12 +99,12 @@ impl SoilLoading {
 /// `sinkage_m ≥ 0`, `normal_stress_pa ≥ 0` and finite shear displacement. The conformance
 /// checks in [`crate::testing::check_soil_model`] state the contract as tests.
 pub trait SoilModel: Debug + Send + Sync {
-    /// Normal (pressure) stress `σ` [Pa] at local sinkage `sinkage_m` [m] ≥ 0 below the soil
+    /// Normal (pressure) stress `σ` \[Pa\] at local sinkage `sinkage_m` \[m\] ≥ 0 below the soil
     /// surface. Zero at zero sinkage and non-decreasing in sinkage.
     fn normal_stress(&self, sinkage_m: f64, at: &SoilLoading) -> f64;
 
-    /// Shear stress `τ` [Pa] mobilised by normal stress `normal_stress_pa` [Pa] after shear
-    /// displacement `shear_displacement_m` [m]. Odd in the displacement, bounded in magnitude
+    /// Shear stress `τ` \[Pa\] mobilised by normal stress `normal_stress_pa` \[Pa\] after shear
+    /// displacement `shear_displacement_m` \[m\]. Odd in the displacement, bounded in magnitude
     /// by the soil's shear strength.
     fn shear_stress(
         &self,

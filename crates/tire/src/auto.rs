@@ -35,7 +35,7 @@ impl AutoTire {
         })
     }
 
-    /// The pressure above which the tire deforms, `p_i + p_c` [Pa].
+    /// The pressure above which the tire deforms, `p_i + p_c` \[Pa\].
     pub fn threshold_pa(&self) -> f64 {
         self.flexible.inflation_pa() + self.flexible.carcass_pressure_pa()
     }

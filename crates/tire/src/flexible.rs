@@ -66,21 +66,21 @@ use crate::solve::{Contact, Integrals, MAX_ENTRY_ANGLE_RAD, RootSearch, solve_en
 /// The deformed shape of eq (9) for one deflection: flat section and two spirals.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TireShape {
-    /// Undeformed radius `R_u` [m].
+    /// Undeformed radius `R_u` \[m\].
     pub radius_m: f64,
-    /// Deflection `δ` [m].
+    /// Deflection `δ` \[m\].
     pub deflection_m: f64,
-    /// Front end of the flat section `θ_f` [rad] > 0.
+    /// Front end of the flat section `θ_f` \[rad\] > 0.
     pub theta_f_rad: f64,
-    /// Rear end of the flat section `θ_r` [rad] < 0.
+    /// Rear end of the flat section `θ_r` \[rad\] < 0.
     pub theta_r_rad: f64,
     /// Front spiral exponent `λ_f` [-].
     pub lambda_f: f64,
     /// Rear spiral exponent `λ_r` [-].
     pub lambda_r: f64,
-    /// Front spiral amplitude `a_f` [m].
+    /// Front spiral amplitude `a_f` \[m\].
     pub a_f: f64,
-    /// Rear spiral amplitude `a_r` [m].
+    /// Rear spiral amplitude `a_r` \[m\].
     pub a_r: f64,
 }
 
@@ -137,7 +137,7 @@ impl TireShape {
         })
     }
 
-    /// Effective radius `R_eff(θ)` [m] of eq (9), for `θ ∈ (−π, π]`.
+    /// Effective radius `R_eff(θ)` \[m\] of eq (9), for `θ ∈ (−π, π]`.
     pub fn effective_radius(&self, theta: f64) -> f64 {
         if theta > self.theta_f_rad {
             self.radius_m - self.a_f * (-self.lambda_f * (theta - self.theta_f_rad)).exp()
@@ -148,7 +148,7 @@ impl TireShape {
         }
     }
 
-    /// `dR_eff/dθ` [m/rad].
+    /// `dR_eff/dθ` \[m/rad\].
     pub fn effective_radius_slope(&self, theta: f64) -> f64 {
         if theta > self.theta_f_rad {
             self.lambda_f * self.a_f * (-self.lambda_f * (theta - self.theta_f_rad)).exp()
@@ -159,12 +159,12 @@ impl TireShape {
         }
     }
 
-    /// Rolling radius `R_l = R_u − δ` [m].
+    /// Rolling radius `R_l = R_u − δ` \[m\].
     pub fn rolling_radius_m(&self) -> f64 {
         self.radius_m - self.deflection_m
     }
 
-    /// Shear displacement `j(θ)` [m] of eq (3) with `R_eff` inside the integral, in closed
+    /// Shear displacement `j(θ)` \[m\] of eq (3) with `R_eff` inside the integral, in closed
     /// form (spec S-7.4): `∫_θ^{θ_e} R_eff(t)[1 − (1 − s) cos t] dt`, for `θ_r ≤ θ ≤ θ_e`.
     pub fn shear_displacement(&self, theta_rad: f64, entry_angle_rad: f64, slip: f64) -> f64 {
         let q = 1.0 - slip;
@@ -286,7 +286,7 @@ impl ChanSandu {
         })
     }
 
-    /// The same tire with another radius [m] and width [m] (e.g. the larger-tire cases of
+    /// The same tire with another radius \[m\] and width \[m\] (e.g. the larger-tire cases of
     /// Fig. 7); errors outside (0, 5] m or when the nominal deflection no longer fits.
     pub fn with_size(mut self, radius_m: f64, width_m: f64) -> Result<Self, ParamError> {
         check(
@@ -301,7 +301,7 @@ impl ChanSandu {
         Ok(self)
     }
 
-    /// The same tire at another inflation pressure [Pa].
+    /// The same tire at another inflation pressure \[Pa\].
     pub fn with_inflation_pa(mut self, inflation_pa: f64) -> Result<Self, ParamError> {
         check("inflation_kpa", inflation_pa * 1e-3, "(0, 2000] kPa", |v| {
             v > 0.0 && v <= 2000.0
@@ -331,22 +331,22 @@ impl ChanSandu {
         self
     }
 
-    /// Inflation pressure `p_i` [Pa].
+    /// Inflation pressure `p_i` \[Pa\].
     pub fn inflation_pa(&self) -> f64 {
         self.inflation_pa
     }
 
-    /// Carcass stiffness pressure `p_c` [Pa] of the automatic mode rule (S-7.1).
+    /// Carcass stiffness pressure `p_c` \[Pa\] of the automatic mode rule (S-7.1).
     pub fn carcass_pressure_pa(&self) -> f64 {
         self.carcass_pressure_pa
     }
 
-    /// Vertical stiffness `k_t(p_i) = k_t0 p_i / p_0` [N/m] (S-7.2).
+    /// Vertical stiffness `k_t(p_i) = k_t0 p_i / p_0` \[N/m\] (S-7.2).
     pub fn vertical_stiffness_n_per_m(&self) -> f64 {
         self.stiffness_n_per_m * self.inflation_pa / self.reference_pressure_pa
     }
 
-    /// Deflection `δ` [m] under `load_n` [N] (S-7.2).
+    /// Deflection `δ` \[m\] under `load_n` \[N\] (S-7.2).
     pub fn deflection_m(&self, load_n: f64) -> f64 {
         match self.deflection_mode {
             DeflectionMode::Load => load_n / self.vertical_stiffness_n_per_m(),
@@ -354,7 +354,7 @@ impl ChanSandu {
         }
     }
 
-    /// The deformed shape under `load_n` [N].
+    /// The deformed shape under `load_n` \[N\].
     pub fn shape(&self, load_n: f64) -> Result<TireShape, ContactError> {
         TireShape::new(
             self.radius_m,
@@ -364,12 +364,12 @@ impl ChanSandu {
         )
     }
 
-    /// `θ_m` [rad] for an entry angle and slip.
+    /// `θ_m` \[rad\] for an entry angle and slip.
     pub fn max_stress_angle(&self, theta_e: f64, slip: f64) -> f64 {
         (self.c0 + self.c1 * slip.abs()) * theta_e
     }
 
-    /// Normal and shear stress at angle `theta_rad` [rad] of a solution (zero outside the
+    /// Normal and shear stress at angle `theta_rad` \[rad\] of a solution (zero outside the
     /// contact `[θ_r, θ_e]`).
     pub fn stresses_at(
         &self,

@@ -31,7 +31,7 @@ impl TireMode {
 /// One steady-state contact question: carry `load_n` at slip `slip` on soil with `history`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactQuery {
-    /// Vertical load on the wheel `F_z` [N] > 0.
+    /// Vertical load on the wheel `F_z` \[N\] > 0.
     pub load_n: f64,
     /// Longitudinal slip `s` [-] in [-0.9, 0.9] (eq 4; positive driving).
     pub slip: f64,
@@ -59,7 +59,7 @@ impl ContactQuery {
 /// Where the previous solve ended, handed to the next one to start from (data, not state).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WarmStart {
-    /// Entry angle of the previous solution `θ_e` [rad].
+    /// Entry angle of the previous solution `θ_e` \[rad\].
     pub entry_angle_rad: f64,
     /// `dW/dθ_e` there [N/rad], used for the first Newton step.
     pub slope_n_per_rad: f64,
@@ -72,25 +72,25 @@ pub struct ContactSolution {
     pub mode: TireMode,
     /// The query that was solved.
     pub query: ContactQuery,
-    /// Entry angle `θ_e` [rad] (front end of the contact, on the undisturbed surface).
+    /// Entry angle `θ_e` \[rad\] (front end of the contact, on the undisturbed surface).
     pub entry_angle_rad: f64,
-    /// Exit angle `θ_b` [rad] (rear end of the contact, ≤ 0).
+    /// Exit angle `θ_b` \[rad\] (rear end of the contact, ≤ 0).
     pub exit_angle_rad: f64,
-    /// Angle of maximum normal stress `θ_m` [rad].
+    /// Angle of maximum normal stress `θ_m` \[rad\].
     pub max_stress_angle_rad: f64,
-    /// Sinkage `z_0` [m] of the lowest tire point below the (rutted) surface.
+    /// Sinkage `z_0` \[m\] of the lowest tire point below the (rutted) surface.
     pub sinkage_m: f64,
-    /// Vertical soil reaction `W` [N] (equals the load to the solver tolerance).
+    /// Vertical soil reaction `W` \[N\] (equals the load to the solver tolerance).
     pub vertical_force_n: f64,
-    /// Drawbar pull `F_x` [N] (net of compaction resistance; positive forward), eq (14).
+    /// Drawbar pull `F_x` \[N\] (net of compaction resistance; positive forward), eq (14).
     pub drawbar_pull_n: f64,
-    /// Driving torque `T` [N·m] (positive driving), eq (15).
+    /// Driving torque `T` \[N·m\] (positive driving), eq (15).
     pub torque_nm: f64,
-    /// Peak normal stress `σ(θ_m)` [Pa].
+    /// Peak normal stress `σ(θ_m)` \[Pa\].
     pub max_normal_stress_pa: f64,
-    /// Rolling radius `R_l` [m] used in the slip and efficiency definitions.
+    /// Rolling radius `R_l` \[m\] used in the slip and efficiency definitions.
     pub rolling_radius_m: f64,
-    /// Tire deflection `δ` [m] (0 for the rigid wheel).
+    /// Tire deflection `δ` \[m\] (0 for the rigid wheel).
     pub deflection_m: f64,
     /// `dW/dθ_e` at the solution [N/rad].
     pub slope_n_per_rad: f64,
@@ -142,9 +142,9 @@ pub enum ContactError {
          89 deg): the most this soil carries is {max_load_n:.1} N"
     )]
     Buried {
-        /// The requested load [N].
+        /// The requested load \[N\].
         load_n: f64,
-        /// The largest vertical reaction found for entry angles up to 89° [N].
+        /// The largest vertical reaction found for entry angles up to 89° \[N\].
         max_load_n: f64,
     },
     /// The load is smaller than what the smallest resolvable contact already carries.
@@ -152,9 +152,9 @@ pub enum ContactError {
         "load {load_n:e} N is too small to resolve: the smallest contact carries {min_load_n:e} N"
     )]
     LoadTooSmall {
-        /// The requested load [N].
+        /// The requested load \[N\].
         load_n: f64,
-        /// Vertical reaction at the smallest entry angle of the search [N].
+        /// Vertical reaction at the smallest entry angle of the search \[N\].
         min_load_n: f64,
     },
     /// The pass history cannot be represented by the soil model.
@@ -169,7 +169,7 @@ pub enum ContactError {
         model: String,
         /// Which integral became non-finite (`W`, `Fx`, `T`).
         quantity: &'static str,
-        /// Entry angle at which it happened [rad].
+        /// Entry angle at which it happened \[rad\].
         entry_angle_rad: f64,
     },
     /// The root finder failed (should not happen on a valid bracket).
@@ -180,9 +180,9 @@ pub enum ContactError {
     InvalidShape {
         /// What is wrong.
         reason: &'static str,
-        /// Deflection `δ` [m].
+        /// Deflection `δ` \[m\].
         deflection_m: f64,
-        /// Undeformed radius `R_u` [m].
+        /// Undeformed radius `R_u` \[m\].
         radius_m: f64,
     },
 }
@@ -221,13 +221,13 @@ pub trait TireModel: Debug + Send + Sync {
     /// Which behaviour this model represents.
     fn mode(&self) -> TireMode;
 
-    /// Undeformed radius `R_u` [m].
+    /// Undeformed radius `R_u` \[m\].
     fn radius_m(&self) -> f64;
 
-    /// Width `b` [m].
+    /// Width `b` \[m\].
     fn width_m(&self) -> f64;
 
-    /// Rolling radius `R_l` [m] under vertical load `load_n` [N], the radius of the slip
+    /// Rolling radius `R_l` \[m\] under vertical load `load_n` \[N\], the radius of the slip
     /// definition (eq 4): `R_u` for a rigid wheel, `R_u − δ(F_z)` for a flexible tire.
     fn rolling_radius_m(&self, load_n: f64) -> f64 {
         let _ = load_n;

@@ -21,7 +21,7 @@ pub struct RigidParams {
     pub theta_m_c0: f64,
     /// `c1` of eq (7) [-] (Table 3: 0.2).
     pub theta_m_c1: f64,
-    /// Exit (rear) angle `θ_b` [deg], ≤ 0 (spec S-10 (viii): 0, no rebound).
+    /// Exit (rear) angle `θ_b` \[deg\], ≤ 0 (spec S-10 (viii): 0, no rebound).
     pub exit_angle_deg: f64,
 }
 
@@ -33,13 +33,13 @@ pub struct FlexibleParams {
     pub zeta: f64,
     /// Ring stiffness-type parameter `β` of eq (9) [-] (Table 2: 6.3579).
     pub beta: f64,
-    /// Nominal deflection `δ` [m] (Table 2: 0.0230), used by `deflection_mode = "constant"`.
+    /// Nominal deflection `δ` \[m\] (Table 2: 0.0230), used by `deflection_mode = "constant"`.
     pub deflection_nominal_m: f64,
-    /// Tire vertical stiffness `k_t0` [N/m] at the reference pressure (Table 4: 270 395).
+    /// Tire vertical stiffness `k_t0` \[N/m\] at the reference pressure (Table 4: 270 395).
     pub vertical_stiffness_n_per_m: f64,
-    /// Reference inflation pressure `p_0` of `k_t0` [kPa] (240).
+    /// Reference inflation pressure `p_0` of `k_t0` \[kPa\] (240).
     pub reference_pressure_kpa: f64,
-    /// Carcass stiffness pressure `p_c` [kPa] of the automatic mode rule (not in the paper: 0).
+    /// Carcass stiffness pressure `p_c` \[kPa\] of the automatic mode rule (not in the paper: 0).
     pub carcass_pressure_kpa: f64,
     /// `c0f` of `θ_m = (c0f + c1f|s|) θ_e` [-] (Table 3: 0.2).
     pub theta_m_c0: f64,
@@ -55,11 +55,11 @@ pub struct FlexibleParams {
 pub struct TireParams {
     /// Human-readable tire name.
     pub name: String,
-    /// Undeformed radius `R_u` [m], in (0, 5].
+    /// Undeformed radius `R_u` \[m\], in (0, 5].
     pub radius_m: f64,
-    /// Width `b` [m], in (0, 5].
+    /// Width `b` \[m\], in (0, 5].
     pub width_m: f64,
-    /// Inflation pressure `p_i` [kPa], in (0, 2000].
+    /// Inflation pressure `p_i` \[kPa\], in (0, 2000].
     pub inflation_kpa: f64,
     /// Rigid-wheel behaviour.
     pub rigid: RigidParams,
@@ -80,7 +80,7 @@ impl TireParams {
         Ok(())
     }
 
-    /// Inflation pressure `p_i` [Pa].
+    /// Inflation pressure `p_i` \[Pa\].
     pub fn inflation_pa(&self) -> f64 {
         self.inflation_kpa * 1e3
     }

@@ -63,11 +63,11 @@ pub const COARSE_NODES: usize = 6;
 /// One point of a stress distribution along the contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StressSample {
-    /// Angle from the downward vertical `θ` [rad], positive forward.
+    /// Angle from the downward vertical `θ` \[rad\], positive forward.
     pub theta_rad: f64,
-    /// Normal stress `σ` [Pa].
+    /// Normal stress `σ` \[Pa\].
     pub normal_stress_pa: f64,
-    /// Shear stress `τ` [Pa].
+    /// Shear stress `τ` \[Pa\].
     pub shear_stress_pa: f64,
 }
 
@@ -85,8 +85,8 @@ pub struct RigidWheel {
 }
 
 impl RigidWheel {
-    /// A rigid wheel of radius `radius_m` [m] and width `width_m` [m] with the `θ_m` law
-    /// `(c0 + c1|s|)θ_e` and exit angle `exit_angle_rad` [rad] (≤ 0).
+    /// A rigid wheel of radius `radius_m` \[m\] and width `width_m` \[m\] with the `θ_m` law
+    /// `(c0 + c1|s|)θ_e` and exit angle `exit_angle_rad` \[rad\] (≤ 0).
     pub fn new(
         radius_m: f64,
         width_m: f64,
@@ -141,12 +141,12 @@ impl RigidWheel {
         self
     }
 
-    /// Exit angle `θ_b` [rad].
+    /// Exit angle `θ_b` \[rad\].
     pub fn exit_angle_rad(&self) -> f64 {
         self.exit_angle_rad
     }
 
-    /// `θ_m` [rad] for an entry angle and slip (eq 7).
+    /// `θ_m` \[rad\] for an entry angle and slip (eq 7).
     pub fn max_stress_angle(&self, theta_e: f64, slip: f64) -> f64 {
         (self.c0 + self.c1 * slip.abs()) * theta_e
     }
@@ -159,7 +159,7 @@ impl RigidWheel {
         }
     }
 
-    /// Normal and shear stress at angle `theta_rad` [rad] of a solution (zero outside the
+    /// Normal and shear stress at angle `theta_rad` \[rad\] of a solution (zero outside the
     /// contact `[θ_b, θ_e]`).
     pub fn stresses_at(
         &self,

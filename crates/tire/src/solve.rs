@@ -19,13 +19,13 @@ use crate::roots::brent;
 
 /// Number of scan points of the literal search (spec S-5).
 pub const SCAN_POINTS: usize = 45;
-/// Largest entry angle of the search, 89° [rad] (spec S-5).
+/// Largest entry angle of the search, 89° \[rad\] (spec S-5).
 pub const MAX_ENTRY_ANGLE_RAD: f64 = 89.0 * std::f64::consts::PI / 180.0;
-/// Offset of the first scan point above the lower bound [rad] (spec S-5).
+/// Offset of the first scan point above the lower bound \[rad\] (spec S-5).
 pub const LOWER_OFFSET_RAD: f64 = 1e-6;
 /// Relative band around the load in which the coarse rule's sign is not trusted.
 pub const COARSE_MARGIN: f64 = 0.05;
-/// Abscissa tolerance of the refinement [rad] (spec S-5).
+/// Abscissa tolerance of the refinement \[rad\] (spec S-5).
 pub const ANGLE_TOL_RAD: f64 = 1e-13;
 
 /// How the entry angle is searched for.
@@ -41,17 +41,17 @@ pub enum RootSearch {
 /// The force integrals at one entry angle.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Integrals {
-    /// Vertical reaction `W` [N], eq (13).
+    /// Vertical reaction `W` \[N\], eq (13).
     pub w: f64,
-    /// Drawbar pull `F_x` [N], eq (14).
+    /// Drawbar pull `F_x` \[N\], eq (14).
     pub fx: f64,
-    /// Torque `T` [N·m], eq (15).
+    /// Torque `T` \[N·m\], eq (15).
     pub t: f64,
 }
 
 /// What a tire model offers the search: its integrals at a given entry angle.
 pub(crate) trait Contact {
-    /// Smallest admissible entry angle (exclusive) [rad].
+    /// Smallest admissible entry angle (exclusive) \[rad\].
     fn lower_bound(&self) -> f64;
     /// Whether `W(θ_e)` is guaranteed to increase with `θ_e` for this query.
     fn monotone(&self) -> bool;

@@ -43,9 +43,9 @@ const PREVIOUS_SLIP_MAX: f64 = 1.0;
 /// The grid of a [`TabulatedTire`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TableGrid {
-    /// Smallest tabulated load [N].
+    /// Smallest tabulated load \[N\].
     pub load_min_n: f64,
-    /// Largest tabulated load [N].
+    /// Largest tabulated load \[N\].
     pub load_max_n: f64,
     /// Number of load knots (≥ 4).
     pub load_knots: usize,

@@ -26,7 +26,7 @@ pub struct ConformanceError {
     pub detail: String,
 }
 
-/// Checks the contract of [`TireModel`] on `soil` at vertical load `load_n` [N] (one the
+/// Checks the contract of [`TireModel`] on `soil` at vertical load `load_n` \[N\] (one the
 /// soil can carry) over slips −0.8 … 0.8:
 /// * every solve succeeds and every output is finite; sinkage and entry angle are positive;
 /// * the vertical balance closes: `|W − F_z| ≤ 1e-6 F_z` (eq 13);
