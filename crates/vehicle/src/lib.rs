@@ -20,6 +20,7 @@
 //! [`VehicleParams`] → [`Chassis`] and [`RunParams`] → [`RunConfig`] (validated with
 //! `TryFrom`), [`Vehicle`] (the right-hand side), [`Simulation`] (RK4 at fixed step with rut
 //! maps and warm starts), [`run_to_outcome`] (steady-state detection and failure statuses).
+//! [`steady_state`] (the direct steady state of V-11, no integration) and [`optimal_split`].
 //!
 //! This crate does no I/O (architecture invariant 4).
 
@@ -34,6 +35,7 @@ mod params;
 mod rut;
 mod sim;
 pub mod state;
+mod steady;
 
 pub use control::{PiSpeedController, TorqueSplit};
 pub use error::{LoadSolveError, ParamError, VehicleError};
@@ -46,3 +48,7 @@ pub use params::{
 pub use rut::{RutMap, RutSample};
 pub use sim::{RUT_MARGIN_M, RUT_SPACING_M, Simulation};
 pub use state::{Dof, N_STATES, State};
+pub use steady::{
+    Axle, OptimalSplit, SLIP_MIN, SLIP_TOL, SplitPoint, SplitSearch, SteadyError, SteadyState,
+    TORQUE_TOL_NM, WheelSteady, optimal_split, steady_state,
+};
