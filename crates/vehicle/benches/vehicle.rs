@@ -10,7 +10,7 @@ use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiP
 use tire::{RigidWheel, TableGrid, TabulatedTire};
 use vehicle::{Chassis, RunConfig, RunParams, Simulation, Vehicle, VehicleParams};
 
-const SUV: &str = include_str!("../tests/common/suv_table4.toml");
+const SUV: &str = include_str!("../../../data/vehicles/suv_table4.toml");
 
 fn bench_step(c: &mut Criterion) {
     let sand = MultiPass::new(
@@ -47,7 +47,7 @@ fn bench_step(c: &mut Criterion) {
         t_end_s: 40.0,
     })
     .unwrap();
-    let v = Vehicle::new(chassis.clone(), run.clone(), &tire, [&sand; 4]).unwrap();
+    let v = Vehicle::new(chassis.clone(), run, &tire, [&sand; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     // Past the start transient of the warm starts.
     for _ in 0..500 {

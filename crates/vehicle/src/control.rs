@@ -12,14 +12,14 @@ pub struct PiSpeedController {
     pub kp: f64,
     /// Integral gain `K_i` [N m per m].
     pub ki: f64,
-    /// Total torque limit `T_max` [N m].
+    /// Total torque limit `T_max` \[N m\].
     pub t_max: f64,
 }
 
 impl PiSpeedController {
-    /// Total drive torque `T_tot = clamp(K_p ε + K_i I_ε, 0, T_max)` [N m] and the integral
-    /// rate `İ_ε` [m/s] for speed error `error_m_per_s = V_set − u` [m/s] and integral
-    /// `integral_m` [m]. `İ_ε = 0` while the command is saturated and the error would push it
+    /// Total drive torque `T_tot = clamp(K_p ε + K_i I_ε, 0, T_max)` \[N m\] and the integral
+    /// rate `İ_ε` \[m/s\] for speed error `error_m_per_s = V_set − u` \[m/s\] and integral
+    /// `integral_m` \[m\]. `İ_ε = 0` while the command is saturated and the error would push it
     /// further out (anti-windup, V-9).
     pub fn command(&self, error_m_per_s: f64, integral_m: f64) -> (f64, f64) {
         let t_cmd = self.kp * error_m_per_s + self.ki * integral_m;
@@ -51,8 +51,8 @@ impl TorqueSplit {
         self.rear
     }
 
-    /// Per-wheel drive torques `T_d,i` [N m] in FL, FR, RL, RR order for a total torque
-    /// `total_nm` [N m]: `(1 − λ) T/2` per front wheel, `λ T/2` per rear wheel.
+    /// Per-wheel drive torques `T_d,i` \[N m\] in FL, FR, RL, RR order for a total torque
+    /// `total_nm` \[N m\]: `(1 − λ) T/2` per front wheel, `λ T/2` per rear wheel.
     pub fn wheel_torques(&self, total_nm: f64) -> [f64; 4] {
         let rear_axle = self.rear * total_nm;
         let front_axle = total_nm - rear_axle;

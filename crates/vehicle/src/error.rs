@@ -55,24 +55,24 @@ pub enum LoadSolveError {
     /// The tire model failed at every load it was asked about down to the lower bracket end.
     #[error("tire model failed at load {load_n:.3} N (overlap {overlap_m:e} m): {source}")]
     Tire {
-        /// Load of the failing call [N].
+        /// Load of the failing call \[N\].
         load_n: f64,
-        /// Overlap `Δ` of the wheel with its surface [m].
+        /// Overlap `Δ` of the wheel with its surface \[m\].
         overlap_m: f64,
         /// The tire model's error.
         source: ContactError,
     },
-    /// Even the upper bracket end `F_hi` [N] leaves the wheel overlap unresolved
+    /// Even the upper bracket end `F_hi` \[N\] leaves the wheel overlap unresolved
     /// (`F/k_t + z0(F) < Δ`): the wheel is pushed into the ground by more than it can carry.
     #[error(
         "no load up to {max_load_n:.1} N carries the overlap {overlap_m:e} m (residual {residual_m:e} m)"
     )]
     Overloaded {
-        /// Upper bracket end `5 m_t g` [N].
+        /// Upper bracket end `5 m_t g` \[N\].
         max_load_n: f64,
-        /// Overlap `Δ` [m].
+        /// Overlap `Δ` \[m\].
         overlap_m: f64,
-        /// `g(F_hi)` [m] (negative).
+        /// `g(F_hi)` \[m\] (negative).
         residual_m: f64,
     },
     /// The safeguarded iteration ran out of iterations.
@@ -80,9 +80,9 @@ pub enum LoadSolveError {
     NoConvergence {
         /// Iterations used.
         iterations: u32,
-        /// Lower bracket end [N].
+        /// Lower bracket end \[N\].
         lo_n: f64,
-        /// Upper bracket end [N].
+        /// Upper bracket end \[N\].
         hi_n: f64,
     },
 }
@@ -97,7 +97,7 @@ pub enum VehicleError {
     /// The state became NaN or infinite.
     #[error("state turned non-finite at t = {t_s} s in degree of freedom `{dof}` (value {value})")]
     NonFinite {
-        /// Simulated time of the step that produced it [s].
+        /// Simulated time of the step that produced it \[s\].
         t_s: f64,
         /// The first non-finite entry of the state vector.
         dof: Dof,
@@ -109,7 +109,7 @@ pub enum VehicleError {
     Contact {
         /// Wheel name (`FL`, `FR`, `RL`, `RR`).
         wheel: &'static str,
-        /// Simulated time [s].
+        /// Simulated time \[s\].
         t_s: f64,
         /// What failed.
         source: LoadSolveError,
@@ -117,7 +117,7 @@ pub enum VehicleError {
     /// The initial pose (V-12.2) could not be computed because a tire solve failed.
     #[error("initial pose: tire solve at load {load_n:.1} N failed: {source}")]
     InitialPose {
-        /// Static wheel load [N].
+        /// Static wheel load \[N\].
         load_n: f64,
         /// The tire model's error.
         source: ContactError,

@@ -7,7 +7,7 @@ use nalgebra::SVector;
 pub trait Dynamics<const N: usize> {
     /// Error of a failed evaluation.
     type Error;
-    /// Writes `ẏ` at time `t` [s] and state `y` into `dy`.
+    /// Writes `ẏ` at time `t` \[s\] and state `y` into `dy`.
     fn derivative(
         &mut self,
         t: f64,
@@ -16,7 +16,7 @@ pub trait Dynamics<const N: usize> {
     ) -> Result<(), Self::Error>;
 }
 
-/// One classical RK4 step of size `dt` [s] from `(t, y)`; returns `y(t + dt)`. No heap.
+/// One classical RK4 step of size `dt` \[s\] from `(t, y)`; returns `y(t + dt)`. No heap.
 pub fn rk4_step<const N: usize, D: Dynamics<N>>(
     sys: &mut D,
     t: f64,

@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 /// Direction-cosine matrix `C` (earth → body, `v_B = C v_E`) of yaw `psi`, pitch `theta`,
-/// roll `phi` [rad], rotation order yaw → pitch → roll (V-1.2).
+/// roll `phi` \[rad\], rotation order yaw → pitch → roll (V-1.2).
 pub fn dcm(psi: f64, theta: f64, phi: f64) -> Matrix3<f64> {
     let (sps, cps) = psi.sin_cos();
     let (sth, cth) = theta.sin_cos();
@@ -22,7 +22,7 @@ pub fn dcm(psi: f64, theta: f64, phi: f64) -> Matrix3<f64> {
     )
 }
 
-/// Euler angles `(ψ, θ, φ)` [rad] of a direction-cosine matrix (inverse of [`dcm`] for
+/// Euler angles `(ψ, θ, φ)` \[rad\] of a direction-cosine matrix (inverse of [`dcm`] for
 /// `|θ| < π/2`).
 pub fn euler_from_dcm(c: &Matrix3<f64>) -> (f64, f64, f64) {
     let theta = (-c[(0, 2)]).clamp(-1.0, 1.0).asin();
@@ -31,8 +31,8 @@ pub fn euler_from_dcm(c: &Matrix3<f64>) -> (f64, f64, f64) {
     (psi, theta, phi)
 }
 
-/// Euler-angle rates `(ψ̇, θ̇, φ̇)` [rad/s] for body rates `omega = (p, q, r)` [rad/s] at pitch
-/// `theta` and roll `phi` [rad] (paper eq 26; singular only at `|θ| = π/2`).
+/// Euler-angle rates `(ψ̇, θ̇, φ̇)` \[rad/s\] for body rates `omega = (p, q, r)` \[rad/s\] at pitch
+/// `theta` and roll `phi` \[rad\] (paper eq 26; singular only at `|θ| = π/2`).
 pub fn euler_rates(theta: f64, phi: f64, omega: &Vector3<f64>) -> (f64, f64, f64) {
     let (p, q, r) = (omega.x, omega.y, omega.z);
     let (sph, cph) = phi.sin_cos();

@@ -12,12 +12,12 @@ use tire::{ContactQuery, ContactSolution, TireModel, WarmStart};
 
 use crate::error::LoadSolveError;
 
-/// Smallest load [N] that the vehicle treats as contact (V-6.5): below it the wheel is
+/// Smallest load \[N\] that the vehicle treats as contact (V-6.5): below it the wheel is
 /// unloaded.
 pub const MIN_LOAD_N: f64 = 10.0;
 /// Residual tolerance of the load solve `|g| ≤ 1e-8 m` (V-10.3).
 pub const LOAD_TOL_M: f64 = 1e-8;
-/// Smallest circumferential speed `ω R_l` [m/s] used in the slip (V-5.3 guard).
+/// Smallest circumferential speed `ω R_l` \[m/s\] used in the slip (V-5.3 guard).
 pub const MIN_WHEEL_SPEED_M_PER_S: f64 = 0.01;
 /// Slip range passed to the tire model (V-5.3).
 pub const SLIP_RANGE: (f64, f64) = (-0.8, 0.9);
@@ -26,9 +26,9 @@ const MAX_ITER: u32 = 60;
 /// Warm start for one wheel's load solve: where the last accepted solve ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WheelHint {
-    /// Last accepted load `F_z` [N] (0 when unknown or unloaded).
+    /// Last accepted load `F_z` \[N\] (0 when unknown or unloaded).
     pub load_n: f64,
-    /// Last slope `dg/dF` [m/N] of the residual (0 when unknown).
+    /// Last slope `dg/dF` \[m/N\] of the residual (0 when unknown).
     pub slope_m_per_n: f64,
     /// The tire model's own warm start.
     pub tire: Option<WarmStart>,
@@ -48,15 +48,15 @@ pub(crate) struct LoadProblem<'a> {
     pub tire: &'a dyn TireModel,
     pub soil: &'a dyn SoilModel,
     pub history: PassHistory,
-    /// Overlap `Δ` [m] > 0.
+    /// Overlap `Δ` \[m\] > 0.
     pub overlap_m: f64,
-    /// Contact-frame longitudinal speed of the wheel centre `V_x` [m/s].
+    /// Contact-frame longitudinal speed of the wheel centre `V_x` \[m/s\].
     pub vx: f64,
-    /// Wheel spin `ω` [rad/s].
+    /// Wheel spin `ω` \[rad/s\].
     pub omega: f64,
-    /// Tire vertical stiffness `k_t(p)` [N/m].
+    /// Tire vertical stiffness `k_t(p)` \[N/m\].
     pub kt: f64,
-    /// Upper bracket end `F_hi` [N].
+    /// Upper bracket end `F_hi` \[N\].
     pub f_hi: f64,
 }
 

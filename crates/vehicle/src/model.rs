@@ -17,39 +17,39 @@ use crate::state::{self as ix, State, WHEEL_NAMES};
 pub struct WheelState {
     /// Whether the wheel carries at least 10 N (V-6.5).
     pub in_contact: bool,
-    /// Terrain-normal load `F_z` [N].
+    /// Terrain-normal load `F_z` \[N\].
     pub load_n: f64,
-    /// Drawbar pull `F_x` [N] along the contact frame's `x_K`, positive forward.
+    /// Drawbar pull `F_x` \[N\] along the contact frame's `x_K`, positive forward.
     pub drawbar_pull_n: f64,
-    /// Lateral force `F_y` [N] along `y_K` (stabiliser of V-6.5).
+    /// Lateral force `F_y` \[N\] along `y_K` (stabiliser of V-6.5).
     pub lateral_force_n: f64,
-    /// Soil torque `T_s` [N m], positive resisting forward rotation.
+    /// Soil torque `T_s` \[N m\], positive resisting forward rotation.
     pub soil_torque_nm: f64,
-    /// Drive torque `T_d` [N m] from the driveline.
+    /// Drive torque `T_d` \[N m\] from the driveline.
     pub drive_torque_nm: f64,
-    /// Sinkage `z0` [m] below the surface the wheel rolls on.
+    /// Sinkage `z0` \[m\] below the surface the wheel rolls on.
     pub sinkage_m: f64,
-    /// Rolling radius `R_l` [m].
+    /// Rolling radius `R_l` \[m\].
     pub rolling_radius_m: f64,
     /// Kinematic slip `s` [-] (eq 4, unclamped).
     pub slip: f64,
     /// Whether the slip passed to the tire model was clamped to [−0.8, 0.9].
     pub slip_clamped: bool,
-    /// Slip angle `α` [rad] (regularised, V-5.3).
+    /// Slip angle `α` \[rad\] (regularised, V-5.3).
     pub slip_angle_rad: f64,
-    /// Contact-frame longitudinal speed of the wheel centre `V_x` [m/s].
+    /// Contact-frame longitudinal speed of the wheel centre `V_x` \[m/s\].
     pub vx_m_per_s: f64,
-    /// Along-slope position of the wheel centre `X_w` [m].
+    /// Along-slope position of the wheel centre `X_w` \[m\].
     pub x_m: f64,
-    /// Terrain-normal position of the wheel centre `Z_w` [m] (positive deeper).
+    /// Terrain-normal position of the wheel centre `Z_w` \[m\] (positive deeper).
     pub z_m: f64,
-    /// Depth of the surface the wheel rolls on `Z_surf` [m] (0 = virgin, rut depth for rear).
+    /// Depth of the surface the wheel rolls on `Z_surf` \[m\] (0 = virgin, rut depth for rear).
     pub surface_depth_m: f64,
-    /// Overlap `Δ` [m] of the undeformed wheel with that surface (V-5.4).
+    /// Overlap `Δ` \[m\] of the undeformed wheel with that surface (V-5.4).
     pub overlap_m: f64,
     /// Soil history the wheel was given (virgin for front wheels, V-8).
     pub history: PassHistory,
-    /// Wheel spin `ω` [rad/s].
+    /// Wheel spin `ω` \[rad/s\].
     pub omega_rad_per_s: f64,
     /// Warm start for the next solve.
     pub hint: WheelHint,
@@ -60,14 +60,14 @@ pub struct WheelState {
 pub struct Evaluation {
     /// Per-wheel quantities, FL, FR, RL, RR.
     pub wheels: [WheelState; 4],
-    /// Total drive torque `T_tot` [N m] (V-9).
+    /// Total drive torque `T_tot` \[N m\] (V-9).
     pub torque_total_nm: f64,
-    /// Aerodynamic drag `D` [N] (positive resisting forward motion).
+    /// Aerodynamic drag `D` \[N\] (positive resisting forward motion).
     pub drag_n: f64,
 }
 
 impl Evaluation {
-    /// Driveline power `Σ T_d,i ω_i` [W] (V-12.5).
+    /// Driveline power `Σ T_d,i ω_i` \[W\] (V-12.5).
     pub fn drive_power_w(&self) -> f64 {
         self.wheels
             .iter()
@@ -75,7 +75,7 @@ impl Evaluation {
             .sum()
     }
 
-    /// Soil power `Σ T_s,i ω_i` [W] (V-12.5).
+    /// Soil power `Σ T_s,i ω_i` \[W\] (V-12.5).
     pub fn soil_power_w(&self) -> f64 {
         self.wheels
             .iter()
@@ -98,21 +98,21 @@ pub struct Vehicle<'a> {
     pub(crate) split: TorqueSplit,
     pub(crate) pi: PiSpeedController,
     pub(crate) target_speed: f64,
-    /// Tire stiffness `k_t(p)` [N/m].
+    /// Tire stiffness `k_t(p)` \[N/m\].
     pub(crate) kt: f64,
-    /// `R_u` [m].
+    /// `R_u` \[m\].
     pub(crate) r_u: f64,
-    /// `e = h_cg − R_u` [m].
+    /// `e = h_cg − R_u` \[m\].
     pub(crate) e: f64,
-    /// Design positions `A_i` [m], body frame.
+    /// Design positions `A_i` \[m\], body frame.
     pub(crate) attach: [Vector3<f64>; 4],
-    /// Preloads `F0_i` [N].
+    /// Preloads `F0_i` \[N\].
     pub(crate) preload: [f64; 4],
     /// `(k_i, c_i)` per wheel.
     pub(crate) spring: [(f64, f64); 4],
-    /// Gravity in E [m/s²].
+    /// Gravity in E \[m/s²\].
     pub(crate) g_e: Vector3<f64>,
-    /// Upper end of the load bracket `5 m_t g` [N].
+    /// Upper end of the load bracket `5 m_t g` \[N\].
     pub(crate) f_hi: f64,
 }
 
@@ -187,22 +187,22 @@ impl<'a> Vehicle<'a> {
         self.split
     }
 
-    /// Tire vertical stiffness `k_t(p)` [N/m] at the run's inflation pressure.
+    /// Tire vertical stiffness `k_t(p)` \[N/m\] at the run's inflation pressure.
     pub fn tire_stiffness_n_per_m(&self) -> f64 {
         self.kt
     }
 
-    /// Distance from the sprung CG down to the wheel centres `e = h_cg − R_u` [m].
+    /// Distance from the sprung CG down to the wheel centres `e = h_cg − R_u` \[m\].
     pub fn cg_above_wheel_centres_m(&self) -> f64 {
         self.e
     }
 
-    /// Current set speed `V_set` [m/s].
+    /// Current set speed `V_set` \[m/s\].
     pub fn target_speed(&self) -> f64 {
         self.target_speed
     }
 
-    /// Changes the set speed `V_set` [m/s] (e.g. a speed step for a test).
+    /// Changes the set speed `V_set` \[m/s\] (e.g. a speed step for a test).
     pub fn set_target_speed(&mut self, v_m_per_s: f64) {
         self.target_speed = v_m_per_s;
     }

@@ -37,25 +37,25 @@ impl Status {
 /// Steady-state detection settings (V-12.3). `Default` gives the spec's values.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyCriteria {
-    /// Sampling interval [s] (0.01).
+    /// Sampling interval \[s\] (0.01).
     pub sample_interval_s: f64,
-    /// Window length [s] (2.0).
+    /// Window length \[s\] (2.0).
     pub window_s: f64,
-    /// Earliest time at which a window may end [s] (10).
+    /// Earliest time at which a window may end \[s\] (10).
     pub earliest_end_s: f64,
-    /// Speed band `|u − V_set|` [m/s] (0.02).
+    /// Speed band `|u − V_set|` \[m/s\] (0.02).
     pub speed_tol_m_per_s: f64,
     /// Relative torque band (0.005 of the mean).
     pub torque_rel_tol: f64,
-    /// Absolute torque band [N m] (1).
+    /// Absolute torque band \[N m\] (1).
     pub torque_abs_tol_nm: f64,
     /// Slip band per wheel `max s − min s` [-] (0.002).
     pub slip_band: f64,
-    /// Time a driven wheel may stay above `s_max` before `failed_traction` [s] (1.0).
+    /// Time a driven wheel may stay above `s_max` before `failed_traction` \[s\] (1.0).
     pub traction_time_s: f64,
     /// Slip that fails at once (0.9, the end of the tire model's validity).
     pub slip_limit: f64,
-    /// Speed deficit at `t_end` that fails [m/s] (1 km/h).
+    /// Speed deficit at `t_end` that fails \[m/s\] (1 km/h).
     pub speed_deficit_m_per_s: f64,
 }
 
@@ -78,7 +78,7 @@ impl Default for SteadyCriteria {
 
 /// Receives the 100 Hz samples of a run (V-12.5). The unit type `()` ignores them.
 pub trait Observer {
-    /// Called at every sample time `t_s` [s] with the state and the forces there.
+    /// Called at every sample time `t_s` \[s\] with the state and the forces there.
     fn sample(&mut self, t_s: f64, state: &State, evaluation: &Evaluation) {
         let _ = (t_s, state, evaluation);
     }
@@ -89,31 +89,31 @@ impl Observer for () {}
 /// Means over a window of samples. Per-wheel arrays are in FL, FR, RL, RR order.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WindowMeans {
-    /// Window start and end times [s].
+    /// Window start and end times \[s\].
     pub window_s: (f64, f64),
-    /// Body-x speed `u` [m/s].
+    /// Body-x speed `u` \[m/s\].
     pub speed_m_per_s: f64,
-    /// Total drive torque `T_tot` [N m].
+    /// Total drive torque `T_tot` \[N m\].
     pub torque_total_nm: f64,
-    /// Driveline power `Σ T_d ω` [W].
+    /// Driveline power `Σ T_d ω` \[W\].
     pub drive_power_w: f64,
-    /// Soil power `Σ T_s ω` [W].
+    /// Soil power `Σ T_s ω` \[W\].
     pub soil_power_w: f64,
-    /// Aerodynamic drag [N].
+    /// Aerodynamic drag \[N\].
     pub drag_n: f64,
-    /// Drive torques `T_d` [N m].
+    /// Drive torques `T_d` \[N m\].
     pub drive_torque_nm: [f64; 4],
-    /// Soil torques `T_s` [N m].
+    /// Soil torques `T_s` \[N m\].
     pub soil_torque_nm: [f64; 4],
-    /// Wheel spins `ω` [rad/s].
+    /// Wheel spins `ω` \[rad/s\].
     pub omega_rad_per_s: [f64; 4],
     /// Slips `s` [-].
     pub slip: [f64; 4],
-    /// Loads `F_z` [N].
+    /// Loads `F_z` \[N\].
     pub load_n: [f64; 4],
-    /// Drawbar pulls `F_x` [N].
+    /// Drawbar pulls `F_x` \[N\].
     pub drawbar_pull_n: [f64; 4],
-    /// Sinkages `z0` [m].
+    /// Sinkages `z0` \[m\].
     pub sinkage_m: [f64; 4],
     /// Previous-pass slip `s0` given to each wheel's soil [-] (0 for the front wheels).
     pub previous_slip: [f64; 4],
@@ -137,11 +137,11 @@ impl WindowMeans {
 pub struct RunOutcome {
     /// How the run ended.
     pub status: Status,
-    /// Time at which it ended [s].
+    /// Time at which it ended \[s\].
     pub t_end_s: f64,
     /// Means over the steady window (or the last window before the end).
     pub means: WindowMeans,
-    /// Peak front / rear axle drive torque over the run [N m].
+    /// Peak front / rear axle drive torque over the run \[N m\].
     pub peak_axle_torque_nm: (f64, f64),
     /// The error behind a [`Status::TireFailure`].
     pub failure: Option<VehicleError>,

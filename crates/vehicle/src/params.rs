@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{ParamError, check};
 
-/// Speed-controller gains and limit (`[cruise_control]` table, V-9, all **[PROPOSED]**).
+/// Speed-controller gains and limit (`[cruise_control]` table, V-9, all **\[PROPOSED\]**).
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CruiseControlParams {
@@ -13,18 +13,18 @@ pub struct CruiseControlParams {
     pub kp_nm_per_m_per_s: f64,
     /// Integral gain `K_i` [N m per m], in [0, 1e6] (proposed 400).
     pub ki_nm_per_m: f64,
-    /// Total drive-torque limit `T_max` [N m], in (0, 1e6] (proposed 10 000).
+    /// Total drive-torque limit `T_max` \[N m\], in (0, 1e6] (proposed 10 000).
     pub max_torque_nm: f64,
 }
 
 /// Lateral stabiliser used when the tire model has no lateral force (`[lateral]` table,
-/// V-5.3, V-6.5, **[PROPOSED]**).
+/// V-5.3, V-6.5, **\[PROPOSED\]**).
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct LateralParams {
     /// Cornering stiffness per tire `C_α` [N/rad], in [0, 1e7] (proposed 30 000; 0 disables).
     pub cornering_stiffness_n_per_rad: f64,
-    /// Low-speed regularisation `V_α` [m/s] of the slip angle, in (0, 100] (proposed 1).
+    /// Low-speed regularisation `V_α` \[m/s\] of the slip angle, in (0, 100] (proposed 1).
     pub speed_floor_m_per_s: f64,
 }
 
@@ -35,9 +35,9 @@ pub struct LateralParams {
 pub struct VehicleParams {
     /// Human-readable vehicle name.
     pub name: String,
-    /// Sprung mass `m_s` [kg], in (0, 1e5] (Table 4: 2500).
+    /// Sprung mass `m_s` \[kg\], in (0, 1e5] (Table 4: 2500).
     pub sprung_mass_kg: f64,
-    /// Unsprung mass per corner `m_u` [kg], in (0, 1e4] (Table 4: 44).
+    /// Unsprung mass per corner `m_u` \[kg\], in (0, 1e4] (Table 4: 44).
     pub unsprung_mass_kg: f64,
     /// Roll inertia of the sprung mass about its CG `J_x` [kg m²], in (0, 1e6] (Table 4: 1165).
     pub roll_inertia_kg_m2: f64,
@@ -45,40 +45,40 @@ pub struct VehicleParams {
     pub pitch_inertia_kg_m2: f64,
     /// Yaw inertia `J_z` [kg m²], in (0, 1e6] (Table 4: 5721).
     pub yaw_inertia_kg_m2: f64,
-    /// Longitudinal distance CG → front axle `a` [m], in (0, 10] (Table 4: 1.48).
+    /// Longitudinal distance CG → front axle `a` \[m\], in (0, 10] (Table 4: 1.48).
     pub cg_to_front_axle_m: f64,
-    /// Longitudinal distance CG → rear axle `b` [m], in (0, 10] (Table 4: 1.52).
+    /// Longitudinal distance CG → rear axle `b` \[m\], in (0, 10] (Table 4: 1.52).
     pub cg_to_rear_axle_m: f64,
-    /// Track `B` [m] (front = rear), in (0, 5] (Table 4: 1.7).
+    /// Track `B` \[m\] (front = rear), in (0, 5] (Table 4: 1.7).
     pub track_m: f64,
-    /// Sprung CG height `h_cg` [m] above the plane of the lowest points of the undeformed
-    /// wheels in the design position, in (R_u, 5] (**[PROPOSED]** 0.70, V-3).
+    /// Sprung CG height `h_cg` \[m\] above the plane of the lowest points of the undeformed
+    /// wheels in the design position, in (R_u, 5] (**\[PROPOSED\]** 0.70, V-3).
     pub cg_height_m: f64,
-    /// Suspension spring rate per front corner `k_f` [N/m], in (0, 1e7] (Table 4: 25 000).
+    /// Suspension spring rate per front corner `k_f` \[N/m\], in (0, 1e7] (Table 4: 25 000).
     pub spring_front_n_per_m: f64,
-    /// Suspension spring rate per rear corner `k_r` [N/m], in (0, 1e7] (Table 4: 21 000).
+    /// Suspension spring rate per rear corner `k_r` \[N/m\], in (0, 1e7] (Table 4: 21 000).
     pub spring_rear_n_per_m: f64,
     /// Damping per front corner `c_f` [N s/m], in [0, 1e6] (Table 4: 2700).
     pub damper_front_n_s_per_m: f64,
     /// Damping per rear corner `c_r` [N s/m], in [0, 1e6] (Table 4: 3300).
     pub damper_rear_n_s_per_m: f64,
-    /// Air density `ρ` [kg/m³], in [0, 10] (Table 4: 1.28).
+    /// Air density `ρ` \[kg/m³\], in [0, 10] (Table 4: 1.28).
     pub air_density_kg_per_m3: f64,
-    /// Frontal (reference) area `S` [m²], in [0, 20] (Table 4 "Sc": 2.44, V-16 (f)).
+    /// Frontal (reference) area `S` \[m²\], in [0, 20] (Table 4 "Sc": 2.44, V-16 (f)).
     pub frontal_area_m2: f64,
-    /// Drag coefficient `C_d` [-], in [0, 5] (**[PROPOSED]** 0.45).
+    /// Drag coefficient `C_d` [-], in [0, 5] (**\[PROPOSED\]** 0.45).
     pub drag_coefficient: f64,
-    /// Tire vertical stiffness `k_t0` [N/m] at the reference pressure, in (0, 1e9]
+    /// Tire vertical stiffness `k_t0` \[N/m\] at the reference pressure, in (0, 1e9]
     /// (Table 4: 270 395, printed "kN/m", read as N/m, V-3).
     pub tire_stiffness_n_per_m: f64,
-    /// Reference pressure `p_0` of `k_t0` [kPa], in (0, 2000] (240).
+    /// Reference pressure `p_0` of `k_t0` \[kPa\], in (0, 2000] (240).
     pub tire_reference_pressure_kpa: f64,
-    /// Spin inertia of one wheel `I_w` [kg m²], in (0, 100] (**[PROPOSED]** 3.0, V-3).
+    /// Spin inertia of one wheel `I_w` [kg m²], in (0, 100] (**\[PROPOSED\]** 3.0, V-3).
     pub wheel_inertia_kg_m2: f64,
-    /// Gravitational acceleration `g` [m/s²], in (0, 100] (9.81).
+    /// Gravitational acceleration `g` \[m/s²\], in (0, 100] (9.81).
     pub gravity_m_per_s2: f64,
     /// Failure threshold of a driven wheel's slip `s_max` [-], in (0, 0.9]
-    /// (**[DECISION]** 0.8, V-12.4).
+    /// (**\[DECISION\]** 0.8, V-12.4).
     pub failure_slip: f64,
     /// PI speed controller (V-9).
     pub cruise_control: CruiseControlParams,
@@ -91,35 +91,35 @@ pub struct VehicleParams {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chassis {
     params: VehicleParams,
-    /// `m_s` [kg].
+    /// `m_s` \[kg\].
     pub(crate) m_s: f64,
-    /// `m_u` [kg].
+    /// `m_u` \[kg\].
     pub(crate) m_u: f64,
-    /// `m_t = m_s + 4 m_u` [kg].
+    /// `m_t = m_s + 4 m_u` \[kg\].
     pub(crate) m_t: f64,
     /// `(J_x, J_y, J_z)` [kg m²].
     pub(crate) j: [f64; 3],
-    /// `a` [m].
+    /// `a` \[m\].
     pub(crate) a: f64,
-    /// `b` [m].
+    /// `b` \[m\].
     pub(crate) b: f64,
-    /// `B` [m].
+    /// `B` \[m\].
     pub(crate) track: f64,
-    /// `h_cg` [m].
+    /// `h_cg` \[m\].
     pub(crate) h_cg: f64,
-    /// `(k_f, k_r)` [N/m].
+    /// `(k_f, k_r)` \[N/m\].
     pub(crate) k: [f64; 2],
     /// `(c_f, c_r)` [N s/m].
     pub(crate) c: [f64; 2],
-    /// `½ ρ C_d S` [kg/m].
+    /// `½ ρ C_d S` \[kg/m\].
     pub(crate) drag_factor: f64,
-    /// `k_t0` [N/m].
+    /// `k_t0` \[N/m\].
     pub(crate) kt0: f64,
-    /// `p_0` [Pa].
+    /// `p_0` \[Pa\].
     pub(crate) p0: f64,
     /// `I_w` [kg m²].
     pub(crate) i_w: f64,
-    /// `g` [m/s²].
+    /// `g` \[m/s²\].
     pub(crate) g: f64,
     /// `s_max` [-].
     pub(crate) s_max: f64,
@@ -127,11 +127,11 @@ pub struct Chassis {
     pub(crate) kp: f64,
     /// `K_i` [N m/m].
     pub(crate) ki: f64,
-    /// `T_max` [N m].
+    /// `T_max` \[N m\].
     pub(crate) t_max: f64,
     /// `C_α` [N/rad].
     pub(crate) c_alpha: f64,
-    /// `V_α` [m/s].
+    /// `V_α` \[m/s\].
     pub(crate) v_alpha: f64,
 }
 
@@ -141,35 +141,35 @@ impl Chassis {
         &self.params
     }
 
-    /// Total mass `m_t = m_s + 4 m_u` [kg].
+    /// Total mass `m_t = m_s + 4 m_u` \[kg\].
     pub fn total_mass_kg(&self) -> f64 {
         self.m_t
     }
 
-    /// Wheelbase `L = a + b` [m].
+    /// Wheelbase `L = a + b` \[m\].
     pub fn wheelbase_m(&self) -> f64 {
         self.a + self.b
     }
 
-    /// Gravitational acceleration `g` [m/s²].
+    /// Gravitational acceleration `g` \[m/s²\].
     pub fn gravity(&self) -> f64 {
         self.g
     }
 
-    /// Aerodynamic drag `½ ρ C_d S u²` [N] at speed `speed_m_per_s` [m/s] (V-6.2).
+    /// Aerodynamic drag `½ ρ C_d S u²` \[N\] at speed `speed_m_per_s` \[m/s\] (V-6.2).
     pub fn drag_n(&self, speed_m_per_s: f64) -> f64 {
         self.drag_factor * speed_m_per_s * speed_m_per_s
     }
 
-    /// Suspension preload `F0` [N] of a front (`front = true`) or rear corner: the static
+    /// Suspension preload `F0` \[N\] of a front (`front = true`) or rear corner: the static
     /// sprung corner load `m_s g b/(2L)` resp. `m_s g a/(2L)` (V-6.3).
     pub fn preload_n(&self, front: bool) -> f64 {
         let arm = if front { self.b } else { self.a };
         self.m_s * self.g * arm / (2.0 * self.wheelbase_m())
     }
 
-    /// Tire vertical stiffness `k_t(p) = k_t0 p / p_0` [N/m] at inflation pressure
-    /// `inflation_pa` [Pa] (V-2.2, TIRE_SOIL_MODEL S-7.2).
+    /// Tire vertical stiffness `k_t(p) = k_t0 p / p_0` \[N/m\] at inflation pressure
+    /// `inflation_pa` \[Pa\] (V-2.2, TIRE_SOIL_MODEL S-7.2).
     pub fn tire_stiffness_n_per_m(&self, inflation_pa: f64) -> f64 {
         self.kt0 * inflation_pa / self.p0
     }
@@ -343,17 +343,17 @@ impl TryFrom<VehicleParams> for Chassis {
 pub struct RunParams {
     /// Torque delivered to the rear axle, `100 λ` [%], in [0, 100] (0 = FWD, 100 = RWD).
     pub split_rear_pct: f64,
-    /// Cruise-control set speed `V_set` [km/h], in [0, 200].
+    /// Cruise-control set speed `V_set` \[km/h\], in [0, 200].
     pub target_speed_kmh: f64,
-    /// Initial speed `V_0` [km/h], in [0, 200] (V-13: `V_set − 5`).
+    /// Initial speed `V_0` \[km/h\], in [0, 200] (V-13: `V_set − 5`).
     pub initial_speed_kmh: f64,
     /// Terrain grade `tan α` [-], in [-1, 1] (0.10 = 10 % incline, uphill in +X).
     pub grade: f64,
-    /// Tire inflation pressure `p_i` [kPa], in (0, 2000].
+    /// Tire inflation pressure `p_i` \[kPa\], in (0, 2000].
     pub inflation_kpa: f64,
-    /// Integration step `dt` [s], in (0, 0.1] (V-12.1: 0.001).
+    /// Integration step `dt` \[s\], in (0, 0.1] (V-12.1: 0.001).
     pub dt_s: f64,
-    /// End time `t_end` [s], in (0, 1e5] (V-12.3: 40).
+    /// End time `t_end` \[s\], in (0, 1e5] (V-12.3: 40).
     pub t_end_s: f64,
 }
 
@@ -362,17 +362,17 @@ pub struct RunParams {
 pub struct RunConfig {
     /// Rear-axle share of the total drive torque `λ` [-], in [0, 1].
     pub split_rear: f64,
-    /// Set speed `V_set` [m/s].
+    /// Set speed `V_set` \[m/s\].
     pub target_speed: f64,
-    /// Initial speed `V_0` [m/s].
+    /// Initial speed `V_0` \[m/s\].
     pub initial_speed: f64,
-    /// Slope angle `α = atan(grade)` [rad].
+    /// Slope angle `α = atan(grade)` \[rad\].
     pub slope_rad: f64,
-    /// Inflation pressure `p_i` [Pa].
+    /// Inflation pressure `p_i` \[Pa\].
     pub inflation_pa: f64,
-    /// Integration step `dt` [s].
+    /// Integration step `dt` \[s\].
     pub dt: f64,
-    /// End time `t_end` [s].
+    /// End time `t_end` \[s\].
     pub t_end: f64,
 }
 

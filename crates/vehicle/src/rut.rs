@@ -9,11 +9,11 @@
 /// One rut sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RutSample {
-    /// Along-slope coordinate of the front wheel centre `X_w` [m].
+    /// Along-slope coordinate of the front wheel centre `X_w` \[m\].
     pub x_m: f64,
     /// Front-wheel slip when it was there `s` [-] (unclamped).
     pub slip: f64,
-    /// Rut depth below the virgin surface `d = z0_front` [m].
+    /// Rut depth below the virgin surface `d = z0_front` \[m\].
     pub depth_m: f64,
 }
 
@@ -28,7 +28,7 @@ pub struct RutMap {
 }
 
 impl RutMap {
-    /// An empty map holding at most `capacity` samples (≥ 2) at least `min_spacing_m` [m]
+    /// An empty map holding at most `capacity` samples (≥ 2) at least `min_spacing_m` \[m\]
     /// apart. Choose `capacity · min_spacing_m` longer than the wheelbase plus a margin.
     pub fn new(capacity: usize, min_spacing_m: f64) -> Self {
         let capacity = capacity.max(2);
@@ -66,7 +66,7 @@ impl RutMap {
         self.buf[(self.head + k) % self.buf.len()]
     }
 
-    /// The oldest and newest sample positions `(X_min, X_max)` [m], if any.
+    /// The oldest and newest sample positions `(X_min, X_max)` \[m\], if any.
     pub fn range_m(&self) -> Option<(f64, f64)> {
         (self.len > 0).then(|| (self.at(0).x_m, self.at(self.len - 1).x_m))
     }
@@ -93,7 +93,7 @@ impl RutMap {
         self.len += 1;
     }
 
-    /// Slip and depth `(s, d)` at position `x_m` [m] by linear interpolation; clamped to the
+    /// Slip and depth `(s, d)` at position `x_m` \[m\] by linear interpolation; clamped to the
     /// oldest / newest sample outside the stored range; `None` when empty.
     pub fn lookup(&self, x_m: f64) -> Option<(f64, f64)> {
         if self.len == 0 {

@@ -13,9 +13,9 @@ use crate::model::{Evaluation, Vehicle};
 use crate::rut::{RutMap, RutSample};
 use crate::state::{self as ix, N_STATES, State, first_non_finite};
 
-/// Minimum spacing of rut-map samples [m].
+/// Minimum spacing of rut-map samples \[m\].
 pub const RUT_SPACING_M: f64 = 1e-3;
-/// Length of road kept behind the front wheel beyond the wheelbase [m].
+/// Length of road kept behind the front wheel beyond the wheelbase \[m\].
 pub const RUT_MARGIN_M: f64 = 2.0;
 
 struct Rhs<'s, 'a> {
@@ -130,7 +130,7 @@ impl<'a> Simulation<'a> {
         self.current.wheels.map(|w| w.hint)
     }
 
-    /// Simulated time `t` [s].
+    /// Simulated time `t` \[s\].
     pub fn time(&self) -> f64 {
         self.t
     }
@@ -221,7 +221,7 @@ impl<'a> Simulation<'a> {
         Ok(())
     }
 
-    /// Body-frame angular velocity `(p, q, r)` [rad/s].
+    /// Body-frame angular velocity `(p, q, r)` \[rad/s\].
     pub fn body_rates(&self) -> Vector3<f64> {
         Vector3::new(self.y[ix::P], self.y[ix::Q], self.y[ix::R])
     }

@@ -8,37 +8,37 @@ pub const N_STATES: usize = 25;
 /// The continuous state vector `y` of V-4 (stack-allocated).
 pub type State = SVector<f64, N_STATES>;
 
-/// Index of `X` [m] (along-slope position of the CG, earth frame).
+/// Index of `X` \[m\] (along-slope position of the CG, earth frame).
 pub const X: usize = 0;
-/// Index of `Y` [m].
+/// Index of `Y` \[m\].
 pub const Y: usize = 1;
-/// Index of `Z` [m] (terrain normal, positive into the ground).
+/// Index of `Z` \[m\] (terrain normal, positive into the ground).
 pub const Z: usize = 2;
-/// Index of the yaw angle `ψ` [rad].
+/// Index of the yaw angle `ψ` \[rad\].
 pub const PSI: usize = 3;
-/// Index of the pitch angle `θ` [rad] (positive nose up).
+/// Index of the pitch angle `θ` \[rad\] (positive nose up).
 pub const THETA: usize = 4;
-/// Index of the roll angle `φ` [rad] (positive right side down).
+/// Index of the roll angle `φ` \[rad\] (positive right side down).
 pub const PHI: usize = 5;
-/// Index of the body-x CG velocity `u` [m/s].
+/// Index of the body-x CG velocity `u` \[m/s\].
 pub const U: usize = 6;
-/// Index of the body-y CG velocity `v` [m/s].
+/// Index of the body-y CG velocity `v` \[m/s\].
 pub const V: usize = 7;
-/// Index of the body-z CG velocity `w` [m/s].
+/// Index of the body-z CG velocity `w` \[m/s\].
 pub const W: usize = 8;
-/// Index of the roll rate `p` [rad/s].
+/// Index of the roll rate `p` \[rad/s\].
 pub const P: usize = 9;
-/// Index of the pitch rate `q` [rad/s].
+/// Index of the pitch rate `q` \[rad/s\].
 pub const Q: usize = 10;
-/// Index of the yaw rate `r` [rad/s].
+/// Index of the yaw rate `r` \[rad/s\].
 pub const R: usize = 11;
-/// Index of the first suspension extension `σ_FL` [m] (then FR, RL, RR).
+/// Index of the first suspension extension `σ_FL` \[m\] (then FR, RL, RR).
 pub const SIGMA: usize = 12;
-/// Index of the first suspension extension rate `σ̇_FL` [m/s].
+/// Index of the first suspension extension rate `σ̇_FL` \[m/s\].
 pub const SIGMA_DOT: usize = 16;
-/// Index of the first wheel spin rate `ω_FL` [rad/s].
+/// Index of the first wheel spin rate `ω_FL` \[rad/s\].
 pub const OMEGA: usize = 20;
-/// Index of the PI integral of the speed error `I_ε` [m].
+/// Index of the PI integral of the speed error `I_ε` \[m\].
 pub const INTEGRAL: usize = 24;
 
 /// Wheel names in state order (V-1.3).
@@ -49,7 +49,7 @@ pub const WHEEL_NAMES: [&str; 4] = ["FL", "FR", "RL", "RR"];
 pub struct Dof(pub usize);
 
 impl Dof {
-    /// The entry's symbol with its unit, e.g. `"omega_RL [rad/s]"`.
+    /// The entry's symbol with its unit, e.g. `"omega_RL \[rad/s\]"`.
     pub fn name(self) -> &'static str {
         const NAMES: [&str; N_STATES] = [
             "X [m]",

@@ -43,7 +43,7 @@ use crate::params::{Chassis, RunConfig};
 /// Lower end of the slip bracket `[−0.8, s_max]` of the torque inversion [-] (V-11.2).
 pub const SLIP_MIN: f64 = -0.8;
 
-/// Absolute tolerance on `T_tot` of the force-balance root [N m] (V-11.2).
+/// Absolute tolerance on `T_tot` of the force-balance root \[N m\] (V-11.2).
 pub const TORQUE_TOL_NM: f64 = 1e-4;
 
 /// Absolute tolerance on the slip of the torque inversion [-].
@@ -88,9 +88,9 @@ impl std::fmt::Display for Axle {
 pub struct WheelSteady {
     /// Terrain-normal load `Fz` \[N\] (V-11.1).
     pub load_n: f64,
-    /// Drive torque `T_d` [N m] from the split.
+    /// Drive torque `T_d` \[N m\] from the split.
     pub drive_torque_nm: f64,
-    /// Soil torque `T_s` [N m] of the tire model at the solved slip (= `T_d` to the slip
+    /// Soil torque `T_s` \[N m\] of the tire model at the solved slip (= `T_d` to the slip
     /// tolerance).
     pub soil_torque_nm: f64,
     /// Longitudinal slip `s` [-] (eq 4).
@@ -101,7 +101,7 @@ pub struct WheelSteady {
     pub sinkage_m: f64,
     /// Rolling radius `R_l` \[m\] (`tire.rolling_radius_m(Fz)`).
     pub rolling_radius_m: f64,
-    /// Spin rate `ω = V/(R_l (1 − s))` [rad/s].
+    /// Spin rate `ω = V/(R_l (1 − s))` \[rad/s\].
     pub omega_rad_per_s: f64,
     /// The soil history the wheel saw (virgin in front; one pass at `max(0, s_f)` behind).
     pub history: PassHistory,
@@ -114,17 +114,17 @@ pub struct WheelSteady {
 pub struct SteadyState {
     /// Rear-axle share of the drive torque `λ` [-].
     pub split_rear: f64,
-    /// Speed `V = V_set` [m/s].
+    /// Speed `V = V_set` \[m/s\].
     pub speed_m_per_s: f64,
     /// Slope angle `α` \[rad\].
     pub slope_rad: f64,
     /// Aerodynamic drag `D` \[N\].
     pub drag_n: f64,
-    /// Total drive torque `T_tot` [N m].
+    /// Total drive torque `T_tot` \[N m\].
     pub torque_total_nm: f64,
-    /// Front-axle torque `(1 − λ) T_tot` [N m].
+    /// Front-axle torque `(1 − λ) T_tot` \[N m\].
     pub torque_front_axle_nm: f64,
-    /// Rear-axle torque `λ T_tot` [N m].
+    /// Rear-axle torque `λ T_tot` \[N m\].
     pub torque_rear_axle_nm: f64,
     /// One front wheel.
     pub front: WheelSteady,
@@ -179,13 +179,13 @@ pub enum SteadyError {
         split_rear_pct: f64,
         /// The axle that saturates.
         axle: Axle,
-        /// Largest feasible total torque found (the saturation edge) [N m].
+        /// Largest feasible total torque found (the saturation edge) \[N m\].
         torque_total_nm: f64,
         /// Force-balance residual there `R` \[N\] (< 0).
         residual_n: f64,
-        /// Per-wheel torque target just above the edge [N m].
+        /// Per-wheel torque target just above the edge \[N m\].
         wheel_torque_nm: f64,
-        /// Per-wheel torque `T(Fz, s_max)` there [N m].
+        /// Per-wheel torque `T(Fz, s_max)` there \[N m\].
         max_wheel_torque_nm: f64,
         /// `s_max` [-].
         slip_max: f64,
@@ -199,7 +199,7 @@ pub enum SteadyError {
     TorqueLimit {
         /// Rear-axle share `100 λ` [%].
         split_rear_pct: f64,
-        /// The limit [N m].
+        /// The limit \[N m\].
         torque_limit_nm: f64,
         /// Force-balance residual there \[N\] (< 0).
         residual_n: f64,
@@ -213,7 +213,7 @@ pub enum SteadyError {
     WheelLift {
         /// Rear-axle share `100 λ` [%].
         split_rear_pct: f64,
-        /// Torque at which a load reaches 10 N (or the torque asked for) [N m].
+        /// Torque at which a load reaches 10 N (or the torque asked for) \[N m\].
         torque_total_nm: f64,
         /// Force-balance residual there \[N\].
         residual_n: f64,
@@ -253,9 +253,9 @@ pub enum SteadyError {
         axle: Axle,
         /// Load \[N\].
         load_n: f64,
-        /// Per-wheel torque target [N m].
+        /// Per-wheel torque target \[N m\].
         wheel_torque_nm: f64,
-        /// `T(Fz, −0.8)` [N m].
+        /// `T(Fz, −0.8)` \[N m\].
         min_wheel_torque_nm: f64,
         /// `s_max` [-].
         slip_max: f64,
@@ -527,7 +527,7 @@ struct Problem<'a> {
     soil: &'a dyn SoilModel,
     /// `λ` [-].
     lambda: f64,
-    /// `V` [m/s].
+    /// `V` \[m/s\].
     v: f64,
     /// `(sin α, cos α)`.
     sa: f64,
@@ -542,13 +542,13 @@ struct Problem<'a> {
     l: f64,
     /// `e = h_cg − R_u` \[m\].
     e: f64,
-    /// `g` [m/s²].
+    /// `g` \[m/s²\].
     g: f64,
     /// `D` \[N\].
     drag: f64,
     /// `s_max` [-].
     s_max: f64,
-    /// Upper end of the `T_tot` search [N m] and whether it is `T_max` (else front lift).
+    /// Upper end of the `T_tot` search \[N m\] and whether it is `T_max` (else front lift).
     t_cap: f64,
     cap_is_t_max: bool,
 }
@@ -696,7 +696,7 @@ impl<'a> Problem<'a> {
         self.drag + self.m_t * self.g * self.sa
     }
 
-    /// V-11.1: per-wheel loads `(Fz_f, Fz_r)` \[N\] at total torque `t` [N m].
+    /// V-11.1: per-wheel loads `(Fz_f, Fz_r)` \[N\] at total torque `t` \[N m\].
     fn loads(&self, t: f64) -> (f64, f64) {
         let (g, e, l2) = (self.g, self.e, 2.0 * self.l);
         let hub = e * (self.m_s * g * self.sa + self.drag);
@@ -706,7 +706,7 @@ impl<'a> Problem<'a> {
         (fs_f + unsprung, fs_r + unsprung)
     }
 
-    /// Per-wheel drive torques `(T_f, T_r)` [N m] (V-6.4).
+    /// Per-wheel drive torques `(T_f, T_r)` \[N m\] (V-6.4).
     fn wheel_torques(&self, t: f64) -> (f64, f64) {
         let rear_axle = self.lambda * t;
         (0.5 * (t - rear_axle), 0.5 * rear_axle)
@@ -831,7 +831,7 @@ impl<'a> Problem<'a> {
         Ok(Inversion::Root(wheel(sol)))
     }
 
-    /// `R(T_tot)` at total torque `t` [N m] (V-11.2).
+    /// `R(T_tot)` at total torque `t` \[N m\] (V-11.2).
     fn eval(&self, t: f64, warm: &mut [Warm; 2]) -> Result<Eval, SteadyError> {
         let (fz_f, fz_r) = self.loads(t);
         if fz_f < MIN_LOAD_N || fz_r < MIN_LOAD_N {

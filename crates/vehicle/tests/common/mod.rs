@@ -10,8 +10,8 @@ use tire::{
 };
 use vehicle::{Chassis, RunConfig, RunParams, VehicleParams};
 
-/// The text proposed for `data/vehicles/suv_table4.toml`.
-pub const SUV_TABLE4: &str = include_str!("suv_table4.toml");
+/// The shipped vehicle file `data/vehicles/suv_table4.toml`.
+pub const SUV_TABLE4: &str = include_str!("../../../../data/vehicles/suv_table4.toml");
 
 pub fn vehicle_params() -> VehicleParams {
     toml::from_str(SUV_TABLE4).unwrap()
