@@ -1,1 +1,6 @@
-mod placeholder {}
+//! Cross-crate tests of tractive: one test binary, one module per topic.
+
+mod common;
+mod determinism;
+mod fig04_pipeline;
+mod params_errors;

@@ -1,0 +1,359 @@
+//! The figure registry: one module per paper figure.
+//!
+//! A figure computes a [`FigureOutput`]: its table, its plot and the checks of the paper's
+//! stated ranges and trends that go into `REPORT.md`. Adding a figure is adding a module that
+//! implements [`Figure`] and one line in [`registry`].
+
+use std::path::PathBuf;
+
+use indicatif::ProgressBar;
+use rayon::prelude::*;
+
+use crate::params::{Soil, TireFile};
+use crate::plot::{PlotError, PlotSpec};
+use crate::sweep::{Curve, SweepRow, solve_curve};
+use crate::table::{Table, TableError};
+
+pub mod fig01;
+pub mod fig03;
+pub mod fig04;
+pub mod fig05;
+pub mod fig06;
+
+/// The two dry-sand readings of spec S-10 (vii); every sand figure is computed for both.
+pub const SAND: [&str; 2] = ["dry_sand", "dry_sand_kphi_g"];
+
+/// Nominal per-wheel load of the single-curve figures, spec S-8 [N].
+pub const NOMINAL_LOAD_N: f64 = 7000.0;
+
+/// The load set of Figs 4-6 [N].
+pub const LOADS_N: [f64; 3] = [5000.0, 7000.0, 9000.0];
+
+/// Every figure, in output order. Add new figures here.
+pub fn registry() -> Vec<&'static dyn Figure> {
+    vec![
+        &fig01::Fig01,
+        &fig03::Fig03,
+        &fig04::Fig04,
+        &fig05::Fig05,
+        &fig06::Fig06,
+    ]
+}
+
+/// Grid resolution of the slip sweeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Grid {
+    /// The grids of issue 2 (e.g. slip step 0.05 for Fig 4).
+    Full,
+    /// Coarser grids for CI.
+    Quick,
+}
+
+impl Grid {
+    /// `full` or `quick`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Full => "full",
+            Self::Quick => "quick",
+        }
+    }
+}
+
+/// Why a figure could not be computed.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    /// A soil the figure needs has no file.
+    #[error("figure {figure}: no soil file `{soil}.toml` in the soils directory")]
+    MissingSoil {
+        /// Figure id.
+        figure: &'static str,
+        /// Soil stem.
+        soil: String,
+    },
+    /// The table could not be built or written.
+    #[error(transparent)]
+    Table(#[from] TableError),
+    /// The plot could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+}
+
+/// What a figure computes from.
+#[derive(Debug)]
+pub struct Context {
+    /// Every soil of the soils directory, sorted by name.
+    pub soils: Vec<Soil>,
+    /// The nominal tire.
+    pub tire: TireFile,
+    /// Grid resolution.
+    pub grid: Grid,
+    /// Progress, one tick per solved curve (hidden unless the caller shows it).
+    pub progress: ProgressBar,
+}
+
+impl Context {
+    /// A context without a visible progress bar.
+    pub fn new(soils: Vec<Soil>, tire: TireFile, grid: Grid) -> Self {
+        Self {
+            soils,
+            tire,
+            grid,
+            progress: ProgressBar::hidden(),
+        }
+    }
+
+    /// The soil with file stem `name`.
+    pub fn soil(&self, figure: &'static str, name: &str) -> Result<&Soil, FigureError> {
+        self.soils
+            .iter()
+            .find(|s| s.name == name)
+            .ok_or_else(|| FigureError::MissingSoil {
+                figure,
+                soil: name.to_owned(),
+            })
+    }
+
+    /// The soils of a figure.
+    pub fn soils_named(
+        &self,
+        figure: &'static str,
+        names: &[&str],
+    ) -> Result<Vec<&Soil>, FigureError> {
+        names.iter().map(|n| self.soil(figure, n)).collect()
+    }
+
+    /// Solves curves in parallel on the current rayon pool (each curve sequentially, with
+    /// warm starts), and returns all rows sorted by soil, case, load and slip: the same
+    /// rows in the same order whatever the number of threads.
+    pub fn solve(&self, curves: &[Curve<'_>]) -> Vec<SweepRow> {
+        self.progress.inc_length(curves.len() as u64);
+        let mut rows: Vec<SweepRow> = curves
+            .par_iter()
+            .map(|c| {
+                let r = solve_curve(c);
+                self.progress.inc(1);
+                r
+            })
+            .collect::<Vec<_>>()
+            .concat();
+        sort_rows(&mut rows);
+        rows
+    }
+}
+
+/// Sorts sweep rows by soil, case, load, slip.
+pub fn sort_rows(rows: &mut [SweepRow]) {
+    rows.sort_by(|a, b| {
+        a.soil
+            .cmp(&b.soil)
+            .then_with(|| a.case.cmp(&b.case))
+            .then_with(|| a.load_n.total_cmp(&b.load_n))
+            .then_with(|| a.slip.total_cmp(&b.slip))
+    });
+}
+
+/// One line of `REPORT.md`: a stated range or trend of the paper next to this run's value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Check {
+    /// Soil file stem.
+    pub soil: String,
+    /// What is compared.
+    pub quantity: String,
+    /// What the paper states or shows (and where).
+    pub paper: String,
+    /// What this run computed.
+    pub computed: String,
+    /// Whether the computed value satisfies the stated range or trend.
+    pub matches: bool,
+}
+
+/// Builds a check.
+pub fn check(
+    soil: &str,
+    quantity: impl Into<String>,
+    paper: impl Into<String>,
+    computed: impl Into<String>,
+    matches: bool,
+) -> Check {
+    Check {
+        soil: soil.to_owned(),
+        quantity: quantity.into(),
+        paper: paper.into(),
+        computed: computed.into(),
+        matches,
+    }
+}
+
+/// Everything a figure produces.
+#[derive(Debug, Clone)]
+pub struct FigureOutput {
+    /// The long-format table.
+    pub table: Table,
+    /// The plot.
+    pub plot: PlotSpec,
+    /// The report lines.
+    pub checks: Vec<Check>,
+    /// The soils used, by file stem.
+    pub soils: Vec<String>,
+}
+
+/// A figure of the paper.
+pub trait Figure: Sync {
+    /// Short id, the output file stem (`fig04`).
+    fn id(&self) -> &'static str;
+    /// One-line title.
+    fn title(&self) -> &'static str;
+    /// Computes the figure (call inside the rayon pool that should do the work).
+    fn compute(&self, ctx: &Context) -> Result<FigureOutput, FigureError>;
+}
+
+/// The standard sweep table of the output contract, one row per point, in `rows` order.
+pub fn sweep_table(rows: &[SweepRow]) -> Table {
+    let col = |f: fn(&crate::sweep::PointSolution) -> f64| -> Vec<Option<f64>> {
+        rows.iter().map(|r| r.result.as_ref().ok().map(f)).collect()
+    };
+    Table::new()
+        .str("soil", rows.iter().map(|r| r.soil.clone()).collect())
+        .str("case", rows.iter().map(|r| r.case.clone()).collect())
+        .str(
+            "tire_mode",
+            rows.iter()
+                .map(|r| r.tire_mode.as_str().to_owned())
+                .collect(),
+        )
+        .f64_all(
+            "radius_m",
+            "m",
+            rows.iter().map(|r| r.size.radius_m).collect(),
+        )
+        .f64_all(
+            "width_m",
+            "m",
+            rows.iter().map(|r| r.size.width_m).collect(),
+        )
+        .f64_all(
+            "inflation_pa",
+            "Pa",
+            rows.iter().map(|r| r.size.inflation_pa).collect(),
+        )
+        .f64_all("load_n", "N", rows.iter().map(|r| r.load_n).collect())
+        .f64_all("slip", "-", rows.iter().map(|r| r.slip).collect())
+        .f64("drawbar_pull_n", "N", col(|p| p.drawbar_pull_n))
+        .f64("torque_nm", "N*m", col(|p| p.torque_nm))
+        .f64("sinkage_m", "m", col(|p| p.sinkage_m))
+        .f64("entry_angle_rad", "rad", col(|p| p.entry_angle_rad))
+        .f64("exit_angle_rad", "rad", col(|p| p.exit_angle_rad))
+        .f64(
+            "max_normal_stress_pa",
+            "Pa",
+            col(|p| p.max_normal_stress_pa),
+        )
+        .f64(
+            "tractive_efficiency",
+            "-",
+            rows.iter()
+                .map(|r| r.result.as_ref().ok().and_then(|p| p.tractive_efficiency))
+                .collect(),
+        )
+        .str(
+            "status",
+            rows.iter().map(|r| r.status().to_owned()).collect(),
+        )
+}
+
+/// The rows of one soil, case and load, in slip order (rows must be sorted).
+pub fn curve_rows<'a>(
+    rows: &'a [SweepRow],
+    soil: &str,
+    case: &str,
+    load_n: f64,
+) -> Vec<&'a SweepRow> {
+    rows.iter()
+        .filter(|r| r.soil == soil && r.case == case && (r.load_n - load_n).abs() < 1e-9)
+        .collect()
+}
+
+/// `(slip, value)` of the solved points of a curve.
+pub fn xy(
+    rows: &[&SweepRow],
+    f: impl Fn(&crate::sweep::PointSolution) -> Option<f64>,
+) -> Vec<(f64, f64)> {
+    rows.iter()
+        .filter_map(|r| r.result.as_ref().ok().and_then(&f).map(|v| (r.slip, v)))
+        .collect()
+}
+
+/// Number of failed points among rows.
+pub fn failures(rows: &[SweepRow]) -> usize {
+    rows.iter().filter(|r| r.result.is_err()).count()
+}
+
+/// The check that every point of a soil solved.
+pub fn all_solved_check(rows: &[SweepRow], soil: &str) -> Check {
+    let mine: Vec<&SweepRow> = rows.iter().filter(|r| r.soil == soil).collect();
+    let failed: Vec<&str> = mine
+        .iter()
+        .filter_map(|r| r.result.as_ref().err().copied())
+        .collect();
+    check(
+        soil,
+        "points solved",
+        "every point has a contact equilibrium (the reference tables have no failures, S-5)",
+        format!("{} of {} ok{}", mine.len() - failed.len(), mine.len(), {
+            let mut kinds: Vec<&str> = failed.clone();
+            kinds.sort_unstable();
+            kinds.dedup();
+            if kinds.is_empty() {
+                String::new()
+            } else {
+                format!(" (failed: {})", kinds.join(", "))
+            }
+        }),
+        failed.is_empty(),
+    )
+}
+
+/// Where a figure's files go.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FigurePaths {
+    /// `<id>.parquet`.
+    pub parquet: PathBuf,
+    /// `<id>.png`.
+    pub png: PathBuf,
+    /// `<id>.svg`.
+    pub svg: PathBuf,
+}
+
+impl FigurePaths {
+    /// The paths of figure `id` in `dir`.
+    pub fn new(dir: &std::path::Path, id: &str) -> Self {
+        Self {
+            parquet: dir.join(format!("{id}.parquet")),
+            png: dir.join(format!("{id}.png")),
+            svg: dir.join(format!("{id}.svg")),
+        }
+    }
+}
+
+/// `max` of an iterator of floats (`None` when empty).
+pub fn fmax(it: impl IntoIterator<Item = f64>) -> Option<f64> {
+    it.into_iter().reduce(f64::max)
+}
+
+/// `min` of an iterator of floats (`None` when empty).
+pub fn fmin(it: impl IntoIterator<Item = f64>) -> Option<f64> {
+    it.into_iter().reduce(f64::min)
+}
+
+/// The point of largest `y` of a curve.
+pub fn peak(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    points
+        .iter()
+        .copied()
+        .reduce(|a, b| if b.1 > a.1 { b } else { a })
+}
+
+/// Formats an optional number with `digits` decimals, `n/a` for none.
+pub fn fmt_opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "n/a".to_owned(), |x| format!("{x:.digits$}"))
+}

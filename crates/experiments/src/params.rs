@@ -1,0 +1,359 @@
+//! Parameter files: soil files (`data/soils/*.toml`) into validated soil models, tire files
+//! (`data/tires/*.toml`) into validated [`tire::TireParams`].
+//!
+//! A soil file has a top-level `tire_mode = "rigid" | "flexible"` (how a tire behaves on this
+//! soil, spec S-7.1), a `[bekker_reece]` table ([`terrain::BekkerReeceParams`]) and a
+//! `[multi_pass]` table ([`terrain::MultiPassParams`]). Every error names the file, the
+//! field and the reason, with the line where it can be found.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use terrain::{BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams, ParamError};
+use tire::{RigidWheel, TireMode, TireParams};
+
+/// Why a parameter file could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum ParamsError {
+    /// The file could not be read (missing, unreadable).
+    #[error("{}: cannot read the file: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A key that the format does not know (misspelt or misplaced).
+    #[error("{}{}: unknown key `{key}`: {message}", path.display(), line_suffix(*line))]
+    UnknownKey {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the key, when known.
+        line: Option<usize>,
+        /// The unknown key.
+        key: String,
+        /// The parser's message (lists the expected keys).
+        message: String,
+    },
+    /// A required key is absent.
+    #[error("{}{}: missing key `{key}`: {message}", path.display(), line_suffix(*line))]
+    MissingKey {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the table that lacks the key, when known.
+        line: Option<usize>,
+        /// The missing key.
+        key: String,
+        /// The parser's message.
+        message: String,
+    },
+    /// Not valid TOML, or a value of the wrong type (a string for a number, an unknown
+    /// `tire_mode`, ...).
+    #[error(
+        "{}{}: invalid value or syntax{}: {message}",
+        path.display(),
+        line_suffix(*line),
+        key.as_ref().map(|k| format!(" at key `{k}`")).unwrap_or_default()
+    )]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line, when known.
+        line: Option<usize>,
+        /// The key on that line, when the line holds one.
+        key: Option<String>,
+        /// The parser's message.
+        message: String,
+    },
+    /// A value of the right type outside its physical range.
+    #[error("{}{}: [{table}] {source}", path.display(), line_suffix(*line))]
+    OutOfRange {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the field, when found.
+        line: Option<usize>,
+        /// The table holding the field (`bekker_reece`, `multi_pass`, `tire`).
+        table: &'static str,
+        /// The validation error (names the field, the value and the range).
+        source: ParamError,
+    },
+    /// A soil or tire file name without a usable stem.
+    #[error("{}: the file name has no UTF-8 stem to name the soil or tire by", path.display())]
+    BadName {
+        /// The file.
+        path: PathBuf,
+    },
+}
+
+impl ParamsError {
+    /// The file the error is about.
+    pub fn path(&self) -> &Path {
+        match self {
+            Self::Io { path, .. }
+            | Self::UnknownKey { path, .. }
+            | Self::MissingKey { path, .. }
+            | Self::Invalid { path, .. }
+            | Self::OutOfRange { path, .. }
+            | Self::BadName { path } => path,
+        }
+    }
+
+    /// 1-based line number, when known.
+    pub fn line(&self) -> Option<usize> {
+        match self {
+            Self::UnknownKey { line, .. }
+            | Self::MissingKey { line, .. }
+            | Self::Invalid { line, .. }
+            | Self::OutOfRange { line, .. } => *line,
+            Self::Io { .. } | Self::BadName { .. } => None,
+        }
+    }
+}
+
+fn line_suffix(line: Option<usize>) -> String {
+    line.map(|l| format!(":{l}")).unwrap_or_default()
+}
+
+/// A soil file as written (`data/soils/*.toml`).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SoilFileParams {
+    /// How a tire behaves on this soil (spec S-7.1).
+    pub tire_mode: TireMode,
+    /// Pressure-sinkage and shear parameters.
+    pub bekker_reece: BekkerReeceParams,
+    /// Holm's multi-pass constants.
+    pub multi_pass: MultiPassParams,
+}
+
+/// A loaded, validated soil.
+#[derive(Debug, Clone)]
+pub struct Soil {
+    /// The file stem (`dry_sand`), the soil's name in every output.
+    pub name: String,
+    /// The file it was read from.
+    pub path: PathBuf,
+    /// The parameters as read.
+    pub params: SoilFileParams,
+    /// The validated model: Bekker-Reece with Holm's pass history.
+    pub model: MultiPass<BekkerReece>,
+}
+
+impl Soil {
+    /// How a tire behaves on this soil.
+    pub fn tire_mode(&self) -> TireMode {
+        self.params.tire_mode
+    }
+
+    /// Undisturbed bulk unit weight `γ_s` [N/m³].
+    pub fn unit_weight_n_per_m3(&self) -> f64 {
+        self.params.bekker_reece.unit_weight_n_per_m3
+    }
+}
+
+/// A loaded, validated tire file.
+#[derive(Debug, Clone)]
+pub struct TireFile {
+    /// The file stem (`p265_70r17`).
+    pub name: String,
+    /// The file it was read from.
+    pub path: PathBuf,
+    /// The parameters (shared fields and `[rigid]` validated).
+    pub params: TireParams,
+}
+
+fn read(path: &Path) -> Result<String, ParamsError> {
+    std::fs::read_to_string(path).map_err(|source| ParamsError::Io {
+        path: path.to_owned(),
+        source,
+    })
+}
+
+fn stem(path: &Path) -> Result<String, ParamsError> {
+    path.file_stem()
+        .and_then(|s| s.to_str())
+        .map(str::to_owned)
+        .ok_or_else(|| ParamsError::BadName {
+            path: path.to_owned(),
+        })
+}
+
+/// 1-based line of byte offset `offset` in `text`.
+fn line_of(text: &str, offset: usize) -> usize {
+    text.as_bytes()[..offset.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+/// The first back-quoted word of a serde message (`unknown field `foo`, expected ...`).
+fn quoted(message: &str) -> Option<String> {
+    let start = message.find('`')? + 1;
+    let len = message[start..].find('`')?;
+    Some(message[start..start + len].to_owned())
+}
+
+fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, ParamsError> {
+    toml::from_str(text).map_err(|e: toml::de::Error| {
+        let line = e.span().map(|s| line_of(text, s.start));
+        let message = e.message().trim().to_owned();
+        let path = path.to_owned();
+        if message.starts_with("unknown field") {
+            ParamsError::UnknownKey {
+                path,
+                line,
+                key: quoted(&message).unwrap_or_default(),
+                message,
+            }
+        } else if message.starts_with("missing field") {
+            ParamsError::MissingKey {
+                path,
+                line,
+                key: quoted(&message).unwrap_or_default(),
+                message,
+            }
+        } else {
+            ParamsError::Invalid {
+                path,
+                line,
+                key: line.and_then(|l| key_on_line(text, l)),
+                message,
+            }
+        }
+    })
+}
+
+/// The key of a `key = value` line (1-based), if the line is one.
+fn key_on_line(text: &str, line: usize) -> Option<String> {
+    let l = text.lines().nth(line.checked_sub(1)?)?;
+    let (key, _) = l.split_once('=')?;
+    let key = key.trim();
+    let plain = !key.is_empty()
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
+    plain.then(|| key.to_owned())
+}
+
+/// Line of `key = ...` inside `[table]` (or at the top level for `table = None`).
+fn key_line(text: &str, table: Option<&str>, key: &str) -> Option<usize> {
+    let mut current: Option<String> = None;
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if let Some(rest) = line.strip_prefix('[') {
+            current = rest.split(']').next().map(|t| t.trim().to_owned());
+            continue;
+        }
+        let in_table = match table {
+            Some(t) => current.as_deref() == Some(t),
+            None => current.is_none(),
+        };
+        if in_table && line.split('=').next().map(str::trim) == Some(key) && line.contains('=') {
+            return Some(i + 1);
+        }
+    }
+    None
+}
+
+fn field_of(e: &ParamError) -> &'static str {
+    match e {
+        ParamError::NonFinite { field, .. } | ParamError::OutOfRange { field, .. } => field,
+    }
+}
+
+fn out_of_range(
+    path: &Path,
+    text: &str,
+    table: &'static str,
+    key_table: Option<&str>,
+    source: ParamError,
+) -> ParamsError {
+    ParamsError::OutOfRange {
+        path: path.to_owned(),
+        line: key_line(text, key_table, field_of(&source)),
+        table,
+        source,
+    }
+}
+
+/// Loads and validates a soil file. The soil is named after the file stem.
+pub fn load_soil(path: &Path) -> Result<Soil, ParamsError> {
+    let text = read(path)?;
+    let name = stem(path)?;
+    let params: SoilFileParams = parse(path, &text)?;
+    let inner = BekkerReece::try_from(params.bekker_reece.clone())
+        .map_err(|e| out_of_range(path, &text, "bekker_reece", Some("bekker_reece"), e))?;
+    let model = MultiPass::new(inner, params.multi_pass)
+        .map_err(|e| out_of_range(path, &text, "multi_pass", Some("multi_pass"), e))?;
+    Ok(Soil {
+        name,
+        path: path.to_owned(),
+        params,
+        model,
+    })
+}
+
+/// Loads a tire file and validates its shared fields and `[rigid]` table (through
+/// [`RigidWheel::from_params`]).
+pub fn load_tire(path: &Path) -> Result<TireFile, ParamsError> {
+    let text = read(path)?;
+    let name = stem(path)?;
+    let params: TireParams = parse(path, &text)?;
+    if let Err(e) = RigidWheel::from_params(&params) {
+        // The shared fields live at the top level, the θ_m law and exit angle in [rigid].
+        let table = if key_line(&text, None, field_of(&e)).is_some() {
+            None
+        } else {
+            Some("rigid")
+        };
+        return Err(out_of_range(path, &text, "tire", table, e));
+    }
+    Ok(TireFile {
+        name,
+        path: path.to_owned(),
+        params,
+    })
+}
+
+/// Loads every `*.toml` soil file of a directory, sorted by name.
+pub fn load_soil_dir(dir: &Path) -> Result<Vec<Soil>, ParamsError> {
+    let entries = std::fs::read_dir(dir).map_err(|source| ParamsError::Io {
+        path: dir.to_owned(),
+        source,
+    })?;
+    let mut paths = Vec::new();
+    for entry in entries {
+        let entry = entry.map_err(|source| ParamsError::Io {
+            path: dir.to_owned(),
+            source,
+        })?;
+        let p = entry.path();
+        if p.extension().and_then(|e| e.to_str()) == Some("toml") {
+            paths.push(p);
+        }
+    }
+    paths.sort();
+    paths.iter().map(|p| load_soil(p)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_of_counts_newlines() {
+        assert_eq!(line_of("a\nb\nc", 0), 1);
+        assert_eq!(line_of("a\nb\nc", 2), 2);
+        assert_eq!(line_of("a\nb\nc", 4), 3);
+    }
+
+    #[test]
+    fn key_line_finds_keys_in_tables() {
+        let text = "x = 1\n[a]\ny = 2 # c\n[b]\ny = 3\n";
+        assert_eq!(key_line(text, None, "x"), Some(1));
+        assert_eq!(key_line(text, Some("a"), "y"), Some(3));
+        assert_eq!(key_line(text, Some("b"), "y"), Some(5));
+        assert_eq!(key_line(text, Some("b"), "x"), None);
+    }
+}

@@ -1,0 +1,251 @@
+//! Slip sweeps: which tire model a soil calls for, and one curve (fixed soil, tire, load and
+//! pass history rule) solved point by point with warm starts.
+
+use terrain::{ParamError, PassHistory};
+use tire::{ContactError, ContactQuery, RigidWheel, TireMode, TireModel, TireParams};
+
+use crate::params::Soil;
+
+/// Status of a point whose tire model does not exist yet.
+pub const FLEXIBLE_NOT_IMPLEMENTED: &str = "flexible_tire_not_implemented";
+
+/// Size and inflation of the tire of one curve (a case may change the file's values).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TireSize {
+    /// Undeformed radius `R_u` [m].
+    pub radius_m: f64,
+    /// Width `b` [m].
+    pub width_m: f64,
+    /// Inflation pressure `p_i` [Pa].
+    pub inflation_pa: f64,
+}
+
+impl TireSize {
+    /// The size of a tire file.
+    pub fn of(p: &TireParams) -> Self {
+        Self {
+            radius_m: p.radius_m,
+            width_m: p.width_m,
+            inflation_pa: p.inflation_pa(),
+        }
+    }
+}
+
+/// Why no tire model could be built for a curve.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TireChoiceError {
+    /// The soil calls for a tire behaviour that has no model yet.
+    #[error("{} tire not implemented", mode.as_str())]
+    NotImplemented {
+        /// The requested behaviour.
+        mode: TireMode,
+    },
+    /// The case's size is invalid.
+    #[error("invalid tire: {0}")]
+    Params(#[from] ParamError),
+}
+
+impl TireChoiceError {
+    /// The `status` of the points of a curve that could not be built.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::NotImplemented { .. } => FLEXIBLE_NOT_IMPLEMENTED,
+            Self::Params(_) => "invalid_tire",
+        }
+    }
+}
+
+/// The tire model a soil's `tire_mode` asks for. Adding the flexible tire (`tire::ChanSandu`)
+/// is one variant here and one arm in [`Tire::build`] and [`Tire::model`].
+#[derive(Debug, Clone)]
+pub enum Tire {
+    /// Wong-Reece rigid wheel.
+    Rigid(RigidWheel),
+}
+
+impl Tire {
+    /// The model for `mode`, with the file's parameters and the case's size.
+    pub fn build(mode: TireMode, p: &TireParams, size: TireSize) -> Result<Self, TireChoiceError> {
+        match mode {
+            TireMode::Rigid => Ok(Self::Rigid(RigidWheel::new(
+                size.radius_m,
+                size.width_m,
+                p.rigid.theta_m_c0,
+                p.rigid.theta_m_c1,
+                p.rigid.exit_angle_deg.to_radians(),
+            )?)),
+            TireMode::Flexible => Err(TireChoiceError::NotImplemented { mode }),
+        }
+    }
+
+    /// The model as a trait object.
+    pub fn model(&self) -> &dyn TireModel {
+        match self {
+            Self::Rigid(w) => w,
+        }
+    }
+}
+
+/// How the pass history of a curve's points is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HistoryRule {
+    /// Every point on virgin soil.
+    Virgin,
+    /// A fixed history for every point (e.g. one towed pass: `PassHistory::new(1, 0.0)`).
+    Fixed(PassHistory),
+    /// `n_passes` earlier passes, the last at the point's own slip (S-8, "1st pass driven").
+    PreviousAtSameSlip {
+        /// Number of earlier passes.
+        n_passes: u32,
+    },
+}
+
+impl HistoryRule {
+    /// The history at slip `slip`.
+    pub fn at(self, slip: f64) -> PassHistory {
+        match self {
+            Self::Virgin => PassHistory::VIRGIN,
+            Self::Fixed(h) => h,
+            Self::PreviousAtSameSlip { n_passes } => PassHistory::new(n_passes, slip),
+        }
+    }
+}
+
+/// One curve of a figure: soil, case, tire, load, history rule and the slips, in sweep order.
+#[derive(Debug, Clone)]
+pub struct Curve<'a> {
+    /// The soil.
+    pub soil: &'a Soil,
+    /// The case name written to the `case` column.
+    pub case: String,
+    /// The tire file's parameters.
+    pub tire: &'a TireParams,
+    /// The case's tire size.
+    pub size: TireSize,
+    /// Vertical load `F_z` [N].
+    pub load_n: f64,
+    /// Pass history of the points.
+    pub history: HistoryRule,
+    /// Slips [-], solved in this order.
+    pub slips: Vec<f64>,
+}
+
+/// The solved quantities of one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointSolution {
+    /// Drawbar pull `F_x` [N].
+    pub drawbar_pull_n: f64,
+    /// Torque `T` [N·m].
+    pub torque_nm: f64,
+    /// Sinkage `z_0` [m] (below the rut for a later pass).
+    pub sinkage_m: f64,
+    /// Entry angle `θ_e` [rad].
+    pub entry_angle_rad: f64,
+    /// Exit angle `θ_b` [rad].
+    pub exit_angle_rad: f64,
+    /// Peak normal stress [Pa].
+    pub max_normal_stress_pa: f64,
+    /// Tractive efficiency `η_t` [-]; `None` where the torque is zero.
+    pub tractive_efficiency: Option<f64>,
+}
+
+/// One row of a sweep table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRow {
+    /// Soil file stem.
+    pub soil: String,
+    /// Case name.
+    pub case: String,
+    /// Tire behaviour.
+    pub tire_mode: TireMode,
+    /// Tire size of the case.
+    pub size: TireSize,
+    /// Vertical load [N].
+    pub load_n: f64,
+    /// Slip [-].
+    pub slip: f64,
+    /// The solution, or the status (error kind) of a failed point.
+    pub result: Result<PointSolution, &'static str>,
+}
+
+impl SweepRow {
+    /// `ok` or the error kind.
+    pub fn status(&self) -> &'static str {
+        match self.result {
+            Ok(_) => "ok",
+            Err(kind) => kind,
+        }
+    }
+}
+
+/// Solves a curve sequentially, each point warm-started from the previous solution (which
+/// changes the cost only, never the root: spec S-9).
+pub fn solve_curve(curve: &Curve<'_>) -> Vec<SweepRow> {
+    let mode = curve.soil.tire_mode();
+    let row = |slip: f64, result| SweepRow {
+        soil: curve.soil.name.clone(),
+        case: curve.case.clone(),
+        tire_mode: mode,
+        size: curve.size,
+        load_n: curve.load_n,
+        slip,
+        result,
+    };
+    let tire = match Tire::build(mode, curve.tire, curve.size) {
+        Ok(t) => t,
+        Err(e) => {
+            let kind = e.kind();
+            return curve.slips.iter().map(|&s| row(s, Err(kind))).collect();
+        }
+    };
+    let model = tire.model();
+    let mut warm = None;
+    curve
+        .slips
+        .iter()
+        .map(|&slip| {
+            let query = ContactQuery::new(curve.load_n, slip).with_history(curve.history.at(slip));
+            let solved = model.solve(&curve.soil.model, &query, warm);
+            warm = solved.as_ref().ok().map(|s| s.warm_start());
+            row(slip, solved.map(point).map_err(|e: ContactError| e.kind()))
+        })
+        .collect()
+}
+
+fn point(s: tire::ContactSolution) -> PointSolution {
+    PointSolution {
+        drawbar_pull_n: s.drawbar_pull_n,
+        torque_nm: s.torque_nm,
+        sinkage_m: s.sinkage_m,
+        entry_angle_rad: s.entry_angle_rad,
+        exit_angle_rad: s.exit_angle_rad,
+        max_normal_stress_pa: s.max_normal_stress_pa,
+        tractive_efficiency: s.tractive_efficiency().filter(|e| e.is_finite()),
+    }
+}
+
+/// A slip grid in exact hundredths: `start`, `start + step`, ... up to `stop` inclusive, each
+/// value computed from integers so that grids never drift (`0.05 * 3` is `15 / 100`).
+pub fn slip_grid(start_hundredths: i32, stop_hundredths: i32, step_hundredths: i32) -> Vec<f64> {
+    if step_hundredths <= 0 {
+        return Vec::new();
+    }
+    (start_hundredths..=stop_hundredths)
+        .step_by(step_hundredths.unsigned_abs() as usize)
+        .map(|h| f64::from(h) / 100.0)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slip_grid_is_exact_and_inclusive() {
+        let g = slip_grid(-80, 80, 5);
+        assert_eq!(g.len(), 33);
+        assert!((g[0] + 0.8).abs() < 1e-15 && (g[32] - 0.8).abs() < 1e-15);
+        assert_eq!(slip_grid(2, 90, 2).len(), 45);
+        assert!(slip_grid(0, 80, 0).is_empty());
+    }
+}
