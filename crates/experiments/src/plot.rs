@@ -98,6 +98,41 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// The corner of the axes with the fewest points, where the legend hides the least.
+fn emptiest_corner(panel: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    // Legend box as a fraction of the axes: about 45 % wide, 8 % high per series.
+    let (fx, fy) = (0.45, (0.08 * panel.series.len() as f64).min(0.6));
+    let corners = [
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let count = |right: bool, upper: bool| {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| &s.points)
+            .filter(|p| {
+                let u = (p.0 - x.0) / (x.1 - x.0);
+                let v = (p.1 - y.0) / (y.1 - y.0);
+                let in_x = if right { u >= 1.0 - fx } else { u <= fx };
+                let in_y = if upper { v >= 1.0 - fy } else { v <= fy };
+                in_x && in_y
+            })
+            .count()
+    };
+    // Ties keep the earlier corner (upper left first), so the choice is deterministic.
+    let mut best = (SeriesLabelPosition::UpperLeft, usize::MAX);
+    for (pos, right, upper) in corners {
+        let n = count(right, upper);
+        if n < best.1 {
+            best = (pos, n);
+        }
+    }
+    best.0
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
@@ -139,7 +174,7 @@ fn draw_panel<DB: DrawingBackend>(
         .label_font((FONT, 13))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(emptiest_corner(panel, (x0, x1), (y0, y1)))
         .draw()?;
     Ok(())
 }

@@ -127,38 +127,42 @@ fn soil_checks(rows: &[SweepRow], soil: &str) -> Vec<Check> {
     let curve = |case: &str, load: f64, f: fn(&PointSolution) -> f64| {
         xy(&curve_rows(rows, soil, case, load), |p| Some(f(p)))
     };
-    let mine = || rows.iter().filter(|r| r.soil == soil);
-    let ok = |f: fn(&PointSolution) -> f64| {
-        mine()
-            .filter_map(|r| r.result.as_ref().ok().map(f))
-            .collect::<Vec<_>>()
-    };
-    let fx = ok(|p| p.drawbar_pull_n / 1e3);
-    let z = ok(|p| p.sinkage_m * 1e3);
-    let (fx_lo, fx_hi) = (fmin(fx.iter().copied()), fmax(fx.iter().copied()));
-    let z_hi = fmax(z.iter().copied());
+    let fx_kn: fn(&PointSolution) -> f64 = |p| p.drawbar_pull_n / 1e3;
+    let z_mm: fn(&PointSolution) -> f64 = |p| p.sinkage_m * 1e3;
     let mut out = vec![all_solved_check(rows, soil)];
-    out.push(check(
-        soil,
-        "Fx range, all loads and cases",
-        "axis −0.5…3 kN: minimum in (−0.5, 0) kN, maximum above 2.5 kN (Fig. 5a, S-10a)",
-        format!("{} … {} kN", fmt_opt(fx_lo, 2), fmt_opt(fx_hi, 2)),
-        matches!((fx_lo, fx_hi), (Some(lo), Some(hi))
-            if lo > -0.5 && lo < 0.0 && hi > 2.5 && hi <= 3.0),
-    ));
-    out.push(check(
-        soil,
-        "maximum sinkage, all loads and cases",
-        "axis 0–200 mm, maximum above 150 mm (Fig. 5b, S-10a)",
-        format!("{} mm", fmt_opt(z_hi, 1)),
-        z_hi.is_some_and(|z| z > 150.0 && z <= 200.0),
-    ));
+    // The paper's Fig. 5 has one load (not stated); S-10a compares each load with its axes.
+    for load in LOADS_N {
+        let values = |f: fn(&PointSolution) -> f64| -> Vec<f64> {
+            CASES
+                .iter()
+                .flat_map(|(case, _, _)| curve(case, load, f))
+                .map(|p| p.1)
+                .collect()
+        };
+        let (fx, z) = (values(fx_kn), values(z_mm));
+        let (fx_lo, fx_hi) = (fmin(fx.iter().copied()), fmax(fx.iter().copied()));
+        let (z_lo, z_hi) = (fmin(z.iter().copied()), fmax(z.iter().copied()));
+        out.push(check(
+            soil,
+            format!("Fx range at {load:.0} N, all cases"),
+            "axis −0.5…3 kN: minimum in (−0.5, 0) kN, maximum above 2.5 kN (Fig. 5a, S-10a)",
+            format!("{} … {} kN", fmt_opt(fx_lo, 2), fmt_opt(fx_hi, 2)),
+            matches!((fx_lo, fx_hi), (Some(lo), Some(hi))
+                if lo > -0.5 && lo < 0.0 && hi > 2.5 && hi <= 3.0),
+        ));
+        out.push(check(
+            soil,
+            format!("sinkage range at {load:.0} N, all cases"),
+            "axis 0–200 mm, maximum above 150 mm (Fig. 5b, S-10a)",
+            format!("{} … {} mm", fmt_opt(z_lo, 1), fmt_opt(z_hi, 1)),
+            z_hi.is_some_and(|z| z > 150.0 && z <= 200.0),
+        ));
+    }
     // Trends over every load and slip s > 0 (at s = 0 a driven and a towed pass coincide).
     let mut trend = |quantity: &str,
                      paper: &str,
-                     a: &str,
-                     b: &str,
-                     f: fn(&PointSolution) -> f64,
+                     (a, b): (&str, &str),
+                     (f, unit): (fn(&PointSolution) -> f64, &str),
                      higher: bool| {
         let mut pairs = Vec::new();
         for load in LOADS_N {
@@ -168,60 +172,57 @@ fn soil_checks(rows: &[SweepRow], soil: &str) -> Vec<Check> {
             .iter()
             .filter(|(x, y)| if higher { y > x } else { y < x })
             .count();
-        let rel: Vec<f64> = pairs.iter().map(|(x, y)| (y - x) / x.abs()).collect();
+        let diff: Vec<f64> = pairs.iter().map(|(x, y)| y - x).collect();
         out.push(check(
             soil,
             quantity,
             paper,
             format!(
-                "holds at {holds} of {} points; change {} … {} %",
+                "holds at {holds} of {} points (s > 0, all loads); difference {} … {} {unit}",
                 pairs.len(),
-                fmt_opt(fmin(rel.iter().copied()).map(|v| v * 100.0), 1),
-                fmt_opt(fmax(rel.iter().copied()).map(|v| v * 100.0), 1)
+                fmt_opt(fmin(diff.iter().copied()), 3),
+                fmt_opt(fmax(diff.iter().copied()), 3)
             ),
             !pairs.is_empty() && holds == pairs.len(),
         ));
     };
-    let fx_of: fn(&PointSolution) -> f64 = |p| p.drawbar_pull_n;
-    let z_of: fn(&PointSolution) -> f64 = |p| p.sinkage_m;
+    let fx = (fx_kn, "kN");
+    let z = (z_mm, "mm");
+    let more_fx = "drawbar pull increases at the successive passage (Sec. 2.3)";
+    let less_z = "relative sinkage decreases because of compaction (Sec. 2.3)";
     trend(
-        "2nd pass (towed 1st) vs 1st pass: Fx",
-        "drawbar pull increases at the successive passage (Sec. 2.3)",
-        "first_pass",
-        "second_pass_after_towed",
-        fx_of,
+        "Fx: 2nd pass (towed 1st) − 1st pass",
+        more_fx,
+        ("first_pass", "second_pass_after_towed"),
+        fx,
         true,
     );
     trend(
-        "2nd pass (driven 1st) vs 1st pass: Fx",
-        "drawbar pull increases at the successive passage (Sec. 2.3)",
-        "first_pass",
-        "second_pass_after_driven",
-        fx_of,
+        "Fx: 2nd pass (driven 1st) − 1st pass",
+        more_fx,
+        ("first_pass", "second_pass_after_driven"),
+        fx,
         true,
     );
     trend(
-        "2nd pass (towed 1st) vs 1st pass: sinkage",
-        "relative sinkage decreases because of compaction (Sec. 2.3)",
-        "first_pass",
-        "second_pass_after_towed",
-        z_of,
+        "sinkage: 2nd pass (towed 1st) − 1st pass",
+        less_z,
+        ("first_pass", "second_pass_after_towed"),
+        z,
         false,
     );
     trend(
-        "2nd pass (driven 1st) vs 1st pass: sinkage",
-        "relative sinkage decreases because of compaction (Sec. 2.3)",
-        "first_pass",
-        "second_pass_after_driven",
-        z_of,
+        "sinkage: 2nd pass (driven 1st) − 1st pass",
+        less_z,
+        ("first_pass", "second_pass_after_driven"),
+        z,
         false,
     );
     trend(
-        "2nd pass after driven vs after towed: Fx",
+        "Fx: 2nd pass after driven − after towed",
         "a slipping first pass changes the soil more than a towed one (Sec. 2.2, Fig. 3)",
-        "second_pass_after_towed",
-        "second_pass_after_driven",
-        fx_of,
+        ("second_pass_after_towed", "second_pass_after_driven"),
+        fx,
         true,
     );
     out

@@ -153,7 +153,7 @@ impl Figure for Fig06 {
                     .iter()
                     .map(|c| Series {
                         label: c.label.to_owned(),
-                        points: eta(&rows, soil, c),
+                        points: eta_driving(&rows, soil, c),
                         markers: false,
                     })
                     .collect::<Vec<_>>()
@@ -189,6 +189,15 @@ impl Figure for Fig06 {
 fn eta(rows: &[SweepRow], soil: &str, c: &Case) -> Vec<(f64, f64)> {
     xy(&curve_rows(rows, soil, c.name, c.load_n), |p| {
         p.tractive_efficiency
+    })
+}
+
+/// The driving part of an efficiency curve (`F_x > 0`, `T > 0`), the only part where η_t is
+/// meaningful (spec S-6); the table keeps every point.
+fn eta_driving(rows: &[SweepRow], soil: &str, c: &Case) -> Vec<(f64, f64)> {
+    xy(&curve_rows(rows, soil, c.name, c.load_n), |p| {
+        p.tractive_efficiency
+            .filter(|_| p.drawbar_pull_n > 0.0 && p.torque_nm > 0.0)
     })
 }
 
