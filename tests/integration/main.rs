@@ -4,3 +4,4 @@ mod common;
 mod determinism;
 mod fig04_pipeline;
 mod params_errors;
+mod sweeps;
