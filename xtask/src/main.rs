@@ -1,6 +1,6 @@
 //! Project automation, run as `cargo xtask <task>` (alias in `.cargo/config.toml`).
 //!
-//! * `cargo xtask figures [--only ID ...] [--out DIR] [--quick] [--jobs N]`: builds the
+//! * `cargo xtask figures \[--only ID ...\] \[--out DIR\] \[--quick\] \[--jobs N\]`: builds the
 //!   workspace in release and runs `experiments figures` with the given arguments.
 //!
 //! xtask never links `experiments`: it spawns cargo, so that `cargo xtask` itself compiles in

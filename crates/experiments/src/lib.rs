@@ -10,7 +10,7 @@
 //! * [`table`]: the table builder, the only module that knows polars and Parquet.
 //! * [`plot`]: plotters panels with the embedded DejaVu Sans font.
 //! * [`report`]: the generated `REPORT.md`.
-//! * [`run`]: the whole pipeline, as called by the `experiments figures` binary.
+//! * [`run`](mod@run): the whole pipeline, as called by the `experiments figures` binary.
 //!
 //! ## Output contract
 //! `<out>/<id>.parquet` with the columns `soil` (file stem), `case`, `tire_mode`, `radius_m`,

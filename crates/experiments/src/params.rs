@@ -2,8 +2,8 @@
 //! (`data/tires/*.toml`) into validated [`tire::TireParams`].
 //!
 //! A soil file has a top-level `tire_mode = "rigid" | "flexible"` (how a tire behaves on this
-//! soil, spec S-7.1), a `[bekker_reece]` table ([`terrain::BekkerReeceParams`]) and a
-//! `[multi_pass]` table ([`terrain::MultiPassParams`]). Every error names the file, the
+//! soil, spec S-7.1), a `\[bekker_reece\]` table ([`terrain::BekkerReeceParams`]) and a
+//! `\[multi_pass\]` table ([`terrain::MultiPassParams`]). Every error names the file, the
 //! field and the reason, with the line where it can be found.
 
 use std::path::{Path, PathBuf};
@@ -145,7 +145,7 @@ impl Soil {
         self.params.tire_mode
     }
 
-    /// Undisturbed bulk unit weight `γ_s` [N/m³].
+    /// Undisturbed bulk unit weight `γ_s` \[N/m³\].
     pub fn unit_weight_n_per_m3(&self) -> f64 {
         self.params.bekker_reece.unit_weight_n_per_m3
     }
@@ -158,7 +158,7 @@ pub struct TireFile {
     pub name: String,
     /// The file it was read from.
     pub path: PathBuf,
-    /// The parameters (shared fields and `[rigid]` validated).
+    /// The parameters (shared fields and `\[rigid\]` validated).
     pub params: TireParams,
 }
 
@@ -236,7 +236,7 @@ fn key_on_line(text: &str, line: usize) -> Option<String> {
     plain.then(|| key.to_owned())
 }
 
-/// Line of `key = ...` inside `[table]` (or at the top level for `table = None`).
+/// Line of `key = ...` inside `\[table\]` (or at the top level for `table = None`).
 fn key_line(text: &str, table: Option<&str>, key: &str) -> Option<usize> {
     let mut current: Option<String> = None;
     for (i, raw) in text.lines().enumerate() {
@@ -294,7 +294,7 @@ pub fn load_soil(path: &Path) -> Result<Soil, ParamsError> {
     })
 }
 
-/// Loads a tire file and validates its shared fields and `[rigid]` table (through
+/// Loads a tire file and validates its shared fields and `\[rigid\]` table (through
 /// [`RigidWheel::from_params`]).
 pub fn load_tire(path: &Path) -> Result<TireFile, ParamsError> {
     let text = read(path)?;

@@ -12,11 +12,11 @@ pub const FLEXIBLE_NOT_IMPLEMENTED: &str = "flexible_tire_not_implemented";
 /// Size and inflation of the tire of one curve (a case may change the file's values).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TireSize {
-    /// Undeformed radius `R_u` [m].
+    /// Undeformed radius `R_u` \[m\].
     pub radius_m: f64,
-    /// Width `b` [m].
+    /// Width `b` \[m\].
     pub width_m: f64,
-    /// Inflation pressure `p_i` [Pa].
+    /// Inflation pressure `p_i` \[Pa\].
     pub inflation_pa: f64,
 }
 
@@ -122,30 +122,30 @@ pub struct Curve<'a> {
     pub tire: &'a TireParams,
     /// The case's tire size.
     pub size: TireSize,
-    /// Vertical load `F_z` [N].
+    /// Vertical load `F_z` \[N\].
     pub load_n: f64,
     /// Pass history of the points.
     pub history: HistoryRule,
-    /// Slips [-], solved in this order.
+    /// Slips \[-\], solved in this order.
     pub slips: Vec<f64>,
 }
 
 /// The solved quantities of one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointSolution {
-    /// Drawbar pull `F_x` [N].
+    /// Drawbar pull `F_x` \[N\].
     pub drawbar_pull_n: f64,
-    /// Torque `T` [N·m].
+    /// Torque `T` \[N·m\].
     pub torque_nm: f64,
-    /// Sinkage `z_0` [m] (below the rut for a later pass).
+    /// Sinkage `z_0` \[m\] (below the rut for a later pass).
     pub sinkage_m: f64,
-    /// Entry angle `θ_e` [rad].
+    /// Entry angle `θ_e` \[rad\].
     pub entry_angle_rad: f64,
-    /// Exit angle `θ_b` [rad].
+    /// Exit angle `θ_b` \[rad\].
     pub exit_angle_rad: f64,
-    /// Peak normal stress [Pa].
+    /// Peak normal stress \[Pa\].
     pub max_normal_stress_pa: f64,
-    /// Tractive efficiency `η_t` [-]; `None` where the torque is zero.
+    /// Tractive efficiency `η_t` \[-\]; `None` where the torque is zero.
     pub tractive_efficiency: Option<f64>,
 }
 
@@ -160,9 +160,9 @@ pub struct SweepRow {
     pub tire_mode: TireMode,
     /// Tire size of the case.
     pub size: TireSize,
-    /// Vertical load [N].
+    /// Vertical load \[N\].
     pub load_n: f64,
-    /// Slip [-].
+    /// Slip \[-\].
     pub slip: f64,
     /// The solution, or the status (error kind) of a failed point.
     pub result: Result<PointSolution, &'static str>,

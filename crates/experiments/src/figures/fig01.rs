@@ -12,7 +12,7 @@ use crate::table::Table;
 #[derive(Debug, Clone, Copy)]
 pub struct Fig01;
 
-/// Slip of the figure [-].
+/// Slip of the figure \[-\].
 pub const SLIP: f64 = 0.2;
 /// Case name.
 pub const CASE: &str = "nominal";

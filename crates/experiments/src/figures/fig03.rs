@@ -11,10 +11,10 @@ use crate::table::Table;
 #[derive(Debug, Clone, Copy)]
 pub struct Fig03;
 
-/// Standard gravity used to turn unit weight into density [m/s²] (the data files' 9.81).
+/// Standard gravity used to turn unit weight into density \[m/s²\] (the data files' 9.81).
 pub const G: f64 = 9.81;
 
-/// The lines: case name, legend label, previous-pass slip `s0` [-].
+/// The lines: case name, legend label, previous-pass slip `s0` \[-\].
 pub const LINES: [(&str, &str, f64); 3] = [
     ("s0_0.00", "s0 = 0 (towed)", 0.0),
     ("s0_0.15", "s0 = 0.15", 0.15),
@@ -29,7 +29,7 @@ struct Point {
     case: &'static str,
     n: u32,
     s0: f64,
-    /// Unit weight [N/m³] or the status.
+    /// Unit weight \[N/m³\] or the status.
     gamma: Result<f64, &'static str>,
 }
 

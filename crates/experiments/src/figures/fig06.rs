@@ -12,7 +12,7 @@ use crate::sweep::{Curve, HistoryRule, SweepRow, TireSize, slip_grid};
 #[derive(Debug, Clone, Copy)]
 pub struct Fig06;
 
-/// One case: name, legend label, radius and width overrides [m], load [N], history.
+/// One case: name, legend label, radius and width overrides \[m\], load \[N\], history.
 #[derive(Debug, Clone, Copy)]
 struct Case {
     name: &'static str,

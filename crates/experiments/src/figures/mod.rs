@@ -23,10 +23,10 @@ pub mod fig06;
 /// The two dry-sand readings of spec S-10 (vii); every sand figure is computed for both.
 pub const SAND: [&str; 2] = ["dry_sand", "dry_sand_kphi_g"];
 
-/// Nominal per-wheel load of the single-curve figures, spec S-8 [N].
+/// Nominal per-wheel load of the single-curve figures, spec S-8 \[N\].
 pub const NOMINAL_LOAD_N: f64 = 7000.0;
 
-/// The load set of Figs 4-6 [N].
+/// The load set of Figs 4-6 \[N\].
 pub const LOADS_N: [f64; 3] = [5000.0, 7000.0, 9000.0];
 
 /// Every figure, in output order. Add new figures here.
