@@ -3,5 +3,6 @@
 mod common;
 mod determinism;
 mod fig04_pipeline;
+mod figures_physics;
 mod params_errors;
 mod sweeps;
