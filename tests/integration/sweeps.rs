@@ -5,9 +5,7 @@ use std::fs::File;
 
 use experiments::figures::sweep_table;
 use experiments::params::{load_soil, load_tire};
-use experiments::sweep::{
-    Curve, FLEXIBLE_NOT_IMPLEMENTED, HistoryRule, TireSize, slip_grid, solve_curve,
-};
+use experiments::sweep::{Curve, HistoryRule, TireSize, slip_grid, solve_curve};
 use polars::prelude::*;
 use tire::{ContactQuery, RigidWheel, TireModel};
 
@@ -85,8 +83,10 @@ fn failed_points_are_statuses_with_nulls_never_nan() {
     }
 }
 
+/// Moist loam declares the flexible tire: its rows are solved by the Chan–Sandu model
+/// (deflection from the load, rolling radius R_u − δ shows in the efficiency).
 #[test]
-fn a_flexible_soil_reports_the_missing_tire_model() {
+fn a_flexible_soil_is_solved_by_the_flexible_tire() {
     let soil = load_soil(&data_dir().join("soils/moist_loam.toml")).expect("soil");
     let tire = load_tire(&data_dir().join("tires/p265_70r17.toml")).expect("tire");
     let rows = solve_curve(&Curve {
@@ -99,8 +99,14 @@ fn a_flexible_soil_reports_the_missing_tire_model() {
         slips: vec![0.1, 0.2],
     });
     assert_eq!(rows.len(), 2);
-    for r in rows {
+    for r in &rows {
         assert_eq!(r.tire_mode, tire::TireMode::Flexible);
-        assert_eq!(r.status(), FLEXIBLE_NOT_IMPLEMENTED);
+        assert_eq!(r.status(), "ok");
     }
+    // Spec S-7.5 reference point: loam, 7 kN, s = 0.2 -> z0 = 50.7 mm, eta_t = 0.586.
+    let p = rows[1].result.as_ref().expect("solved");
+    assert!(
+        (p.sinkage_m - 0.0507).abs() < 5e-4
+            && (p.tractive_efficiency.expect("eta") - 0.586).abs() < 1e-3
+    );
 }

@@ -1,7 +1,7 @@
 //! Parameter files: soil files (`data/soils/*.toml`) into validated soil models, tire files
 //! (`data/tires/*.toml`) into validated [`tire::TireParams`].
 //!
-//! A soil file has a top-level `tire_mode = "rigid" | "flexible"` (how a tire behaves on this
+//! A soil file has a top-level `tire_mode = "rigid" | "flexible" | "auto"` (how a tire behaves on this
 //! soil, spec S-7.1), a `\[bekker_reece\]` table ([`terrain::BekkerReeceParams`]) and a
 //! `\[multi_pass\]` table ([`terrain::MultiPassParams`]). Every error names the file, the
 //! field and the reason, with the line where it can be found.
@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use terrain::{BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams, ParamError};
-use tire::{RigidWheel, TireMode, TireParams};
+use tire::{RigidWheel, TireChoice, TireParams};
 
 /// Why a parameter file could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -119,7 +119,7 @@ fn line_suffix(line: Option<usize>) -> String {
 #[serde(deny_unknown_fields)]
 pub struct SoilFileParams {
     /// How a tire behaves on this soil (spec S-7.1).
-    pub tire_mode: TireMode,
+    pub tire_mode: TireChoice,
     /// Pressure-sinkage and shear parameters.
     pub bekker_reece: BekkerReeceParams,
     /// Holm's multi-pass constants.
@@ -141,7 +141,7 @@ pub struct Soil {
 
 impl Soil {
     /// How a tire behaves on this soil.
-    pub fn tire_mode(&self) -> TireMode {
+    pub fn tire_mode(&self) -> TireChoice {
         self.params.tire_mode
     }
 

@@ -2,12 +2,12 @@
 //! pass history rule) solved point by point with warm starts.
 
 use terrain::{ParamError, PassHistory};
-use tire::{ContactError, ContactQuery, RigidWheel, TireMode, TireModel, TireParams};
+use tire::{
+    AutoTire, ChanSandu, ContactError, ContactQuery, ContactSolution, RigidWheel, StressSample,
+    TireChoice, TireMode, TireModel, TireParams,
+};
 
 use crate::params::Soil;
-
-/// Status of a point whose tire model does not exist yet.
-pub const FLEXIBLE_NOT_IMPLEMENTED: &str = "flexible_tire_not_implemented";
 
 /// Size and inflation of the tire of one curve (a case may change the file's values).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,13 +34,7 @@ impl TireSize {
 /// Why no tire model could be built for a curve.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TireChoiceError {
-    /// The soil calls for a tire behaviour that has no model yet.
-    #[error("{} tire not implemented", mode.as_str())]
-    NotImplemented {
-        /// The requested behaviour.
-        mode: TireMode,
-    },
-    /// The case's size is invalid.
+    /// The case's size or pressure is invalid.
     #[error("invalid tire: {0}")]
     Params(#[from] ParamError),
 }
@@ -49,39 +43,67 @@ impl TireChoiceError {
     /// The `status` of the points of a curve that could not be built.
     pub fn kind(&self) -> &'static str {
         match self {
-            Self::NotImplemented { .. } => FLEXIBLE_NOT_IMPLEMENTED,
             Self::Params(_) => "invalid_tire",
         }
     }
 }
 
-/// The tire model a soil's `tire_mode` asks for. Adding the flexible tire (`tire::ChanSandu`)
-/// is one variant here and one arm in [`Tire::build`] and [`Tire::model`].
+/// The tire model a soil's `tire_mode` asks for (spec S-7.1).
 #[derive(Debug, Clone)]
 pub enum Tire {
-    /// Wong-Reece rigid wheel.
+    /// Wong–Reece rigid wheel.
     Rigid(RigidWheel),
+    /// Chan–Sandu flexible tire.
+    Flexible(ChanSandu),
+    /// The pressure rule over both.
+    Auto(AutoTire),
 }
 
 impl Tire {
-    /// The model for `mode`, with the file's parameters and the case's size.
-    pub fn build(mode: TireMode, p: &TireParams, size: TireSize) -> Result<Self, TireChoiceError> {
-        match mode {
-            TireMode::Rigid => Ok(Self::Rigid(RigidWheel::new(
-                size.radius_m,
-                size.width_m,
-                p.rigid.theta_m_c0,
-                p.rigid.theta_m_c1,
-                p.rigid.exit_angle_deg.to_radians(),
-            )?)),
-            TireMode::Flexible => Err(TireChoiceError::NotImplemented { mode }),
-        }
+    /// The model for `choice`, with the file's parameters and the case's size and pressure.
+    pub fn build(
+        choice: TireChoice,
+        p: &TireParams,
+        size: TireSize,
+    ) -> Result<Self, TireChoiceError> {
+        let rigid =
+            || RigidWheel::from_params(p).and_then(|w| w.with_size(size.radius_m, size.width_m));
+        let flexible = || {
+            ChanSandu::from_params(p)
+                .and_then(|t| t.with_size(size.radius_m, size.width_m))
+                .and_then(|t| t.with_inflation_pa(size.inflation_pa))
+        };
+        Ok(match choice {
+            TireChoice::Rigid => Self::Rigid(rigid()?),
+            TireChoice::Flexible => Self::Flexible(flexible()?),
+            TireChoice::Auto => Self::Auto(AutoTire::new(rigid()?, flexible()?)),
+        })
     }
 
     /// The model as a trait object.
     pub fn model(&self) -> &dyn TireModel {
         match self {
             Self::Rigid(w) => w,
+            Self::Flexible(t) => t,
+            Self::Auto(t) => t,
+        }
+    }
+
+    /// Normal and shear stress at `n_points` angles from exit to entry of a solution, by the
+    /// behaviour that produced it.
+    pub fn stress_profile(
+        &self,
+        soil: &dyn terrain::SoilModel,
+        solution: &ContactSolution,
+        n_points: usize,
+    ) -> Result<Vec<StressSample>, ContactError> {
+        match (self, solution.mode) {
+            (Self::Rigid(w), _) => w.stress_profile(soil, solution, n_points),
+            (Self::Flexible(t), _) => t.stress_profile(soil, solution, n_points),
+            (Self::Auto(a), TireMode::Rigid) => a.rigid().stress_profile(soil, solution, n_points),
+            (Self::Auto(a), TireMode::Flexible) => {
+                a.flexible().stress_profile(soil, solution, n_points)
+            }
         }
     }
 }
@@ -181,21 +203,25 @@ impl SweepRow {
 /// Solves a curve sequentially, each point warm-started from the previous solution (which
 /// changes the cost only, never the root: spec S-9).
 pub fn solve_curve(curve: &Curve<'_>) -> Vec<SweepRow> {
-    let mode = curve.soil.tire_mode();
-    let row = |slip: f64, result| SweepRow {
+    let choice = curve.soil.tire_mode();
+    let row = |slip: f64, tire_mode: TireMode, result| SweepRow {
         soil: curve.soil.name.clone(),
         case: curve.case.clone(),
-        tire_mode: mode,
+        tire_mode,
         size: curve.size,
         load_n: curve.load_n,
         slip,
         result,
     };
-    let tire = match Tire::build(mode, curve.tire, curve.size) {
+    let tire = match Tire::build(choice, curve.tire, curve.size) {
         Ok(t) => t,
         Err(e) => {
             let kind = e.kind();
-            return curve.slips.iter().map(|&s| row(s, Err(kind))).collect();
+            return curve
+                .slips
+                .iter()
+                .map(|&s| row(s, choice.first_mode(), Err(kind)))
+                .collect();
         }
     };
     let model = tire.model();
@@ -207,7 +233,13 @@ pub fn solve_curve(curve: &Curve<'_>) -> Vec<SweepRow> {
             let query = ContactQuery::new(curve.load_n, slip).with_history(curve.history.at(slip));
             let solved = model.solve(&curve.soil.model, &query, warm);
             warm = solved.as_ref().ok().map(|s| s.warm_start());
-            row(slip, solved.map(point).map_err(|e: ContactError| e.kind()))
+            // The mode the point was solved in (the pressure rule may switch per point).
+            let mode = solved.as_ref().map_or(choice.first_mode(), |s| s.mode);
+            row(
+                slip,
+                mode,
+                solved.map(point).map_err(|e: ContactError| e.kind()),
+            )
         })
         .collect()
 }

@@ -27,6 +27,11 @@ pub struct AutoTire {
 }
 
 impl AutoTire {
+    /// The rule over a rigid wheel and a flexible tire (of the same size, normally).
+    pub fn new(rigid: RigidWheel, flexible: ChanSandu) -> Self {
+        Self { rigid, flexible }
+    }
+
     /// Both behaviours of a tire file.
     pub fn from_params(p: &TireParams) -> Result<Self, ParamError> {
         Ok(Self {

@@ -31,7 +31,9 @@ pub mod testing;
 
 pub use auto::AutoTire;
 pub use flexible::{ChanSandu, TireShape};
-pub use model::{ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart};
+pub use model::{
+    ContactError, ContactQuery, ContactSolution, TireChoice, TireMode, TireModel, WarmStart,
+};
 pub use params::{DeflectionMode, FlexibleParams, RigidParams, TireParams};
 pub use quadrature::GaussLegendre;
 pub use rigid::{COARSE_NODES, DEFAULT_NODES, RigidWheel, StressSample};

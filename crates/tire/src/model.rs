@@ -28,6 +28,37 @@ impl TireMode {
     }
 }
 
+/// Which tire behaviour a soil asks for (the `tire_mode` of a soil file, spec S-7.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TireChoice {
+    /// Always the rigid wheel (the paper's dry sand).
+    Rigid,
+    /// Always the flexible tire (the paper's moist loam).
+    Flexible,
+    /// The pressure rule of S-7.1 per contact ([`crate::AutoTire`]).
+    Auto,
+}
+
+impl TireChoice {
+    /// The lower-case name used in files (`rigid`, `flexible`, `auto`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Rigid => "rigid",
+            Self::Flexible => "flexible",
+            Self::Auto => "auto",
+        }
+    }
+
+    /// The behaviour tried first: the one recorded for a point that has no solution.
+    pub fn first_mode(self) -> TireMode {
+        match self {
+            Self::Rigid | Self::Auto => TireMode::Rigid,
+            Self::Flexible => TireMode::Flexible,
+        }
+    }
+}
+
 /// One steady-state contact question: carry `load_n` at slip `slip` on soil with `history`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactQuery {

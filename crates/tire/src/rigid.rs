@@ -127,6 +127,18 @@ impl RigidWheel {
         )
     }
 
+    /// The same wheel with another radius \[m\] and width \[m\] (e.g. the larger-tire cases
+    /// of Fig. 6); errors outside (0, 5] m.
+    pub fn with_size(self, radius_m: f64, width_m: f64) -> Result<Self, ParamError> {
+        check("radius_m", radius_m, "(0, 5] m", |v| v > 0.0 && v <= 5.0)?;
+        check("width_m", width_m, "(0, 5] m", |v| v > 0.0 && v <= 5.0)?;
+        Ok(Self {
+            radius_m,
+            width_m,
+            ..self
+        })
+    }
+
     /// The same wheel with `n` Gauss–Legendre nodes per piece (default 48).
     #[must_use]
     pub fn with_nodes(mut self, n: usize) -> Self {

@@ -38,18 +38,18 @@ struct Solved {
 fn profile(ctx: &Context, soil: &crate::params::Soil) -> Profile {
     let tire = &ctx.tire.params;
     let size = TireSize::of(tire);
-    let mode = soil.tire_mode();
+    let choice = soil.tire_mode();
+    let mut mode = choice.first_mode();
     let result = (|| {
-        let wheel = Tire::build(mode, tire, size).map_err(|e| e.kind())?;
+        let wheel = Tire::build(choice, tire, size).map_err(|e| e.kind())?;
         let sol = wheel
             .model()
             .solve(&soil.model, &ContactQuery::new(NOMINAL_LOAD_N, SLIP), None)
             .map_err(|e| e.kind())?;
-        let samples = match &wheel {
-            Tire::Rigid(w) => w
-                .stress_profile(&soil.model, &sol, N_POINTS)
-                .map_err(|e| e.kind())?,
-        };
+        mode = sol.mode;
+        let samples = wheel
+            .stress_profile(&soil.model, &sol, N_POINTS)
+            .map_err(|e| e.kind())?;
         Ok(Solved {
             entry_angle_rad: sol.entry_angle_rad,
             exit_angle_rad: sol.exit_angle_rad,
