@@ -19,6 +19,7 @@ pub mod fig03;
 pub mod fig04;
 pub mod fig05;
 pub mod fig06;
+pub mod fig07;
 
 /// The two dry-sand readings of spec S-10 (vii); every sand figure is computed for both.
 pub const SAND: [&str; 2] = ["dry_sand", "dry_sand_kphi_g"];
@@ -37,6 +38,7 @@ pub fn registry() -> Vec<&'static dyn Figure> {
         &fig04::Fig04,
         &fig05::Fig05,
         &fig06::Fig06,
+        &fig07::Fig07,
     ]
 }
 

@@ -195,32 +195,32 @@ fn loam_efficiency_peaks_at_low_slip_because_kx_is_small() {
 }
 
 /// The paper: "On loamy soil, the increase in vertical load has a stronger impact than that
-/// showed by dry sand." This model does not reproduce it: the drop of tractive efficiency
-/// from 5 to 9 kN is smaller on loam (at s = 0.1, where its curves are read) than the drop of
-/// the peak efficiency on either sand reading (printed: about four times smaller; k'φ × g:
-/// still smaller). Both facts are asserted so that a model change that flips either is noticed
-/// and the report's statement is revisited.
+/// showed by dry sand." Read at s = 0.1, as spec S-10a does, the loam's efficiency drop from
+/// 5 to 9 kN is larger than the k'φ × g sand's and smaller than the printed sand's (about
+/// four times). Read at the efficiency peaks instead, both sands drop more than the loam
+/// (the loam's peak sits at the first slip point). All four facts are asserted so that a
+/// model change that flips one is noticed and the report's statement is revisited.
 #[test]
 fn load_effect_loam_versus_sand() {
-    let loam_drop = |s: f64| {
-        let f = flexible();
-        eta(&f, &loam(), 5000.0, s, PassHistory::VIRGIN)
-            - eta(&f, &loam(), 9000.0, s, PassHistory::VIRGIN)
+    let drop_at = |t: &dyn TireModel, soil: &dyn SoilModel, s: f64| {
+        eta(t, soil, 5000.0, s, PassHistory::VIRGIN) - eta(t, soil, 9000.0, s, PassHistory::VIRGIN)
     };
-    let sand_drop = |soil: &dyn SoilModel| {
+    let peak_drop = |soil: &dyn SoilModel| {
         peak_eta(&rigid(), soil, 5000.0, false).1 - peak_eta(&rigid(), soil, 9000.0, false).1
     };
-    let loam = loam_drop(0.1);
-    let printed = sand_drop(&sand());
-    let variant = sand_drop(&sand_kphi_g());
+    let loam = drop_at(&flexible(), &loam(), 0.1);
+    let (printed, variant) = (
+        drop_at(&rigid(), &sand(), 0.1),
+        drop_at(&rigid(), &sand_kphi_g(), 0.1),
+    );
     eprintln!(
-        "efficiency drop 5 -> 9 kN: loam {loam:.4}, printed sand {printed:.4}, k'phi x g sand {variant:.4}"
+        "eta drop 5 -> 9 kN at s = 0.1: loam {loam:.4}, printed sand {printed:.4}, k'phi x g sand {variant:.4}"
     );
     assert!(loam > 0.0 && printed > 0.0 && variant > 0.0);
-    assert!(
-        printed > loam,
-        "printed sand: load effect {printed} vs loam {loam}"
-    );
+    assert!(variant < loam && loam < printed);
+    let loam_peak = peak_eta(&flexible(), &self::loam(), 5000.0, false).1
+        - peak_eta(&flexible(), &self::loam(), 9000.0, false).1;
+    assert!(peak_drop(&sand()) > loam_peak && peak_drop(&sand_kphi_g()) > loam_peak);
 }
 
 /// The optional pressure rule of S-7.1: rigid while the rigid wheel's peak pressure stays at
