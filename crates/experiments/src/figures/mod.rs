@@ -15,6 +15,7 @@ use crate::sweep::{Curve, SweepRow, solve_curve};
 use crate::table::{Table, TableError};
 
 pub mod fig01;
+pub mod fig02;
 pub mod fig03;
 pub mod fig04;
 pub mod fig05;
@@ -34,6 +35,7 @@ pub const LOADS_N: [f64; 3] = [5000.0, 7000.0, 9000.0];
 pub fn registry() -> Vec<&'static dyn Figure> {
     vec![
         &fig01::Fig01,
+        &fig02::Fig02,
         &fig03::Fig03,
         &fig04::Fig04,
         &fig05::Fig05,
