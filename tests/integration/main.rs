@@ -4,5 +4,6 @@ mod common;
 mod determinism;
 mod fig04_pipeline;
 mod figures_physics;
+mod flexible_figures;
 mod params_errors;
 mod sweeps;
