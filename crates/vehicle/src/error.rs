@@ -104,6 +104,23 @@ pub enum VehicleError {
         /// Its value.
         value: f64,
     },
+    /// A state entry left its physical range ([`crate::state::DIVERGENCE_BOUNDS`]): the
+    /// integration diverged (typically a step too large for the stiffest mode) before the
+    /// state reached infinity.
+    #[error(
+        "state diverged at t = {t_s} s: degree of freedom `{dof}` = {value} is beyond its \
+         physical bound ±{bound} (is the step size stable?)"
+    )]
+    Diverged {
+        /// Simulated time of the stage or step that produced it \[s\].
+        t_s: f64,
+        /// The first entry beyond its bound.
+        dof: Dof,
+        /// Its value.
+        value: f64,
+        /// The bound.
+        bound: f64,
+    },
     /// The vertical load solve (tire model) failed for one wheel.
     #[error("contact of wheel {wheel} failed at t = {t_s} s: {source}")]
     Contact {

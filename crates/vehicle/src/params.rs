@@ -401,6 +401,13 @@ impl TryFrom<RunParams> for RunConfig {
         })?;
         let dt = check("dt_s", p.dt_s, "(0, 0.1] s", |v| v > 0.0 && v <= 0.1)?;
         let t_end = check("t_end_s", p.t_end_s, "(0, 1e5] s", |v| v > 0.0 && v <= 1e5)?;
+        // A step longer than the run is a contradictory setting, not a one-step run.
+        let dt = check(
+            "dt_s",
+            dt,
+            "(0, t_end_s] s: a step no longer than the run",
+            |v| v <= t_end,
+        )?;
         Ok(Self {
             split_rear: split / 100.0,
             target_speed: v_set / 3.6,

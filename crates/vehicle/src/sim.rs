@@ -11,7 +11,7 @@ use crate::kinematics::dcm;
 use crate::load::WheelHint;
 use crate::model::{Evaluation, Vehicle};
 use crate::rut::{RutMap, RutSample};
-use crate::state::{self as ix, N_STATES, State, first_non_finite};
+use crate::state::{self as ix, N_STATES, State, first_non_finite, first_out_of_bounds};
 
 /// Minimum spacing of rut-map samples \[m\].
 pub const RUT_SPACING_M: f64 = 1e-3;
@@ -27,10 +27,27 @@ struct Rhs<'s, 'a> {
 impl Dynamics<N_STATES> for Rhs<'_, '_> {
     type Error = VehicleError;
     fn derivative(&mut self, t: f64, y: &State, dy: &mut State) -> Result<(), VehicleError> {
+        check_state(t, y)?;
         self.vehicle
             .evaluate(t, y, self.ruts, self.hints, dy)
             .map(|_| ())
     }
+}
+
+/// Non-finite entries, then entries beyond their physical bounds, as typed errors.
+fn check_state(t_s: f64, y: &State) -> Result<(), VehicleError> {
+    if let Some((dof, value)) = first_non_finite(y) {
+        return Err(VehicleError::NonFinite { t_s, dof, value });
+    }
+    if let Some((dof, value, bound)) = first_out_of_bounds(y) {
+        return Err(VehicleError::Diverged {
+            t_s,
+            dof,
+            value,
+            bound,
+        });
+    }
+    Ok(())
 }
 
 /// A running simulation: time, state, rut maps and warm starts, with the evaluation
@@ -196,13 +213,7 @@ impl<'a> Simulation<'a> {
         };
         let y_new = rk4_finish(&mut rhs, self.t, &self.y, dt, &self.dy)?;
         let t_new = self.t + dt;
-        if let Some((dof, value)) = first_non_finite(&y_new) {
-            return Err(VehicleError::NonFinite {
-                t_s: t_new,
-                dof,
-                value,
-            });
-        }
+        check_state(t_new, &y_new)?;
         let mut dy = State::zeros();
         let current = self
             .vehicle

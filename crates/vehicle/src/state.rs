@@ -94,3 +94,42 @@ pub fn first_non_finite(y: &State) -> Option<(Dof, f64)> {
         .position(|v| !v.is_finite())
         .map(|i| (Dof(i), y[i]))
 }
+
+/// Magnitudes beyond which a state entry can only mean that the integration diverged: the body
+/// flipped past the Euler-angle singularity, a suspension travelled a metre, a wheel spun at
+/// 800 m/s. Positions along the ground and the heading are unbounded.
+pub const DIVERGENCE_BOUNDS: [f64; N_STATES] = [
+    f64::INFINITY, // X
+    f64::INFINITY, // Y
+    100.0,         // Z [m]
+    f64::INFINITY, // psi
+    1.5,           // theta [rad]
+    1.5,           // phi [rad]
+    300.0,         // u [m/s]
+    300.0,         // v [m/s]
+    300.0,         // w [m/s]
+    100.0,         // p [rad/s]
+    100.0,         // q [rad/s]
+    100.0,         // r [rad/s]
+    1.0,           // sigma_FL [m]
+    1.0,           // sigma_FR [m]
+    1.0,           // sigma_RL [m]
+    1.0,           // sigma_RR [m]
+    100.0,         // sigma_dot_FL [m/s]
+    100.0,         // sigma_dot_FR [m/s]
+    100.0,         // sigma_dot_RL [m/s]
+    100.0,         // sigma_dot_RR [m/s]
+    2000.0,        // omega_FL [rad/s]
+    2000.0,        // omega_FR [rad/s]
+    2000.0,        // omega_RL [rad/s]
+    2000.0,        // omega_RR [rad/s]
+    1e6,           // I_eps [m]
+];
+
+/// The first finite entry of `y` beyond its [`DIVERGENCE_BOUNDS`], with the bound.
+pub fn first_out_of_bounds(y: &State) -> Option<(Dof, f64, f64)> {
+    y.iter()
+        .zip(DIVERGENCE_BOUNDS)
+        .position(|(v, b)| v.abs() > b)
+        .map(|i| (Dof(i), y[i], DIVERGENCE_BOUNDS[i]))
+}
