@@ -6,4 +6,6 @@ mod fig04_pipeline;
 mod figures_physics;
 mod flexible_figures;
 mod params_errors;
+mod scenario_errors;
 mod sweeps;
+mod vehicle_figures;

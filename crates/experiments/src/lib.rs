@@ -10,6 +10,7 @@
 //! * [`table`]: the table builder, the only module that knows polars and Parquet.
 //! * [`plot`]: plotters panels with the embedded DejaVu Sans font.
 //! * [`report`]: the generated `REPORT.md`.
+//! * [`scenario`]: vehicle scenario and vehicle files (Figs 9–14), errors naming file and field.
 //! * [`run`](mod@run): the whole pipeline, as called by the `experiments figures` binary.
 //!
 //! ## Output contract
@@ -26,6 +27,7 @@ pub mod params;
 pub mod plot;
 pub mod report;
 pub mod run;
+pub mod scenario;
 pub mod sweep;
 pub mod table;
 

@@ -337,6 +337,30 @@ pub fn load_soil_dir(dir: &Path) -> Result<Vec<Soil>, ParamsError> {
     paths.iter().map(|p| load_soil(p)).collect()
 }
 
+/// Reads a parameter file ([`ParamsError::Io`] naming the file when it cannot).
+pub fn read_params_file(path: &Path) -> Result<String, ParamsError> {
+    read(path)
+}
+
+/// Parses the TOML `text` of `path` into `T`, with the errors of every parameter file
+/// (unknown and missing keys, invalid values, each naming the file, line and key).
+pub fn parse_params<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    text: &str,
+) -> Result<T, ParamsError> {
+    parse(path, text)
+}
+
+/// 1-based line of `key = ...` inside `\[table\]` (`None`: the top level) of `text`.
+pub fn line_of_key(text: &str, table: Option<&str>, key: &str) -> Option<usize> {
+    key_line(text, table, key)
+}
+
+/// The file stem of `path` (the name of a soil, tire, vehicle or scenario).
+pub fn file_stem(path: &Path) -> Result<String, ParamsError> {
+    stem(path)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -209,6 +209,7 @@ pub fn run(cfg: &RunConfig) -> Result<RunSummary, RunError> {
     )?;
     let grid = if cfg.quick { Grid::Quick } else { Grid::Full };
     let mut ctx = Context::new(soils, tire, grid);
+    ctx.data_dir = cfg.data_dir.clone();
     if cfg.progress {
         let bar = ProgressBar::new(0);
         if let Ok(style) = ProgressStyle::with_template(

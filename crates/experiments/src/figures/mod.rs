@@ -21,6 +21,15 @@ pub mod fig04;
 pub mod fig05;
 pub mod fig06;
 pub mod fig07;
+pub mod fig09;
+pub mod fig10;
+pub mod fig11;
+pub mod fig12;
+pub mod fig12a;
+pub mod fig13;
+pub mod fig14a;
+pub mod fig14b;
+pub mod vehicle_sweep;
 
 /// The two dry-sand readings of spec S-10 (vii); every sand figure is computed for both.
 pub const SAND: [&str; 2] = ["dry_sand", "dry_sand_kphi_g"];
@@ -41,6 +50,14 @@ pub fn registry() -> Vec<&'static dyn Figure> {
         &fig05::Fig05,
         &fig06::Fig06,
         &fig07::Fig07,
+        &fig09::Fig09,
+        &fig10::Fig10,
+        &fig11::Fig11,
+        &fig12a::Fig12a,
+        &fig12::Fig12,
+        &fig13::Fig13,
+        &fig14a::Fig14a,
+        &fig14b::Fig14b,
     ]
 }
 
@@ -80,6 +97,9 @@ pub enum FigureError {
     /// The plot could not be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    /// A scenario or vehicle file is invalid, or a vehicle run stopped with an error.
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
 }
 
 /// What a figure computes from.
@@ -93,6 +113,11 @@ pub struct Context {
     pub grid: Grid,
     /// Progress, one tick per solved curve (hidden unless the caller shows it).
     pub progress: ProgressBar,
+    /// The data directory (`scenarios/`, `vehicles/`, `tires/`, `soils/`) of the vehicle
+    /// figures.
+    pub data_dir: PathBuf,
+    /// Tabulated tires of the vehicle figures, built once per soil, tire and pressure.
+    pub vehicle_tires: vehicle_sweep::TireCache,
 }
 
 impl Context {
@@ -103,6 +128,8 @@ impl Context {
             tire,
             grid,
             progress: ProgressBar::hidden(),
+            data_dir: crate::run::default_data_dir(),
+            vehicle_tires: vehicle_sweep::TireCache::default(),
         }
     }
 

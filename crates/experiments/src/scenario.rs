@@ -1,0 +1,456 @@
+//! Vehicle scenarios (`data/scenarios/*.toml`, spec VEHICLE_MODEL.md V-13) and vehicle files
+//! (`data/vehicles/*.toml`): loading and validation, every error naming the file, the field
+//! and, where it can be found, the line.
+//!
+//! A scenario file names its soils, tire and vehicle by file stem and sets the run (speeds,
+//! grade, inflation, step, end time), the torque splits, an optional CG override and the
+//! outputs:
+//!
+//! ```toml
+//! # Source: Senatore & Sandu (2011), Fig. 10; VEHICLE_MODEL.md V-13 (S10).
+//! description = "flat dry sand, 25 km/h"
+//! soils = ["dry_sand", "dry_sand_kphi_g"]
+//! tire = "p265_70r17"
+//! vehicle = "suv_table4"
+//! target_speed_kmh = 25.0
+//! initial_speed_kmh = 20.0
+//! grade = 0.0
+//! inflation_kpa = 240.0
+//! dt_s = 0.001
+//! t_end_s = 40.0
+//!
+//! [splits]
+//! start_pct = 0.0
+//! stop_pct = 100.0
+//! step_pct = 5.0
+//! quick_pct = [0.0, 50.0, 100.0]
+//!
+//! [outputs]
+//! sweep = true
+//! time_history = false
+//! time_history_splits_pct = []
+//! time_history_duration_s = 15.0
+//! ```
+//!
+//! An optional `[cg]` table (`cg_to_front_axle_m`, `cg_to_rear_axle_m`) moves the sprung CG
+//! (Fig. 12); the vehicle's spring preloads follow from it (V-6.3).
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use vehicle::{Chassis, RunConfig, RunParams, VehicleParams};
+
+use crate::figures::Grid;
+use crate::params::{
+    ParamsError, TireFile, file_stem, line_of_key, load_tire, parse_params, read_params_file,
+};
+
+/// Why a scenario or vehicle file could not be loaded, or a scenario's run could not be done.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// Unreadable file, unknown or missing key, invalid value (file, line, key).
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    /// A scenario value outside its valid range.
+    #[error("{}{}: field `{field}`: value {value} is outside the valid range {range}", path.display(), line_suffix(*line))]
+    OutOfRange {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the field, when found.
+        line: Option<usize>,
+        /// The field (`splits.step_pct`).
+        field: String,
+        /// The value.
+        value: f64,
+        /// The valid range.
+        range: String,
+    },
+    /// A vehicle or run value rejected by the vehicle model's validation.
+    #[error("{}{}: {source}", path.display(), line_suffix(*line))]
+    Vehicle {
+        /// The file holding the field (the vehicle file, or the scenario for run settings
+        /// and the CG override).
+        path: PathBuf,
+        /// 1-based line of the field, when found.
+        line: Option<usize>,
+        /// The validation error (names the field, the value and the range).
+        source: vehicle::ParamError,
+    },
+    /// A file the scenario names does not exist.
+    #[error("{}{}: field `{field}`: no file {}", path.display(), line_suffix(*line), missing.display())]
+    MissingFile {
+        /// The scenario file.
+        path: PathBuf,
+        /// 1-based line of the field, when found.
+        line: Option<usize>,
+        /// The field (`soils`, `tire`, `vehicle`).
+        field: &'static str,
+        /// The file that is missing.
+        missing: PathBuf,
+    },
+    /// A run of a scenario stopped with an error (a non-finite state, with its time and
+    /// degree of freedom, or a vehicle that cannot be built).
+    #[error("scenario {scenario}, soil {soil}, split {split_rear_pct} % rear: {message}")]
+    Run {
+        /// Scenario name.
+        scenario: String,
+        /// Soil file stem.
+        soil: String,
+        /// Rear-axle share \[%\].
+        split_rear_pct: f64,
+        /// The vehicle model's error message.
+        message: String,
+    },
+}
+
+fn line_suffix(line: Option<usize>) -> String {
+    line.map(|l| format!(":{l}")).unwrap_or_default()
+}
+
+/// The torque splits of a scenario (`[splits]`), rear-axle share in percent.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SplitsParams {
+    /// First split \[%\], in [0, 100].
+    pub start_pct: f64,
+    /// Last split \[%\], in [start, 100].
+    pub stop_pct: f64,
+    /// Step \[%\], in (0, 100], dividing `stop − start` into whole steps.
+    pub step_pct: f64,
+    /// The splits of `--quick` runs \[%\], each in [0, 100], at least one.
+    pub quick_pct: Vec<f64>,
+}
+
+/// What a scenario writes (`[outputs]`).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputsParams {
+    /// Sweep rows (dynamic and steady state) for every split.
+    pub sweep: bool,
+    /// 100 Hz time histories of the runs at `time_history_splits_pct`.
+    pub time_history: bool,
+    /// Splits \[%\] with a time history, each in [0, 100].
+    pub time_history_splits_pct: Vec<f64>,
+    /// Recorded duration of a time history \[s\], in (0, t_end].
+    pub time_history_duration_s: f64,
+}
+
+/// An optional CG override (`[cg]`, Fig. 12).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CgParams {
+    /// CG → front axle `a` \[m\].
+    pub cg_to_front_axle_m: f64,
+    /// CG → rear axle `b` \[m\].
+    pub cg_to_rear_axle_m: f64,
+}
+
+/// A scenario file as written (`data/scenarios/*.toml`).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioParams {
+    /// One line on what the scenario is.
+    pub description: String,
+    /// Soil file stems (`data/soils/<stem>.toml`); sand scenarios list both readings.
+    pub soils: Vec<String>,
+    /// Tire file stem (`data/tires/<stem>.toml`).
+    pub tire: String,
+    /// Vehicle file stem (`data/vehicles/<stem>.toml`).
+    pub vehicle: String,
+    /// Cruise-control set speed `V_set` \[km/h\].
+    pub target_speed_kmh: f64,
+    /// Initial speed `V_0` \[km/h\] (V-13: `V_set − 5`).
+    pub initial_speed_kmh: f64,
+    /// Grade `tan α` [-] (0.10 = 10 % incline).
+    pub grade: f64,
+    /// Inflation pressure `p_i` \[kPa\] (tire model and tire stiffness).
+    pub inflation_kpa: f64,
+    /// Integration step `dt` \[s\] (V-12.1: 0.001).
+    pub dt_s: f64,
+    /// End time `t_end` \[s\] (V-12.3: 40).
+    pub t_end_s: f64,
+    /// The torque splits.
+    pub splits: SplitsParams,
+    /// The outputs.
+    pub outputs: OutputsParams,
+    /// CG override; absent = the vehicle file's CG.
+    #[serde(default)]
+    pub cg: Option<CgParams>,
+}
+
+/// A loaded vehicle file.
+#[derive(Debug, Clone)]
+pub struct VehicleFile {
+    /// The file stem (`suv_table4`).
+    pub name: String,
+    /// The file it was read from.
+    pub path: PathBuf,
+    /// The parameters as read.
+    pub params: VehicleParams,
+}
+
+/// A loaded, validated scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The file stem (`fig10`), the `scenario` column of the tables.
+    pub name: String,
+    /// The file it was read from.
+    pub path: PathBuf,
+    /// The parameters as read.
+    pub params: ScenarioParams,
+    /// The vehicle file.
+    pub vehicle: VehicleFile,
+    /// The validated chassis, with the scenario's CG override applied.
+    pub chassis: Chassis,
+    /// The tire file.
+    pub tire: TireFile,
+    /// The soil files named by the scenario.
+    pub soil_paths: Vec<PathBuf>,
+}
+
+impl Scenario {
+    /// The splits \[%\] of the grid (`Full`: start..=stop by step; `Quick`: `quick_pct`), in
+    /// increasing order without duplicates.
+    pub fn splits(&self, grid: Grid) -> Vec<f64> {
+        let s = &self.params.splits;
+        let mut v: Vec<f64> = match grid {
+            Grid::Full => {
+                let n = ((s.stop_pct - s.start_pct) / s.step_pct).round() as usize;
+                // Each split from integers, so that grids never drift (`5 × 3` is 15 exactly).
+                (0..=n)
+                    .map(|k| s.start_pct + k as f64 * s.step_pct)
+                    .collect()
+            }
+            Grid::Quick => s.quick_pct.clone(),
+        };
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+        v
+    }
+
+    /// The validated run settings at split `split_rear_pct` \[%\].
+    pub fn run_config(&self, split_rear_pct: f64) -> Result<RunConfig, ScenarioError> {
+        let p = &self.params;
+        let raw = RunParams {
+            split_rear_pct,
+            target_speed_kmh: p.target_speed_kmh,
+            initial_speed_kmh: p.initial_speed_kmh,
+            grade: p.grade,
+            inflation_kpa: p.inflation_kpa,
+            dt_s: p.dt_s,
+            t_end_s: p.t_end_s,
+        };
+        RunConfig::try_from(raw).map_err(|source| ScenarioError::Vehicle {
+            path: self.path.clone(),
+            line: None,
+            source,
+        })
+    }
+
+    /// Inflation pressure `p_i` \[Pa\].
+    pub fn inflation_pa(&self) -> f64 {
+        self.params.inflation_kpa * 1e3
+    }
+}
+
+fn vehicle_field_line(text: &str, field: &str) -> Option<usize> {
+    match field.split_once('.') {
+        Some((table, key)) => line_of_key(text, Some(table), key),
+        None => line_of_key(text, None, field),
+    }
+}
+
+fn vehicle_field(e: &vehicle::ParamError) -> &'static str {
+    match e {
+        vehicle::ParamError::NonFinite { field, .. }
+        | vehicle::ParamError::OutOfRange { field, .. } => field,
+    }
+}
+
+/// Loads and validates a vehicle file (`data/vehicles/*.toml`).
+pub fn load_vehicle(path: &Path) -> Result<(VehicleFile, Chassis), ScenarioError> {
+    let text = read_params_file(path)?;
+    let name = file_stem(path)?;
+    let params: VehicleParams = parse_params(path, &text)?;
+    let chassis = Chassis::try_from(params.clone()).map_err(|source| ScenarioError::Vehicle {
+        path: path.to_owned(),
+        line: vehicle_field_line(&text, vehicle_field(&source)),
+        source,
+    })?;
+    Ok((
+        VehicleFile {
+            name,
+            path: path.to_owned(),
+            params,
+        },
+        chassis,
+    ))
+}
+
+struct Checker<'a> {
+    path: &'a Path,
+    text: &'a str,
+}
+
+impl Checker<'_> {
+    fn range(
+        &self,
+        table: Option<&str>,
+        key: &str,
+        value: f64,
+        range: &str,
+        ok: bool,
+    ) -> Result<(), ScenarioError> {
+        if value.is_finite() && ok {
+            return Ok(());
+        }
+        Err(ScenarioError::OutOfRange {
+            path: self.path.to_owned(),
+            line: line_of_key(self.text, table, key),
+            field: table.map_or_else(|| key.to_owned(), |t| format!("{t}.{key}")),
+            value,
+            range: range.to_owned(),
+        })
+    }
+
+    fn file(&self, field: &'static str, path: PathBuf) -> Result<PathBuf, ScenarioError> {
+        if path.is_file() {
+            Ok(path)
+        } else {
+            Err(ScenarioError::MissingFile {
+                path: self.path.to_owned(),
+                line: line_of_key(self.text, None, field),
+                field,
+                missing: path,
+            })
+        }
+    }
+}
+
+/// The path of scenario `name` in the data directory `data_dir`.
+pub fn scenario_path(data_dir: &Path, name: &str) -> PathBuf {
+    data_dir.join("scenarios").join(format!("{name}.toml"))
+}
+
+/// Loads and validates the scenario file `path`, with the vehicle, tire and soil files it
+/// names from the data directory `data_dir` (`soils/`, `tires/`, `vehicles/`).
+pub fn load_scenario(path: &Path, data_dir: &Path) -> Result<Scenario, ScenarioError> {
+    let text = read_params_file(path)?;
+    let name = file_stem(path)?;
+    let params: ScenarioParams = parse_params(path, &text)?;
+    let c = Checker { path, text: &text };
+    let pct = "[0, 100] %";
+    let s = &params.splits;
+    let sp = Some("splits");
+    c.range(
+        sp,
+        "start_pct",
+        s.start_pct,
+        pct,
+        (0.0..=100.0).contains(&s.start_pct),
+    )?;
+    c.range(
+        sp,
+        "stop_pct",
+        s.stop_pct,
+        "[start_pct, 100] %",
+        s.stop_pct >= s.start_pct && s.stop_pct <= 100.0,
+    )?;
+    let steps = (s.stop_pct - s.start_pct) / s.step_pct;
+    c.range(
+        sp,
+        "step_pct",
+        s.step_pct,
+        "(0, 100] %, a whole number of steps from start_pct to stop_pct",
+        s.step_pct > 0.0 && s.step_pct <= 100.0 && (steps - steps.round()).abs() < 1e-9,
+    )?;
+    c.range(
+        sp,
+        "quick_pct",
+        s.quick_pct.len() as f64,
+        "at least one split",
+        !s.quick_pct.is_empty(),
+    )?;
+    for &q in &s.quick_pct {
+        c.range(sp, "quick_pct", q, pct, (0.0..=100.0).contains(&q))?;
+    }
+    let o = &params.outputs;
+    let op = Some("outputs");
+    for &q in &o.time_history_splits_pct {
+        c.range(
+            op,
+            "time_history_splits_pct",
+            q,
+            pct,
+            (0.0..=100.0).contains(&q),
+        )?;
+    }
+    c.range(
+        op,
+        "time_history_duration_s",
+        o.time_history_duration_s,
+        "(0, t_end_s] s",
+        o.time_history_duration_s > 0.0 && o.time_history_duration_s <= params.t_end_s,
+    )?;
+    c.range(
+        None,
+        "soils",
+        params.soils.len() as f64,
+        "at least one soil",
+        !params.soils.is_empty(),
+    )?;
+    let soil_paths = params
+        .soils
+        .iter()
+        .map(|s| c.file("soils", data_dir.join("soils").join(format!("{s}.toml"))))
+        .collect::<Result<Vec<_>, _>>()?;
+    let tire_path = c.file(
+        "tire",
+        data_dir.join("tires").join(format!("{}.toml", params.tire)),
+    )?;
+    let vehicle_path = c.file(
+        "vehicle",
+        data_dir
+            .join("vehicles")
+            .join(format!("{}.toml", params.vehicle)),
+    )?;
+    // The run settings, validated by the vehicle model (the split is checked above).
+    let run = RunParams {
+        split_rear_pct: 50.0,
+        target_speed_kmh: params.target_speed_kmh,
+        initial_speed_kmh: params.initial_speed_kmh,
+        grade: params.grade,
+        inflation_kpa: params.inflation_kpa,
+        dt_s: params.dt_s,
+        t_end_s: params.t_end_s,
+    };
+    RunConfig::try_from(run).map_err(|source| ScenarioError::Vehicle {
+        path: path.to_owned(),
+        line: line_of_key(&text, None, vehicle_field(&source)),
+        source,
+    })?;
+    let tire = load_tire(&tire_path)?;
+    let (vehicle, nominal) = load_vehicle(&vehicle_path)?;
+    let chassis = match &params.cg {
+        None => nominal,
+        Some(cg) => {
+            let mut p = vehicle.params.clone();
+            p.cg_to_front_axle_m = cg.cg_to_front_axle_m;
+            p.cg_to_rear_axle_m = cg.cg_to_rear_axle_m;
+            Chassis::try_from(p).map_err(|source| ScenarioError::Vehicle {
+                path: path.to_owned(),
+                line: line_of_key(&text, Some("cg"), vehicle_field(&source)),
+                source,
+            })?
+        }
+    };
+    Ok(Scenario {
+        name,
+        path: path.to_owned(),
+        params,
+        vehicle,
+        chassis,
+        tire,
+        soil_paths,
+    })
+}
