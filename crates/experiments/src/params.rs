@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use terrain::{BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams, ParamError};
-use tire::{RigidWheel, TireChoice, TireParams};
+use tire::{ChanSandu, RigidWheel, TireChoice, TireParams};
 
 /// Why a parameter file could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -279,13 +279,18 @@ fn out_of_range(
 
 /// Loads and validates a soil file. The soil is named after the file stem.
 pub fn load_soil(path: &Path) -> Result<Soil, ParamsError> {
-    let text = read(path)?;
+    parse_soil(path, &read(path)?)
+}
+
+/// Parses and validates the text of a soil file; `path` names the soil (its stem) and the
+/// file in errors. Never panics, whatever the text.
+pub fn parse_soil(path: &Path, text: &str) -> Result<Soil, ParamsError> {
     let name = stem(path)?;
-    let params: SoilFileParams = parse(path, &text)?;
+    let params: SoilFileParams = parse(path, text)?;
     let inner = BekkerReece::try_from(params.bekker_reece.clone())
-        .map_err(|e| out_of_range(path, &text, "bekker_reece", Some("bekker_reece"), e))?;
+        .map_err(|e| out_of_range(path, text, "bekker_reece", Some("bekker_reece"), e))?;
     let model = MultiPass::new(inner, params.multi_pass)
-        .map_err(|e| out_of_range(path, &text, "multi_pass", Some("multi_pass"), e))?;
+        .map_err(|e| out_of_range(path, text, "multi_pass", Some("multi_pass"), e))?;
     Ok(Soil {
         name,
         path: path.to_owned(),
@@ -294,20 +299,41 @@ pub fn load_soil(path: &Path) -> Result<Soil, ParamsError> {
     })
 }
 
-/// Loads a tire file and validates its shared fields and `\[rigid\]` table (through
-/// [`RigidWheel::from_params`]).
+/// Loads a tire file and validates its shared fields and its `\[rigid\]` and `\[flexible\]`
+/// tables (through [`RigidWheel::from_params`] and [`ChanSandu::from_params`]).
 pub fn load_tire(path: &Path) -> Result<TireFile, ParamsError> {
-    let text = read(path)?;
+    parse_tire(path, &read(path)?)
+}
+
+/// Parses and validates the text of a tire file (both its rigid and its flexible tables);
+/// `path` names the tire and the file in errors. Never panics, whatever the text.
+pub fn parse_tire(path: &Path, text: &str) -> Result<TireFile, ParamsError> {
     let name = stem(path)?;
-    let params: TireParams = parse(path, &text)?;
+    let params: TireParams = parse(path, text)?;
+    if let Err(e) = ChanSandu::from_params(&params) {
+        // Shared fields live at the top level; the flexible ones are named `flexible.<key>`.
+        let field = field_of(&e);
+        if let Some(key) = field.strip_prefix("flexible.") {
+            let line = key_line(text, Some("flexible"), key);
+            return Err(ParamsError::OutOfRange {
+                path: path.to_owned(),
+                line,
+                table: "flexible",
+                source: e,
+            });
+        }
+        if key_line(text, None, field).is_some() {
+            return Err(out_of_range(path, text, "tire", None, e));
+        }
+    }
     if let Err(e) = RigidWheel::from_params(&params) {
         // The shared fields live at the top level, the θ_m law and exit angle in [rigid].
-        let table = if key_line(&text, None, field_of(&e)).is_some() {
+        let table = if key_line(text, None, field_of(&e)).is_some() {
             None
         } else {
             Some("rigid")
         };
-        return Err(out_of_range(path, &text, "tire", table, e));
+        return Err(out_of_range(path, text, "tire", table, e));
     }
     Ok(TireFile {
         name,

@@ -432,3 +432,97 @@ fn lete_sand_supports_the_kphi_g_reading() {
         lete / printed
     );
 }
+
+mod zero_pass_identity {
+    //! For any inner model the decorator with zero passes equals the inner model exactly
+    //! (issue 6), over random valid Reece and Bekker parameters, loadings and histories.
+    use super::*;
+    use proptest::prelude::*;
+
+    fn reece() -> impl Strategy<Value = BekkerReeceParams> {
+        (
+            0.0..300.0f64,
+            5.0..2000.0f64,
+            0.3..1.3f64,
+            0.0..20e3f64,
+            5.0..45.0f64,
+            0.002..0.06f64,
+            10e3..21e3f64,
+            0.3..1.2f64,
+            0.0..0.8f64,
+        )
+            .prop_map(|(kc, kphi, n, c, phi, kx, g, n0, n1)| BekkerReeceParams {
+                name: "random".into(),
+                cohesive_modulus: kc,
+                frictional_modulus: kphi,
+                sinkage_exponent: n,
+                cohesion_pa: c,
+                friction_angle_deg: phi,
+                shear_modulus_m: kx,
+                unit_weight_n_per_m3: g,
+                slip_sinkage_n0: n0,
+                slip_sinkage_n1: n1,
+                exponent_reading: terrain::ExponentReading::SlipSinkage,
+            })
+    }
+
+    fn bekker() -> impl Strategy<Value = terrain::BekkerParams> {
+        (
+            0.1..1.5f64,
+            0.0..200.0f64,
+            10.0..6000.0f64,
+            0.0..70.0f64,
+            5.0..45.0f64,
+            0.002..0.06f64,
+        )
+            .prop_map(|(n, kc, kphi, c, phi, k)| terrain::BekkerParams {
+                name: "random".into(),
+                sinkage_exponent: n,
+                cohesive_modulus_kn: kc,
+                frictional_modulus_kn: kphi,
+                cohesion_kpa: c,
+                friction_angle_deg: phi,
+                shear_modulus_m: k,
+                unit_weight_n_per_m3: 15e3,
+            })
+    }
+
+    fn same(
+        inner: &dyn SoilModel,
+        width: f64,
+        slip: f64,
+        s0: f64,
+        z: f64,
+        j: f64,
+    ) -> Result<(), TestCaseError> {
+        let outer = MultiPass::new(inner, HOLM).unwrap();
+        let history = PassHistory::new(0, s0);
+        let a = outer
+            .prepare(SoilLoading::new(width, slip, history))
+            .unwrap();
+        let b = inner
+            .prepare(SoilLoading::new(width, slip, history))
+            .unwrap();
+        let (sa, sb) = (outer.normal_stress(z, &a), inner.normal_stress(z, &b));
+        prop_assert_eq!(sa.to_bits(), sb.to_bits());
+        prop_assert_eq!(
+            outer.shear_stress(sa, j, &a).to_bits(),
+            inner.shear_stress(sb, j, &b).to_bits()
+        );
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 10_000, failure_persistence: None, ..ProptestConfig::default() })]
+
+        #[test]
+        fn reece_inner(p in reece(), width in 0.05..1.0f64, slip in -0.9..0.9f64, s0 in -1.0..1.0f64, z in 0.0..1.0f64, j in -0.5..0.5f64) {
+            same(&BekkerReece::try_from(p).unwrap(), width, slip, s0, z, j)?;
+        }
+
+        #[test]
+        fn bekker_inner(p in bekker(), width in 0.05..1.0f64, slip in -0.9..0.9f64, s0 in -1.0..1.0f64, z in 0.0..1.0f64, j in -0.5..0.5f64) {
+            same(&terrain::Bekker::try_from(p).unwrap(), width, slip, s0, z, j)?;
+        }
+    }
+}
