@@ -1,44 +1,49 @@
-//! One RK4 step of the full vehicle (four rigid wheels, 48 nodes per piece) on dry sand
-//! (Table 1 as printed, multi-pass) at 25 km/h, AWD 50 %: direct contact solves, and the
-//! tabulated contact of spec V-10.4.
+//! Vehicle benchmarks: one RK4 step of the full vehicle (four rigid wheels, 48 nodes per
+//! piece) on dry sand at 25 km/h, AWD 50 %, with direct contact solves and with the tabulated
+//! contact of spec V-10.4; and one direct steady-state solve (V-11).
 #![allow(missing_docs, clippy::unwrap_used)] // benchmark harness; setup may unwrap
 
-use criterion::{Criterion, criterion_group, criterion_main};
 use std::sync::Arc;
-use terrain::SoilModel;
-use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams};
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use terrain::{
+    BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams, SoilModel,
+};
 use tire::{RigidWheel, TableGrid, TabulatedTire};
 use vehicle::{Chassis, RunConfig, RunParams, Simulation, Vehicle, VehicleParams};
 
 const SUV: &str = include_str!("../../../data/vehicles/suv_table4.toml");
+const HOLM: MultiPassParams = MultiPassParams {
+    k1: 0.1178,
+    k2: 0.1672,
+    k3: 0.0348,
+};
 
-fn bench_step(c: &mut Criterion) {
-    let sand = MultiPass::new(
-        BekkerReece::try_from(BekkerReeceParams {
-            name: "dry sand".into(),
-            cohesive_modulus: 34.0,
-            frictional_modulus: 49.68,
-            sinkage_exponent: 0.70,
-            cohesion_pa: 1150.0,
-            friction_angle_deg: 31.1,
-            shear_modulus_m: 0.015,
-            unit_weight_n_per_m3: 15696.0,
-            slip_sinkage_n0: 0.8,
-            slip_sinkage_n1: 0.6,
-            exponent_reading: ExponentReading::SlipSinkage,
-        })
-        .unwrap(),
-        MultiPassParams {
-            k1: 0.1178,
-            k2: 0.1672,
-            k3: 0.0348,
-        },
-    )
-    .unwrap();
-    let tire = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
-    let chassis = Chassis::try_from(toml::from_str::<VehicleParams>(SUV).unwrap()).unwrap();
-    let run = RunConfig::try_from(RunParams {
-        split_rear_pct: 50.0,
+/// Dry sand of Table 1, with k'φ multiplied by `kphi_factor` (1 = printed, 9.81 = k'φ × g).
+fn sand(kphi_factor: f64) -> MultiPass<BekkerReece> {
+    let p = BekkerReeceParams {
+        name: "dry sand".into(),
+        cohesive_modulus: 34.0,
+        frictional_modulus: 49.68 * kphi_factor,
+        sinkage_exponent: 0.70,
+        cohesion_pa: 1150.0,
+        friction_angle_deg: 31.1,
+        shear_modulus_m: 0.015,
+        unit_weight_n_per_m3: 15696.0,
+        slip_sinkage_n0: 0.8,
+        slip_sinkage_n1: 0.6,
+        exponent_reading: ExponentReading::SlipSinkage,
+    };
+    MultiPass::new(BekkerReece::try_from(p).unwrap(), HOLM).unwrap()
+}
+
+fn chassis() -> Chassis {
+    Chassis::try_from(toml::from_str::<VehicleParams>(SUV).unwrap()).unwrap()
+}
+
+fn run_config(split_rear_pct: f64) -> RunConfig {
+    RunConfig::try_from(RunParams {
+        split_rear_pct,
         target_speed_kmh: 25.0,
         initial_speed_kmh: 25.0,
         grade: 0.0,
@@ -46,8 +51,13 @@ fn bench_step(c: &mut Criterion) {
         dt_s: 1e-3,
         t_end_s: 40.0,
     })
-    .unwrap();
-    let v = Vehicle::new(chassis.clone(), run, &tire, [&sand; 4]).unwrap();
+    .unwrap()
+}
+
+fn bench_step(c: &mut Criterion) {
+    let tire = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
+    let direct_soil = sand(1.0);
+    let v = Vehicle::new(chassis(), run_config(50.0), &tire, [&direct_soil; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     // Past the start transient of the warm starts.
     for _ in 0..500 {
@@ -58,9 +68,9 @@ fn bench_step(c: &mut Criterion) {
     });
 
     // The same step with the tabulated contact of V-10.4 (what the figures use).
-    let soil: Arc<dyn SoilModel> = Arc::new(sand);
+    let soil: Arc<dyn SoilModel> = Arc::new(sand(1.0));
     let table = TabulatedTire::build(Arc::new(tire), soil.clone(), TableGrid::vehicle_default());
-    let v = Vehicle::new(chassis, run, &table, [&*soil; 4]).unwrap();
+    let v = Vehicle::new(chassis(), run_config(50.0), &table, [&*soil; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     for _ in 0..500 {
         sim.step().unwrap();
@@ -70,5 +80,16 @@ fn bench_step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_step);
+/// One direct steady-state solve (V-11) of the Fig. 10 case at a 50 % split on the k'φ × g
+/// sand with the 48-node rigid wheel (issue target: ≤ 5 ms).
+fn bench_steady(c: &mut Criterion) {
+    let soil = sand(9.81);
+    let tire = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
+    let (chassis, run) = (chassis(), run_config(50.0));
+    c.bench_function("steady_state_fig10_sand_kphi_g_split50", |b| {
+        b.iter(|| vehicle::steady_state(&chassis, &run, &tire, &soil).unwrap())
+    });
+}
+
+criterion_group!(benches, bench_step, bench_steady);
 criterion_main!(benches);
