@@ -152,7 +152,12 @@ fn soil_checks(soil: &str, traces: &[&Trace], target_kmh: f64) -> Vec<Check> {
         format!("max |T| = {} N m", fmt_opt(idle_max, 3)),
         idle_max.is_some_and(|m| m <= 1e-9),
     ));
-    let end = |pct: f64| find(pct).and_then(|t| last(t));
+    // Compared at the end of the recorded window only: a run that failed earlier has none.
+    let end = |pct: f64| {
+        find(pct)
+            .and_then(|t| last(t))
+            .filter(|s| s.t_s >= 15.0 - 1e-6)
+    };
     if let (Some(f), Some(r), Some(a)) = (end(0.0), end(100.0), end(50.0)) {
         let ratios = [
             a.torque_front_axle_nm / f.torque_front_axle_nm,
@@ -183,6 +188,25 @@ fn soil_checks(soil: &str, traces: &[&Trace], target_kmh: f64) -> Vec<Check> {
                 a.sinkage_rear_m * 1e3
             ),
             a.sinkage_rear_m < a.sinkage_front_m,
+        ));
+    } else {
+        let ends: Vec<String> = traces
+            .iter()
+            .map(|t| {
+                format!(
+                    "{} {} at {} s",
+                    drive_name(t.split_rear_pct),
+                    t.status,
+                    fmt_opt(last(t).map(|s| s.t_s), 2)
+                )
+            })
+            .collect();
+        out.push(check(
+            soil,
+            "AWD axle torque / single driven axle torque at t = 15 s",
+            "AWD axles ≈ half the single-axle torque: 0.4–0.6 (Fig. 9b)",
+            format!("not all runs reach t = 15 s: {}", ends.join(", ")),
+            false,
         ));
     }
     out

@@ -36,7 +36,8 @@ impl Figure for Fig14a {
         let mut sand = Vec::new();
         for soil in SAND {
             let o = reference_optimum(ctx, self.id(), "fig11", soil)?;
-            sand.push((soil, o.as_ref().and_then(power_variation)));
+            let feasible = o.as_ref().map_or(0, |o| o.feasible().count());
+            sand.push((soil, o.as_ref().and_then(power_variation), feasible));
         }
         let mut out = sweep_figure(ctx, &fig, |sweep, soil| checks(sweep, soil, &sand))?;
         out.soils.extend(SAND.iter().map(|s| (*s).to_owned()));
@@ -44,7 +45,7 @@ impl Figure for Fig14a {
     }
 }
 
-fn checks(sweep: &SweepResult, soil: &str, sand: &[(&str, Option<f64>)]) -> Vec<Check> {
+fn checks(sweep: &SweepResult, soil: &str, sand: &[(&str, Option<f64>, usize)]) -> Vec<Check> {
     let mut out = Vec::new();
     let opt = optimum_pct(sweep, SCENARIO, soil);
     out.push(check(
@@ -63,13 +64,13 @@ fn checks(sweep: &SweepResult, soil: &str, sand: &[(&str, Option<f64>)]) -> Vec<
         failed,
     ));
     let own = sweep.optimum(SCENARIO, soil).and_then(power_variation);
-    for (sand_soil, v) in sand {
+    for (sand_soil, v, feasible) in sand {
         out.push(check(
             soil,
             format!("variation of P over the split vs {sand_soil} on the incline (fig11)"),
             "variation of P smaller than on sand (Sec. 4); (max − min)/min of the steady-state grid",
             format!(
-                "{} % vs {} %",
+                "{} % vs {} % (over the {feasible} feasible sand splits)",
                 fmt_opt(own.map(|x| x * 100.0), 1),
                 fmt_opt(v.map(|x| x * 100.0), 1)
             ),

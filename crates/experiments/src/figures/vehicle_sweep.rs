@@ -801,9 +801,10 @@ pub fn common_checks(
         format!("{scenario}: dynamic runs"),
         "each split simulated to steady state (V-12.3) or a failure status (V-12.4)",
         format!(
-            "{} of {} steady{}",
+            "{} of {} steady, {:.1} s simulated{}",
             dynamic.len() - failed.len(),
             dynamic.len(),
+            dynamic.iter().filter_map(|r| r.run_end_s).sum::<f64>(),
             if failed.is_empty() {
                 String::new()
             } else {
