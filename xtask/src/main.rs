@@ -2,6 +2,10 @@
 //!
 //! * `cargo xtask figures \[--only ID ...\] \[--out DIR\] \[--quick\] \[--jobs N\]`: builds the
 //!   workspace in release and runs `experiments figures` with the given arguments.
+//! * `cargo xtask tidy`: checks that `ARCHITECTURE.md`'s code map names every top-level
+//!   folder and crate and only folders that exist, that the architecture invariants hold
+//!   (no I/O, polars or concrete models where they do not belong), and that every data file
+//!   opens with its provenance.
 //!
 //! xtask never links `experiments`: it spawns cargo, so that `cargo xtask` itself compiles in
 //! seconds and polars is compiled once, in the release profile. The build step is
@@ -15,12 +19,16 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 
+mod tidy;
+
 const USAGE: &str = "\
 usage: cargo xtask <task>
 
 tasks:
   figures [--only ID ...] [--out DIR] [--quick] [--jobs N]
       build in release and compute the paper's figures (default output: target/figures)
+  tidy
+      check the code map and the architecture invariants of ARCHITECTURE.md
   help
       this message";
 
@@ -28,6 +36,7 @@ fn main() -> Result<()> {
     let mut args = std::env::args().skip(1);
     match args.next().as_deref() {
         Some("figures") => figures(args.collect()),
+        Some("tidy") => tidy::run(&workspace_root()),
         Some("help" | "--help" | "-h") | None => {
             println!("{USAGE}");
             Ok(())
