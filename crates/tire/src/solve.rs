@@ -10,7 +10,9 @@
 //!   [`Contact::monotone`]) the first sign change is the only one, so it bisects the grid
 //!   instead of scanning it, and accepts a warm start;
 //! * it refines with a secant iteration on the fine rule started from the coarse root,
-//!   safeguarded by the grid bracket, falling back to Brent.
+//!   safeguarded by the grid bracket, falling back to Brent there, and to the literal scan
+//!   when the fine rule contradicts the screening (a pressure law with a kink can fool a
+//!   coarse rule by more than the margin).
 //!
 //! Tests compare both strategies over the test grid.
 
@@ -255,7 +257,12 @@ fn fast<C: Contact>(c: &C, load: f64) -> Result<Root, ContactError> {
     }
     let ga = checked(c, a)?.w - load;
     let gb = checked(c, b)?.w - load;
-    refine_brent(c, load, a, b, ga, gb)
+    if ga < 0.0 && gb >= 0.0 {
+        return refine_brent(c, load, a, b, ga, gb);
+    }
+    // The coarse screening misjudged a sign (a pressure law with a kink, a near-tangent
+    // root): the fine rule does not bracket here, so the answer is the literal scan's.
+    literal(c, load)
 }
 
 /// Illinois false position on the coarse rule in `[a, b]`; returns the midpoint when the

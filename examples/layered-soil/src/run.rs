@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use experiments::table::{Table, TableError};
 use terrain::{PassHistory, SoilModel};
-use tire::{ContactError, ContactQuery, ContactSolution, RigidWheel, RootSearch, TireModel};
+use tire::{ContactError, ContactQuery, ContactSolution, RigidWheel, TireModel};
 use vehicle::{
     Chassis, OptimalSplit, RunConfig, RunParams, SplitSearch, SteadyError, SteadyState,
     VehicleParams, optimal_split, steady_state,
@@ -237,13 +237,7 @@ pub fn load_chassis(path: &Path) -> Result<Chassis, RunError> {
 pub fn run(opts: &RunOptions) -> Result<RunSummary, RunError> {
     let soil = load_soil(&opts.soil_file)?;
     let tire_file = experiments::params::load_tire(&opts.tire_file)?;
-    // The literal entry-angle scan of spec S-5: the default fast search screens with a
-    // 6-node rule trusted to 5 %, which the kink of the pressure law at the hardpan can
-    // defeat (at 7 kN, s = -0.4 it reports a root-bracketing error); the literal scan uses
-    // the fine rule throughout and returns the same roots elsewhere.
-    let wheel = RigidWheel::from_params(&tire_file.params)
-        .map_err(RunError::Wheel)?
-        .with_search(RootSearch::Literal);
+    let wheel = RigidWheel::from_params(&tire_file.params).map_err(RunError::Wheel)?;
     let chassis = load_chassis(&opts.vehicle_file)?;
     let run_cfg = RunConfig::try_from(RunParams {
         split_rear_pct: 50.0,

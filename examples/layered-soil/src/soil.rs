@@ -40,8 +40,9 @@
 //!   maps back onto the front, so the rim's lowest point `z_0 = R (1 − cos θ_e)` lies
 //!   deeper than `d` (33.6 mm at 7 kN, s = 0.8 with `d` = 20 mm, against 65.2 mm without
 //!   the hardpan).
-//! * The pressure law has a kink at `z = d`. Contact solvers that screen with a coarse
-//!   quadrature rule may misjudge it; the example solves with `tire::RootSearch::Literal`.
+//! * The pressure law has a kink at `z = d`. A coarse quadrature rule can misjudge the
+//!   vertical balance there; the tire crate's fast entry-angle search then falls back to the
+//!   literal scan of spec S-5, so the roots are the literal ones.
 //!
 //! ## References
 //! * Reece, A. R. (1965), Principles of soil-vehicle mechanics, Proc. IMechE 180(2A).

@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use layered_soil::run::{example_data_dir, workspace_data_dir};
 use layered_soil::{LayeredSoilFile, LoadedSoil, load_soil, parse_soil};
-use tire::{ContactSolution, RigidWheel, RootSearch};
+use tire::{ContactSolution, RigidWheel};
 
 /// The example's soil file.
 pub fn soil_path() -> PathBuf {
@@ -25,13 +25,14 @@ pub fn soil_with(edit: impl FnOnce(&mut LayeredSoilFile)) -> LoadedSoil {
     parse_soil(Path::new("edited.toml"), &text).expect("the edited file is valid")
 }
 
-/// The rigid wheel of `data/tires/p265_70r17.toml`.
+/// The rigid wheel of `data/tires/p265_70r17.toml`, with the default (fast) entry-angle
+/// search: the conformance test on this kinked soil is the regression test of the fast
+/// search's fallback to the literal scan (it failed with `ContactError::Root` at 7 kN,
+/// s = −0.4 before it).
 pub fn wheel() -> RigidWheel {
     let tire = experiments::params::load_tire(&workspace_data_dir().join("tires/p265_70r17.toml"))
         .expect("tire file");
-    RigidWheel::from_params(&tire.params)
-        .expect("rigid wheel")
-        .with_search(RootSearch::Literal)
+    RigidWheel::from_params(&tire.params).expect("rigid wheel")
 }
 
 /// Local sinkage `R (cos θ_m − cos θ_e)` \[m\] at the angle of maximum normal stress: the
