@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""Read every table a figures run wrote, with polars and with pyarrow/pandas, and check the
+output contract: units as field metadata on every column, no NaN, failed rows null, the sweep
+tables' columns. Exit status 1 on the first violated check (printed), 0 otherwise.
+
+Usage: check_tables.py DIR
+"""
+import math
+import sys
+from pathlib import Path
+
+import polars as pl
+import pyarrow.parquet as pq
+
+SINGLE_WHEEL = [
+    "soil", "case", "tire_mode", "radius_m", "width_m", "inflation_pa", "load_n", "slip",
+    "drawbar_pull_n", "torque_nm", "sinkage_m", "entry_angle_rad", "exit_angle_rad",
+    "max_normal_stress_pa", "tractive_efficiency", "status",
+]
+VEHICLE_SWEEP = [
+    "scenario", "soil", "method", "split_rear_pct", "status", "power_kw", "slip_difference",
+    "slip_front", "slip_rear", "torque_total_nm", "torque_front_axle_nm", "torque_rear_axle_nm",
+    "load_front_n", "load_rear_n", "drawbar_pull_front_n", "drawbar_pull_rear_n",
+    "sinkage_front_m", "sinkage_rear_m", "speed_kmh",
+]
+CONTRACT = {
+    **{f"fig0{i}": SINGLE_WHEEL for i in (4, 5, 6, 7)},
+    **{f: VEHICLE_SWEEP for f in ("fig10", "fig11", "fig12", "fig13", "fig14a", "fig14b")},
+}
+
+
+def fail(msg: str) -> None:
+    print(f"check_tables: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+def check(path: Path) -> int:
+    table = pq.read_table(path)
+    for field in table.schema:
+        md = field.metadata or {}
+        if b"unit" not in md:
+            fail(f"{path.name}: column {field.name} has no unit metadata")
+    # The file-level key-value metadata of the Parquet footer (not the Arrow schema's).
+    meta = pq.ParquetFile(path).metadata.metadata or {}
+    for key in (b"units", b"tractive.crate_version", b"tractive.parameters_sha256"):
+        if key not in meta:
+            fail(f"{path.name}: no file-level {key.decode()} entry")
+    df = pl.read_parquet(path)
+    if df.height == 0:
+        fail(f"{path.name}: empty table")
+    expected = CONTRACT.get(path.stem)
+    if expected is not None and df.columns[: len(expected)] != expected:
+        fail(f"{path.name}: columns {df.columns[:len(expected)]} differ from the contract {expected}")
+    for name, dtype in df.schema.items():
+        if dtype.is_float():
+            if df[name].is_nan().any():
+                fail(f"{path.name}: NaN in {name}")
+    if "status" in df.columns:
+        ok = {"ok", "steady", "not_steady"}
+        failed = df.filter(~pl.col("status").is_in(list(ok)))
+        value_cols = [c for c in ("drawbar_pull_n", "power_kw") if c in df.columns]
+        for c in value_cols:
+            if failed[c].null_count() != failed.height:
+                fail(f"{path.name}: a failed row has a value in {c}")
+    # pandas has no null for floats: a null becomes NaN there, so the NaN count of each
+    # float column in pandas must equal its null count in polars (and be zero for ok rows).
+    pdf = table.to_pandas()
+    if pdf.shape != (df.height, df.width):
+        fail(f"{path.name}: pandas shape {pdf.shape} differs from polars {(df.height, df.width)}")
+    for name, dtype in df.schema.items():
+        if dtype.is_float() and int(pdf[name].isna().sum()) != df[name].null_count():
+            fail(f"{path.name}: pandas NaN count differs from the null count in {name}")
+    return df.height
+
+
+def main() -> None:
+    if len(sys.argv) != 2:
+        fail("usage: check_tables.py DIR")
+    out = Path(sys.argv[1])
+    paths = sorted(out.glob("*.parquet"))
+    if not paths:
+        fail(f"no tables in {out}")
+    for p in paths:
+        rows = check(p)
+        print(f"{p.name}: {rows} rows, units and contract ok")
+    print(f"check_tables: {len(paths)} tables checked")
+
+
+if __name__ == "__main__":
+    main()
