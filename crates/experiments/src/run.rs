@@ -1,5 +1,11 @@
 //! The `figures` pipeline: load parameters, compute the selected figures on a thread pool,
-//! write a Parquet table, a PNG and an SVG per figure and `REPORT.md`.
+//! write a Parquet table (and/or an Arrow IPC file), a PNG and an SVG per figure and
+//! `REPORT.md`.
+//!
+//! Also shared with the other commands of the `experiments` binary: the file metadata of a
+//! table ([`table_metadata`], whose parameter hash covers every soil, tire, vehicle and
+//! scenario file the table was computed from) and the removal of temporary files left by a
+//! killed run ([`remove_stale_temps`]).
 
 use std::path::{Path, PathBuf};
 
@@ -8,9 +14,10 @@ use rayon::prelude::*;
 use sha2::{Digest, Sha256};
 
 use crate::figures::{Context, Figure, FigureError, FigureOutput, FigurePaths, Grid, registry};
-use crate::params::{ParamsError, load_soil_dir, load_tire};
+use crate::params::{ParamsError, Soil, TireFile, load_soil_dir, load_tire};
 use crate::report::{FigureReport, render};
-use crate::table::{TableError, write_atomically};
+use crate::scenario::{Scenario, load_scenario, scenario_path};
+use crate::table::{ColumnData, TableError, TableFormat, write_atomically};
 
 /// The tire file every figure uses (`data/tires/<stem>.toml`).
 pub const NOMINAL_TIRE: &str = "p265_70r17";
@@ -30,6 +37,8 @@ pub struct RunConfig {
     pub jobs: Option<usize>,
     /// Show a progress bar on stderr (hidden anyway when stderr is not a terminal).
     pub progress: bool,
+    /// Table file format(s).
+    pub format: TableFormat,
 }
 
 impl RunConfig {
@@ -42,6 +51,7 @@ impl RunConfig {
             quick: false,
             jobs: None,
             progress: false,
+            format: TableFormat::Parquet,
         }
     }
 }
@@ -108,8 +118,10 @@ pub enum RunError {
 pub struct FigureFiles {
     /// Figure id.
     pub id: String,
-    /// Its files.
+    /// Its files (`paths.parquet` exists only when the format includes Parquet).
     pub paths: FigurePaths,
+    /// The table files written (`.parquet` and/or `.arrow`).
+    pub tables: Vec<PathBuf>,
     /// Rows of its table.
     pub rows: usize,
     /// Report lines matching / total.
@@ -156,29 +168,70 @@ fn display_path(data_dir: &Path, p: &Path) -> String {
         .unwrap_or_else(|_| p.display().to_string())
 }
 
-/// File-level metadata of one figure: crate version, figure, grid, parameter files and the
-/// SHA-256 of the resolved parameters (canonical JSON of every file used).
-fn file_metadata(
-    ctx: &Context,
-    cfg: &RunConfig,
-    id: &str,
-    out: &FigureOutput,
+/// The parameter files a table was computed from: soils, tires and, for vehicle tables,
+/// the scenarios with their vehicle files.
+#[derive(Debug, Clone, Copy)]
+pub struct TableInputs<'a> {
+    /// The soils used.
+    pub soils: &'a [&'a Soil],
+    /// The tire files used.
+    pub tires: &'a [&'a TireFile],
+    /// The scenarios used (each with its vehicle file and CG override).
+    pub scenarios: &'a [&'a Scenario],
+}
+
+/// File-level metadata of one table: crate version, `label` (e.g. `tractive.figure` = the
+/// figure id), grid, every parameter file used and the SHA-256 of the resolved parameters
+/// (canonical JSON of every soil, tire, scenario and vehicle used: changing any input that
+/// determines the table changes the hash).
+pub fn table_metadata(
+    data_dir: &Path,
+    label: (&str, &str),
+    grid: Grid,
+    inputs: &TableInputs<'_>,
 ) -> Vec<(String, String)> {
-    let soils: Vec<_> = ctx
-        .soils
-        .iter()
-        .filter(|s| out.soils.contains(&s.name))
-        .collect();
-    let mut files: Vec<String> = soils
-        .iter()
-        .map(|s| display_path(&cfg.data_dir, &s.path))
-        .collect();
-    files.push(display_path(&cfg.data_dir, &ctx.tire.path));
-    let resolved = serde_json::json!({
-        "soils": soils.iter().map(|s| serde_json::json!({"name": s.name, "params": s.params}))
+    let mut files: Vec<String> = Vec::new();
+    let mut add = |p: &Path| {
+        let p = display_path(data_dir, p);
+        if !files.contains(&p) {
+            files.push(p);
+        }
+    };
+    inputs.soils.iter().for_each(|s| add(&s.path));
+    inputs.tires.iter().for_each(|t| add(&t.path));
+    for s in inputs.scenarios {
+        add(&s.vehicle.path);
+        add(&s.path);
+    }
+    let mut resolved = serde_json::json!({
+        "soils": inputs.soils.iter()
+            .map(|s| serde_json::json!({"name": s.name, "params": s.params}))
             .collect::<Vec<_>>(),
-        "tire": {"name": ctx.tire.name, "params": ctx.tire.params},
     });
+    // One tire keeps the shape of the single-wheel tables' metadata (`tire`); the vehicle
+    // tables list theirs (`tires`) next to the scenarios and vehicles.
+    let tires: Vec<serde_json::Value> = inputs
+        .tires
+        .iter()
+        .map(|t| serde_json::json!({"name": t.name, "params": t.params}))
+        .collect();
+    match tires.as_slice() {
+        [one] => resolved["tire"] = one.clone(),
+        _ => resolved["tires"] = serde_json::Value::from(tires),
+    }
+    if !inputs.scenarios.is_empty() {
+        resolved["scenarios"] = inputs
+            .scenarios
+            .iter()
+            .map(|s| {
+                serde_json::json!({
+                    "name": s.name,
+                    "params": s.params,
+                    "vehicle": {"name": s.vehicle.name, "params": s.vehicle.params},
+                })
+            })
+            .collect();
+    }
     let hash = Sha256::digest(resolved.to_string().as_bytes());
     let hex: String = hash.iter().map(|b| format!("{b:02x}")).collect();
     vec![
@@ -187,8 +240,8 @@ fn file_metadata(
             "tractive.crate_version".into(),
             env!("CARGO_PKG_VERSION").into(),
         ),
-        ("tractive.figure".into(), id.to_owned()),
-        ("tractive.grid".into(), ctx.grid.as_str().into()),
+        (label.0.to_owned(), label.1.to_owned()),
+        ("tractive.grid".into(), grid.as_str().into()),
         (
             "tractive.parameter_files".into(),
             serde_json::Value::from(files).to_string(),
@@ -198,9 +251,112 @@ fn file_metadata(
     ]
 }
 
+/// The scenario names of a vehicle table (its `scenario` column, sorted, without
+/// duplicates); empty for the single-wheel tables.
+fn table_scenarios(out: &FigureOutput) -> Vec<String> {
+    let mut names = match out.table.column("scenario") {
+        Some(ColumnData::Str(v)) => v.clone(),
+        _ => Vec::new(),
+    };
+    names.sort();
+    names.dedup();
+    names
+}
+
+/// File-level metadata of one figure. The inputs are the soils the figure used and, for the
+/// vehicle figures, every scenario of its table (reloaded: they loaded when the figure was
+/// computed) with their vehicle and tire files; the single-wheel figures use the nominal
+/// tire. (Scenarios a figure reads only for a `REPORT.md` comparison, such as fig14a's look
+/// at fig11, do not enter its table and so not its hash.)
+fn file_metadata(
+    ctx: &Context,
+    cfg: &RunConfig,
+    id: &str,
+    out: &FigureOutput,
+) -> Result<Vec<(String, String)>, RunError> {
+    let soils: Vec<&Soil> = ctx
+        .soils
+        .iter()
+        .filter(|s| out.soils.contains(&s.name))
+        .collect();
+    let scenarios = table_scenarios(out)
+        .iter()
+        .map(|n| load_scenario(&scenario_path(&cfg.data_dir, n), &cfg.data_dir))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(FigureError::from)?;
+    let scenario_refs: Vec<&Scenario> = scenarios.iter().collect();
+    let mut tires: Vec<&TireFile> = Vec::new();
+    if scenarios.is_empty() {
+        tires.push(&ctx.tire);
+    }
+    for s in &scenarios {
+        if !tires.iter().any(|t| t.path == s.tire.path) {
+            tires.push(&s.tire);
+        }
+    }
+    let inputs = TableInputs {
+        soils: &soils,
+        tires: &tires,
+        scenarios: &scenario_refs,
+    };
+    Ok(table_metadata(
+        &cfg.data_dir,
+        ("tractive.figure", id),
+        ctx.grid,
+        &inputs,
+    ))
+}
+
+/// The process id of a temporary file written by [`crate::table::temp_path`]
+/// (`.tmp-<pid>-<name>`), if `name` is one.
+pub fn temp_file_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix(".tmp-")?;
+    let (pid, file) = rest.split_once('-')?;
+    if file.is_empty() {
+        return None;
+    }
+    pid.parse().ok()
+}
+
+/// Removes the temporary files (`.tmp-<pid>-*`) that a killed run left in `dir`: those whose
+/// process no longer exists. Liveness is read from `/proc/<pid>`, so this only acts where
+/// `/proc/self` exists (Linux); elsewhere, and for files of live processes (a concurrent run),
+/// nothing is removed. Returns the removed paths, sorted. A missing `dir` has none.
+pub fn remove_stale_temps(dir: &Path) -> Result<Vec<PathBuf>, RunError> {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() || !dir.is_dir() {
+        return Ok(Vec::new());
+    }
+    let io = |source| RunError::Io {
+        path: dir.to_owned(),
+        source,
+    };
+    let mut removed = Vec::new();
+    for entry in std::fs::read_dir(dir).map_err(io)? {
+        let entry = entry.map_err(io)?;
+        let name = entry.file_name();
+        let Some(pid) = name.to_str().and_then(temp_file_pid) else {
+            continue;
+        };
+        if pid == std::process::id() || proc.join(pid.to_string()).exists() {
+            continue;
+        }
+        let path = entry.path();
+        match std::fs::remove_file(&path) {
+            Ok(()) => removed.push(path),
+            // Another run cleaned it up first.
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(source) => return Err(RunError::Io { path, source }),
+        }
+    }
+    removed.sort();
+    Ok(removed)
+}
+
 /// Runs the pipeline. The outputs are byte-identical whatever `jobs` is.
 pub fn run(cfg: &RunConfig) -> Result<RunSummary, RunError> {
     let figures = select(&cfg.only)?;
+    remove_stale_temps(&cfg.out_dir)?;
     let soils = load_soil_dir(&cfg.data_dir.join("soils"))?;
     let tire = load_tire(
         &cfg.data_dir
@@ -240,15 +396,17 @@ pub fn run(cfg: &RunConfig) -> Result<RunSummary, RunError> {
     for (fig, out) in figures.iter().zip(outputs) {
         let out = out?;
         let paths = FigurePaths::new(&cfg.out_dir, fig.id());
-        let meta = file_metadata(&ctx, cfg, fig.id(), &out);
-        out.table
-            .write_parquet(&paths.parquet, &meta)
+        let meta = file_metadata(&ctx, cfg, fig.id(), &out)?;
+        let tables = out
+            .table
+            .write_as(&cfg.out_dir, fig.id(), cfg.format, &meta)
             .map_err(FigureError::from)?;
         crate::plot::render(&out.plot, &paths.png, &paths.svg).map_err(FigureError::from)?;
         let matched = out.checks.iter().filter(|c| c.matches).count();
         written.push(FigureFiles {
             id: fig.id().to_owned(),
             paths,
+            tables,
             rows: out.table.n_rows(),
             matched: (matched, out.checks.len()),
         });

@@ -12,12 +12,19 @@
 //! metadata cannot travel through the `DataFrame`; `ParquetWriter` however takes the
 //! `ARROW:schema` entry of [`KeyValueMetadata`] as-is when one is given. We give it the schema
 //! polars would write (same dtypes via `DataType::to_arrow_field`) plus the unit metadata.
+//!
+//! [`Table::write_ipc`] writes the same table as Arrow IPC (the Feather v2 file format,
+//! `.arrow`), atomically as well. polars' `IpcWriter` derives the Arrow schema from the
+//! `DataFrame` alone and offers no way to pass field metadata, so there the units travel only
+//! as the schema-level custom metadata entry `units` (a JSON object), next to the caller's
+//! entries; pyarrow shows them as `schema.metadata`, polars as `IpcReader::custom_metadata`.
 
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use polars::io::ipc::IpcWriter;
 use polars::io::parquet::write::{KeyValueMetadata, ParquetWriter, StatisticsOptions};
 use polars::prelude::*;
 
@@ -25,6 +32,54 @@ use polars::prelude::*;
 pub const UNIT_KEY: &str = "unit";
 /// File-level key of the JSON object of all units.
 pub const UNITS_KEY: &str = "units";
+
+/// Which file formats a table is written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TableFormat {
+    /// `<stem>.parquet` only.
+    #[default]
+    Parquet,
+    /// `<stem>.arrow` (Arrow IPC file, Feather v2) only.
+    Arrow,
+    /// Both files.
+    Both,
+}
+
+impl TableFormat {
+    /// `parquet`, `arrow` or `both`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Parquet => "parquet",
+            Self::Arrow => "arrow",
+            Self::Both => "both",
+        }
+    }
+
+    /// Whether a Parquet file is written.
+    pub fn parquet(self) -> bool {
+        matches!(self, Self::Parquet | Self::Both)
+    }
+
+    /// Whether an Arrow IPC file is written.
+    pub fn arrow(self) -> bool {
+        matches!(self, Self::Arrow | Self::Both)
+    }
+}
+
+impl std::str::FromStr for TableFormat {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "parquet" => Ok(Self::Parquet),
+            "arrow" => Ok(Self::Arrow),
+            "both" => Ok(Self::Both),
+            other => Err(format!(
+                "unknown table format `{other}`; expected parquet, arrow or both"
+            )),
+        }
+    }
+}
 
 /// Why a table could not be built or written.
 #[derive(Debug, thiserror::Error)]
@@ -263,6 +318,47 @@ impl Table {
                 .map(|_| ())
                 .map_err(TableError::from)
         })
+    }
+}
+
+impl Table {
+    /// Writes the table to `path` as an Arrow IPC file (Feather v2, uncompressed), atomically,
+    /// with the schema-level custom metadata `units` (JSON object; IPC field metadata cannot
+    /// be set through polars) and the caller's `metadata` entries. Serial and deterministic.
+    pub fn write_ipc(&self, path: &Path, metadata: &[(String, String)]) -> Result<(), TableError> {
+        let mut df = self.to_dataframe()?;
+        let custom = std::iter::once((UNITS_KEY.to_owned(), self.units_json()))
+            .chain(metadata.iter().cloned())
+            .map(|(k, v)| (PlSmallStr::from(k), PlSmallStr::from(v)))
+            .collect();
+        write_atomically(path, |file| {
+            let mut writer = IpcWriter::new(file).with_parallel(false);
+            writer.set_custom_schema_metadata(std::sync::Arc::new(custom));
+            writer.finish(&mut df).map_err(TableError::from)
+        })
+    }
+
+    /// Writes `<dir>/<stem>.parquet` and/or `<dir>/<stem>.arrow` as `format` asks, each
+    /// atomically with the same metadata, and returns the paths written (Parquet first).
+    pub fn write_as(
+        &self,
+        dir: &Path,
+        stem: &str,
+        format: TableFormat,
+        metadata: &[(String, String)],
+    ) -> Result<Vec<PathBuf>, TableError> {
+        let mut written = Vec::new();
+        if format.parquet() {
+            let p = dir.join(format!("{stem}.parquet"));
+            self.write_parquet(&p, metadata)?;
+            written.push(p);
+        }
+        if format.arrow() {
+            let p = dir.join(format!("{stem}.arrow"));
+            self.write_ipc(&p, metadata)?;
+            written.push(p);
+        }
+        Ok(written)
     }
 }
 

@@ -1,0 +1,768 @@
+//! The subcommands of the `experiments` binary. Errors are `anyhow` here (binary code);
+//! [`exit_code`] maps them to the exit codes: 2 for invalid input (bad arguments, invalid
+//! parameter or scenario files), 1 for everything else (physical outcomes, I/O).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context as _, anyhow};
+use experiments::figures::vehicle_sweep::{
+    Method, SweepResult, TireCache, Trace, drive_name, run_sweeps, run_traces, sweep_plot,
+    sweep_table, trace_table,
+};
+use experiments::figures::{Context, FigureError, Grid};
+use experiments::params::{
+    ParamsError, Soil, line_of_key, load_soil, load_tire, parse_params, read_params_file,
+};
+use experiments::plot::{Panel, PlotSpec, Series, render};
+use experiments::run::{
+    TableInputs, default_data_dir, default_out_dir, remove_stale_temps, table_metadata,
+};
+use experiments::scenario::{Scenario, ScenarioError, load_scenario, load_vehicle};
+use experiments::sweep::{Tire, TireSize};
+use experiments::table::TableFormat;
+use experiments::{RunConfig, RunError, run};
+use terrain::{Bekker, BekkerParams, MultiPass, MultiPassParams, ParamError, PassHistory};
+use tire::{ContactError, ContactQuery, TireChoice};
+use vehicle::{SplitSearch, optimal_split};
+
+/// Invalid input found by the command line itself (a bad argument, a file of unknown kind):
+/// exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct InvalidInput(pub String);
+
+/// Exit code of a failed command: 2 when any error of the chain is invalid input, else 1.
+pub fn exit_code(e: &anyhow::Error) -> u8 {
+    if e.chain().any(is_invalid_input) {
+        2
+    } else {
+        1
+    }
+}
+
+fn is_invalid_input(e: &(dyn std::error::Error + 'static)) -> bool {
+    if e.is::<InvalidInput>() || e.is::<ParamsError>() {
+        return true;
+    }
+    if let Some(e) = e.downcast_ref::<ScenarioError>() {
+        return scenario_invalid(e);
+    }
+    if let Some(e) = e.downcast_ref::<FigureError>() {
+        return figure_invalid(e);
+    }
+    if let Some(e) = e.downcast_ref::<RunError>() {
+        return match e {
+            RunError::UnknownFigure { .. } | RunError::Params(_) => true,
+            RunError::Figure(f) => figure_invalid(f),
+            RunError::Pool { .. } | RunError::Io { .. } | RunError::Table(_) => false,
+        };
+    }
+    false
+}
+
+/// A scenario error is invalid input unless a run stopped (non-finite state etc.).
+fn scenario_invalid(e: &ScenarioError) -> bool {
+    !matches!(e, ScenarioError::Run { .. })
+}
+
+fn figure_invalid(e: &FigureError) -> bool {
+    match e {
+        FigureError::MissingSoil { .. } => true,
+        FigureError::Scenario(s) => scenario_invalid(s),
+        FigureError::Table(_) | FigureError::Plot(_) => false,
+    }
+}
+
+/// Arguments of `figures`.
+#[derive(Debug)]
+pub struct FiguresArgs {
+    /// `--only`.
+    pub only: Vec<String>,
+    /// `--out`.
+    pub out: Option<PathBuf>,
+    /// `--quick`.
+    pub quick: bool,
+    /// `--jobs`.
+    pub jobs: Option<usize>,
+    /// `--data`.
+    pub data: Option<PathBuf>,
+    /// `--format`.
+    pub format: TableFormat,
+}
+
+/// `figures`: the paper's figures (the `experiments::run` pipeline).
+pub fn figures(a: &FiguresArgs) -> anyhow::Result<ExitCode> {
+    let cfg = RunConfig {
+        data_dir: a.data.clone().unwrap_or_else(default_data_dir),
+        out_dir: a.out.clone().unwrap_or_else(default_out_dir),
+        only: a.only.clone(),
+        quick: a.quick,
+        jobs: a.jobs,
+        progress: true,
+        format: a.format,
+    };
+    let start = Instant::now();
+    let summary = run(&cfg).with_context(|| {
+        format!(
+            "computing figures from {} into {}",
+            cfg.data_dir.display(),
+            cfg.out_dir.display()
+        )
+    })?;
+    for f in &summary.figures {
+        println!(
+            "{}: {} rows, report {}/{} lines match",
+            f.id, f.rows, f.matched.0, f.matched.1
+        );
+        for p in f.tables.iter().chain([&f.paths.png, &f.paths.svg]) {
+            println!("  wrote {}", p.display());
+        }
+    }
+    println!("wrote {}", summary.report.display());
+    println!("done in {:.1} s", start.elapsed().as_secs_f64());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Output options shared by `run` and `sweep`.
+#[derive(Debug)]
+pub struct Output {
+    /// `--out` \[default: `target/figures`\].
+    pub out: Option<PathBuf>,
+    /// `--format`.
+    pub format: TableFormat,
+    /// `--jobs`.
+    pub jobs: Option<usize>,
+    /// `--data`.
+    pub data: Option<PathBuf>,
+}
+
+/// The data directory of a file: `--data`, else the parent of its `scenarios/` (or
+/// `soils/`, `tires/`, `vehicles/`) folder when it lives in one that has siblings, else the
+/// workspace's `data/`.
+fn data_dir_for(file: &Path, data: Option<&Path>) -> PathBuf {
+    if let Some(d) = data {
+        return d.to_owned();
+    }
+    let folder = file.parent();
+    let kind = folder.and_then(Path::file_name).and_then(|n| n.to_str());
+    match (kind, folder.and_then(Path::parent)) {
+        (Some("scenarios" | "soils" | "tires" | "vehicles"), Some(root))
+            if root.join("soils").is_dir() =>
+        {
+            root.to_owned()
+        }
+        _ => default_data_dir(),
+    }
+}
+
+fn load(path: &Path, data: Option<&Path>) -> anyhow::Result<(Scenario, PathBuf)> {
+    let data_dir = data_dir_for(path, data);
+    let s = load_scenario(path, &data_dir)?;
+    Ok((s, data_dir))
+}
+
+/// The figures' context for one scenario: its own soils and tire.
+fn context(s: &Scenario, data_dir: &Path, grid: Grid) -> anyhow::Result<Context> {
+    let soils = s
+        .soil_paths
+        .iter()
+        .map(|p| load_soil(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut ctx = Context::new(soils, s.tire.clone(), grid);
+    ctx.data_dir = data_dir.to_owned();
+    Ok(ctx)
+}
+
+fn pool(jobs: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(j) = jobs {
+        b = b.num_threads(j.max(1));
+    }
+    b.build().context("building the thread pool")
+}
+
+/// Creates the output folder and removes the temporary files a killed run left there.
+fn prepare_out(out: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("creating the output folder {}", out.display()))?;
+    for p in remove_stale_temps(out)? {
+        eprintln!("removed stale temporary file {}", p.display());
+    }
+    Ok(())
+}
+
+/// What a scenario command writes: the tables' metadata and where they go.
+struct Writer<'a> {
+    scenario: &'a Scenario,
+    ctx: &'a Context,
+    out: PathBuf,
+    format: TableFormat,
+    command: &'static str,
+    extra: Vec<(String, String)>,
+}
+
+impl Writer<'_> {
+    fn metadata(&self) -> Vec<(String, String)> {
+        let soils: Vec<&Soil> = self.ctx.soils.iter().collect();
+        let inputs = TableInputs {
+            soils: &soils,
+            tires: &[&self.scenario.tire],
+            scenarios: &[self.scenario],
+        };
+        let data_dir = &self.ctx.data_dir;
+        let mut meta = table_metadata(
+            data_dir,
+            ("tractive.scenario", &self.scenario.name),
+            self.ctx.grid,
+            &inputs,
+        );
+        meta.insert(2, ("tractive.command".into(), self.command.into()));
+        meta.extend(self.extra.iter().cloned());
+        meta
+    }
+
+    /// Writes the table and the plot of `<scenario>_<suffix>` and prints the paths.
+    fn write(
+        &self,
+        suffix: &str,
+        table: &experiments::table::Table,
+        plot: &PlotSpec,
+    ) -> anyhow::Result<()> {
+        let stem = format!("{}_{suffix}", self.scenario.name);
+        let written = table
+            .write_as(&self.out, &stem, self.format, &self.metadata())
+            .with_context(|| format!("writing the {suffix} table"))?;
+        let png = self.out.join(format!("{stem}.png"));
+        let svg = self.out.join(format!("{stem}.svg"));
+        render(plot, &png, &svg)?;
+        println!("{stem}: {} rows", table.n_rows());
+        for p in written.iter().chain([&png, &svg]) {
+            println!("  wrote {}", p.display());
+        }
+        Ok(())
+    }
+}
+
+/// Prints the statuses of a sweep and the optimum per soil.
+fn print_sweep(sweep: &SweepResult, s: &Scenario) {
+    for soil in &s.params.soils {
+        for m in [Method::Dynamic, Method::SteadyState] {
+            let rows = sweep.rows_of(&s.name, soil, m);
+            let line = rows
+                .iter()
+                .map(|r| format!("{:.0} %: {}", r.split_rear_pct, r.status))
+                .collect::<Vec<_>>()
+                .join(", ");
+            println!("  {soil} {}: {line}", m.as_str());
+        }
+        match sweep
+            .optima
+            .iter()
+            .find(|o| o.scenario == s.name && &o.soil == soil)
+            .map(|o| &o.result)
+        {
+            Some(Ok(o)) => println!(
+                "  {soil} optimum (steady state): {:.1} % rear, {:.3} kW",
+                o.split_rear_pct,
+                o.optimum.power_w / 1e3
+            ),
+            Some(Err(e)) => println!("  {soil} optimum: none ({e})"),
+            None => {}
+        }
+    }
+}
+
+fn sweep_outputs(w: &Writer<'_>, sweep: &SweepResult) -> anyhow::Result<()> {
+    let s = w.scenario;
+    let title = format!("{}: {}", s.name, s.params.description);
+    let plot = sweep_plot(&title, sweep, &[s.name.as_str()], &s.params.soils);
+    w.write("sweep", &sweep_table(&sweep.rows), &plot)?;
+    print_sweep(sweep, s);
+    Ok(())
+}
+
+/// Speed and axle torques vs time, one row of panels per soil.
+fn trace_plot(s: &Scenario, traces: &[Trace]) -> PlotSpec {
+    let mut panels = Vec::new();
+    for soil in &s.params.soils {
+        let mine: Vec<&Trace> = traces.iter().filter(|t| &t.soil == soil).collect();
+        let label =
+            |t: &Trace| format!("{} {:.0} %", drive_name(t.split_rear_pct), t.split_rear_pct);
+        panels.push(Panel {
+            title: format!("(a) {soil}"),
+            x_label: "time [s]".into(),
+            y_label: "speed [km/h]".into(),
+            series: mine
+                .iter()
+                .map(|t| Series {
+                    label: label(t),
+                    points: t.samples.iter().map(|p| (p.t_s, p.speed_kmh)).collect(),
+                    markers: false,
+                })
+                .collect(),
+        });
+        let mut torques = Vec::new();
+        for t in &mine {
+            for (axle, front) in [("front", true), ("rear", false)] {
+                torques.push(Series {
+                    label: format!("{} {axle}", label(t)),
+                    points: t
+                        .samples
+                        .iter()
+                        .map(|p| {
+                            let nm = if front {
+                                p.torque_front_axle_nm
+                            } else {
+                                p.torque_rear_axle_nm
+                            };
+                            (p.t_s, nm / 1e3)
+                        })
+                        .collect(),
+                    markers: false,
+                });
+            }
+        }
+        panels.push(Panel {
+            title: format!("(b) {soil}"),
+            x_label: "time [s]".into(),
+            y_label: "axle torque [kN m]".into(),
+            series: torques,
+        });
+    }
+    PlotSpec {
+        title: format!("{}: {}", s.name, s.params.description),
+        rows: s.params.soils.len().max(1),
+        cols: 2,
+        panels,
+    }
+}
+
+/// `run SCENARIO.toml`: the scenario's split sweep (`outputs.sweep`) and time histories
+/// (`outputs.time_history`), with the figures' engine.
+pub fn run_scenario(path: &Path, o: &Output, quick: bool) -> anyhow::Result<ExitCode> {
+    let start = Instant::now();
+    let (s, data_dir) = load(path, o.data.as_deref())?;
+    let outputs = &s.params.outputs;
+    if !outputs.sweep && !outputs.time_history {
+        return Err(InvalidInput(format!(
+            "{}: `[outputs]` asks for neither `sweep` nor `time_history`: nothing to run",
+            path.display()
+        ))
+        .into());
+    }
+    let grid = if quick { Grid::Quick } else { Grid::Full };
+    let ctx = context(&s, &data_dir, grid)?;
+    let out = o.out.clone().unwrap_or_else(default_out_dir);
+    prepare_out(&out)?;
+    let w = Writer {
+        scenario: &s,
+        ctx: &ctx,
+        out,
+        format: o.format,
+        command: "run",
+        extra: Vec::new(),
+    };
+    let pool = pool(o.jobs)?;
+    if outputs.sweep {
+        let sweep = pool.install(|| run_sweeps(&ctx, "run", std::slice::from_ref(&s)))?;
+        sweep_outputs(&w, &sweep)?;
+    }
+    if outputs.time_history {
+        let traces = pool.install(|| run_traces(&ctx, "run", std::slice::from_ref(&s)))?;
+        w.write("history", &trace_table(&traces), &trace_plot(&s, &traces))?;
+        for t in &traces {
+            println!(
+                "  {} {:.0} %: {} samples, {}",
+                t.soil,
+                t.split_rear_pct,
+                t.samples.len(),
+                t.status
+            );
+        }
+    }
+    println!("done in {:.1} s", start.elapsed().as_secs_f64());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A split grid `START:STOP:STEP` \[%\]: `0 ≤ START ≤ STOP ≤ 100`, `0 < STEP ≤ 100`, a whole
+/// number of steps from START to STOP.
+pub fn parse_split_grid(text: &str) -> Result<(f64, f64, f64), InvalidInput> {
+    let bad = |why: &str| {
+        InvalidInput(format!(
+            "--split `{text}`: {why} (expected START:STOP:STEP in % rear, e.g. 0:100:5)"
+        ))
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    let [a, b, c] = parts.as_slice() else {
+        return Err(bad("three numbers separated by `:` are needed"));
+    };
+    let num = |name: &str, s: &str| -> Result<f64, InvalidInput> {
+        s.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| bad(&format!("{name} `{s}` is not a finite number")))
+    };
+    let (start, stop, step) = (num("START", a)?, num("STOP", b)?, num("STEP", c)?);
+    if !(0.0..=100.0).contains(&start) {
+        return Err(bad(&format!("START {start} is outside [0, 100] %")));
+    }
+    if !(start..=100.0).contains(&stop) {
+        return Err(bad(&format!("STOP {stop} is outside [START, 100] %")));
+    }
+    if !(step > 0.0 && step <= 100.0) {
+        return Err(bad(&format!("STEP {step} is outside (0, 100] %")));
+    }
+    let steps = (stop - start) / step;
+    if (steps - steps.round()).abs() > 1e-9 {
+        return Err(bad(&format!(
+            "STEP {step} does not divide STOP − START = {} into whole steps",
+            stop - start
+        )));
+    }
+    Ok((start, stop, step))
+}
+
+/// `sweep SCENARIO.toml --split START:STOP:STEP`: the torque-split sweep on that grid.
+pub fn sweep(path: &Path, split: Option<&str>, o: &Output) -> anyhow::Result<ExitCode> {
+    let start = Instant::now();
+    let grid = split.map(parse_split_grid).transpose()?;
+    let (mut s, data_dir) = load(path, o.data.as_deref())?;
+    if let Some((a, b, c)) = grid {
+        // The same grid rule as the scenario file's `[splits]` (Scenario::splits, Full).
+        s.params.splits.start_pct = a;
+        s.params.splits.stop_pct = b;
+        s.params.splits.step_pct = c;
+    }
+    let ctx = context(&s, &data_dir, Grid::Full)?;
+    let out = o.out.clone().unwrap_or_else(default_out_dir);
+    prepare_out(&out)?;
+    let sp = &s.params.splits;
+    let w = Writer {
+        scenario: &s,
+        ctx: &ctx,
+        out,
+        format: o.format,
+        command: "sweep",
+        extra: vec![(
+            "tractive.splits_pct".into(),
+            format!("{}:{}:{}", sp.start_pct, sp.stop_pct, sp.step_pct),
+        )],
+    };
+    let sweep = pool(o.jobs)?.install(|| run_sweeps(&ctx, "sweep", std::slice::from_ref(&s)))?;
+    sweep_outputs(&w, &sweep)?;
+    println!("done in {:.1} s", start.elapsed().as_secs_f64());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `optimize-split SCENARIO.toml [--soil STEM]`: `vehicle::optimal_split` on the scenario's
+/// tabulated tire, per soil. Exit 1 when a soil has no feasible split.
+pub fn optimize_split(
+    path: &Path,
+    soil: Option<&str>,
+    data: Option<&Path>,
+) -> anyhow::Result<ExitCode> {
+    let (s, data_dir) = load(path, data)?;
+    let soils: Vec<Soil> = match soil {
+        Some(stem) => vec![load_soil(
+            &data_dir.join("soils").join(format!("{stem}.toml")),
+        )?],
+        None => s
+            .soil_paths
+            .iter()
+            .map(|p| load_soil(p))
+            .collect::<Result<_, _>>()?,
+    };
+    let cfg = s.run_config(50.0)?;
+    let cache = TireCache::default();
+    println!(
+        "{:<12} {:<18} {:>22} {:>10} {:>14} {:>13} {:>29}",
+        "scenario",
+        "soil",
+        "optimum_split_rear_pct",
+        "power_kw",
+        "power_50_50_kw",
+        "power_saved_w",
+        "min_slip_difference_split_pct"
+    );
+    let mut failed = Vec::new();
+    for soil in &soils {
+        let vt = cache.get(soil, &s.tire, s.inflation_pa())?;
+        match optimal_split(
+            &s.chassis,
+            &cfg,
+            &vt.table,
+            &*vt.soil,
+            &SplitSearch::default(),
+        ) {
+            Ok(o) => println!(
+                "{:<12} {:<18} {:>22.3} {:>10.4} {:>14} {:>13} {:>29.0}",
+                s.name,
+                soil.name,
+                o.split_rear_pct,
+                o.optimum.power_w / 1e3,
+                o.power_at_50_w
+                    .map_or_else(|| "n/a".into(), |p| format!("{:.4}", p / 1e3)),
+                o.power_saved_vs_50_w
+                    .map_or_else(|| "n/a".into(), |p| format!("{p:.1}")),
+                o.min_slip_difference_split_pct
+            ),
+            Err(e) if e.is_infeasible() => {
+                eprintln!(
+                    "error: scenario {}, soil {}: no feasible split ({}): {e}",
+                    s.name,
+                    soil.name,
+                    e.kind()
+                );
+                failed.push(soil.name.clone());
+            }
+            Err(e) => {
+                return Err(anyhow!(e).context(format!(
+                    "optimal split of scenario {} on soil {}",
+                    s.name, soil.name
+                )));
+            }
+        }
+    }
+    Ok(if failed.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// Arguments of `wheel`.
+#[derive(Debug)]
+pub struct WheelArgs {
+    /// `--soil`.
+    pub soil: PathBuf,
+    /// `--tire`.
+    pub tire: PathBuf,
+    /// `--load` \[N\].
+    pub load_n: f64,
+    /// `--slip` \[-\].
+    pub slip: f64,
+    /// `--passes`.
+    pub passes: u32,
+    /// `--previous-slip` \[-\].
+    pub previous_slip: Option<f64>,
+    /// `--mode`; `None`: the soil file's `tire_mode`.
+    pub mode: Option<TireChoice>,
+}
+
+/// `wheel`: one contact solve with the model the figures use (`sweep::Tire`), printed as a
+/// table. A physical failure (buried wheel, ...) is an error with exit code 1; an invalid
+/// query (load, slip or history out of range) exit code 2.
+pub fn wheel(a: &WheelArgs) -> anyhow::Result<ExitCode> {
+    let soil = load_soil(&a.soil)?;
+    let tire = load_tire(&a.tire)?;
+    if a.previous_slip.is_some() && a.passes == 0 {
+        return Err(InvalidInput("--previous-slip needs --passes of at least 1".into()).into());
+    }
+    let choice = a.mode.unwrap_or_else(|| soil.tire_mode());
+    let model = Tire::build(choice, &tire.params, TireSize::of(&tire.params))
+        .map_err(|e| InvalidInput(format!("{}: {e}", tire.path.display())))?;
+    let history = PassHistory::new(a.passes, a.previous_slip.unwrap_or(0.0));
+    let query = ContactQuery::new(a.load_n, a.slip).with_history(history);
+    let what = format!(
+        "tire {} on soil {} ({}), load {} N, slip {}, {} earlier passes (s0 = {})",
+        tire.name,
+        soil.name,
+        choice.as_str(),
+        a.load_n,
+        a.slip,
+        a.passes,
+        history.previous_slip
+    );
+    let sol = match model.model().solve(&soil.model, &query, None) {
+        Ok(sol) => sol,
+        Err(e @ (ContactError::InvalidQuery { .. } | ContactError::Soil(_))) => {
+            return Err(InvalidInput(format!("{what}: {e}")).into());
+        }
+        Err(e) => {
+            return Err(anyhow!("{what}: no contact solution ({}): {e}", e.kind()));
+        }
+    };
+    let eta = sol.tractive_efficiency().filter(|x| x.is_finite());
+    let mut text = format!("{what}\n");
+    let mut row = |symbol: &str, name: &str, value: String, unit: &str| {
+        // Writing to a String cannot fail.
+        let _ = writeln!(text, "{symbol:<6} {name:<22} {value:<24} {unit}");
+    };
+    row("symbol", "quantity", "value".into(), "unit");
+    row("mode", "tire_mode", sol.mode.as_str().into(), "-");
+    let num = |x: f64| format!("{x}");
+    row("θe", "entry_angle_rad", num(sol.entry_angle_rad), "rad");
+    row("θb", "exit_angle_rad", num(sol.exit_angle_rad), "rad");
+    row(
+        "θm",
+        "max_stress_angle_rad",
+        num(sol.max_stress_angle_rad),
+        "rad",
+    );
+    row("z0", "sinkage_m", num(sol.sinkage_m), "m");
+    row("W", "vertical_force_n", num(sol.vertical_force_n), "N");
+    row("Fx", "drawbar_pull_n", num(sol.drawbar_pull_n), "N");
+    row("T", "torque_nm", num(sol.torque_nm), "N*m");
+    row(
+        "η_t",
+        "tractive_efficiency",
+        eta.map_or_else(|| "n/a".into(), num),
+        "-",
+    );
+    row(
+        "σmax",
+        "max_normal_stress_pa",
+        num(sol.max_normal_stress_pa),
+        "Pa",
+    );
+    row("R_l", "rolling_radius_m", num(sol.rolling_radius_m), "m");
+    row("δ", "deflection_m", num(sol.deflection_m), "m");
+    print!("{text}");
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The kinds of file `validate` knows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    /// `data/soils/*.toml` (Bekker–Reece): [`load_soil`].
+    Soil,
+    /// `data/soils/bekker/*.toml` (Bekker's original law).
+    BekkerSoil,
+    /// `data/tires/*.toml`: [`load_tire`].
+    Tire,
+    /// `data/vehicles/*.toml`: [`load_vehicle`].
+    Vehicle,
+    /// `data/scenarios/*.toml`: [`load_scenario`].
+    Scenario,
+}
+
+impl Kind {
+    fn as_str(self) -> &'static str {
+        match self {
+            Self::Soil => "soil",
+            Self::BekkerSoil => "Bekker soil",
+            Self::Tire => "tire",
+            Self::Vehicle => "vehicle",
+            Self::Scenario => "scenario",
+        }
+    }
+
+    /// From the folder the file lives in (and, among soils, the law's table).
+    fn of_folder(path: &Path, keys: Option<&toml::Table>) -> Option<Self> {
+        let folder = path.parent()?;
+        let name = folder.file_name()?.to_str()?;
+        let parent = folder.parent().and_then(Path::file_name);
+        let has = |k: &str| keys.is_some_and(|t| t.contains_key(k));
+        match name {
+            "soils" if has("bekker") && !has("bekker_reece") => Some(Self::BekkerSoil),
+            "soils" => Some(Self::Soil),
+            "bekker" if parent.is_some_and(|p| p == "soils") => Some(Self::BekkerSoil),
+            "tires" => Some(Self::Tire),
+            "vehicles" => Some(Self::Vehicle),
+            "scenarios" => Some(Self::Scenario),
+            _ => None,
+        }
+    }
+
+    /// From the file's top-level keys.
+    fn of_keys(keys: &toml::Table) -> Option<Self> {
+        let has = |k: &str| keys.contains_key(k);
+        if has("bekker_reece") {
+            Some(Self::Soil)
+        } else if has("bekker") {
+            Some(Self::BekkerSoil)
+        } else if has("splits") || has("soils") || has("outputs") {
+            Some(Self::Scenario)
+        } else if has("sprung_mass_kg") || has("cruise_control") {
+            Some(Self::Vehicle)
+        } else if has("radius_m") || has("rigid") || has("flexible") {
+            Some(Self::Tire)
+        } else {
+            None
+        }
+    }
+}
+
+/// A Bekker-form soil file (`data/soils/bekker/*.toml`).
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BekkerSoilFile {
+    #[allow(dead_code)] // validated by deserialising it; no run reads it yet
+    tire_mode: TireChoice,
+    bekker: BekkerParams,
+    multi_pass: MultiPassParams,
+}
+
+fn param_field(e: &ParamError) -> &'static str {
+    match e {
+        ParamError::NonFinite { field, .. } | ParamError::OutOfRange { field, .. } => field,
+    }
+}
+
+/// Bekker-form soils: no run reads them through `experiments::params` yet, so they are
+/// checked here with the same parser ([`parse_params`]) and the models' own validation
+/// (`Bekker::try_from`, `MultiPass::new`).
+fn validate_bekker(path: &Path, text: &str) -> Result<(), ParamsError> {
+    let f: BekkerSoilFile = parse_params(path, text)?;
+    let range = |table: &'static str, source: ParamError| ParamsError::OutOfRange {
+        path: path.to_owned(),
+        line: line_of_key(text, Some(table), param_field(&source)),
+        table,
+        source,
+    };
+    let soil = Bekker::try_from(f.bekker).map_err(|e| range("bekker", e))?;
+    MultiPass::new(soil, f.multi_pass).map_err(|e| range("multi_pass", e))?;
+    Ok(())
+}
+
+/// Validates one file with the loader the runs use; returns its kind.
+fn validate_one(path: &Path, data: Option<&Path>) -> anyhow::Result<Kind> {
+    let text = read_params_file(path)?;
+    let keys: Option<toml::Table> = toml::from_str(&text).ok();
+    let kind =
+        Kind::of_folder(path, keys.as_ref()).or_else(|| keys.as_ref().and_then(Kind::of_keys));
+    let Some(kind) = kind else {
+        // Not TOML: the parser's error names the line. TOML without known keys: say so.
+        parse_params::<toml::Table>(path, &text)?;
+        return Err(InvalidInput(format!(
+            "{}: cannot tell the kind of file: no key of a soil (`bekker_reece`, `bekker`), \
+             tire (`radius_m`), vehicle (`sprung_mass_kg`) or scenario (`splits`) file; \
+             put it in a soils/, tires/, vehicles/ or scenarios/ folder",
+            path.display()
+        ))
+        .into());
+    };
+    match kind {
+        Kind::Soil => drop(load_soil(path)?),
+        Kind::BekkerSoil => validate_bekker(path, &text)?,
+        Kind::Tire => drop(load_tire(path)?),
+        Kind::Vehicle => drop(load_vehicle(path)?),
+        Kind::Scenario => drop(load_scenario(path, &data_dir_for(path, data))?),
+    }
+    Ok(kind)
+}
+
+/// `validate FILE...`: every file is checked (the first error of each is printed with its
+/// file, line and field); exit 2 when any is invalid.
+pub fn validate(files: &[PathBuf], data: Option<&Path>) -> anyhow::Result<ExitCode> {
+    let mut invalid = 0;
+    for f in files {
+        match validate_one(f, data) {
+            Ok(kind) => println!("ok: {} ({})", f.display(), kind.as_str()),
+            Err(e) => {
+                invalid += 1;
+                eprintln!("error: {e:#}");
+            }
+        }
+    }
+    println!("{} of {} files valid", files.len() - invalid, files.len());
+    Ok(if invalid == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(2)
+    })
+}
