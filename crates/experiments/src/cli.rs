@@ -34,6 +34,22 @@ use vehicle::{SplitSearch, optimal_split};
 #[error("{0}")]
 pub struct InvalidInput(pub String);
 
+/// The message of `e` and of its causes, each cause once: errors that already print their
+/// source (`"{path}: {source}"`) are not followed by it a second time.
+pub fn message(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if text.is_empty() {
+            text = c;
+        } else if !text.contains(&c) {
+            text.push_str(": ");
+            text.push_str(&c);
+        }
+    }
+    text
+}
+
 /// Exit code of a failed command: 2 when any error of the chain is invalid input, else 1.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
     if e.chain().any(is_invalid_input) {
@@ -755,7 +771,7 @@ pub fn validate(files: &[PathBuf], data: Option<&Path>) -> anyhow::Result<ExitCo
             Ok(kind) => println!("ok: {} ({})", f.display(), kind.as_str()),
             Err(e) => {
                 invalid += 1;
-                eprintln!("error: {e:#}");
+                eprintln!("error: {}", message(&e));
             }
         }
     }

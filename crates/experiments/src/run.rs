@@ -442,3 +442,78 @@ pub fn run(cfg: &RunConfig) -> Result<RunSummary, RunError> {
         report,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::load_soil;
+
+    fn sha(meta: &[(String, String)]) -> String {
+        meta.iter()
+            .find(|(k, _)| k == "tractive.parameters_sha256")
+            .map(|(_, v)| v.clone())
+            .unwrap_or_default()
+    }
+
+    /// Issue 6: the parameter hash of a vehicle table changes with the scenario and the
+    /// vehicle file, not only with the soils and the tire.
+    #[test]
+    fn hash_covers_scenario_and_vehicle() {
+        let data = default_data_dir();
+        let s = load_scenario(&scenario_path(&data, "fig10"), &data).expect("fig10");
+        let soils: Vec<Soil> = s
+            .soil_paths
+            .iter()
+            .map(|p| load_soil(p).expect("soil"))
+            .collect();
+        let soil_refs: Vec<&Soil> = soils.iter().collect();
+        let meta = |s: &Scenario| {
+            table_metadata(
+                &data,
+                ("tractive.figure", "fig10"),
+                Grid::Quick,
+                &TableInputs {
+                    soils: &soil_refs,
+                    tires: &[&s.tire],
+                    scenarios: &[s],
+                },
+            )
+        };
+        let base = meta(&s);
+        assert_eq!(sha(&base).len(), 64);
+        assert_eq!(sha(&base), sha(&meta(&s.clone())));
+        let mut grade = s.clone();
+        grade.params.grade = 0.05;
+        assert_ne!(sha(&base), sha(&meta(&grade)));
+        let mut mass = s.clone();
+        mass.vehicle.params.sprung_mass_kg += 1.0;
+        assert_ne!(sha(&base), sha(&meta(&mass)));
+        let files = base
+            .iter()
+            .find(|(k, _)| k == "tractive.parameter_files")
+            .map(|(_, v)| v.clone())
+            .unwrap_or_default();
+        for f in [
+            "data/scenarios/fig10.toml",
+            "data/vehicles/suv_table4.toml",
+            "data/tires/p265_70r17.toml",
+            "data/soils/dry_sand.toml",
+        ] {
+            assert!(files.contains(f), "{f} not in {files}");
+        }
+    }
+
+    #[test]
+    fn temp_file_names_parse() {
+        assert_eq!(temp_file_pid(".tmp-123-fig04.parquet"), Some(123));
+        assert_eq!(temp_file_pid(".tmp-123-"), None);
+        assert_eq!(temp_file_pid(".tmp-x-fig04.parquet"), None);
+        assert_eq!(temp_file_pid("fig04.parquet"), None);
+        let name = crate::table::temp_path(Path::new("/a/b.png"));
+        let name = name
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default();
+        assert_eq!(temp_file_pid(name), Some(std::process::id()));
+    }
+}

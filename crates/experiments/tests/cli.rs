@@ -1,0 +1,639 @@
+//! The `experiments` command line (issue 5): every subcommand on a small case, its exit
+//! codes (0 success, 1 run failure, 2 invalid input), `validate` on broken files, `wheel`
+//! against the library, Arrow IPC output read back, and stale temporary files of a killed run
+//! removed (issue 6).
+#![allow(missing_docs, clippy::unwrap_used)] // test code
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::SystemTime;
+
+use experiments::figures::vehicle_sweep::TireCache;
+use experiments::params::{load_soil, load_tire};
+use experiments::scenario::load_scenario;
+use polars::prelude::*;
+use tire::{ContactQuery, RigidWheel, TireModel};
+
+const EXE: &str = env!("CARGO_BIN_EXE_experiments");
+
+fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data")
+}
+
+fn temp_dir(label: &str) -> PathBuf {
+    let nanos = SystemTime::now()
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    let dir = std::env::temp_dir().join(format!(
+        "tractive-cli-{label}-{}-{nanos}",
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn exe(args: &[&str]) -> Output {
+    Command::new(EXE).args(args).output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().unwrap()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// 1-based line of the first line of `text` that starts with `key`.
+fn line_of(text: &str, key: &str) -> usize {
+    text.lines()
+        .position(|l| l.trim_start().starts_with(key))
+        .unwrap()
+        + 1
+}
+
+/// A small scenario in `<dir>/scenarios/tiny.toml`: one sand reading, splits 0/50/100
+/// (quick: 50 only), a 2 s time history at 50 %.
+fn tiny_scenario(dir: &Path) -> PathBuf {
+    let folder = dir.join("scenarios");
+    std::fs::create_dir_all(&folder).unwrap();
+    let path = folder.join("tiny.toml");
+    std::fs::write(
+        &path,
+        r#"# Source: test scenario of crates/experiments/tests/cli.rs.
+description = "tiny: flat dry sand (k'phi g), 25 km/h"
+soils = ["dry_sand_kphi_g"]
+tire = "p265_70r17"
+vehicle = "suv_table4"
+target_speed_kmh = 25.0
+initial_speed_kmh = 20.0
+grade = 0.0
+inflation_kpa = 240.0
+dt_s = 0.001
+t_end_s = 40.0
+
+[splits]
+start_pct = 0.0
+stop_pct = 100.0
+step_pct = 50.0
+quick_pct = [50.0]
+
+[outputs]
+sweep = true
+time_history = true
+time_history_splits_pct = [50.0]
+time_history_duration_s = 2.0
+"#,
+    )
+    .unwrap();
+    path
+}
+
+fn read_parquet(p: &Path) -> (DataFrame, Vec<(String, String)>) {
+    let df = ParquetReader::new(File::open(p).unwrap()).finish().unwrap();
+    let kv = ParquetReader::new(File::open(p).unwrap())
+        .get_metadata()
+        .unwrap()
+        .key_value_metadata()
+        .clone()
+        .unwrap_or_default()
+        .into_iter()
+        .map(|kv| (kv.key, kv.value.unwrap_or_default()))
+        .collect();
+    (df, kv)
+}
+
+fn read_arrow(p: &Path) -> (DataFrame, Vec<(String, String)>) {
+    let df = IpcReader::new(File::open(p).unwrap()).finish().unwrap();
+    let md = IpcReader::new(File::open(p).unwrap())
+        .custom_metadata()
+        .unwrap()
+        .expect("schema-level custom metadata");
+    let kv = md
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    (df, kv)
+}
+
+fn strs(df: &DataFrame, name: &str) -> Vec<String> {
+    let ca = df.column(name).unwrap().str().unwrap();
+    (0..ca.len())
+        .map(|i| ca.get(i).unwrap_or_default().to_owned())
+        .collect()
+}
+
+fn f64s(df: &DataFrame, name: &str) -> Vec<f64> {
+    let ca = df.column(name).unwrap().f64().unwrap();
+    (0..ca.len()).map(|i| ca.get(i).unwrap()).collect()
+}
+
+fn get<'a>(kv: &'a [(String, String)], key: &str) -> &'a str {
+    kv.iter()
+        .find(|(k, _)| k == key)
+        .map(|(_, v)| v.as_str())
+        .unwrap_or_else(|| panic!("metadata `{key}` missing"))
+}
+
+/// `figures` and `list` keep working; `figures --format arrow` writes `.arrow` only.
+#[test]
+fn list_and_figures_with_arrow_format() {
+    let o = exe(&["list"]);
+    assert_eq!(code(&o), 0);
+    let listed = text(&o.stdout);
+    for id in ["fig01", "fig04", "fig10", "fig14b"] {
+        assert!(listed.lines().any(|l| l.starts_with(id)), "{listed}");
+    }
+    let out = temp_dir("figures");
+    let o = exe(&[
+        "figures",
+        "--only",
+        "fig03",
+        "--quick",
+        "--jobs",
+        "1",
+        "--format",
+        "arrow",
+        "--out",
+        s(&out),
+        "--data",
+        s(&data_dir()),
+    ]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    assert!(!out.join("fig03.parquet").exists());
+    let (df, kv) = read_arrow(&out.join("fig03.arrow"));
+    assert!(df.height() > 0);
+    assert_eq!(get(&kv, "tractive.figure"), "fig03");
+    assert!(out.join("fig03.png").is_file() && out.join("REPORT.md").is_file());
+    // An unknown figure is invalid input.
+    let o = exe(&["figures", "--only", "fig99", "--out", s(&out)]);
+    assert_eq!(code(&o), 2, "{}", text(&o.stderr));
+    assert!(text(&o.stderr).contains("fig99"));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+fn wheel_values(stdout: &str) -> Vec<(String, String)> {
+    stdout
+        .lines()
+        .skip(2)
+        .filter_map(|l| {
+            let mut t = l.split_whitespace();
+            let (_symbol, name, value) = (t.next()?, t.next()?, t.next()?);
+            Some((name.to_owned(), value.to_owned()))
+        })
+        .collect()
+}
+
+/// `wheel` prints what `RigidWheel::solve` returns for the same inputs, digit for digit.
+#[test]
+fn wheel_matches_the_library() {
+    let soil_path = data_dir().join("soils/dry_sand.toml");
+    let tire_path = data_dir().join("tires/p265_70r17.toml");
+    let soil = load_soil(&soil_path).unwrap();
+    let tire = load_tire(&tire_path).unwrap();
+    let wheel = RigidWheel::from_params(&tire.params).unwrap();
+    for (passes, s0) in [(0_u32, None), (1, Some(0.3))] {
+        let mut args = vec![
+            "wheel".to_owned(),
+            "--soil".into(),
+            s(&soil_path).into(),
+            "--tire".into(),
+            s(&tire_path).into(),
+            "--load".into(),
+            "7000".into(),
+            "--slip".into(),
+            "0.2".into(),
+        ];
+        if let Some(s0) = s0 {
+            args.extend([
+                "--passes".into(),
+                passes.to_string(),
+                "--previous-slip".into(),
+                s0.to_string(),
+            ]);
+        }
+        let o = Command::new(EXE).args(&args).output().unwrap();
+        assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+        let printed = wheel_values(&text(&o.stdout));
+        let value = |name: &str| -> String {
+            printed
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, v)| v.clone())
+                .unwrap_or_else(|| panic!("{name} not printed: {printed:?}"))
+        };
+        let query = ContactQuery::new(7000.0, 0.2)
+            .with_history(terrain::PassHistory::new(passes, s0.unwrap_or(0.0)));
+        let lib = wheel.solve(&soil.model, &query, None).unwrap();
+        assert_eq!(value("tire_mode"), "rigid");
+        let eta = lib.tractive_efficiency().unwrap();
+        for (name, expected) in [
+            ("entry_angle_rad", lib.entry_angle_rad),
+            ("exit_angle_rad", lib.exit_angle_rad),
+            ("max_stress_angle_rad", lib.max_stress_angle_rad),
+            ("sinkage_m", lib.sinkage_m),
+            ("vertical_force_n", lib.vertical_force_n),
+            ("drawbar_pull_n", lib.drawbar_pull_n),
+            ("torque_nm", lib.torque_nm),
+            ("tractive_efficiency", eta),
+            ("max_normal_stress_pa", lib.max_normal_stress_pa),
+            ("rolling_radius_m", lib.rolling_radius_m),
+        ] {
+            let got: f64 = value(name).parse().unwrap();
+            assert!(
+                (got - expected).abs() <= 1e-12 * expected.abs().max(1.0),
+                "{name}: printed {got}, library {expected}"
+            );
+        }
+    }
+}
+
+/// `wheel`: a buried wheel is a run failure (1) with the typed error; an out-of-range slip,
+/// a pass history without passes and a missing argument are invalid input (2).
+#[test]
+fn wheel_exit_codes() {
+    let soil = data_dir().join("soils/dry_sand.toml");
+    let tire = data_dir().join("tires/p265_70r17.toml");
+    let base = ["wheel", "--soil", s(&soil), "--tire", s(&tire)];
+    let run = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        exe(&a)
+    };
+    let o = run(&["--load", "1e6", "--slip", "0.2"]);
+    assert_eq!(code(&o), 1);
+    let err = text(&o.stderr);
+    assert!(err.contains("buried") && err.contains("1000000"), "{err}");
+    let o = run(&["--load", "7000", "--slip", "2"]);
+    assert_eq!(code(&o), 2);
+    assert!(
+        text(&o.stderr).contains("`slip` = 2"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = run(&["--load", "7000", "--slip", "0.2", "--previous-slip", "0.1"]);
+    assert_eq!(code(&o), 2);
+    assert!(text(&o.stderr).contains("--passes"));
+    let o = run(&["--slip", "0.2"]);
+    assert_eq!(code(&o), 2, "clap usage error");
+    let missing = data_dir().join("soils/no_such_soil.toml");
+    let o = exe(&[
+        "wheel",
+        "--soil",
+        s(&missing),
+        "--tire",
+        s(&tire),
+        "--load",
+        "7000",
+        "--slip",
+        "0.2",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(text(&o.stderr).contains("no_such_soil.toml"));
+}
+
+/// `validate`: the shipped files are valid; broken ones each get an error naming the file,
+/// the field and the line, all files are checked, and the exit code is 2.
+#[test]
+fn validate_reports_every_broken_file() {
+    let files: Vec<PathBuf> = ["soils", "tires", "vehicles", "scenarios"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(data_dir().join(d)).unwrap())
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    let mut args = vec!["validate".to_owned()];
+    args.extend(files.iter().map(|p| s(p).to_owned()));
+    let o = Command::new(EXE).args(&args).output().unwrap();
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    assert_eq!(
+        text(&o.stdout)
+            .lines()
+            .filter(|l| l.starts_with("ok:"))
+            .count(),
+        files.len()
+    );
+
+    let dir = temp_dir("validate");
+    for d in ["soils", "tires", "vehicles", "scenarios"] {
+        std::fs::create_dir_all(dir.join(d)).unwrap();
+    }
+    let read = |rel: &str| std::fs::read_to_string(data_dir().join(rel)).unwrap();
+    let write = |rel: &str, body: &str| {
+        let p = dir.join(rel);
+        std::fs::write(&p, body).unwrap();
+        p
+    };
+    let soil = read("soils/dry_sand.toml").replace("cohesion_pa = 1150.0", "cohesion_pa = -5.0");
+    let tire = read("tires/p265_70r17.toml").replace("radius_m = 0.4", "radius_m = 0.0");
+    let vehicle = read("vehicles/suv_table4.toml")
+        .replace("sprung_mass_kg = 2500.0", "sprung_mass_kg = -2500.0");
+    let scenario = read("scenarios/fig10.toml").replace("stop_pct = 100.0", "stop_pct = 120.0");
+    let unknown = read("tires/p265_70r17.toml")
+        .replace("width_m = 0.265", "width_m = 0.265\ncolour = \"black\"");
+    let unknown_kind = "# Source: none\nanswer = 42\n";
+    // (file, expected fragments: field and line)
+    let cases: Vec<(PathBuf, Vec<String>)> = vec![
+        (
+            write("soils/neg_cohesion.toml", &soil),
+            vec![
+                format!("neg_cohesion.toml:{}", line_of(&soil, "cohesion_pa")),
+                "cohesion_pa".into(),
+                "-5".into(),
+            ],
+        ),
+        (
+            write("tires/zero_radius.toml", &tire),
+            vec![
+                format!("zero_radius.toml:{}", line_of(&tire, "radius_m")),
+                "radius_m".into(),
+            ],
+        ),
+        (
+            write("vehicles/neg_mass.toml", &vehicle),
+            vec![
+                format!("neg_mass.toml:{}", line_of(&vehicle, "sprung_mass_kg")),
+                "sprung_mass_kg".into(),
+                "-2500".into(),
+            ],
+        ),
+        (
+            write("scenarios/split120.toml", &scenario),
+            vec![
+                format!("split120.toml:{}", line_of(&scenario, "stop_pct")),
+                "splits.stop_pct".into(),
+                "120".into(),
+            ],
+        ),
+        (
+            write("tires/unknown_key.toml", &unknown),
+            vec![
+                format!("unknown_key.toml:{}", line_of(&unknown, "colour")),
+                "unknown key `colour`".into(),
+            ],
+        ),
+        (
+            write("soils/empty.toml", ""),
+            vec!["empty.toml".into(), "missing key `tire_mode`".into()],
+        ),
+        (
+            {
+                let p = dir.join("soils/garbage.toml");
+                std::fs::write(&p, [0x89_u8, 0x50, 0xff, 0xfe, 0x00, 0x01, 0xc3, 0x28]).unwrap();
+                p
+            },
+            vec!["garbage.toml".into(), "cannot read the file".into()],
+        ),
+        (
+            write("notes.toml", unknown_kind),
+            vec!["notes.toml".into(), "cannot tell the kind of file".into()],
+        ),
+    ];
+    let valid = data_dir().join("soils/dry_sand.toml");
+    let mut args = vec![
+        "validate".to_owned(),
+        "--data".into(),
+        s(&data_dir()).into(),
+    ];
+    args.extend(cases.iter().map(|(p, _)| s(p).to_owned()));
+    args.push(s(&valid).into());
+    let o = Command::new(EXE).args(&args).output().unwrap();
+    assert_eq!(code(&o), 2);
+    let err = text(&o.stderr);
+    let out = text(&o.stdout);
+    for (path, fragments) in &cases {
+        let name = path.file_name().unwrap().to_str().unwrap();
+        let line = err
+            .lines()
+            .find(|l| l.contains(name))
+            .unwrap_or_else(|| panic!("no error for {name}: {err}"));
+        for f in fragments {
+            assert!(line.contains(f.as_str()), "{name}: `{f}` not in `{line}`");
+        }
+    }
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with("error:")).count(),
+        cases.len()
+    );
+    assert!(out.contains(&format!("ok: {}", valid.display())), "{out}");
+    assert!(out.contains(&format!("1 of {} files valid", cases.len() + 1)));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `run --format both`: sweep and time-history tables in Parquet and Arrow IPC with the same
+/// rows and units, plots, a parameter hash over the scenario and vehicle files, and the
+/// stale temporary file of a dead process removed (a live process's kept).
+#[test]
+fn run_writes_both_formats_and_removes_stale_temps() {
+    let dir = temp_dir("run");
+    let scenario = tiny_scenario(&dir);
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let stale = out.join(".tmp-999999-x.parquet");
+    let live = out.join(format!(".tmp-{}-y.parquet", std::process::id()));
+    std::fs::write(&stale, b"half a table").unwrap();
+    std::fs::write(&live, b"being written").unwrap();
+    let o = exe(&[
+        "run",
+        s(&scenario),
+        "--quick",
+        "--format",
+        "both",
+        "--jobs",
+        "2",
+        "--out",
+        s(&out),
+        "--data",
+        s(&data_dir()),
+    ]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    if Path::new("/proc/self").exists() && !Path::new("/proc/999999").exists() {
+        assert!(!stale.exists(), "stale temporary file not removed");
+        assert!(text(&o.stderr).contains(".tmp-999999-x.parquet"));
+    }
+    assert!(live.exists(), "a live process's temporary file was removed");
+
+    for (stem, rows) in [("tiny_sweep", 2), ("tiny_history", 201)] {
+        let (pq, pkv) = read_parquet(&out.join(format!("{stem}.parquet")));
+        let (ipc, ikv) = read_arrow(&out.join(format!("{stem}.arrow")));
+        assert_eq!(pq.height(), rows, "{stem}");
+        assert!(
+            pq.equals_missing(&ipc),
+            "{stem}: Arrow and Parquet rows differ"
+        );
+        assert_eq!(get(&pkv, "units"), get(&ikv, "units"));
+        assert_eq!(
+            get(&pkv, "tractive.parameters_sha256"),
+            get(&ikv, "tractive.parameters_sha256")
+        );
+        let files = get(&pkv, "tractive.parameter_files");
+        for f in [
+            "soils/dry_sand_kphi_g.toml",
+            "tires/p265_70r17.toml",
+            "vehicles/suv_table4.toml",
+            "scenarios/tiny.toml",
+        ] {
+            assert!(files.contains(f), "{f} not in {files}");
+        }
+        assert_eq!(get(&pkv, "tractive.scenario"), "tiny");
+        assert!(out.join(format!("{stem}.png")).is_file());
+        assert!(out.join(format!("{stem}.svg")).is_file());
+    }
+    let (sweep, kv) = read_arrow(&out.join("tiny_sweep.arrow"));
+    let units: serde_json::Value = serde_json::from_str(get(&kv, "units")).unwrap();
+    assert_eq!(units["power_kw"], "kW");
+    assert_eq!(units["split_rear_pct"], "%");
+    assert!(
+        strs(&sweep, "status").iter().all(|s| s == "steady"),
+        "{sweep}"
+    );
+
+    // Invalid input: a missing scenario file, a scenario that names a missing soil.
+    let o = exe(&["run", s(&dir.join("scenarios/none.toml")), "--out", s(&out)]);
+    assert_eq!(code(&o), 2);
+    assert!(text(&o.stderr).contains("none.toml"));
+    let body = std::fs::read_to_string(&scenario)
+        .unwrap()
+        .replace("\"dry_sand_kphi_g\"", "\"no_such_soil\"");
+    let bad = dir.join("scenarios/bad.toml");
+    std::fs::write(&bad, body).unwrap();
+    let o = exe(&["run", s(&bad), "--data", s(&data_dir()), "--out", s(&out)]);
+    assert_eq!(code(&o), 2);
+    assert!(
+        text(&o.stderr).contains("no_such_soil"),
+        "{}",
+        text(&o.stderr)
+    );
+    // A run failure: the output folder cannot be created (its parent is a file).
+    let file = dir.join("a_file");
+    std::fs::write(&file, b"x").unwrap();
+    let o = exe(&[
+        "run",
+        s(&scenario),
+        "--quick",
+        "--data",
+        s(&data_dir()),
+        "--out",
+        s(&file.join("out")),
+    ]);
+    assert_eq!(code(&o), 1, "{}", text(&o.stderr));
+    assert!(text(&o.stderr).contains("a_file"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `sweep --split 0:100:50 --format arrow`: three splits, dynamic and steady-state rows, the
+/// grid in the metadata; malformed or out-of-range grids are invalid input.
+#[test]
+fn sweep_runs_the_given_grid() {
+    let dir = temp_dir("sweep");
+    let scenario = tiny_scenario(&dir);
+    let out = dir.join("out");
+    let o = exe(&[
+        "sweep",
+        s(&scenario),
+        "--split",
+        "0:100:50",
+        "--format",
+        "arrow",
+        "--jobs",
+        "2",
+        "--out",
+        s(&out),
+        "--data",
+        s(&data_dir()),
+    ]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    assert!(!out.join("tiny_sweep.parquet").exists());
+    let (df, kv) = read_arrow(&out.join("tiny_sweep.arrow"));
+    assert_eq!(df.height(), 6);
+    assert_eq!(get(&kv, "tractive.splits_pct"), "0:100:50");
+    assert_eq!(get(&kv, "tractive.command"), "sweep");
+    let pairs: Vec<(String, f64)> = strs(&df, "method")
+        .into_iter()
+        .zip(f64s(&df, "split_rear_pct"))
+        .collect();
+    let expected = [
+        ("dynamic", 0.0),
+        ("dynamic", 50.0),
+        ("dynamic", 100.0),
+        ("steady_state", 0.0),
+        ("steady_state", 50.0),
+        ("steady_state", 100.0),
+    ];
+    assert_eq!(pairs.len(), expected.len());
+    for ((m, x), (em, ex)) in pairs.iter().zip(expected) {
+        assert!(m == em && (x - ex).abs() < 1e-12, "{pairs:?}");
+    }
+    for bad in ["0:120:5", "0:100:7", "a:b:c", "0:100", "50:0:5", "0:100:0"] {
+        let o = exe(&["sweep", s(&scenario), "--split", bad, "--out", s(&out)]);
+        assert_eq!(code(&o), 2, "{bad}");
+        assert!(
+            text(&o.stderr).contains("--split"),
+            "{bad}: {}",
+            text(&o.stderr)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `optimize-split` prints `vehicle::optimal_split` on the scenario's tabulated tire.
+#[test]
+fn optimize_split_matches_the_library() {
+    let dir = temp_dir("optimum");
+    let scenario = tiny_scenario(&dir);
+    let o = exe(&[
+        "optimize-split",
+        s(&scenario),
+        "--soil",
+        "dry_sand_kphi_g",
+        "--data",
+        s(&data_dir()),
+    ]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    let stdout = text(&o.stdout);
+    let row: Vec<&str> = stdout
+        .lines()
+        .find(|l| l.starts_with("tiny"))
+        .unwrap()
+        .split_whitespace()
+        .collect();
+    assert_eq!(row[1], "dry_sand_kphi_g");
+    let (split, power_kw): (f64, f64) = (row[2].parse().unwrap(), row[3].parse().unwrap());
+
+    let sc = load_scenario(&scenario, &data_dir()).unwrap();
+    let soil = load_soil(&data_dir().join("soils/dry_sand_kphi_g.toml")).unwrap();
+    let vt = TireCache::default()
+        .get(&soil, &sc.tire, sc.inflation_pa())
+        .unwrap();
+    let lib = vehicle::optimal_split(
+        &sc.chassis,
+        &sc.run_config(50.0).unwrap(),
+        &vt.table,
+        &*vt.soil,
+        &vehicle::SplitSearch::default(),
+    )
+    .unwrap();
+    assert!(
+        (split - lib.split_rear_pct).abs() <= 5e-4,
+        "{split} vs {}",
+        lib.split_rear_pct
+    );
+    assert!((power_kw - lib.optimum.power_w / 1e3).abs() <= 5e-5);
+
+    let o = exe(&[
+        "optimize-split",
+        s(&scenario),
+        "--soil",
+        "no_such_soil",
+        "--data",
+        s(&data_dir()),
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(text(&o.stderr).contains("no_such_soil.toml"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
