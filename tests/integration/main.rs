@@ -5,6 +5,7 @@ mod determinism;
 mod fig04_pipeline;
 mod figures_physics;
 mod flexible_figures;
+mod goldens;
 mod params_errors;
 mod params_fuzz;
 mod scenario_errors;
