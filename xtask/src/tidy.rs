@@ -208,7 +208,6 @@ fn dependency_tree(root: &Path, krate: &str, problems: &mut Vec<String>) -> Resu
         .current_dir(root)
         .args([
             "tree",
-            "--offline",
             "-p",
             krate,
             "-e",
