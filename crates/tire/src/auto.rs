@@ -11,6 +11,33 @@
 //! reproduce the paper's statements (the rigid wheel's peak stresses on sand and loam overlap
 //! and stay below 240 kPa for most loads and slips), so the soil file's declared mode is used
 //! there (spec S-7.1).
+//!
+//! ## Parameters
+//! Those of the rigid wheel and the flexible tire of the same tire file; the threshold is the
+//! inflation pressure plus the carcass pressure `p_c` (`flexible.carcass_pressure_kpa`, 0 by
+//! default: not in the paper).
+//!
+//! ## References
+//! Senatore & Sandu (2011), Sec. 2.3 ("a tire can be approximated as a rigid wheel if the
+//! pressure distribution along the contact patch does not exceed the carcass stiffness").
+//!
+//! ## Example
+//! ```
+//! use terrain::{BekkerReece, BekkerReeceParams, ExponentReading};
+//! use tire::{AutoTire, ContactQuery, TireMode, TireModel};
+//! let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tires/p265_70r17.toml"))?;
+//! let tire = AutoTire::from_params(&toml::from_str(&text)?)?;
+//! // The k'φ × g sand: the rigid wheel's peak pressure (258 kPa at 7 kN, s = 0.2, spec S-11)
+//! // exceeds the 240 kPa inflation pressure, so the carcass deforms.
+//! let sand = BekkerReece::try_from(BekkerReeceParams { name: "dry sand (k'phi x g)".into(),
+//!     cohesive_modulus: 34.0, frictional_modulus: 487.3608, sinkage_exponent: 0.70,
+//!     cohesion_pa: 1150.0, friction_angle_deg: 31.1, shear_modulus_m: 0.015,
+//!     unit_weight_n_per_m3: 15696.0, slip_sinkage_n0: 0.8, slip_sinkage_n1: 0.6,
+//!     exponent_reading: ExponentReading::SlipSinkage })?;
+//! let sol = tire.solve(&sand, &ContactQuery::new(7000.0, 0.2), None)?;
+//! assert_eq!(sol.mode, TireMode::Flexible);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use terrain::{ParamError, SoilModel};
 

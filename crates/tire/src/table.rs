@@ -25,6 +25,31 @@
 //!
 //! The table answers only for the soil it was built on (the same object, compared by
 //! pointer); asked about any other soil it solves directly.
+//!
+//! ## Accuracy
+//! Tested against direct solves at 600 random operating points per case (loads 3–11 kN,
+//! slips −0.3…0.8, previous slips 0…1): at most 1.0e-3 relative error in `F_x` and `T`
+//! (floors 1 % of the load and of `R F_z`), inside the 0.2 % that V-10.4 allows.
+//!
+//! ## Example
+//! ```
+//! use std::sync::Arc;
+//! use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, SoilModel};
+//! use tire::{ContactQuery, RigidWheel, TableGrid, TabulatedTire, TireModel};
+//! let sand: Arc<dyn SoilModel> = Arc::new(BekkerReece::try_from(BekkerReeceParams {
+//!     name: "dry sand (k'phi x g)".into(), cohesive_modulus: 34.0,
+//!     frictional_modulus: 487.3608, sinkage_exponent: 0.70, cohesion_pa: 1150.0,
+//!     friction_angle_deg: 31.1, shear_modulus_m: 0.015, unit_weight_n_per_m3: 15696.0,
+//!     slip_sinkage_n0: 0.8, slip_sinkage_n1: 0.6, exponent_reading: ExponentReading::SlipSinkage })?);
+//! let wheel = Arc::new(RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0)?);
+//! // A small grid for the example (virgin soil only); vehicles use `vehicle_default()`.
+//! let grid = TableGrid { load_knots: 8, slip_knots_per_side: 24, previous_slip_knots: 0, ..TableGrid::vehicle_default() };
+//! let table = TabulatedTire::build(wheel.clone(), sand.clone(), grid);
+//! let q = ContactQuery::new(7000.0, 0.2);
+//! let (t, d) = (table.solve(&*sand, &q, None)?, wheel.solve(&*sand, &q, None)?);
+//! assert!((t.drawbar_pull_n - d.drawbar_pull_n).abs() < 0.01 * d.drawbar_pull_n);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use std::fmt::Debug;
 use std::sync::Arc;

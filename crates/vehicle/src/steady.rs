@@ -327,9 +327,27 @@ impl SteadyError {
 /// returned as `Err` with [`SteadyError::is_infeasible`] true.
 ///
 /// # Example
-/// ```ignore
-/// let s = vehicle::steady_state(&chassis, &run, &tire, &soil)?;
-/// println!("P = {:.2} kW, Δs = {:.3}", s.power_w / 1e3, s.slip_difference());
+/// The Fig. 10 case at a 50 % split on the k'φ × g dry sand (spec V-13, S-10 (vii)):
+/// ```
+/// use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams};
+/// use vehicle::{Chassis, RunConfig, RunParams, VehicleParams};
+/// let sand = MultiPass::new(
+///     BekkerReece::try_from(BekkerReeceParams { name: "dry sand (k'phi x g)".into(),
+///         cohesive_modulus: 34.0, frictional_modulus: 49.68 * 9.81, sinkage_exponent: 0.70,
+///         cohesion_pa: 1150.0, friction_angle_deg: 31.1, shear_modulus_m: 0.015,
+///         unit_weight_n_per_m3: 15696.0, slip_sinkage_n0: 0.8, slip_sinkage_n1: 0.6,
+///         exponent_reading: ExponentReading::SlipSinkage })?,
+///     MultiPassParams { k1: 0.1178, k2: 0.1672, k3: 0.0348 })?;
+/// let tire = tire::RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0)?;
+/// let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/vehicles/suv_table4.toml"))?;
+/// let chassis = Chassis::try_from(toml::from_str::<VehicleParams>(&text)?)?;
+/// let run = RunConfig::try_from(RunParams { split_rear_pct: 50.0, target_speed_kmh: 25.0,
+///     initial_speed_kmh: 20.0, grade: 0.0, inflation_kpa: 240.0, dt_s: 1e-3, t_end_s: 40.0 })?;
+/// let s = vehicle::steady_state(&chassis, &run, &tire, &sand)?;
+/// // Both axles pull what drag and the towed-free running need; the rear runs in the rut.
+/// assert!(s.power_w > 0.0 && s.rear.sinkage_m < s.front.sinkage_m);
+/// assert!((s.torque_rear_axle_nm - 0.5 * s.torque_total_nm).abs() < 1e-9 * s.torque_total_nm);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn steady_state(
     chassis: &Chassis,
