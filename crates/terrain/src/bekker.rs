@@ -48,8 +48,8 @@
 
 use serde::Deserialize;
 
-use crate::error::{ParamError, check};
-use crate::soil::{SoilLoading, SoilModel};
+use crate::error::{ParamError, check_param as check};
+use crate::soil::{JanosiShear, SoilLoading, SoilModel};
 
 /// Raw Bekker parameters as read from a soil file (`[bekker]` table); validated into a
 /// [`Bekker`] by `TryFrom`. Units follow the published tables.
@@ -175,10 +175,13 @@ impl SoilModel for Bekker {
         shear_displacement_m: f64,
         at: &SoilLoading,
     ) -> f64 {
-        let strength = self.cohesion_pa * at.condition.cohesion + normal_stress_pa * self.tan_phi;
-        let k = self.kx_m * at.condition.shear_modulus;
-        let mobilised = -(-shear_displacement_m.abs() / k).exp_m1();
-        strength * mobilised.copysign(shear_displacement_m)
+        // Paper eq (2), odd in j (spec S-4.4).
+        JanosiShear {
+            cohesion_pa: self.cohesion_pa,
+            tan_phi: self.tan_phi,
+            shear_modulus_m: self.kx_m,
+        }
+        .stress(normal_stress_pa, shear_displacement_m, &at.condition)
     }
 
     fn name(&self) -> String {

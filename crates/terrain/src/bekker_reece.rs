@@ -56,8 +56,8 @@
 
 use serde::Deserialize;
 
-use crate::error::{ParamError, check};
-use crate::soil::{SoilLoading, SoilModel};
+use crate::error::{ParamError, check_param as check};
+use crate::soil::{JanosiShear, SoilLoading, SoilModel};
 
 /// Which sinkage exponent `n0` eq (8) starts from (spec S-4.3, S-10 (ii)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
@@ -228,11 +228,13 @@ impl SoilModel for BekkerReece {
         shear_displacement_m: f64,
         at: &SoilLoading,
     ) -> f64 {
-        // Paper eq (2), odd in j (spec S-4.4); -expm1(-x) = 1 - exp(-x) without cancellation.
-        let strength = self.cohesion_pa * at.condition.cohesion + normal_stress_pa * self.tan_phi;
-        let kx = self.kx_m * at.condition.shear_modulus;
-        let mobilised = -(-shear_displacement_m.abs() / kx).exp_m1();
-        strength * mobilised.copysign(shear_displacement_m)
+        // Paper eq (2), odd in j (spec S-4.4).
+        JanosiShear {
+            cohesion_pa: self.cohesion_pa,
+            tan_phi: self.tan_phi,
+            shear_modulus_m: self.kx_m,
+        }
+        .stress(normal_stress_pa, shear_displacement_m, &at.condition)
     }
 
     fn name(&self) -> String {

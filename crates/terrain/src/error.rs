@@ -24,8 +24,10 @@ pub enum ParamError {
     },
 }
 
-/// Checks that `value` is finite and satisfies `ok`, reporting `range` otherwise.
-pub(crate) fn check(
+/// Checks that `value` is finite and satisfies `ok`, reporting `range` otherwise: the
+/// validation helper of every parameter set here, public so that users' models (and the
+/// `tire` crate) report ranges the same way.
+pub fn check_param(
     field: &'static str,
     value: f64,
     range: &'static str,

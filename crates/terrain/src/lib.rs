@@ -30,6 +30,6 @@ pub mod testing;
 
 pub use bekker::{Bekker, BekkerParams};
 pub use bekker_reece::{BekkerReece, BekkerReeceParams, ExponentReading};
-pub use error::ParamError;
+pub use error::{ParamError, check_param};
 pub use multi_pass::{MultiPass, MultiPassParams};
-pub use soil::{PassHistory, SoilCondition, SoilLoading, SoilModel};
+pub use soil::{JanosiShear, PassHistory, SoilCondition, SoilLoading, SoilModel};

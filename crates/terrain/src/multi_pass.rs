@@ -35,7 +35,7 @@
 
 use serde::Deserialize;
 
-use crate::error::{ParamError, check};
+use crate::error::{ParamError, check_param as check};
 use crate::soil::{PassHistory, SoilCondition, SoilLoading, SoilModel};
 
 /// Holm's multi-pass constants (`[multi_pass]` table of a soil file), dimensionless.

@@ -62,6 +62,36 @@ impl SoilCondition {
     }
 }
 
+/// Mohr–Coulomb strength with Janosi–Hanamoto mobilisation (paper eq 2), odd in the shear
+/// displacement (spec S-4.4): `τ = (c + σ tan φ) · sign(j) · (1 − exp(−|j| / k_x))`, with
+/// the condition's factors on `c` and `k_x`. Shared by the soil models that use this law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JanosiShear {
+    /// Cohesion `c` \[Pa\] of the virgin soil.
+    pub cohesion_pa: f64,
+    /// `tan φ` of the internal friction angle \[-\].
+    pub tan_phi: f64,
+    /// Shear deformation modulus `k_x` \[m\] of the virgin soil (> 0).
+    pub shear_modulus_m: f64,
+}
+
+impl JanosiShear {
+    /// Shear stress \[Pa\] for normal stress `normal_stress_pa` \[Pa\] after shear
+    /// displacement `shear_displacement_m` \[m\] on soil in `condition`.
+    pub fn stress(
+        &self,
+        normal_stress_pa: f64,
+        shear_displacement_m: f64,
+        condition: &SoilCondition,
+    ) -> f64 {
+        let strength = self.cohesion_pa * condition.cohesion + normal_stress_pa * self.tan_phi;
+        let kx = self.shear_modulus_m * condition.shear_modulus;
+        // -expm1(-x) = 1 - exp(-x) without cancellation for small x.
+        let mobilised = -(-shear_displacement_m.abs() / kx).exp_m1();
+        strength * mobilised.copysign(shear_displacement_m)
+    }
+}
+
 /// What a wheel tells the soil about the contact it is asking about. Built once per contact
 /// solve with [`SoilLoading::new`] and passed through [`SoilModel::prepare`], then reused for
 /// every quadrature node.

@@ -86,25 +86,7 @@ impl TireParams {
     }
 }
 
-/// Checks that `value` is finite and satisfies `ok`.
-pub(crate) fn check(
-    field: &'static str,
-    value: f64,
-    range: &'static str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<f64, ParamError> {
-    if !value.is_finite() {
-        return Err(ParamError::NonFinite { field, value });
-    }
-    if !ok(value) {
-        return Err(ParamError::OutOfRange {
-            field,
-            value,
-            range,
-        });
-    }
-    Ok(value)
-}
+pub(crate) use terrain::check_param as check;
 
 /// Validates a `θ_m` law `(c0 + c1|s|)`: it must stay inside (0, 1) for |s| ≤ 0.9 so that
 /// `θ_b < θ_m < θ_e`.
