@@ -400,19 +400,13 @@ impl ChanSandu {
         let at = soil.prepare(SoilLoading::new(self.width_m, q.slip, q.history))?;
         let shape = self.shape(q.load_n)?;
         let c = FlexContact::new(self, soil, at, shape);
-        let (tb, te) = (shape.theta_r_rad, solution.entry_angle_rad);
-        let n = n_points.max(2);
-        Ok((0..n)
-            .map(|i| {
-                let theta = tb + (te - tb) * i as f64 / (n - 1) as f64;
-                let (sigma, tau) = c.stresses(theta, te);
-                StressSample {
-                    theta_rad: theta,
-                    normal_stress_pa: sigma,
-                    shear_stress_pa: tau,
-                }
-            })
-            .collect())
+        let te = solution.entry_angle_rad;
+        Ok(StressSample::profile(
+            shape.theta_r_rad,
+            te,
+            n_points,
+            |theta| c.stresses(theta, te),
+        ))
     }
 }
 

@@ -71,6 +71,30 @@ pub struct StressSample {
     pub shear_stress_pa: f64,
 }
 
+impl StressSample {
+    /// The stresses `at(θ) = (σ, τ)` at `n_points` (≥ 2) equally spaced angles from `exit`
+    /// to `entry` \[rad\], both included.
+    pub(crate) fn profile(
+        exit: f64,
+        entry: f64,
+        n_points: usize,
+        at: impl Fn(f64) -> (f64, f64),
+    ) -> Vec<Self> {
+        let n = n_points.max(2);
+        (0..n)
+            .map(|i| {
+                let theta_rad = exit + (entry - exit) * i as f64 / (n - 1) as f64;
+                let (normal_stress_pa, shear_stress_pa) = at(theta_rad);
+                Self {
+                    theta_rad,
+                    normal_stress_pa,
+                    shear_stress_pa,
+                }
+            })
+            .collect()
+    }
+}
+
 /// The Wong–Reece rigid wheel (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RigidWheel {
@@ -202,19 +226,13 @@ impl RigidWheel {
         let q = solution.query;
         let at = soil.prepare(SoilLoading::new(self.width_m, q.slip, q.history))?;
         let c = self.contact(soil, at);
-        let (tb, te) = (self.exit_angle_rad, solution.entry_angle_rad);
-        let n = n_points.max(2);
-        Ok((0..n)
-            .map(|i| {
-                let theta = tb + (te - tb) * i as f64 / (n - 1) as f64;
-                let (sigma, tau) = c.stresses(theta, te);
-                StressSample {
-                    theta_rad: theta,
-                    normal_stress_pa: sigma,
-                    shear_stress_pa: tau,
-                }
-            })
-            .collect())
+        let te = solution.entry_angle_rad;
+        Ok(StressSample::profile(
+            self.exit_angle_rad,
+            te,
+            n_points,
+            |theta| c.stresses(theta, te),
+        ))
     }
 }
 
