@@ -85,12 +85,8 @@ pub struct Bekker {
     kc: f64,
     /// `k_φ` [N/m^(n+2)].
     kphi: f64,
-    /// `c` \[Pa\].
-    cohesion_pa: f64,
-    /// `tan φ` [-].
-    tan_phi: f64,
-    /// `K` \[m\].
-    kx_m: f64,
+    /// Mohr–Coulomb / Janosi–Hanamoto shear law (`c` \[Pa\], `tan φ`, `k_x` \[m\]).
+    shear: JanosiShear,
 }
 
 impl Bekker {
@@ -153,9 +149,11 @@ impl TryFrom<BekkerParams> for Bekker {
             n,
             kc: kc * 1e3,
             kphi: kphi * 1e3,
-            cohesion_pa: c * 1e3,
-            tan_phi: phi.to_radians().tan(),
-            kx_m: kx,
+            shear: JanosiShear {
+                cohesion_pa: c * 1e3,
+                tan_phi: phi.to_radians().tan(),
+                shear_modulus_m: kx,
+            },
             params: p,
         })
     }
@@ -176,12 +174,8 @@ impl SoilModel for Bekker {
         at: &SoilLoading,
     ) -> f64 {
         // Paper eq (2), odd in j (spec S-4.4).
-        JanosiShear {
-            cohesion_pa: self.cohesion_pa,
-            tan_phi: self.tan_phi,
-            shear_modulus_m: self.kx_m,
-        }
-        .stress(normal_stress_pa, shear_displacement_m, &at.condition)
+        self.shear
+            .stress(normal_stress_pa, shear_displacement_m, &at.condition)
     }
 
     fn name(&self) -> String {

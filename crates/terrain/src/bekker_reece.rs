@@ -107,12 +107,8 @@ pub struct BekkerReece {
     kc: f64,
     /// `k'_φ` [-].
     kphi: f64,
-    /// Cohesion `c` \[Pa\].
-    cohesion_pa: f64,
-    /// `tan φ` [-].
-    tan_phi: f64,
-    /// `k_x` \[m\].
-    kx_m: f64,
+    /// Mohr–Coulomb / Janosi–Hanamoto shear law (`c` \[Pa\], `tan φ`, `k_x` \[m\]).
+    shear: JanosiShear,
     /// `γ_s` [N/m³].
     gamma: f64,
     /// Exponent at zero slip [-].
@@ -135,13 +131,13 @@ impl BekkerReece {
     /// Reece's pressure coefficient `K = c·k'_c + γ_s·b·k'_φ` \[Pa\] for a loading (eq 1),
     /// with the loading's condition factors applied.
     pub fn pressure_coefficient(&self, at: &SoilLoading) -> f64 {
-        self.cohesion_pa * at.condition.cohesion * self.kc
+        self.shear.cohesion_pa * at.condition.cohesion * self.kc
             + self.gamma * at.condition.unit_weight * at.width_m * self.kphi
     }
 
     /// Internal friction angle `φ` \[rad\].
     pub fn friction_angle_rad(&self) -> f64 {
-        self.tan_phi.atan()
+        self.shear.tan_phi.atan()
     }
 }
 
@@ -202,9 +198,11 @@ impl TryFrom<BekkerReeceParams> for BekkerReece {
             name: p.name.clone(),
             kc,
             kphi,
-            cohesion_pa: c,
-            tan_phi: phi.to_radians().tan(),
-            kx_m: kx,
+            shear: JanosiShear {
+                cohesion_pa: c,
+                tan_phi: phi.to_radians().tan(),
+                shear_modulus_m: kx,
+            },
             gamma,
             n_base,
             n1,
@@ -229,12 +227,8 @@ impl SoilModel for BekkerReece {
         at: &SoilLoading,
     ) -> f64 {
         // Paper eq (2), odd in j (spec S-4.4).
-        JanosiShear {
-            cohesion_pa: self.cohesion_pa,
-            tan_phi: self.tan_phi,
-            shear_modulus_m: self.kx_m,
-        }
-        .stress(normal_stress_pa, shear_displacement_m, &at.condition)
+        self.shear
+            .stress(normal_stress_pa, shear_displacement_m, &at.condition)
     }
 
     fn name(&self) -> String {

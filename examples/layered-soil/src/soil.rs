@@ -87,7 +87,9 @@
 //! ```
 
 use serde::{Deserialize, Serialize};
-use terrain::{BekkerReece, BekkerReeceParams, ParamError, SoilLoading, SoilModel};
+use terrain::{
+    BekkerReece, BekkerReeceParams, ParamError, SoilLoading, SoilModel, check_param as check,
+};
 
 /// The hardpan under the soft layer (`[hardpan]` table of a layered-soil file): its depth and
 /// the Reece moduli of its pressure term. Illustrative values live in
@@ -158,26 +160,6 @@ impl LayeredSoilError {
             ParamError::NonFinite { field, .. } | ParamError::OutOfRange { field, .. } => field,
         }
     }
-}
-
-/// Checks that `value` is finite and satisfies `ok`, reporting `range` otherwise.
-fn check(
-    field: &'static str,
-    value: f64,
-    range: &'static str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<f64, ParamError> {
-    if !value.is_finite() {
-        return Err(ParamError::NonFinite { field, value });
-    }
-    if !ok(value) {
-        return Err(ParamError::OutOfRange {
-            field,
-            value,
-            range,
-        });
-    }
-    Ok(value)
 }
 
 /// The validated layered soil (see the module docs for the equations).
