@@ -198,11 +198,81 @@ impl TireShape {
         r * (t - q * sin_t) + a * e / l + a * q * e * (-l * cos_t + sin_t) / (l * l + 1.0)
     }
 
+    /// Height \[m\] of the front spiral above the flat section at `θ = θ_f + u`, `u ≥ 0`:
+    /// `d(u) = (R_u − δ) − R_eff(θ_f + u) cos(θ_f + u)`, the local sinkage deficit of the
+    /// spiral, so that the sinkage of a contact entering at `θ_e` is `z_0 = d(θ_e − θ_f)`.
+    ///
+    /// Evaluated without subtracting the two nearly equal depths. Because the spiral leaves
+    /// the flat tangentially (`(R_u − δ) tan θ_f = λ_f a_f cos θ_f`) the terms linear in `u`
+    /// cancel exactly, and what remains is a sum of terms of order `u²` and `u³`, each
+    /// computed to full relative precision (docs/model.md, "Flexible tire: sinkage near the
+    /// flat section"):
+    /// `d = (R_u−δ)(1 − cos u) − (R_u−δ) tan θ_f (u − sin u) + a_f cos θ_f F(λ_f u)
+    /// + a_f (1 − e^{−λ_f u}) [cos θ_f (1 − cos u) + sin θ_f sin u]`, `F(x) = e^{−x} − 1 + x`.
+    pub fn rise_above_flat(&self, u: f64) -> f64 {
+        let (sin_u, cos_u) = u.sin_cos();
+        let (sin_f, cos_f) = self.theta_f_rad.sin_cos();
+        self.rise(
+            u,
+            sin_u,
+            cos_u,
+            -(-self.lambda_f * u).exp_m1(),
+            sin_f,
+            cos_f,
+        )
+    }
+
+    /// [`Self::rise_above_flat`] from `sin u`, `cos u`, `1 − e^{−λ_f u}`, `sin θ_f`, `cos θ_f`.
+    #[inline]
+    fn rise(
+        &self,
+        u: f64,
+        sin_u: f64,
+        cos_u: f64,
+        one_minus_e: f64,
+        sin_f: f64,
+        cos_f: f64,
+    ) -> f64 {
+        let rd = self.rolling_radius_m();
+        // 1 − cos u without cancellation (|u| < π/2 on the contact).
+        let one_minus_cos = sin_u * sin_u / (1.0 + cos_u);
+        let d = cos_f * one_minus_cos + sin_f * sin_u;
+        rd * one_minus_cos - rd * (sin_f / cos_f) * u_minus_sin(u, sin_u)
+            + self.a_f * cos_f * exp_minus_one_plus(self.lambda_f * u)
+            + self.a_f * one_minus_e * d
+    }
+
     /// The constant that joins the front-spiral antiderivative to the flat one at `θ_f`.
     fn front_shift(&self, q: f64) -> f64 {
         let (st, ct) = self.theta_f_rad.sin_cos();
         self.flat_antiderivative(st, self.theta_f_rad, q)
             - self.front_antiderivative(st, ct, 1.0, self.theta_f_rad, q)
+    }
+}
+
+/// `u − sin u` to full relative precision, given `sin u` (Taylor series below 0.1).
+#[inline]
+fn u_minus_sin(u: f64, sin_u: f64) -> f64 {
+    if u.abs() < 0.1 {
+        let u2 = u * u;
+        u * u2 / 6.0
+            * (1.0 - u2 / 20.0 * (1.0 - u2 / 42.0 * (1.0 - u2 / 72.0 * (1.0 - u2 / 110.0))))
+    } else {
+        u - sin_u
+    }
+}
+
+/// `e^{−x} − 1 + x` to full relative precision (Taylor series below 0.1).
+#[inline]
+fn exp_minus_one_plus(x: f64) -> f64 {
+    if x.abs() < 0.1 {
+        let mut acc = 1.0;
+        for k in (3..=11).rev() {
+            acc = 1.0 - x / f64::from(k) * acc;
+        }
+        0.5 * x * x * acc
+    } else {
+        (-x).exp_m1() + x
     }
 }
 
@@ -426,14 +496,18 @@ struct FlexContact<'a> {
     q: f64,
     /// [`TireShape::front_shift`] at this `q`.
     shift: f64,
+    /// `sin θ_f`, `cos θ_f`.
+    sin_f: f64,
+    cos_f: f64,
 }
 
-/// What one entry angle fixes: `θ_m`, the surface depth, the flat-section pressure and the
-/// shear antiderivative at `θ_e`.
+/// What one entry angle fixes: `θ_m`, the sinkage, the flat-section pressure and the shear
+/// antiderivative at `θ_e`.
 struct AtEntry {
     theta_e: f64,
     theta_m: f64,
-    depth: f64,
+    /// Sinkage `z_0 = d(θ_e − θ_f)` \[m\]: the local sinkage on the flat section.
+    z0: f64,
     sigma_flat: f64,
     a_e: f64,
 }
@@ -447,6 +521,7 @@ impl<'a> FlexContact<'a> {
     ) -> Self {
         let q = 1.0 - at.slip;
         let shift = shape.front_shift(q);
+        let (sin_f, cos_f) = shape.theta_f_rad.sin_cos();
         Self {
             tire,
             soil,
@@ -454,16 +529,22 @@ impl<'a> FlexContact<'a> {
             shape,
             q,
             shift,
+            sin_f,
+            cos_f,
         }
     }
 
     fn at_entry(&self, theta_e: f64) -> AtEntry {
-        let depth = self.shape.effective_radius(theta_e) * theta_e.cos();
-        let z0 = (self.shape.rolling_radius_m() - depth).max(0.0);
+        // θ_e > θ_f: the difference is exact near θ_f (Sterbenz), and z_0 carries no
+        // cancellation however small it is.
+        let z0 = self
+            .shape
+            .rise_above_flat(theta_e - self.shape.theta_f_rad)
+            .max(0.0);
         AtEntry {
             theta_e,
             theta_m: self.tire.max_stress_angle(theta_e, self.at.slip),
-            depth,
+            z0,
             sigma_flat: self.soil.normal_stress(z0, &self.at),
             a_e: self.shape.shear_antiderivative(theta_e, self.q, self.shift),
         }
@@ -482,7 +563,7 @@ impl<'a> FlexContact<'a> {
         if theta_star <= sh.theta_f_rad {
             e.sigma_flat
         } else {
-            let z = sh.effective_radius(theta_star) * theta_star.cos() - e.depth;
+            let z = e.z0 - sh.rise_above_flat(theta_star - sh.theta_f_rad);
             self.soil.normal_stress(z.max(0.0), &self.at)
         }
     }
@@ -537,16 +618,23 @@ impl<'a> FlexContact<'a> {
                     it += w * r_eff * tau;
                 }
             } else {
-                // Front spiral: θ_eff = θ (normal approximated as radial).
+                // Front spiral: θ_eff = θ (normal approximated as radial). Nodes are placed
+                // by their offset u = θ − θ_f, so that the local sinkage z_0 − d(u) keeps its
+                // relative precision however short the spiral part of the contact is.
+                let (sf, cf) = (self.sin_f, self.cos_f);
+                let u_a = (a - sh.theta_f_rad).max(0.0);
                 for (&x, &wt) in rule.nodes().iter().zip(rule.weights()) {
-                    let theta = mid + half * x;
-                    let (st, ct) = theta.sin_cos();
-                    let ex = (-sh.lambda_f * (theta - sh.theta_f_rad)).exp();
+                    let u = u_a + half * (1.0 + x);
+                    let theta = sh.theta_f_rad + u;
+                    let (su, cu) = u.sin_cos();
+                    let (st, ct) = (sf * cu + cf * su, cf * cu - sf * su);
+                    let one_minus_e = -(-sh.lambda_f * u).exp_m1();
+                    let ex = 1.0 - one_minus_e;
                     let r_eff = sh.radius_m - sh.a_f * ex;
                     // θ ≥ θ_f ≥ θ_m here unless θ_m lies on the spiral.
                     let sigma = if theta >= e.theta_m {
-                        self.soil
-                            .normal_stress((r_eff * ct - e.depth).max(0.0), &self.at)
+                        let z = e.z0 - sh.rise(u, su, cu, one_minus_e, sf, cf);
+                        self.soil.normal_stress(z.max(0.0), &self.at)
                     } else {
                         self.sigma(theta, &e)
                     };
@@ -619,7 +707,7 @@ impl TireModel for ChanSandu {
             entry_angle_rad: root.theta_e,
             exit_angle_rad: shape.theta_r_rad,
             max_stress_angle_rad: e.theta_m,
-            sinkage_m: shape.rolling_radius_m() - e.depth,
+            sinkage_m: e.z0,
             vertical_force_n: root.integrals.w,
             drawbar_pull_n: root.integrals.fx,
             torque_nm: root.integrals.t,

@@ -119,7 +119,8 @@ pub struct ContactSolution {
     pub torque_nm: f64,
     /// Peak normal stress `σ(θ_m)` \[Pa\].
     pub max_normal_stress_pa: f64,
-    /// Rolling radius `R_l` \[m\] used in the slip and efficiency definitions.
+    /// Rolling radius `R_l` \[m\] used in the slip and efficiency definitions: always
+    /// [`TireModel::rolling_radius_m`] of the query's load.
     pub rolling_radius_m: f64,
     /// Tire deflection `δ` \[m\] (0 for the rigid wheel).
     pub deflection_m: f64,
@@ -203,6 +204,24 @@ pub enum ContactError {
         /// Entry angle at which it happened \[rad\].
         entry_angle_rad: f64,
     },
+    /// No representable entry angle closes the vertical balance to `1e-6 F_z`: the bracket of
+    /// the root has shrunk to two adjacent `f64` angles, one carrying less and one more than
+    /// the load by more than the tolerance. The solver returns no solution rather than an
+    /// unbalanced one.
+    #[error(
+        "no representable entry angle carries {load_n} N to 1e-6: W = {vertical_force_n} N at \
+         {entry_angle_rad} rad and {next_vertical_force_n} N at the next angle"
+    )]
+    Unresolvable {
+        /// The requested load \[N\].
+        load_n: f64,
+        /// The lower of the two adjacent entry angles \[rad\].
+        entry_angle_rad: f64,
+        /// Vertical reaction there \[N\].
+        vertical_force_n: f64,
+        /// Vertical reaction at the next representable angle \[N\].
+        next_vertical_force_n: f64,
+    },
     /// The root finder failed (should not happen on a valid bracket).
     #[error("entry-angle solve failed: {0}")]
     Root(#[from] RootError),
@@ -227,6 +246,7 @@ impl ContactError {
             Self::LoadTooSmall { .. } => "load_too_small",
             Self::Soil(_) => "soil_history",
             Self::NonFinite { .. } => "non_finite",
+            Self::Unresolvable { .. } => "unresolvable",
             Self::Root(_) => "no_convergence",
             Self::InvalidShape { .. } => "invalid_shape",
         }
@@ -259,7 +279,13 @@ pub trait TireModel: Debug + Send + Sync {
     fn width_m(&self) -> f64;
 
     /// Rolling radius `R_l` \[m\] under vertical load `load_n` \[N\], the radius of the slip
-    /// definition (eq 4): `R_u` for a rigid wheel, `R_u − δ(F_z)` for a flexible tire.
+    /// definition (eq 4): `R_u` for a rigid wheel, `R_u − δ(F_z)` for a flexible tire, `R_u`
+    /// for [`crate::AutoTire`] in both modes.
+    ///
+    /// Contract: it depends on the load only (the slip is defined by it, so it cannot depend
+    /// on the solve), and every solution of a query with this load reports the same number
+    /// as [`ContactSolution::rolling_radius_m`], so that slip, wheel speed and `η_t` use one
+    /// radius in every path (direct, tabulated, dynamic, steady state).
     fn rolling_radius_m(&self, load_n: f64) -> f64 {
         let _ = load_n;
         self.radius_m()

@@ -243,6 +243,12 @@ impl TryFrom<&TireParams> for RigidWheel {
     }
 }
 
+/// `cos a − cos b = 2 sin((b + a)/2) sin((b − a)/2)`, without the cancellation of the direct
+/// difference when `a` and `b` are small or close.
+fn cos_difference(a: f64, b: f64) -> f64 {
+    2.0 * (0.5 * (b + a)).sin() * (0.5 * (b - a)).sin()
+}
+
 /// One contact solve's fixed data: the wheel, the soil and the prepared loading.
 struct RigidContact<'a> {
     wheel: &'a RigidWheel,
@@ -267,7 +273,7 @@ impl RigidContact<'_> {
         };
         let sigma = self
             .soil
-            .normal_stress((r * (theta_star.cos() - theta_e.cos())).max(0.0), &self.at);
+            .normal_stress((r * cos_difference(theta_star, theta_e)).max(0.0), &self.at);
         let j = r * ((theta_e - theta) - (1.0 - self.at.slip) * (theta_e.sin() - theta.sin()));
         (sigma, self.soil.shear_stress(sigma, j, &self.at))
     }
@@ -295,9 +301,14 @@ impl RigidContact<'_> {
             acc[1] += wt * (tau * cos_t - sigma * sin_t);
             acc[2] += wt * tau;
         };
-        let sigma_at = |cos_t: f64| {
+        // Local sinkage R(cos θ − cos θ_e) as R(vers θ_e − vers θ), vers x = sin²x/(1 + cos x):
+        // two small numbers each to full relative precision, so a shallow contact (θ_e of a
+        // few µrad) keeps its sinkage to rounding instead of losing it to 1 − cos cancellation.
+        let vers_e = sin_e * sin_e / (1.0 + cos_e);
+        let sigma_at = |sin_t: f64, cos_t: f64| {
+            let vers_t = sin_t * sin_t / (1.0 + cos_t);
             self.soil
-                .normal_stress((r * (cos_t - cos_e)).max(0.0), &self.at)
+                .normal_stress((r * (vers_e - vers_t)).max(0.0), &self.at)
         };
         // Nodes come in symmetric pairs ±x about each piece's centre, so one sin_cos of the
         // offset serves both (angle addition). Under eq (6) the rear node θ_b + hr(1 − x) maps
@@ -313,13 +324,13 @@ impl RigidContact<'_> {
             // Front nodes cf ± hf x and rear nodes cr ± hr x.
             let (sin_fp, cos_fp) = (sin_cf * cfo + cos_cf * sf, cos_cf * cfo - sin_cf * sf);
             let (sin_rm, cos_rm) = (sin_cr * cro - cos_cr * sr, cos_cr * cro + sin_cr * sr);
-            let sigma_p = sigma_at(cos_fp);
+            let sigma_p = sigma_at(sin_fp, cos_fp);
             node(cf + hf * x, sin_fp, cos_fp, sigma_p, wt * hf);
             node(cr - hr * x, sin_rm, cos_rm, sigma_p, wt * hr);
             if paired {
                 let (sin_fm, cos_fm) = (sin_cf * cfo - cos_cf * sf, cos_cf * cfo + sin_cf * sf);
                 let (sin_rp, cos_rp) = (sin_cr * cro + cos_cr * sr, cos_cr * cro - sin_cr * sr);
-                let sigma_m = sigma_at(cos_fm);
+                let sigma_m = sigma_at(sin_fm, cos_fm);
                 node(cf - hf * x, sin_fm, cos_fm, sigma_m, wt * hf);
                 node(cr + hr * x, sin_rp, cos_rp, sigma_m, wt * hr);
             }
@@ -370,14 +381,14 @@ impl TireModel for RigidWheel {
         let theta_e = root.theta_e;
         let tm = self.max_stress_angle(theta_e, query.slip);
         let r = self.radius_m;
-        let sigma_max = soil.normal_stress(r * (tm.cos() - theta_e.cos()), &at);
+        let sigma_max = soil.normal_stress((r * cos_difference(tm, theta_e)).max(0.0), &at);
         Ok(ContactSolution {
             mode: TireMode::Rigid,
             query: *query,
             entry_angle_rad: theta_e,
             exit_angle_rad: self.exit_angle_rad,
             max_stress_angle_rad: tm,
-            sinkage_m: r * (1.0 - theta_e.cos()),
+            sinkage_m: r * cos_difference(0.0, theta_e),
             vertical_force_n: root.integrals.w,
             drawbar_pull_n: root.integrals.fx,
             torque_nm: root.integrals.t,

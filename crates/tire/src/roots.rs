@@ -15,6 +15,24 @@ pub enum RootError {
         /// `f(b)`.
         fb: f64,
     },
+    /// The bracket shrank to two adjacent floating-point numbers and neither end meets the
+    /// residual tolerance: no representable abscissa is a root to that tolerance.
+    #[error(
+        "no representable root: f({a}) = {fa} and f({b}) = {fb} at adjacent floats, \
+         both above the residual tolerance {ftol}"
+    )]
+    Unrepresentable {
+        /// Lower end of the final bracket.
+        a: f64,
+        /// Upper end (the next float above `a`).
+        b: f64,
+        /// `f(a)`.
+        fa: f64,
+        /// `f(b)`.
+        fb: f64,
+        /// The residual tolerance that neither end met.
+        ftol: f64,
+    },
     /// The iteration budget ran out before the tolerance was met.
     #[error("no convergence after {iterations} iterations (bracket width {width})")]
     NoConvergence {
@@ -29,7 +47,7 @@ pub enum RootError {
 /// secant and bisection), to an absolute tolerance `tol` on the abscissa. `fa`, `fb` are
 /// `f(a)`, `f(b)` if already known.
 pub fn brent(
-    mut f: impl FnMut(f64) -> f64,
+    f: impl FnMut(f64) -> f64,
     a: f64,
     b: f64,
     fa: f64,
@@ -37,15 +55,33 @@ pub fn brent(
     tol: f64,
     max_iter: u32,
 ) -> Result<f64, RootError> {
-    let (mut a, mut b, mut fa, mut fb) = (a, b, fa, fb);
+    brent_to_residual(f, (a, b), (fa, fb), tol, f64::INFINITY, max_iter).map(|(x, _)| x)
+}
+
+/// Brent's method that stops only when **both** the abscissa is within `xtol` and
+/// `|f| ≤ ftol`: once the bracket is narrower than `xtol` while the residual is still larger,
+/// it bisects on to the float resolution. Returns the root and `f` there, or
+/// [`RootError::Unrepresentable`] when the bracket ends are adjacent floats and neither meets
+/// `ftol` (a root to that tolerance is not representable in `f64`). `bracket` is `(a, b)`,
+/// `values` is `(f(a), f(b))`; with `ftol = ∞` this is [`brent`].
+pub fn brent_to_residual(
+    mut f: impl FnMut(f64) -> f64,
+    bracket: (f64, f64),
+    values: (f64, f64),
+    xtol: f64,
+    ftol: f64,
+    max_iter: u32,
+) -> Result<(f64, f64), RootError> {
+    let ((mut a, mut b), (mut fa, mut fb)) = (bracket, values);
+    let tol = xtol;
     if !(fa.is_finite() && fb.is_finite()) || fa * fb > 0.0 {
         return Err(RootError::NotBracketed { a, b, fa, fb });
     }
     if fa == 0.0 {
-        return Ok(a);
+        return Ok((a, fa));
     }
     if fb == 0.0 {
-        return Ok(b);
+        return Ok((b, fb));
     }
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;
@@ -67,8 +103,13 @@ pub fn brent(
         }
         let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
         let xm = 0.5 * (c - b);
-        if xm.abs() <= tol1 || fb == 0.0 {
-            return Ok(b);
+        if fb == 0.0 || (xm.abs() <= tol1 && fb.abs() <= ftol) {
+            return Ok((b, fb));
+        }
+        if xm.abs() <= tol1 {
+            // The abscissa has converged but the residual has not: bisect to the float
+            // resolution, keeping the best end.
+            return bisect_to_residual(&mut f, (b, c), (fb, fc), ftol);
         }
         if e.abs() >= tol1 && fa.abs() > fb.abs() {
             let s = fb / fa;
@@ -114,6 +155,62 @@ pub fn brent(
     })
 }
 
+/// Bisection of the bracket `(x0, x1)` (either order, opposite signs) until `|f| ≤ ftol` at
+/// an end or a midpoint, or the ends are adjacent floats.
+fn bisect_to_residual(
+    f: &mut impl FnMut(f64) -> f64,
+    ends: (f64, f64),
+    values: (f64, f64),
+    ftol: f64,
+) -> Result<(f64, f64), RootError> {
+    let ((mut lo, mut hi), (mut flo, mut fhi)) = if ends.0 <= ends.1 {
+        (ends, values)
+    } else {
+        ((ends.1, ends.0), (values.1, values.0))
+    };
+    // At most ~64 halvings reach adjacent floats from any finite bracket.
+    for _ in 0..2100 {
+        let best = if flo.abs() <= fhi.abs() {
+            (lo, flo)
+        } else {
+            (hi, fhi)
+        };
+        if best.1.abs() <= ftol {
+            return Ok(best);
+        }
+        let mid = lo + 0.5 * (hi - lo);
+        if !(mid > lo && mid < hi) {
+            return Err(RootError::Unrepresentable {
+                a: lo,
+                b: hi,
+                fa: flo,
+                fb: fhi,
+                ftol,
+            });
+        }
+        let fm = f(mid);
+        if !fm.is_finite() {
+            return Err(RootError::NotBracketed {
+                a: lo,
+                b: hi,
+                fa: flo,
+                fb: fhi,
+            });
+        }
+        if (fm < 0.0) == (flo < 0.0) {
+            lo = mid;
+            flo = fm;
+        } else {
+            hi = mid;
+            fhi = fm;
+        }
+    }
+    Err(RootError::NoConvergence {
+        iterations: 2100,
+        width: hi - lo,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -129,6 +226,30 @@ mod tests {
         for (f, a, b, root) in cases {
             let x = brent(f, a, b, f(a), f(b), 1e-14, 200).expect("bracketed");
             assert!((x - root).abs() < 1e-9, "{x} vs {root}");
+        }
+    }
+
+    #[test]
+    fn residual_tolerance_is_met_past_the_abscissa_tolerance() {
+        // A steep function: |Δx| ≤ 1e-6 leaves |f| up to 1e3, so the residual decides.
+        let f = |x: f64| 1e9 * (x - 0.123_456_789);
+        let (x, fx) = brent_to_residual(f, (0.0, 1.0), (f(0.0), f(1.0)), 1e-6, 1e-3, 200)
+            .expect("representable");
+        assert!(fx.abs() <= 1e-3, "f = {fx} at {x}");
+    }
+
+    #[test]
+    fn unrepresentable_root_is_a_typed_error() {
+        // A jump between two adjacent floats: no abscissa has |f| ≤ 0.5.
+        let x0 = 0.3f64;
+        let x1 = f64::from_bits(x0.to_bits() + 1);
+        let f = move |x: f64| if x <= x0 { -1.0 } else { 1.0 };
+        let err = brent_to_residual(f, (0.0, 1.0), (-1.0, 1.0), 1e-13, 0.5, 200).unwrap_err();
+        match err {
+            RootError::Unrepresentable { a, b, .. } => {
+                assert_eq!((a.to_bits(), b.to_bits()), (x0.to_bits(), x1.to_bits()));
+            }
+            e => panic!("{e:?}"),
         }
     }
 

@@ -14,10 +14,21 @@
 //!   when the fine rule contradicts the screening (a pressure law with a kink can fool a
 //!   coarse rule by more than the margin).
 //!
+//! ## The balance every solution closes
+//! Whatever the path, a root is accepted only when the vertical balance closes,
+//! `|W(θ_e) − F_z| ≤ BALANCE_TOL · F_z` (1e-6), checked on the fine rule at the returned
+//! angle: the secant paths accept a step only below the abscissa tolerance **and** within
+//! the balance, the Brent refinement continues past `|Δθ_e| ≤ 1e-13 rad` by bisection until
+//! the balance closes, and [`solve_entry_angle`] checks the result once more before it
+//! returns it. The one typed failure of this criterion is
+//! [`ContactError::Unresolvable`]: the bracket of the root has shrunk to two adjacent
+//! `f64` entry angles and neither closes the balance, i.e. no representable entry angle is
+//! a root to the tolerance.
+//!
 //! Tests compare both strategies over the test grid.
 
 use crate::model::ContactError;
-use crate::roots::brent;
+use crate::roots::{RootError, brent_to_residual};
 
 /// Number of scan points of the literal search (spec S-5).
 pub const SCAN_POINTS: usize = 45;
@@ -29,6 +40,8 @@ pub const LOWER_OFFSET_RAD: f64 = 1e-6;
 pub const COARSE_MARGIN: f64 = 0.05;
 /// Abscissa tolerance of the refinement \[rad\] (spec S-5).
 pub const ANGLE_TOL_RAD: f64 = 1e-13;
+/// Relative vertical balance `|W − F_z| / F_z` that every returned solution closes [-].
+pub const BALANCE_TOL: f64 = 1e-6;
 
 /// How the entry angle is searched for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -100,17 +113,34 @@ pub(crate) fn solve_entry_angle<C: Contact>(
     search: RootSearch,
     warm: Option<crate::WarmStart>,
 ) -> Result<Root, ContactError> {
-    match search {
+    let root = match search {
         RootSearch::Literal => literal(c, load),
         RootSearch::Fast => {
             if let Some(w) = warm.filter(|_| c.monotone())
                 && let Some(root) = warm_secant(c, load, w)?
             {
-                return Ok(root);
+                Ok(root)
+            } else {
+                fast(c, load)
             }
-            fast(c, load)
         }
+    }?;
+    // Every path above closes the balance by construction; this is the contract's check.
+    if balanced(root.integrals.w - load, load) {
+        Ok(root)
+    } else {
+        Err(ContactError::Unresolvable {
+            load_n: load,
+            entry_angle_rad: root.theta_e,
+            vertical_force_n: root.integrals.w,
+            next_vertical_force_n: root.integrals.w,
+        })
     }
+}
+
+/// Whether a residual `W − F_z` closes the balance for load `load`.
+fn balanced(residual: f64, load: f64) -> bool {
+    residual.abs() <= BALANCE_TOL * load
 }
 
 /// The literal S-5 algorithm with the fine rule.
@@ -153,7 +183,24 @@ fn refine_brent<C: Contact>(
     ga: f64,
     gb: f64,
 ) -> Result<Root, ContactError> {
-    let theta_e = brent(|x| c.fine(x).w - load, a, b, ga, gb, ANGLE_TOL_RAD, 200)?;
+    let theta_e = brent_to_residual(
+        |x| c.fine(x).w - load,
+        (a, b),
+        (ga, gb),
+        ANGLE_TOL_RAD,
+        BALANCE_TOL * load,
+        200,
+    )
+    .map_err(|e| match e {
+        RootError::Unrepresentable { a, fa, fb, .. } => ContactError::Unresolvable {
+            load_n: load,
+            entry_angle_rad: a,
+            vertical_force_n: fa + load,
+            next_vertical_force_n: fb + load,
+        },
+        e => ContactError::Root(e),
+    })?
+    .0;
     let integrals = checked(c, theta_e)?;
     Ok(Root {
         theta_e,
@@ -346,13 +393,18 @@ fn secant<C: Contact>(
         }
         let step = g / slope;
         // Converged when the next Newton step would be below the abscissa tolerance (the
-        // criterion of Brent's |Δθ_e| ≤ 1e-13 rad), or the residual is at rounding level.
-        if step.abs() <= ANGLE_TOL_RAD || g.abs() <= 1e-14 * load {
+        // criterion of Brent's |Δθ_e| ≤ 1e-13 rad) and the balance closes, or the residual
+        // is at rounding level. A step below the tolerance with an open balance means the
+        // slope is wrong or `W` is noisy: the caller falls back to the bracketing search.
+        if g.abs() <= 1e-14 * load || (step.abs() <= ANGLE_TOL_RAD && balanced(g, load)) {
             return Ok(Some(Root {
                 theta_e: x,
                 integrals: i,
                 slope,
             }));
+        }
+        if step.abs() <= ANGLE_TOL_RAD {
+            return Ok(None);
         }
         let x_new = x - step;
         if !(x_new > bounds.0 && x_new <= bounds.1) {
@@ -368,7 +420,8 @@ fn secant<C: Contact>(
         i = i_new;
         g = g_new;
     }
-    // Stalled at the noise floor of the quadrature sum: accept a residual of 1e-9 of the load.
+    // Stalled at the noise floor of the quadrature sum: accept a residual of 1e-9 of the load
+    // (inside the balance tolerance).
     Ok((g.abs() <= 1e-9 * load).then_some(Root {
         theta_e: x,
         integrals: i,

@@ -7,5 +7,6 @@ mod common;
 mod flexible;
 mod properties;
 mod proptests;
+mod regressions;
 mod s11_vectors;
 mod table;
