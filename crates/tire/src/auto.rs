@@ -7,6 +7,21 @@
 //! solves the flexible tire. Each solution records the mode it was solved in
 //! ([`crate::ContactSolution::mode`]).
 //!
+//! ## One rolling radius
+//! The slip is an input, so the radius that defines it must be known before the mode is.
+//! An [`AutoTire`] therefore refers its slip to one radius in **both** modes, the loaded
+//! radius of the flexible tire `R_l = R_u − δ(F_z)` (a function of the load alone), and every
+//! solution reports it ([`TireModel::rolling_radius_m`] returns the same number). Where the
+//! tire deforms, the contact is the Chan–Sandu tire's own, slip and all. A rigid-mode
+//! contact is the rigid wheel of radius `R_u` at the same wheel kinematics: with
+//! `V = (1 − s) ω R_l` its own slip is `s_r = 1 − (1 − s) R_l / R_u`; the pressure rule is
+//! evaluated on that contact, and drawbar pull, torque and sinkage are its. The efficiency
+//! `η_t = F_x (1 − s) R_l / T = F_x V/(ω T)` is the same physical number either way. Where
+//! `s_r` leaves the rigid model's slip range `[−0.9, 0.9]` (driving slips near 0.9) the solve
+//! is an [`ContactError::InvalidQuery`] naming `s_r`; where the deflection reaches the radius
+//! the tire has no loaded radius and the solve is the flexible tire's
+//! [`ContactError::InvalidShape`].
+//!
 //! This is **not** the default for the paper's results: with Table 1 the rule does not
 //! reproduce the paper's statements (the rigid wheel's peak stresses on sand and loam overlap
 //! and stay below 240 kPa for most loads and slips), so the soil file's declared mode is used
@@ -42,7 +57,9 @@
 use terrain::{ParamError, SoilModel};
 
 use crate::flexible::ChanSandu;
-use crate::model::{ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart};
+use crate::model::{
+    ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart, validate_query,
+};
 use crate::params::TireParams;
 use crate::rigid::RigidWheel;
 
@@ -81,6 +98,12 @@ impl AutoTire {
     pub fn flexible(&self) -> &ChanSandu {
         &self.flexible
     }
+
+    /// The rigid wheel's own slip `s_r = 1 − (1 − s) R_l/R_u` at the wheel kinematics of
+    /// slip `slip` referred to `R_l = R_u − δ(F_z)` (module docs, "One rolling radius").
+    pub fn rigid_slip(&self, load_n: f64, slip: f64) -> f64 {
+        1.0 - (1.0 - slip) * self.flexible.rolling_radius_m(load_n) / self.rigid.radius_m()
+    }
 }
 
 impl TireModel for AutoTire {
@@ -90,11 +113,32 @@ impl TireModel for AutoTire {
         query: &ContactQuery,
         warm: Option<WarmStart>,
     ) -> Result<ContactSolution, ContactError> {
+        validate_query(query)?;
+        let r_l = self.flexible.rolling_radius_m(query.load_n);
+        if r_l.is_nan() || r_l <= 0.0 {
+            // Deflection past the radius: no loaded radius, the flexible model says why.
+            return self.flexible.solve(soil, query, warm);
+        }
+        let slip_r = self.rigid_slip(query.load_n, query.slip);
+        if !(-0.9..=0.9).contains(&slip_r) {
+            return Err(ContactError::InvalidQuery {
+                field: "rigid-mode slip (1 - (1 - s) (R_u - delta) / R_u)",
+                value: slip_r,
+                range: "[-0.9, 0.9]",
+            });
+        }
         // A warm start is only meaningful for the behaviour it came from; entry angles of the
         // two models are close but their lower bounds differ, and the search re-checks it.
-        let rigid = self.rigid.solve(soil, query, warm);
-        match rigid {
-            Ok(sol) if sol.max_normal_stress_pa <= self.threshold_pa() => Ok(sol),
+        let rigid_query = ContactQuery {
+            slip: slip_r,
+            ..*query
+        };
+        match self.rigid.solve(soil, &rigid_query, warm) {
+            Ok(sol) if sol.max_normal_stress_pa <= self.threshold_pa() => Ok(ContactSolution {
+                query: *query,
+                rolling_radius_m: r_l,
+                ..sol
+            }),
             // Above the threshold, or buried as a rigid wheel: the carcass deforms.
             Ok(_) | Err(ContactError::Buried { .. }) => self.flexible.solve(soil, query, warm),
             Err(e) => Err(e),
@@ -114,10 +158,10 @@ impl TireModel for AutoTire {
         self.rigid.width_m()
     }
 
-    /// The rolling radius of the rigid behaviour (the first choice); use the solution's
-    /// `rolling_radius_m` for the one that applied.
+    /// `R_u − δ(F_z)` in both modes (module docs, "One rolling radius"): the radius of the
+    /// slip definition and of every solution's `rolling_radius_m`.
     fn rolling_radius_m(&self, load_n: f64) -> f64 {
-        self.rigid.rolling_radius_m(load_n)
+        self.flexible.rolling_radius_m(load_n)
     }
 
     fn name(&self) -> String {

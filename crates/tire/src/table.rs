@@ -20,16 +20,20 @@
 //! Cubic Lagrange interpolation on four neighbouring knots per dimension (2-D for virgin
 //! soil, 3-D after a pass). A query outside the grid, with another pass count, a negative
 //! previous slip, a stencil that touches a knot where the direct solve failed, or one that
-//! straddles a change of tire mode, is answered by the direct solve — so the table never
-//! answers what the model would not, and never fails where the model would not.
+//! straddles a change of tire mode, is answered by the direct solve. So the table never fails
+//! where the model solves, a fallback is the direct solve bit for bit, and the rolling radius
+//! is the model's `rolling_radius_m` of the load in either case. Where the direct solve fails
+//! at a point whose surrounding knots all solved (a failure boundary running between knots),
+//! the table may still answer from its knots (docs/model.md, "Tabulated contact").
 //!
 //! The table answers only for the soil it was built on (the same object, compared by
 //! pointer); asked about any other soil it solves directly.
 //!
 //! ## Accuracy
 //! Tested against direct solves at 600 random operating points per case (loads 3–11 kN,
-//! slips −0.3…0.8, previous slips 0…1): at most 1.0e-3 relative error in `F_x` and `T`
-//! (floors 1 % of the load and of `R F_z`), inside the 0.2 % that V-10.4 allows.
+//! slips −0.3…0.8, previous slips 0…1), each answered by the table itself: at most 1.2e-3
+//! relative error in `F_x` and `T` (floors 1 % of the load and of `R F_z`), inside the 0.2 %
+//! that V-10.4 allows.
 //!
 //! ## Example
 //! ```

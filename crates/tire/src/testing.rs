@@ -30,6 +30,8 @@ pub struct ConformanceError {
 /// soil can carry) over slips −0.8 … 0.8:
 /// * every solve succeeds and every output is finite; sinkage and entry angle are positive;
 /// * the vertical balance closes: `|W − F_z| ≤ 1e-6 F_z` (eq 13);
+/// * the solution's rolling radius is [`TireModel::rolling_radius_m`] of the load, the same
+///   number (one radius for slip, wheel speed and efficiency);
 /// * `θ_b ≤ θ_m ≤ θ_e`; the peak normal stress is positive;
 /// * driving beats braking: `F_x(s) > F_x(−s)` and `T(s) > T(−s)` for `s ∈ (0, 0.8]`, and the
 ///   torque is positive when driving. (Drawbar pull need not grow with slip all the way to
@@ -79,6 +81,16 @@ pub fn check_tire_model(
             return Err(fail(
                 "vertical balance",
                 format!("s = {s}: W = {} vs Fz = {load_n}", sol.vertical_force_n),
+            ));
+        }
+        let r_l = tire.rolling_radius_m(load_n);
+        if sol.rolling_radius_m.to_bits() != r_l.to_bits() {
+            return Err(fail(
+                "one rolling radius",
+                format!(
+                    "s = {s}: the solution reports R_l = {} m, rolling_radius_m({load_n}) = {r_l} m",
+                    sol.rolling_radius_m
+                ),
             ));
         }
         if !(sol.exit_angle_rad <= sol.max_stress_angle_rad

@@ -236,9 +236,39 @@ fn auto_mode_applies_the_pressure_rule() {
     assert_eq!(mode(&sand()), tire::TireMode::Rigid);
     assert_eq!(mode(&loam()), tire::TireMode::Rigid);
     assert_eq!(mode(&sand_kphi_g()), tire::TireMode::Flexible);
-    // The switched solution is the flexible tire's own.
+    // One radius for both modes, the loaded radius R_l = R_u − δ (δ = Fz / k_t): where the
+    // tire deforms the solution is the flexible tire's own, bit for bit.
+    let (r_u, k_t) = (0.4, 270_395.0);
+    let r_l = r_u - 7000.0 / k_t;
     let f = flexible().solve(&sand_kphi_g(), &q, None).unwrap();
     assert_eq!(auto.solve(&sand_kphi_g(), &q, None).unwrap(), f);
+    assert!((f.rolling_radius_m - r_l).abs() < 1e-15);
+    // Where it stays rigid, the contact is the rigid wheel's at the same wheel kinematics:
+    // its own slip, referred to R_u, is s_r = 1 − (1 − s) R_l / R_u.
+    let slip_r = 1.0 - (1.0 - 0.2) * r_l / r_u;
+    assert!((auto.rigid_slip(7000.0, 0.2) - slip_r).abs() < 1e-15);
+    let a = auto.solve(&sand(), &q, None).unwrap();
+    let r = rigid()
+        .solve(&sand(), &ContactQuery::new(7000.0, slip_r), None)
+        .unwrap();
+    assert_eq!(a.query, q);
+    assert_eq!(
+        a.rolling_radius_m.to_bits(),
+        auto.rolling_radius_m(7000.0).to_bits()
+    );
+    let same_contact = [
+        (a.entry_angle_rad, r.entry_angle_rad),
+        (a.sinkage_m, r.sinkage_m),
+        (a.drawbar_pull_n, r.drawbar_pull_n),
+        (a.torque_nm, r.torque_nm),
+    ];
+    assert!(same_contact.iter().all(|(x, y)| x.to_bits() == y.to_bits()));
+    // The same physical efficiency F_x V / (T ω) either way.
+    let (eta_a, eta_r) = (
+        a.tractive_efficiency().unwrap(),
+        r.tractive_efficiency().unwrap(),
+    );
+    assert!((eta_a - eta_r).abs() < 1e-12 * eta_r, "{eta_a} vs {eta_r}");
     // Lower inflation pressure lowers the threshold: the loam rigid peak (144 kPa) exceeds
     // 120 kPa, so the loam switches.
     let mut p = tire_params();

@@ -117,9 +117,14 @@ pub const HOLM: MultiPassParams = MultiPassParams {
     k3: 0.0348,
 };
 
-/// Dry sand of Table 1 in the k'φ × g reading (TIRE_SOIL_MODEL S-10 (vii)), multi-pass.
+/// Dry sand of Table 1 in the k'φ × g reading (docs/model.md, "The two dry-sand readings").
 pub fn sand_kphi_g() -> MultiPass<BekkerReece> {
-    let p = BekkerReeceParams {
+    MultiPass::new(BekkerReece::try_from(sand_kphi_g_params()).unwrap(), HOLM).unwrap()
+}
+
+/// The parameters of [`sand_kphi_g`].
+pub fn sand_kphi_g_params() -> BekkerReeceParams {
+    BekkerReeceParams {
         name: "dry sand (k'phi x g)".into(),
         cohesive_modulus: 34.0,
         frictional_modulus: 49.68 * 9.81,
@@ -131,8 +136,7 @@ pub fn sand_kphi_g() -> MultiPass<BekkerReece> {
         slip_sinkage_n0: 0.8,
         slip_sinkage_n1: 0.6,
         exponent_reading: ExponentReading::SlipSinkage,
-    };
-    MultiPass::new(BekkerReece::try_from(p).unwrap(), HOLM).unwrap()
+    }
 }
 
 /// The rigid wheel of Table 2/3 with a coarser rule (16 nodes per piece) to keep tests fast.
