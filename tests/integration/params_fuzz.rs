@@ -1,4 +1,4 @@
-//! Parameter-file loading never panics (issue 6): arbitrary bytes and structured mutations of
+//! Parameter-file loading never panics: arbitrary bytes and structured mutations of
 //! the shipped soil and tire files either load or give a `ParamsError` naming the file.
 
 use std::path::Path;
@@ -112,8 +112,9 @@ fn check_tire(text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+// Fixed seeds (`fuzzkit`): the same cases on every run; `cargo xtask fuzz` explores afresh.
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 20_000, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(fuzzkit::config("params_soil_files", 20_000))]
 
     #[test]
     fn mutated_soil_files_never_panic(ms in prop::collection::vec(mutation(), 1..4), which in 0..3usize) {
@@ -121,12 +122,20 @@ proptest! {
         let text = ms.iter().fold(shipped(file), |t, m| apply(&t, m));
         check_soil(&text)?;
     }
+}
+
+proptest! {
+    #![proptest_config(fuzzkit::config("params_tire_files", 20_000))]
 
     #[test]
     fn mutated_tire_files_never_panic(ms in prop::collection::vec(mutation(), 1..4)) {
         let text = ms.iter().fold(shipped("tires/p265_70r17.toml"), |t, m| apply(&t, m));
         check_tire(&text)?;
     }
+}
+
+proptest! {
+    #![proptest_config(fuzzkit::config("params_bytes", 20_000))]
 
     #[test]
     fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {

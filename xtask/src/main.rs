@@ -2,6 +2,11 @@
 //!
 //! * `cargo xtask figures \[--only ID ...\] \[--out DIR\] \[--quick\] \[--jobs N\]`: builds the
 //!   workspace in release and runs `experiments figures` with the given arguments.
+//! * `cargo xtask fuzz --cases N \[--seed S\] \[--tables M\]`: fresh random exploration of
+//!   every property test (tire models, soil contract, tabulated tire, parameter files) with
+//!   `N` cases each (`M` tables of 1000 queries for the tabulated tire, default 100) from base
+//!   seed `S` (default: from the clock); prints the seed first, so that a failure can be
+//!   replayed. The README's test command runs the same properties on fixed seeds.
 //! * `cargo xtask tidy`: checks that `ARCHITECTURE.md`'s code map names every top-level
 //!   folder and crate and only folders that exist, that the architecture invariants hold
 //!   (no I/O, polars or concrete models where they do not belong), and that every data file
@@ -27,6 +32,9 @@ usage: cargo xtask <task>
 tasks:
   figures [--only ID ...] [--out DIR] [--quick] [--jobs N]
       build in release and compute the paper's figures (default output: target/figures)
+  fuzz --cases N [--seed S] [--tables M]
+      run every property test afresh: N cases each (M tables for the tabulated tire,
+      default 100) from base seed S (default: from the clock; printed first)
   tidy
       check the code map and the architecture invariants of ARCHITECTURE.md
   help
@@ -36,6 +44,7 @@ fn main() -> Result<()> {
     let mut args = std::env::args().skip(1);
     match args.next().as_deref() {
         Some("figures") => figures(args.collect()),
+        Some("fuzz") => fuzz(args.collect()),
         Some("tidy") => tidy::run(&workspace_root()),
         Some("help" | "--help" | "-h") | None => {
             println!("{USAGE}");
@@ -100,6 +109,73 @@ fn figures(args: Vec<String>) -> Result<()> {
         .with_context(|| format!("running {}", exe.display()))?;
     if !status.success() {
         bail!("experiments figures failed ({status})");
+    }
+    Ok(())
+}
+
+/// Test-name filters that select the property tests (module paths).
+const PROPERTY_FILTERS: [&str; 3] = ["proptests::", "zero_pass_identity::", "params_fuzz::"];
+
+fn fuzz(args: Vec<String>) -> Result<()> {
+    let (mut cases, mut seed, mut tables) = (None, None, 100u64);
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = |name: &str| -> Result<u64> {
+            let v = it
+                .next()
+                .with_context(|| format!("`{name}` needs a value\n\n{USAGE}"))?;
+            v.parse::<u64>()
+                .with_context(|| format!("`{name} {v}`: not a whole number"))
+        };
+        match a.as_str() {
+            "--cases" => cases = Some(value("--cases")?),
+            "--seed" => seed = Some(value("--seed")?),
+            "--tables" => tables = value("--tables")?,
+            s => bail!("unknown argument `{s}`\n\n{USAGE}"),
+        }
+    }
+    let Some(cases) = cases else {
+        bail!("`fuzz` needs `--cases N`\n\n{USAGE}");
+    };
+    let seed = seed.unwrap_or_else(|| {
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(1, |d| d.as_nanos() as u64)
+    });
+    println!(
+        "fuzz: base seed {seed}, {cases} cases per property, {tables} tables of 1000 queries \
+         (replay: cargo xtask fuzz --cases {cases} --seed {seed} --tables {tables})"
+    );
+    let status = cargo()
+        .current_dir(workspace_root())
+        .env("TRACTIVE_FUZZ_CASES", cases.to_string())
+        .env("TRACTIVE_FUZZ_SEED", seed.to_string())
+        .env("TRACTIVE_FUZZ_CASES_TABULATED", tables.to_string())
+        .args([
+            "test",
+            "--release",
+            "-p",
+            "terrain",
+            "-p",
+            "tire",
+            "-p",
+            "integration-tests",
+            "--",
+        ])
+        .args(PROPERTY_FILTERS)
+        .arg("--nocapture")
+        .status()
+        .context("running cargo test")?;
+    println!(
+        "fuzz: base seed {seed} ({})",
+        if status.success() {
+            "no failure"
+        } else {
+            "FAILED"
+        }
+    );
+    if !status.success() {
+        bail!("a property failed under base seed {seed}");
     }
     Ok(())
 }

@@ -435,7 +435,7 @@ fn lete_sand_supports_the_kphi_g_reading() {
 
 mod zero_pass_identity {
     //! For any inner model the decorator with zero passes equals the inner model exactly
-    //! (issue 6), over random valid Reece and Bekker parameters, loadings and histories.
+    //! over random valid Reece and Bekker parameters, loadings and histories.
     use super::*;
     use proptest::prelude::*;
 
@@ -512,13 +512,18 @@ mod zero_pass_identity {
         Ok(())
     }
 
+    // Fixed seeds (`fuzzkit`): the same cases on every run; `cargo xtask fuzz` explores afresh.
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 10_000, failure_persistence: None, ..ProptestConfig::default() })]
+        #![proptest_config(fuzzkit::config("multipass_zero_reece", 10_000))]
 
         #[test]
         fn reece_inner(p in reece(), width in 0.05..1.0f64, slip in -0.9..0.9f64, s0 in -1.0..1.0f64, z in 0.0..1.0f64, j in -0.5..0.5f64) {
             same(&BekkerReece::try_from(p).unwrap(), width, slip, s0, z, j)?;
         }
+    }
+
+    proptest! {
+        #![proptest_config(fuzzkit::config("multipass_zero_bekker", 10_000))]
 
         #[test]
         fn bekker_inner(p in bekker(), width in 0.05..1.0f64, slip in -0.9..0.9f64, s0 in -1.0..1.0f64, z in 0.0..1.0f64, j in -0.5..0.5f64) {

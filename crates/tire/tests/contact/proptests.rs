@@ -1,11 +1,20 @@
-//! Property tests over wide, valid parameter ranges (issue 6): loads 100 N – 50 kN, slip
-//! −0.9 … 0.9, radius 0.1 – 1.5 m, width 0.05 – 1 m, soil parameters across published
-//! ranges. Every solve must return either a finite solution whose vertical balance closes,
-//! or one of the documented physical outcomes — never a panic, a NaN or a solver failure.
+//! Property tests over wide, valid parameter ranges: loads 100 N – 50 kN, slip −0.9 … 0.9,
+//! radius 0.1 – 1.5 m, width 0.05 – 1 m, inflation 60 – 400 kPa, soil parameters across
+//! published ranges, up to three earlier passes. Every solve returns either a finite solution
+//! whose vertical balance closes and whose rolling radius is the model's, or one of the
+//! documented physical outcomes — never a panic, a NaN or a solver failure.
+//!
+//! Each property runs a fixed, seeded set of cases (`fuzzkit`) and prints its outcome census;
+//! `cargo xtask fuzz` runs fresh seeds and larger counts.
+
+use std::sync::Arc;
 
 use proptest::prelude::*;
-use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, PassHistory};
-use tire::{ChanSandu, ContactError, ContactQuery, ContactSolution, RigidWheel, TireModel};
+use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, PassHistory, SoilModel};
+use tire::{
+    AutoTire, ChanSandu, ContactError, ContactQuery, ContactSolution, RigidWheel, TableGrid,
+    TabulatedTire, TireModel,
+};
 
 use crate::common::{HOLM, tire_params};
 
@@ -49,7 +58,25 @@ fn history() -> impl Strategy<Value = PassHistory> {
     (0u32..4, -0.9..0.9f64).prop_map(|(n, s0)| PassHistory::new(n, s0))
 }
 
-fn check_outcome(r: Result<ContactSolution, ContactError>, load: f64) -> Result<(), TestCaseError> {
+fn multi_pass(p: BekkerReeceParams) -> MultiPass<BekkerReece> {
+    MultiPass::new(BekkerReece::try_from(p).expect("valid soil"), HOLM).expect("valid Holm fit")
+}
+
+/// A tire of the shipped file at another size and pressure.
+fn tire_file(radius: f64, width: f64, inflation_kpa: f64) -> tire::TireParams {
+    let mut tp = tire_params();
+    tp.radius_m = radius;
+    tp.width_m = width;
+    tp.inflation_kpa = inflation_kpa;
+    tp
+}
+
+/// The outcome kind of one solve for the census, or a failure when it breaks the contract.
+fn outcome(
+    tire: &dyn TireModel,
+    r: &Result<ContactSolution, ContactError>,
+    load: f64,
+) -> Result<&'static str, TestCaseError> {
     match r {
         Ok(sol) => {
             let v = [
@@ -59,6 +86,7 @@ fn check_outcome(r: Result<ContactSolution, ContactError>, load: f64) -> Result<
                 sol.torque_nm,
                 sol.max_normal_stress_pa,
                 sol.vertical_force_n,
+                sol.rolling_radius_m,
             ];
             prop_assert!(
                 v.iter().all(|x| x.is_finite()),
@@ -67,90 +95,257 @@ fn check_outcome(r: Result<ContactSolution, ContactError>, load: f64) -> Result<
             );
             prop_assert!(
                 (sol.vertical_force_n - load).abs() <= 1e-6 * load,
-                "residual {}",
-                sol.vertical_force_n - load
+                "residual {} N of {} N",
+                sol.vertical_force_n - load,
+                load
             );
             prop_assert!(sol.sinkage_m >= 0.0 && sol.entry_angle_rad > sol.exit_angle_rad);
+            prop_assert_eq!(
+                sol.rolling_radius_m.to_bits(),
+                tire.rolling_radius_m(load).to_bits(),
+                "one rolling radius"
+            );
             if let Some(eta) = sol.tractive_efficiency() {
                 prop_assert!(eta.is_finite());
             }
+            Ok("ok")
         }
         Err(ContactError::Buried { load_n, max_load_n }) => {
             prop_assert!(max_load_n.is_finite() && max_load_n < load_n);
+            Ok("buried")
         }
-        Err(ContactError::LoadTooSmall { .. } | ContactError::InvalidShape { .. }) => {}
-        Err(e) => prop_assert!(false, "undocumented outcome for a valid input: {e:?}"),
-    }
-    Ok(())
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 40_000, failure_persistence: None, ..ProptestConfig::default() })]
-
-    #[test]
-    fn rigid_wheel_never_fails_badly(
-        p in soil(),
-        radius in 0.1..1.5f64,
-        width in 0.05..1.0f64,
-        load in 100.0..50e3f64,
-        slip in -0.9..0.9f64,
-        h in history(),
-    ) {
-        let soil = MultiPass::new(BekkerReece::try_from(p).unwrap(), HOLM).unwrap();
-        let wheel = RigidWheel::new(radius, width, 0.4, 0.2, 0.0).unwrap();
-        let q = ContactQuery::new(load, slip).with_history(h);
-        let r = wheel.solve(&soil, &q, None);
-        if let Ok(sol) = &r {
-            // The warm start from the solution itself returns the same root.
-            let w = wheel.solve(&soil, &q, Some(sol.warm_start())).unwrap();
-            prop_assert!((w.entry_angle_rad - sol.entry_angle_rad).abs() <= 1e-9);
+        Err(e @ (ContactError::LoadTooSmall { .. } | ContactError::InvalidShape { .. })) => {
+            Ok(e.kind())
         }
-        check_outcome(r, load)?;
+        Err(ContactError::Unresolvable {
+            vertical_force_n,
+            next_vertical_force_n,
+            load_n,
+            ..
+        }) => {
+            // Allowed only with the load strictly between the two adjacent angles' forces.
+            prop_assert!(
+                *vertical_force_n < *load_n && *next_vertical_force_n > *load_n,
+                "unresolvable without a bracket: {:?}",
+                r
+            );
+            Ok("unresolvable")
+        }
+        Err(e) => {
+            prop_assert!(false, "undocumented outcome for a valid input: {e:?}");
+            unreachable!()
+        }
     }
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 20_000, failure_persistence: None, ..ProptestConfig::default() })]
-
-    #[test]
-    fn flexible_tire_never_fails_badly(
-        p in soil(),
-        radius in 0.1..1.5f64,
-        width in 0.05..1.0f64,
-        inflation_kpa in 60.0..400.0f64,
-        load in 100.0..50e3f64,
-        slip in -0.9..0.9f64,
-        h in history(),
-    ) {
-        let soil = MultiPass::new(BekkerReece::try_from(p).unwrap(), HOLM).unwrap();
-        let mut tp = tire_params();
-        tp.radius_m = radius;
-        tp.width_m = width;
-        tp.inflation_kpa = inflation_kpa;
-        let tire = ChanSandu::from_params(&tp).unwrap();
-        check_outcome(tire.solve(&soil, &ContactQuery::new(load, slip).with_history(h), None), load)?;
-    }
+#[test]
+fn rigid_wheel_never_fails_badly() {
+    let strategy = (
+        soil(),
+        0.1..1.5f64,
+        0.05..1.0f64,
+        100.0..50e3f64,
+        -0.9..0.9f64,
+        history(),
+    );
+    fuzzkit::check(
+        "rigid",
+        40_000,
+        strategy,
+        |(p, radius, width, load, slip, h)| {
+            let soil = multi_pass(p);
+            let wheel = RigidWheel::new(radius, width, 0.4, 0.2, 0.0).expect("valid wheel");
+            let q = ContactQuery::new(load, slip).with_history(h);
+            let r = wheel.solve(&soil, &q, None);
+            if let Ok(sol) = &r {
+                // The warm start from the solution itself returns the same root.
+                let w = wheel.solve(&soil, &q, Some(sol.warm_start()));
+                prop_assert!(
+                    w.as_ref()
+                        .is_ok_and(|w| (w.entry_angle_rad - sol.entry_angle_rad).abs() <= 1e-9),
+                    "warm start: {w:?} vs {sol:?}"
+                );
+            }
+            outcome(&wheel, &r, load)
+        },
+    );
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 50_000, failure_persistence: None, ..ProptestConfig::default() })]
+/// A pneumatic-tire case: soil, radius \[m\], width \[m\], inflation \[kPa\], load \[N\],
+/// slip, history.
+type PneumaticCase = (BekkerReeceParams, f64, f64, f64, f64, f64, PassHistory);
 
-    /// Any valid parameter set passes the soil-model contract at random points.
-    #[test]
-    fn soil_stresses_are_finite_and_ordered(
-        p in soil(),
-        width in 0.05..1.0f64,
-        slip in -0.9..0.9f64,
-        h in history(),
-        z in 0.0..2.0f64,
-        j in -1.0..1.0f64,
-    ) {
-        let soil = MultiPass::new(BekkerReece::try_from(p).unwrap(), HOLM).unwrap();
-        let at = terrain::SoilModel::prepare(&soil, terrain::SoilLoading::new(width, slip, h)).unwrap();
-        let sigma = terrain::SoilModel::normal_stress(&soil, z, &at);
-        let sigma2 = terrain::SoilModel::normal_stress(&soil, z * 1.1 + 1e-3, &at);
-        let tau = terrain::SoilModel::shear_stress(&soil, sigma, j, &at);
-        prop_assert!(sigma.is_finite() && sigma >= 0.0 && sigma2 >= sigma);
-        prop_assert!(tau.is_finite() && tau * j >= 0.0);
-    }
+fn pneumatic_case() -> impl Strategy<Value = PneumaticCase> {
+    (
+        soil(),
+        0.1..1.5f64,
+        0.05..1.0f64,
+        60.0..400.0f64,
+        100.0..50e3f64,
+        -0.9..0.9f64,
+        history(),
+    )
+}
+
+#[test]
+fn flexible_tire_never_fails_badly() {
+    fuzzkit::check(
+        "flexible",
+        20_000,
+        pneumatic_case(),
+        |(p, radius, width, inflation_kpa, load, slip, h)| {
+            let soil = multi_pass(p);
+            let tire = ChanSandu::from_params(&tire_file(radius, width, inflation_kpa))
+                .expect("valid tire");
+            let r = tire.solve(&soil, &ContactQuery::new(load, slip).with_history(h), None);
+            outcome(&tire, &r, load)
+        },
+    );
+}
+
+#[test]
+fn auto_tire_never_fails_badly() {
+    fuzzkit::check(
+        "auto",
+        10_000,
+        pneumatic_case(),
+        |(p, radius, width, inflation_kpa, load, slip, h)| {
+            let soil = multi_pass(p);
+            let tire = AutoTire::from_params(&tire_file(radius, width, inflation_kpa))
+                .expect("valid tire");
+            let r = tire.solve(&soil, &ContactQuery::new(load, slip).with_history(h), None);
+            if let Err(ContactError::InvalidQuery { value, .. }) = &r {
+                // The one extra outcome of the auto tire: a rigid-mode contact whose own slip,
+                // at the same wheel kinematics, leaves the model's range (driving slips near
+                // 0.9, or a deflection that is a large part of the radius).
+                prop_assert!(
+                    value.abs() > 0.9 && value.to_bits() == tire.rigid_slip(load, slip).to_bits(),
+                    "unexpected invalid query: {r:?}"
+                );
+                return Ok("rigid_slip_out_of_range");
+            }
+            let kind = outcome(&tire, &r, load)?;
+            Ok(match &r {
+                Ok(sol) if sol.mode == tire::TireMode::Flexible => "ok_flexible",
+                Ok(_) => "ok_rigid",
+                Err(_) => kind,
+            })
+        },
+    );
+}
+
+#[test]
+fn soil_stresses_are_finite_and_ordered() {
+    let strategy = (
+        soil(),
+        0.05..1.0f64,
+        -0.9..0.9f64,
+        history(),
+        0.0..2.0f64,
+        -1.0..1.0f64,
+    );
+    fuzzkit::check(
+        "soil_contract",
+        50_000,
+        strategy,
+        |(p, width, slip, h, z, j)| {
+            let soil = multi_pass(p);
+            let at = soil
+                .prepare(terrain::SoilLoading::new(width, slip, h))
+                .expect("history in range");
+            let sigma = soil.normal_stress(z, &at);
+            let sigma2 = soil.normal_stress(z * 1.1 + 1e-3, &at);
+            let tau = soil.shear_stress(sigma, j, &at);
+            prop_assert!(sigma.is_finite() && sigma >= 0.0 && sigma2 >= sigma);
+            prop_assert!(tau.is_finite() && tau * j >= 0.0);
+            Ok("ok")
+        },
+    );
+}
+
+/// A deterministic pseudo-random sequence in [0, 1) for the queries of one table.
+fn lcg(state: &mut u64) -> f64 {
+    *state = state
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    (*state >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// A small grid for random soils: what is tested is the table's contract, not its accuracy
+/// (which `table.rs` tests on the paper's soils with the vehicle grid).
+const FUZZ_GRID: TableGrid = TableGrid {
+    load_min_n: 500.0,
+    load_max_n: 12_000.0,
+    load_knots: 10,
+    slip_scale: 0.02,
+    slip_knots_per_side: 20,
+    previous_slip_scale: 0.05,
+    previous_slip_knots: 5,
+};
+
+/// Tables on random soils for each tire kind: where the direct model solves, the table solves
+/// too, with the direct model's mode where it answers itself and the same rolling radius; where
+/// the direct model fails, the table fails with the same kind or answers from its knots.
+#[test]
+fn tabulated_tire_keeps_the_direct_contract() {
+    let queries = if fuzzkit::fuzzing() { 1000 } else { 150 };
+    let strategy = (soil(), 0u8..3, 100.0..400.0f64, any::<u64>());
+    fuzzkit::check(
+        "tabulated",
+        3,
+        strategy,
+        |(p, kind, inflation_kpa, mut seed)| {
+            let soil: Arc<dyn SoilModel> = Arc::new(multi_pass(p));
+            let tp = tire_file(0.4, 0.265, inflation_kpa);
+            let tire: Arc<dyn TireModel> = match kind {
+                0 => Arc::new(RigidWheel::from_params(&tp).expect("valid")),
+                1 => Arc::new(ChanSandu::from_params(&tp).expect("valid")),
+                _ => Arc::new(AutoTire::from_params(&tp).expect("valid")),
+            };
+            let table = TabulatedTire::build(tire.clone(), soil.clone(), FUZZ_GRID);
+            let mut answered = 0u32;
+            for _ in 0..queries {
+                let load = 400.0 + 12_600.0 * lcg(&mut seed);
+                let slip = -0.9 + 1.8 * lcg(&mut seed);
+                let n = (4.0 * lcg(&mut seed)) as u32;
+                let h = PassHistory::new(n, -0.5 + 1.5 * lcg(&mut seed));
+                let q = ContactQuery::new(load, slip).with_history(h);
+                let (d, t) = (tire.solve(&*soil, &q, None), table.solve(&*soil, &q, None));
+                let own = table.answers(&q);
+                answered += u32::from(own);
+                match (&d, &t) {
+                    (Ok(d), Ok(t)) => {
+                        prop_assert_eq!(
+                            t.rolling_radius_m.to_bits(),
+                            d.rolling_radius_m.to_bits(),
+                            "radius at {:?}",
+                            q
+                        );
+                        prop_assert!(
+                            [t.drawbar_pull_n, t.torque_nm, t.sinkage_m]
+                                .iter()
+                                .all(|v| v.is_finite())
+                        );
+                        if !own {
+                            prop_assert_eq!(t, d, "a fallback is the direct solve");
+                        }
+                    }
+                    (Ok(_), Err(e)) => prop_assert!(
+                        false,
+                        "the table fails where the model solves: {e:?} at {q:?}"
+                    ),
+                    (Err(de), Err(te)) => prop_assert_eq!(de.kind(), te.kind()),
+                    (Err(_), Ok(_)) => {
+                        prop_assert!(own, "a fallback answered where the model fails")
+                    }
+                }
+            }
+            Ok(match (kind, answered > 0) {
+                (_, false) => "table_answered_nothing",
+                (0, _) => "rigid_table",
+                (1, _) => "flexible_table",
+                _ => "auto_table",
+            })
+        },
+    );
 }
