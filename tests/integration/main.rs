@@ -8,6 +8,7 @@ mod flexible_figures;
 mod goldens;
 mod params_errors;
 mod params_fuzz;
+mod report;
 mod scenario_errors;
 mod sweeps;
 mod vehicle_figures;

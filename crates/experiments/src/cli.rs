@@ -130,7 +130,7 @@ pub fn figures(a: &FiguresArgs) -> anyhow::Result<ExitCode> {
     })?;
     for f in &summary.figures {
         println!(
-            "{}: {} rows, report {}/{} lines match",
+            "{}: {} rows, report {}/{} checks match the paper",
             f.id, f.rows, f.matched.0, f.matched.1
         );
         for p in f.tables.iter().chain([&f.paths.png, &f.paths.svg]) {

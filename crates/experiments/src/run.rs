@@ -124,7 +124,7 @@ pub struct FigureFiles {
     pub tables: Vec<PathBuf>,
     /// Rows of its table.
     pub rows: usize,
-    /// Report lines matching / total.
+    /// Report checks matching the paper / checks (information lines are not counted).
     pub matched: (usize, usize),
 }
 
@@ -402,13 +402,13 @@ pub fn run(cfg: &RunConfig) -> Result<RunSummary, RunError> {
             .write_as(&cfg.out_dir, fig.id(), cfg.format, &meta)
             .map_err(FigureError::from)?;
         crate::plot::render(&out.plot, &paths.png, &paths.svg).map_err(FigureError::from)?;
-        let matched = out.checks.iter().filter(|c| c.matches).count();
+        let tally = crate::report::Tally::of(&out.checks);
         written.push(FigureFiles {
             id: fig.id().to_owned(),
             paths,
             tables,
             rows: out.table.n_rows(),
-            matched: (matched, out.checks.len()),
+            matched: (tally.matched, tally.checks),
         });
         reports.push(FigureReport {
             id: fig.id().to_owned(),

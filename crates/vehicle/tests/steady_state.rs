@@ -79,9 +79,56 @@ fn v11_loads(c: &Chassis, v_kmh: f64, grade: f64, t: f64) -> (f64, f64) {
     (fz_f, fz_r)
 }
 
+/// The rolling radius `R_l` of the slip definition (eq 4), from the tire's parameters and
+/// the stated rule — never from a `TireModel` method, so that the bookkeeping check does not
+/// reuse the implementation's own radius: `R_u` for a rigid wheel, `R_u − F_z / k_t` with
+/// `k_t = k_t0 p_i / p_0` for the flexible tire (deflection from load).
+#[derive(Debug, Clone, Copy)]
+enum RadiusRule {
+    Rigid {
+        radius_m: f64,
+    },
+    Flexible {
+        radius_m: f64,
+        stiffness_n_per_m: f64,
+    },
+}
+
+impl RadiusRule {
+    const TEST_TIRE: Self = Self::Rigid { radius_m: 0.4 };
+
+    /// The rigid wheel of the shipped tire file.
+    fn rigid_file() -> Self {
+        Self::Rigid {
+            radius_m: tire_file().radius_m,
+        }
+    }
+
+    /// The flexible tire of the shipped tire file at `inflation_kpa`.
+    fn flexible_file(inflation_kpa: f64) -> Self {
+        let p = tire_file();
+        Self::Flexible {
+            radius_m: p.radius_m,
+            stiffness_n_per_m: p.flexible.vertical_stiffness_n_per_m * inflation_kpa
+                / p.flexible.reference_pressure_kpa,
+        }
+    }
+
+    fn rolling_radius_m(self, load_n: f64) -> f64 {
+        match self {
+            Self::Rigid { radius_m } => radius_m,
+            Self::Flexible {
+                radius_m,
+                stiffness_n_per_m,
+            } => radius_m - load_n / stiffness_n_per_m,
+        }
+    }
+}
+
 /// Checks the V-11.3 bookkeeping of any steady state: force balance, `T_rear = λ T_tot`,
 /// `P = Σ T ω` with `ω = V/(R_l (1 − s))`, wheel torque balance, rear history `max(0, s_f)`.
-fn check_bookkeeping(c: &Chassis, tire: &dyn TireModel, s: &SteadyState) {
+/// `R_l` comes from the tire's parameters ([`RadiusRule`]), and the reported `R_l` must be it.
+fn check_bookkeeping(c: &Chassis, radius: RadiusRule, s: &SteadyState) {
     let (sa, _) = s.slope_rad.sin_cos();
     let resist = s.drag_n + c.total_mass_kg() * c.gravity() * sa;
     let sum_fx = 2.0 * s.front.drawbar_pull_n + 2.0 * s.rear.drawbar_pull_n;
@@ -93,9 +140,18 @@ fn check_bookkeeping(c: &Chassis, tire: &dyn TireModel, s: &SteadyState) {
     assert!((2.0 * s.rear.drive_torque_nm - s.torque_rear_axle_nm).abs() <= 1e-12 * t.abs());
     let mut p = 0.0;
     for w in [&s.front, &s.rear] {
-        let r_l = tire.rolling_radius_m(w.load_n);
+        let r_l = radius.rolling_radius_m(w.load_n);
+        assert!(
+            (w.rolling_radius_m / r_l - 1.0).abs() < 1e-12,
+            "reported R_l {} m vs {r_l} m",
+            w.rolling_radius_m
+        );
         let omega = s.speed_m_per_s / (r_l * (1.0 - w.slip));
-        assert!((w.omega_rad_per_s / omega - 1.0).abs() < 1e-12);
+        assert!(
+            (w.omega_rad_per_s / omega - 1.0).abs() < 1e-12,
+            "ω {} vs {omega}",
+            w.omega_rad_per_s
+        );
         p += 2.0 * w.drive_torque_nm * omega;
         // The inverted slip balances the wheel: soil torque = drive torque.
         assert!(
@@ -172,12 +228,12 @@ fn t3_closed_form_torque_loads_and_balances_on_the_slope() {
         assert!((w.drawbar_pull_n - (-0.05 + 5.0 * slip) * w.load_n).abs() < 1e-5);
         assert!(w.sinkage_m.abs() < 1e-15);
     }
-    check_bookkeeping(&c, &TIRE, &s);
+    check_bookkeeping(&c, RadiusRule::TEST_TIRE, &s);
     // For the linear tire the total torque does not depend on the split; the power does.
     for pct in [0.0, 30.0, 100.0] {
         let o = steady_state(&c, &run(pct, 25.0, 0.1, 240.0), &TIRE, &NoSoil).unwrap();
         assert!((o.torque_total_nm - closed).abs() < 1e-3, "{pct}%: {o:?}");
-        check_bookkeeping(&c, &TIRE, &o);
+        check_bookkeeping(&c, RadiusRule::TEST_TIRE, &o);
     }
 }
 
@@ -232,7 +288,7 @@ fn weak_tire_fails_traction_at_the_closed_form_saturation_edge() {
     let s = steady_state(&c, &run(50.0, 25.0, 0.0, 240.0), &tire, &NoSoil).unwrap();
     let closed = 0.4 * (c.drag_n(25.0 / 3.6) + 0.05 * c.total_mass_kg() * c.gravity());
     assert!((s.torque_total_nm - closed).abs() < 1e-3);
-    check_bookkeeping(&c, &tire, &s);
+    check_bookkeeping(&c, RadiusRule::TEST_TIRE, &s);
     // On the 10 % incline no split of this tire can pull the grade (ΣFx ≤ 0.03 m_t g).
     for pct in [0.0, 50.0, 100.0] {
         let e = steady_state(&c, &run(pct, 25.0, 0.1, 240.0), &tire, &NoSoil).unwrap_err();
@@ -349,7 +405,7 @@ fn bad_inputs_and_infeasible_scenarios_are_typed_outcomes() {
     let err = steep.unwrap_err();
     assert!(err.is_infeasible(), "{err}");
     match steady_state(&c, &run(50.0, 150.0, 0.0, 240.0), &wheel, &soil) {
-        Ok(s) => check_bookkeeping(&c, &wheel, &s),
+        Ok(s) => check_bookkeeping(&c, RadiusRule::rigid_file(), &s),
         Err(e) => assert!(e.is_infeasible(), "{e}"),
     }
 }
@@ -364,7 +420,7 @@ fn sand_flat_power_has_an_interior_minimum_near_50_pct_and_the_rear_sinks_less()
     let opt = optimal_split(&c, &cfg, &wheel, &soil, &SplitSearch::default()).unwrap();
     let pts: Vec<_> = opt.feasible().collect();
     for (pct, s) in &pts {
-        check_bookkeeping(&c, &wheel, s);
+        check_bookkeeping(&c, RadiusRule::rigid_file(), s);
         eprintln!(
             "fig10 {pct:5.1}%: P = {:7.3} kW, Δs = {:.4}, s_f = {:.4}, s_r = {:.4}, \
              z0 f/r = {:.4}/{:.4} m, T = {:.1} N m",
@@ -423,7 +479,7 @@ fn sand_incline_ends_are_infeasible_or_dearer_and_the_optimum_is_inside() {
     for p in &opt.grid {
         match &p.result {
             Ok(s) => {
-                check_bookkeeping(&c, &wheel, s);
+                check_bookkeeping(&c, RadiusRule::rigid_file(), s);
                 eprintln!(
                     "fig11 {:5.1}%: P = {:7.3} kW, Δs = {:.4}, Fz f/r = {:.0}/{:.0} N",
                     p.split_rear_pct,
@@ -598,12 +654,19 @@ fn scenario_optima_follow_the_reference_trends() {
         &'a Scenario,
         &'static str,
         Box<dyn TireModel>,
+        RadiusRule,
         MultiPass<BekkerReece>,
     );
     let mut cases: Vec<Case<'_>> = vec![];
     for s in &sand {
         for f in ["dry_sand_kphi_g.toml", "dry_sand.toml"] {
-            cases.push((s, f, Box::new(rigid.clone()), soil_file(f)));
+            cases.push((
+                s,
+                f,
+                Box::new(rigid.clone()),
+                RadiusRule::rigid_file(),
+                soil_file(f),
+            ));
         }
     }
     for s in &loam {
@@ -615,11 +678,12 @@ fn scenario_optima_follow_the_reference_trends() {
             s,
             "moist_loam.toml",
             Box::new(t),
+            RadiusRule::flexible_file(s.inflation_kpa),
             soil_file("moist_loam.toml"),
         ));
     }
     let mut found = std::collections::BTreeMap::new();
-    for (s, soil_name, tire, soil) in &cases {
+    for (s, soil_name, tire, radius, soil) in &cases {
         let cfg = run(50.0, s.v_kmh, s.grade, s.inflation_kpa);
         let t0 = Instant::now();
         let o = optimal_split(
@@ -639,7 +703,7 @@ fn scenario_optima_follow_the_reference_trends() {
         for p in &o.grid {
             match &p.result {
                 Ok(st) => {
-                    check_bookkeeping(&s.chassis, tire.as_ref(), st);
+                    check_bookkeeping(&s.chassis, *radius, st);
                     assert!(o.optimum.power_w <= st.power_w + 1e-9);
                 }
                 Err(e) => assert!(e.is_infeasible(), "{e}"),

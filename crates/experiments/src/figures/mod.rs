@@ -1,7 +1,8 @@
 //! The figure registry: one module per paper figure.
 //!
-//! A figure computes a [`FigureOutput`]: its table, its plot and the checks of the paper's
-//! stated ranges and trends that go into `REPORT.md`. Adding a figure is adding a module that
+//! A figure computes a [`FigureOutput`]: its table, its plot and the lines of `REPORT.md`:
+//! checks of the paper's stated ranges and trends ([`check`]) and, kept apart, values reported
+//! for information only ([`info`]). Adding a figure is adding a module that
 //! implements [`Figure`] and one line in [`registry`].
 
 use std::path::PathBuf;
@@ -183,22 +184,58 @@ pub fn sort_rows(rows: &mut [SweepRow]) {
     });
 }
 
-/// One line of `REPORT.md`: a stated range or trend of the paper next to this run's value.
+/// What a line of `REPORT.md` is: a comparison with the paper and its outcome, or
+/// information that is compared with nothing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// A check whose computed value satisfies the paper's stated range or trend.
+    Match,
+    /// A check whose computed value does not satisfy it (or could not be computed).
+    Mismatch,
+    /// Information: a value reported for the reader (this project's additions, run
+    /// diagnostics) with no statement of the paper to compare it against. Never counted as a
+    /// match or as a check.
+    Info,
+}
+
+impl Verdict {
+    /// `Match` or `Mismatch` from the outcome of a comparison.
+    pub fn of(matches: bool) -> Self {
+        if matches { Self::Match } else { Self::Mismatch }
+    }
+}
+
+/// One line of `REPORT.md`: a stated range or trend of the paper next to this run's value
+/// (a check, built by [`check`]), or a value reported for information (built by [`info`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Check {
     /// Soil file stem.
     pub soil: String,
-    /// What is compared.
+    /// What is compared or reported.
     pub quantity: String,
-    /// What the paper states or shows (and where).
+    /// For a check, what the paper states or shows (and where); for information, what is
+    /// reported and where it comes from.
     pub paper: String,
     /// What this run computed.
     pub computed: String,
-    /// Whether the computed value satisfies the stated range or trend.
-    pub matches: bool,
+    /// Whether this is a check that matches, a check that does not, or information.
+    pub verdict: Verdict,
 }
 
-/// Builds a check.
+impl Check {
+    /// Whether the line compares with the paper (a match or a mismatch, not information).
+    pub fn is_check(&self) -> bool {
+        self.verdict != Verdict::Info
+    }
+
+    /// Whether the line is a check that matches the paper (never true for information).
+    pub fn is_match(&self) -> bool {
+        self.verdict == Verdict::Match
+    }
+}
+
+/// Builds a check: the computed value against a range, trend or statement of the paper (or
+/// of the spec's reading of it); `matches` is the outcome of that comparison.
 pub fn check(
     soil: &str,
     quantity: impl Into<String>,
@@ -211,7 +248,24 @@ pub fn check(
         quantity: quantity.into(),
         paper: paper.into(),
         computed: computed.into(),
-        matches,
+        verdict: Verdict::of(matches),
+    }
+}
+
+/// Builds an information line: `what` is reported (and where it comes from) with this run's
+/// value, compared with nothing the paper states.
+pub fn info(
+    soil: &str,
+    quantity: impl Into<String>,
+    what: impl Into<String>,
+    computed: impl Into<String>,
+) -> Check {
+    Check {
+        soil: soil.to_owned(),
+        quantity: quantity.into(),
+        paper: what.into(),
+        computed: computed.into(),
+        verdict: Verdict::Info,
     }
 }
 
@@ -222,7 +276,7 @@ pub struct FigureOutput {
     pub table: Table,
     /// The plot.
     pub plot: PlotSpec,
-    /// The report lines.
+    /// The report lines: checks and information, in report order.
     pub checks: Vec<Check>,
     /// The soils used, by file stem.
     pub soils: Vec<String>,

@@ -19,7 +19,7 @@ use vehicle::{
     steady_state,
 };
 
-use super::{Check, Context, FigureError, check, fmt_opt};
+use super::{Check, Context, FigureError, check, fmt_opt, info};
 use crate::params::{ParamsError, Soil, TireFile};
 use crate::plot::{Panel, PlotSpec, Series};
 use crate::scenario::{Scenario, ScenarioError, load_scenario, scenario_path};
@@ -778,9 +778,11 @@ fn within(v: &[f64], lo: f64, hi: f64) -> bool {
     !v.is_empty() && v.iter().all(|x| (lo..=hi).contains(x))
 }
 
-/// The lines every sweep figure reports per scenario and soil: statuses, the stated power
-/// and slip-difference axes, the optimum and the power saved against 50/50, the rear sinking
-/// less than the front, and the agreement of the dynamic runs with the steady-state solver.
+/// The lines every sweep figure reports per scenario and soil. Checks: the stated power and
+/// slip-difference axes, the rear sinking less than the front, and the agreement of the
+/// dynamic runs with the steady-state solver (and, when the solver finds none, the missing
+/// optimum). Information: the statuses of the dynamic runs, the optimum and the power saved
+/// against 50/50, and the peak torque of every failed split.
 pub fn common_checks(
     sweep: &SweepResult,
     scenario: &str,
@@ -796,7 +798,7 @@ pub fn common_checks(
         .filter(|r| !r.ok())
         .map(|r| format!("{:.0} % {}", r.split_rear_pct, r.status))
         .collect();
-    out.push(check(
+    out.push(info(
         soil,
         format!("{scenario}: dynamic runs"),
         "each split simulated to steady state (V-12.3) or a failure status (V-12.4)",
@@ -811,7 +813,6 @@ pub fn common_checks(
                 format!("; others: {}", failed.join(", "))
             }
         ),
-        true,
     ));
     let p: Vec<f64> = sweep
         .points(scenario, soil, Method::Dynamic, |v| v.power_kw)
@@ -845,7 +846,7 @@ pub fn common_checks(
         .iter()
         .find(|o| o.scenario == scenario && o.soil == soil)
     {
-        Some(Optimum { result: Ok(o), .. }) => out.push(check(
+        Some(Optimum { result: Ok(o), .. }) => out.push(info(
             soil,
             format!("{scenario}: optimum split (steady-state solver, golden section)"),
             "minimum-power split and the power saved against 50/50 (this project's addition)",
@@ -857,12 +858,13 @@ pub fn common_checks(
                 fmt_opt(o.power_saved_vs_50_w, 0),
                 o.min_slip_difference_split_pct
             ),
-            true,
         )),
+        // No feasible split: the paper's power curve has a minimum, this run has none.
         Some(Optimum { result: Err(e), .. }) => out.push(check(
             soil,
             format!("{scenario}: optimum split (steady-state solver)"),
-            "minimum-power split (this project's addition)",
+            "a minimum-power split exists: the power curve has a minimum over the split \
+             ({figure})",
             format!("none: {e}"),
             false,
         )),
@@ -927,13 +929,14 @@ pub fn common_checks(
         ),
         worst.is_some_and(|w| w.1 <= 0.01),
     ));
-    // V-12.4: for every failed split, the peak driven-axle torque against its steady value.
+    // V-12.4: for every failed split, the peak driven-axle torque against its steady value
+    // (reported, not compared: the paper states no such ratio).
     for r in dynamic.iter().filter(|r| !r.ok()) {
         let st = sweep.row_at(scenario, soil, Method::SteadyState, r.split_rear_pct);
         let steady_axle = st
             .and_then(|s| s.values)
             .map(|v| v.torque_front_axle_nm.max(v.torque_rear_axle_nm));
-        out.push(check(
+        out.push(info(
             soil,
             format!("{scenario}: failed split {:.0} %", r.split_rear_pct),
             "peak driven-axle torque of the run / its steady (V-11) value (V-12.4)",
@@ -951,7 +954,6 @@ pub fn common_checks(
                     2
                 )
             ),
-            true,
         ));
     }
     out

@@ -24,6 +24,7 @@ fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
     );
     let mut seed = 42u64;
     let (mut worst_fx, mut worst_t, mut worst_z) = (0.0f64, 0.0f64, 0.0f64);
+    let mut compared = 0usize;
     for k in 0..600 {
         let load = 3000.0 + 8000.0 * lcg(&mut seed);
         let slip = -0.3 + 1.1 * lcg(&mut seed);
@@ -36,6 +37,12 @@ fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
         let Ok(direct) = tire.solve(&*soil, &q, None) else {
             continue;
         };
+        // A comparison only counts if the table itself answered (not its direct fallback).
+        assert!(
+            table.answers(&q),
+            "{label}: the table does not answer {q:?}"
+        );
+        compared += 1;
         let tab = table.solve(&*soil, &q, None).unwrap();
         // Relative to the value, with floors of 1 % of the load and of R Fz where the value
         // passes through zero.
@@ -45,7 +52,14 @@ fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
         worst_z = worst_z.max(rel(tab.sinkage_m, direct.sinkage_m, 1e-3));
         assert_eq!(tab.mode, direct.mode);
     }
-    eprintln!("{label}: max rel. error Fx {worst_fx:.2e}, T {worst_t:.2e}, z0 {worst_z:.2e}");
+    eprintln!(
+        "{label}: {compared} of 600 points compared; max rel. error Fx {worst_fx:.2e}, \
+         T {worst_t:.2e}, z0 {worst_z:.2e}"
+    );
+    assert!(
+        compared >= 500,
+        "{label}: only {compared} of 600 points compared"
+    );
     assert!(
         worst_fx <= 2e-3 && worst_t <= 2e-3 && worst_z <= 2e-3,
         "{label}"
