@@ -507,13 +507,7 @@ pub fn optimize_split(
     let mut failed = Vec::new();
     for soil in &soils {
         let vt = cache.get(soil, &s.tire, s.inflation_pa())?;
-        match optimal_split(
-            &s.chassis,
-            &cfg,
-            &vt.table,
-            &*vt.soil,
-            &SplitSearch::default(),
-        ) {
+        match optimal_split(&s.chassis, &cfg, &vt.table, &SplitSearch::default()) {
             Ok(o) => println!(
                 "{:<12} {:<18} {:>22.3} {:>10.4} {:>14} {:>13} {:>29.0}",
                 s.name,

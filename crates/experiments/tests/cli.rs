@@ -614,7 +614,6 @@ fn optimize_split_matches_the_library() {
         &sc.chassis,
         &sc.run_config(50.0).unwrap(),
         &vt.table,
-        &*vt.soil,
         &vehicle::SplitSearch::default(),
     )
     .unwrap();

@@ -5,6 +5,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams};
+use tire::Contact as _;
 use tire::{ChanSandu, ContactQuery, RigidWheel, TireModel, TireParams};
 
 const HOLM: MultiPassParams = MultiPassParams {
@@ -77,26 +78,20 @@ fn contact_solves(c: &mut Criterion) {
                 .unwrap()
         })
     });
-    let sand_arc: std::sync::Arc<dyn terrain::SoilModel> = std::sync::Arc::new(sand.clone());
-    let table = tire::TabulatedTire::build(
+    let direct = tire::SharedContact::new(
         std::sync::Arc::new(rigid.clone()),
-        sand_arc.clone(),
+        std::sync::Arc::new(sand.clone()),
+    );
+    let table = tire::TabulatedContact::build(
+        std::sync::Arc::new(direct),
         tire::TableGrid::vehicle_default(),
     );
     let q_rear = ContactQuery::new(7010.0, 0.201).with_history(terrain::PassHistory::new(1, 0.2));
     g.bench_function("tabulated_rigid_dry_sand_7kN_s0.2_virgin", |b| {
-        b.iter(|| {
-            table
-                .solve(black_box(&*sand_arc), black_box(&q_near), None)
-                .unwrap()
-        })
+        b.iter(|| table.solve(black_box(&q_near), None).unwrap())
     });
     g.bench_function("tabulated_rigid_dry_sand_7kN_s0.2_second_pass", |b| {
-        b.iter(|| {
-            table
-                .solve(black_box(&*sand_arc), black_box(&q_rear), None)
-                .unwrap()
-        })
+        b.iter(|| table.solve(black_box(&q_rear), None).unwrap())
     });
     g.finish();
 }

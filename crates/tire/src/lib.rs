@@ -19,6 +19,7 @@
 //! (architecture invariant 2).
 
 mod auto;
+mod contact;
 mod flexible;
 mod model;
 mod params;
@@ -30,6 +31,7 @@ pub mod table;
 pub mod testing;
 
 pub use auto::AutoTire;
+pub use contact::{Contact, DirectContact, SharedContact};
 pub use flexible::{ChanSandu, TireShape};
 pub use model::{
     ContactError, ContactQuery, ContactSolution, TireChoice, TireMode, TireModel, WarmStart,
@@ -38,4 +40,4 @@ pub use params::{DeflectionMode, FlexibleParams, RigidParams, TireParams};
 pub use quadrature::GaussLegendre;
 pub use rigid::{COARSE_NODES, DEFAULT_NODES, RigidWheel, StressSample};
 pub use solve::{MAX_ENTRY_ANGLE_RAD, RootSearch, SCAN_POINTS};
-pub use table::{TableGrid, TabulatedTire};
+pub use table::{TableGrid, TabulatedContact};

@@ -4,10 +4,12 @@
 //! stage, several times per load solve: about a million contact solves for a 20 s run. The
 //! vehicle spec allows replacing the direct solve by interpolation in a table of direct
 //! solves over (load, slip, previous slip), validated against the direct model (max relative
-//! error 0.2 % in `F_x` and `T` over the operating range). [`TabulatedTire`] is that table.
+//! error 0.2 % in `F_x` and `T` over the operating range). [`TabulatedContact`] is that table:
+//! a [`Contact`] built from another contact (the direct one), answering for the same tire on
+//! the same soil.
 //!
 //! ## Construction
-//! For one tire on one soil it solves the contact on a tensor grid:
+//! For its contact it solves the direct contact on a tensor grid:
 //! * load: uniform knots on `[load_min_n, load_max_n]`;
 //! * slip: knots uniform in `u = asinh(s / slip_scale)`, separately on `[−0.8, 0]` and
 //!   `[0, 0.9]`, dense near 0 where drawbar pull rises steeply; `s = 0` is a table edge
@@ -26,9 +28,6 @@
 //! at a point whose surrounding knots all solved (a failure boundary running between knots),
 //! the table may still answer from its knots (docs/model.md, "Tabulated contact").
 //!
-//! The table answers only for the soil it was built on (the same object, compared by
-//! pointer); asked about any other soil it solves directly.
-//!
 //! ## Accuracy
 //! Tested against direct solves at 600 random operating points per case (loads 3–11 kN,
 //! slips −0.3…0.8, previous slips 0…1), each answered by the table itself: at most 1.2e-3
@@ -39,18 +38,19 @@
 //! ```
 //! use std::sync::Arc;
 //! use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, SoilModel};
-//! use tire::{ContactQuery, RigidWheel, TableGrid, TabulatedTire, TireModel};
+//! use tire::{Contact, ContactQuery, RigidWheel, SharedContact, TableGrid, TabulatedContact};
 //! let sand: Arc<dyn SoilModel> = Arc::new(BekkerReece::try_from(BekkerReeceParams {
 //!     name: "dry sand (k'phi x g)".into(), cohesive_modulus: 34.0,
 //!     frictional_modulus: 487.3608, sinkage_exponent: 0.70, cohesion_pa: 1150.0,
 //!     friction_angle_deg: 31.1, shear_modulus_m: 0.015, unit_weight_n_per_m3: 15696.0,
 //!     slip_sinkage_n0: 0.8, slip_sinkage_n1: 0.6, exponent_reading: ExponentReading::SlipSinkage })?);
 //! let wheel = Arc::new(RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0)?);
+//! let direct = Arc::new(SharedContact::new(wheel, sand));
 //! // A small grid for the example (virgin soil only); vehicles use `vehicle_default()`.
 //! let grid = TableGrid { load_knots: 8, slip_knots_per_side: 24, previous_slip_knots: 0, ..TableGrid::vehicle_default() };
-//! let table = TabulatedTire::build(wheel.clone(), sand.clone(), grid);
+//! let table = TabulatedContact::build(direct.clone(), grid);
 //! let q = ContactQuery::new(7000.0, 0.2);
-//! let (t, d) = (table.solve(&*sand, &q, None)?, wheel.solve(&*sand, &q, None)?);
+//! let (t, d) = (table.solve(&q, None)?, direct.solve(&q, None)?);
 //! assert!((t.drawbar_pull_n - d.drawbar_pull_n).abs() < 0.01 * d.drawbar_pull_n);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -60,6 +60,7 @@ use std::sync::Arc;
 
 use terrain::{PassHistory, SoilModel};
 
+use crate::contact::Contact;
 use crate::model::{ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart};
 
 /// Number of tabulated quantities per knot.
@@ -69,7 +70,7 @@ const SLIP_MAX: f64 = 0.9;
 /// Largest tabulated previous slip (Holm's history accepts |s0| ≤ 1).
 const PREVIOUS_SLIP_MAX: f64 = 1.0;
 
-/// The grid of a [`TabulatedTire`].
+/// The grid of a [`TabulatedContact`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TableGrid {
     /// Smallest tabulated load \[N\].
@@ -152,11 +153,10 @@ fn lagrange4(t: f64) -> [f64; 4] {
     ]
 }
 
-/// A tire model answered from a table of its own solutions on one soil (see module docs).
+/// A contact answered from a table of the solutions of a direct contact (see module docs).
 #[derive(Debug, Clone)]
-pub struct TabulatedTire {
-    tire: Arc<dyn TireModel>,
-    soil: Arc<dyn SoilModel>,
+pub struct TabulatedContact {
+    direct: Arc<dyn Contact>,
     grid: TableGrid,
     load: Axis,
     /// Mapped slip axes, negative side (`u ≤ 0`) and positive side.
@@ -166,10 +166,10 @@ pub struct TabulatedTire {
     values: Vec<[f64; NV]>,
 }
 
-impl TabulatedTire {
-    /// Builds the table of `tire` on `soil` over `grid`, solving on all available cores.
+impl TabulatedContact {
+    /// Builds the table of the contact `direct` over `grid`, solving on all available cores.
     /// Deterministic: the same table whatever the number of threads.
-    pub fn build(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, grid: TableGrid) -> Self {
+    pub fn build(direct: Arc<dyn Contact>, grid: TableGrid) -> Self {
         let g = grid;
         let load = Axis::new(g.load_min_n, g.load_max_n, g.load_knots.max(4));
         let ns = g.slip_knots_per_side.max(4);
@@ -207,7 +207,7 @@ impl TabulatedTire {
             for k in order {
                 let s = (g.slip_scale * ax.knot(k).sinh()).clamp(SLIP_MIN, SLIP_MAX);
                 let q = ContactQuery::new(f, s).with_history(history);
-                match tire.solve(&*soil, &q, warm) {
+                match direct.solve(&q, warm) {
                     Ok(sol) => {
                         warm = Some(sol.warm_start());
                         out[k] = pack(&sol);
@@ -242,8 +242,7 @@ impl TabulatedTire {
         });
         let values = results.into_iter().flatten().collect();
         Self {
-            tire,
-            soil,
+            direct,
             grid,
             load,
             slip,
@@ -257,25 +256,15 @@ impl TabulatedTire {
         self.grid
     }
 
-    /// The tabulated model.
-    pub fn inner(&self) -> &Arc<dyn TireModel> {
-        &self.tire
+    /// The direct contact the table was built from (and falls back to).
+    pub fn direct(&self) -> &Arc<dyn Contact> {
+        &self.direct
     }
 
-    /// The soil the table was built on.
-    pub fn soil(&self) -> &Arc<dyn SoilModel> {
-        &self.soil
-    }
-
-    /// Whether the table itself answers `query` on its own soil (otherwise a solve falls back
-    /// to the direct model).
+    /// Whether the table itself answers `query` (otherwise a solve falls back to the direct
+    /// contact).
     pub fn answers(&self, query: &ContactQuery) -> bool {
         self.lookup(query).is_some()
-    }
-
-    /// Whether `soil` is the very soil object of the table.
-    fn is_own_soil(&self, soil: &dyn SoilModel) -> bool {
-        std::ptr::eq(soil as *const dyn SoilModel, Arc::as_ptr(&self.soil))
     }
 
     fn at(&self, layer: usize, side: usize, i_load: usize, i_slip: usize) -> &[f64; NV] {
@@ -324,7 +313,7 @@ impl TabulatedTire {
                 }
             }
         }
-        Some(unpack(&acc, q, self.tire.rolling_radius_m(q.load_n)))
+        Some(unpack(&acc, q, self.direct.rolling_radius_m(q.load_n)))
     }
 }
 
@@ -370,39 +359,32 @@ fn unpack(v: &[f64; NV], q: &ContactQuery, rolling_radius_m: f64) -> ContactSolu
     }
 }
 
-impl TireModel for TabulatedTire {
+impl Contact for TabulatedContact {
     fn solve(
         &self,
-        soil: &dyn SoilModel,
         query: &ContactQuery,
         warm: Option<WarmStart>,
     ) -> Result<ContactSolution, ContactError> {
-        if self.is_own_soil(soil) {
-            crate::model::validate_query(query)?;
-            if let Some(sol) = self.lookup(query) {
-                return Ok(sol);
-            }
+        crate::model::validate_query(query)?;
+        match self.lookup(query) {
+            Some(sol) => Ok(sol),
+            None => self.direct.solve(query, warm),
         }
-        self.tire.solve(soil, query, warm)
     }
 
-    fn mode(&self) -> TireMode {
-        self.tire.mode()
+    fn tire(&self) -> &dyn TireModel {
+        self.direct.tire()
     }
 
-    fn radius_m(&self) -> f64 {
-        self.tire.radius_m()
-    }
-
-    fn width_m(&self) -> f64 {
-        self.tire.width_m()
+    fn soil(&self) -> &dyn SoilModel {
+        self.direct.soil()
     }
 
     fn rolling_radius_m(&self, load_n: f64) -> f64 {
-        self.tire.rolling_radius_m(load_n)
+        self.direct.rolling_radius_m(load_n)
     }
 
     fn name(&self) -> String {
-        format!("{} (tabulated)", self.tire.name())
+        format!("{} (tabulated)", self.direct.name())
     }
 }

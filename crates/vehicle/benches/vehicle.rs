@@ -9,7 +9,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use terrain::{
     BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams, SoilModel,
 };
-use tire::{RigidWheel, TableGrid, TabulatedTire};
+use tire::{DirectContact, RigidWheel, SharedContact, TableGrid, TabulatedContact};
 use vehicle::{Chassis, RunConfig, RunParams, Simulation, Vehicle, VehicleParams};
 
 const SUV: &str = include_str!("../../../data/vehicles/suv_table4.toml");
@@ -57,7 +57,8 @@ fn run_config(split_rear_pct: f64) -> RunConfig {
 fn bench_step(c: &mut Criterion) {
     let tire = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
     let direct_soil = sand(1.0);
-    let v = Vehicle::new(chassis(), run_config(50.0), &tire, [&direct_soil; 4]).unwrap();
+    let contact = DirectContact::new(&tire, &direct_soil);
+    let v = Vehicle::new(chassis(), run_config(50.0), [&contact; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     // Past the start transient of the warm starts.
     for _ in 0..500 {
@@ -69,8 +70,9 @@ fn bench_step(c: &mut Criterion) {
 
     // The same step with the tabulated contact of V-10.4 (what the figures use).
     let soil: Arc<dyn SoilModel> = Arc::new(sand(1.0));
-    let table = TabulatedTire::build(Arc::new(tire), soil.clone(), TableGrid::vehicle_default());
-    let v = Vehicle::new(chassis(), run_config(50.0), &table, [&*soil; 4]).unwrap();
+    let direct = SharedContact::new(Arc::new(tire), soil.clone());
+    let table = TabulatedContact::build(Arc::new(direct), TableGrid::vehicle_default());
+    let v = Vehicle::new(chassis(), run_config(50.0), [&table; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     for _ in 0..500 {
         sim.step().unwrap();
@@ -87,7 +89,8 @@ fn bench_steady(c: &mut Criterion) {
     let tire = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
     let (chassis, run) = (chassis(), run_config(50.0));
     c.bench_function("steady_state_fig10_sand_kphi_g_split50", |b| {
-        b.iter(|| vehicle::steady_state(&chassis, &run, &tire, &soil).unwrap())
+        let contact = DirectContact::new(&tire, &soil);
+        b.iter(|| vehicle::steady_state(&chassis, &run, &contact).unwrap())
     });
 }
 

@@ -5,8 +5,9 @@
 //! spins, yaw–pitch–roll Euler angles (eq 26), linear suspension, aerodynamic drag, gravity on
 //! a slope, a central differential with a fixed torque split, a PI cruise controller
 //! (eqs 27–28) and rut maps through which each rear wheel rolls in the rut of the front wheel
-//! of its side (multi-pass, V-8). Tire forces come from any [`tire::TireModel`] on any
-//! [`terrain::SoilModel`] (architecture invariant 3: no concrete soil or tire here).
+//! of its side (multi-pass, V-8). Tire forces come from one [`tire::Contact`] per wheel: any
+//! [`tire::TireModel`] bound to any [`terrain::SoilModel`], directly or tabulated
+//! (architecture invariant 3: no concrete soil or tire here).
 //!
 //! ## Conventions
 //! * Frames SAE J670e (V-1): body `x` forward, `y` right, `z` down; earth frame aligned with

@@ -7,8 +7,8 @@
 //! heavy": the upper end moves below it, which finds the largest load the tire model still
 //! solves when the root lies beyond it.
 
-use terrain::{PassHistory, SoilModel};
-use tire::{ContactQuery, ContactSolution, TireModel, WarmStart};
+use terrain::PassHistory;
+use tire::{Contact, ContactQuery, ContactSolution, WarmStart};
 
 use crate::error::LoadSolveError;
 
@@ -45,8 +45,7 @@ impl WheelHint {
 
 /// What one wheel's load solve needs.
 pub(crate) struct LoadProblem<'a> {
-    pub tire: &'a dyn TireModel,
-    pub soil: &'a dyn SoilModel,
+    pub contact: &'a dyn Contact,
     pub history: PassHistory,
     /// Overlap `Δ` \[m\] > 0.
     pub overlap_m: f64,
@@ -83,10 +82,10 @@ impl LoadProblem<'_> {
         f: f64,
         warm: Option<WarmStart>,
     ) -> Result<(f64, f64, bool, ContactSolution), tire::ContactError> {
-        let slip_raw = kinematic_slip(self.vx, self.omega, self.tire.rolling_radius_m(f));
+        let slip_raw = kinematic_slip(self.vx, self.omega, self.contact.rolling_radius_m(f));
         let slip = slip_raw.clamp(SLIP_RANGE.0, SLIP_RANGE.1);
         let q = ContactQuery::new(f, slip).with_history(self.history);
-        let sol = self.tire.solve(self.soil, &q, warm)?;
+        let sol = self.contact.solve(&q, warm)?;
         let g = f / self.kt + sol.sinkage_m - self.overlap_m;
         let clamped = !(SLIP_RANGE.0..=SLIP_RANGE.1).contains(&slip_raw);
         Ok((g, slip_raw, clamped, sol))

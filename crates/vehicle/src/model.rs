@@ -1,8 +1,8 @@
 //! The 14-DOF vehicle: forces, moments and the state derivative (V-5 to V-7, V-10).
 
 use nalgebra::Vector3;
-use terrain::{PassHistory, SoilModel};
-use tire::TireModel;
+use terrain::PassHistory;
+use tire::Contact;
 
 use crate::control::{PiSpeedController, TorqueSplit};
 use crate::error::{ParamError, VehicleError};
@@ -84,8 +84,8 @@ impl Evaluation {
     }
 }
 
-/// The 14-DOF vehicle of VEHICLE_MODEL.md on one soil per wheel, with one tire model for
-/// all four wheels. It sees only the [`TireModel`] and [`SoilModel`] traits.
+/// The 14-DOF vehicle on one [`Contact`] per wheel (a tire bound to the soil under it; the
+/// same tire radius on all four). It sees tires and soils only through that trait.
 ///
 /// Wheel order FL, FR, RL, RR; body frame SAE (x forward, y right, z down); the earth frame
 /// is aligned with the terrain plane, `X` uphill, `Z` into the ground (V-1.1).
@@ -93,8 +93,7 @@ impl Evaluation {
 pub struct Vehicle<'a> {
     pub(crate) chassis: Chassis,
     pub(crate) run: RunConfig,
-    pub(crate) tire: &'a dyn TireModel,
-    pub(crate) soils: [&'a dyn SoilModel; 4],
+    pub(crate) contacts: [&'a dyn Contact; 4],
     pub(crate) split: TorqueSplit,
     pub(crate) pi: PiSpeedController,
     pub(crate) target_speed: f64,
@@ -117,17 +116,30 @@ pub struct Vehicle<'a> {
 }
 
 impl<'a> Vehicle<'a> {
-    /// A vehicle with `chassis` on `soils` (FL, FR, RL, RR; usually the same soil four times,
-    /// wrapped in `terrain::MultiPass` so that the rear wheels' history matters) with tire
-    /// model `tire`, for the run `run`. Errors when the sprung CG is not above the wheel
-    /// centres (`h_cg ≤ R_u`).
+    /// A vehicle with `chassis` whose wheels (FL, FR, RL, RR) roll on `contacts`: one tire
+    /// bound to the soil under each wheel, usually the same contact four times, on a soil
+    /// wrapped in `terrain::MultiPass` so that the rear wheels' history matters. A tabulated
+    /// contact serves as well as a direct one. For the run `run`.
+    ///
+    /// Errors when the four tires differ in radius (the chassis geometry has one `R_u`) or
+    /// the sprung CG is not above the wheel centres (`h_cg ≤ R_u`).
     pub fn new(
         chassis: Chassis,
         run: RunConfig,
-        tire: &'a dyn TireModel,
-        soils: [&'a dyn SoilModel; 4],
+        contacts: [&'a dyn Contact; 4],
     ) -> Result<Self, ParamError> {
-        let r_u = tire.radius_m();
+        let r_u = contacts[0].radius_m();
+        if let Some(other) = contacts
+            .iter()
+            .map(|c| c.radius_m())
+            .find(|&r| r.to_bits() != r_u.to_bits())
+        {
+            return Err(ParamError::OutOfRange {
+                field: "tire radius_m",
+                value: other,
+                range: "the same undeformed radius on all four wheels",
+            });
+        }
         if chassis.h_cg <= r_u {
             return Err(ParamError::OutOfRange {
                 field: "cg_height_m",
@@ -167,8 +179,7 @@ impl<'a> Vehicle<'a> {
             split,
             chassis,
             run,
-            tire,
-            soils,
+            contacts,
         })
     }
 
@@ -296,11 +307,10 @@ impl<'a> Vehicle<'a> {
             w.drive_torque_nm = t_d[i];
             w.slip_angle_rad = alpha;
             w.hint = hints[i];
-            w.slip = kinematic_slip(vx, omega, self.tire.rolling_radius_m(0.0));
+            w.slip = kinematic_slip(vx, omega, self.contacts[i].rolling_radius_m(0.0));
             if overlap > 0.0 {
                 let problem = LoadProblem {
-                    tire: self.tire,
-                    soil: self.soils[i],
+                    contact: self.contacts[i],
                     history,
                     overlap_m: overlap,
                     vx,

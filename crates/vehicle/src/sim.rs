@@ -69,12 +69,12 @@ impl<'a> Simulation<'a> {
     pub fn new(vehicle: Vehicle<'a>) -> Result<Self, VehicleError> {
         let ch = vehicle.chassis.clone();
         let run = vehicle.run;
-        let tire = vehicle.tire;
         let ca = run.slope_rad.cos();
         let fz0 = [0, 1, 2, 3].map(|i| vehicle.preload[i] + ch.m_u * ch.g * ca);
         let solve = |i: usize, history: PassHistory| {
             let q = ContactQuery::new(fz0[i], 0.0).with_history(history);
-            tire.solve(vehicle.soils[i], &q, None)
+            vehicle.contacts[i]
+                .solve(&q, None)
                 .map_err(|source| VehicleError::InitialPose {
                     load_n: fz0[i],
                     source,
@@ -95,7 +95,7 @@ impl<'a> Simulation<'a> {
         y[ix::THETA] = theta;
         y[ix::U] = run.initial_speed * cth;
         y[ix::W] = run.initial_speed * st;
-        let rl = [0, 1, 2, 3].map(|i| tire.rolling_radius_m(fz0[i]));
+        let rl = [0, 1, 2, 3].map(|i| vehicle.contacts[i].rolling_radius_m(fz0[i]));
         for i in 0..4 {
             y[ix::OMEGA + i] = run.initial_speed / rl[i];
         }

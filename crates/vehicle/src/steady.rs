@@ -33,9 +33,9 @@
 //! searched up to the controller limit `T_max` and below the torque at which the front wheels
 //! would lift off.
 
-use terrain::{PassHistory, SoilModel};
+use terrain::PassHistory;
 use tire::roots::{RootError, brent};
-use tire::{ContactError, ContactQuery, ContactSolution, TireModel, WarmStart};
+use tire::{Contact, ContactError, ContactQuery, ContactSolution, WarmStart};
 
 use crate::outcome::Status;
 use crate::params::{Chassis, RunConfig};
@@ -319,8 +319,9 @@ impl SteadyError {
 }
 
 /// The direct steady state of V-11 for the split `run.split_rear` at `run.target_speed` on
-/// slope `run.slope_rad`, with `tire` on `soil` (the scenario's soil; the rear wheels see it
-/// after one pass of the front wheels, so it should be wrapped in `terrain::MultiPass`).
+/// slope `run.slope_rad`, every wheel on `contact` (the tire on the scenario's soil; the rear
+/// wheels see the soil after one pass of the front wheels, so it should be wrapped in
+/// `terrain::MultiPass`). A tabulated contact serves as well as a direct one.
 ///
 /// `run.initial_speed`, `run.dt`, `run.t_end` and `run.inflation_pa` are not used (the
 /// inflation pressure acts through the tire model passed in). Infeasible splits (V-11.4) are
@@ -338,12 +339,13 @@ impl SteadyError {
 ///         unit_weight_n_per_m3: 15696.0, slip_sinkage_n0: 0.8, slip_sinkage_n1: 0.6,
 ///         exponent_reading: ExponentReading::SlipSinkage })?,
 ///     MultiPassParams { k1: 0.1178, k2: 0.1672, k3: 0.0348 })?;
-/// let tire = tire::RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0)?;
+/// let wheel = tire::RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0)?;
+/// let contact = tire::DirectContact::new(&wheel, &sand);
 /// let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/vehicles/suv_table4.toml"))?;
 /// let chassis = Chassis::try_from(toml::from_str::<VehicleParams>(&text)?)?;
 /// let run = RunConfig::try_from(RunParams { split_rear_pct: 50.0, target_speed_kmh: 25.0,
 ///     initial_speed_kmh: 20.0, grade: 0.0, inflation_kpa: 240.0, dt_s: 1e-3, t_end_s: 40.0 })?;
-/// let s = vehicle::steady_state(&chassis, &run, &tire, &sand)?;
+/// let s = vehicle::steady_state(&chassis, &run, &contact)?;
 /// // Both axles pull what drag and the towed-free running need; the rear runs in the rut.
 /// assert!(s.power_w > 0.0 && s.rear.sinkage_m < s.front.sinkage_m);
 /// assert!((s.torque_rear_axle_nm - 0.5 * s.torque_total_nm).abs() < 1e-9 * s.torque_total_nm);
@@ -352,10 +354,9 @@ impl SteadyError {
 pub fn steady_state(
     chassis: &Chassis,
     run: &RunConfig,
-    tire: &dyn TireModel,
-    soil: &dyn SoilModel,
+    contact: &dyn Contact,
 ) -> Result<SteadyState, SteadyError> {
-    Problem::new(chassis, run, tire, soil)?.solve()
+    Problem::new(chassis, run, contact)?.solve()
 }
 
 /// Settings of [`optimal_split`]. `Default`: the 5 % sweep of V-13 and a 0.1 % tolerance.
@@ -421,8 +422,7 @@ impl OptimalSplit {
 pub fn optimal_split(
     chassis: &Chassis,
     run: &RunConfig,
-    tire: &dyn TireModel,
-    soil: &dyn SoilModel,
+    contact: &dyn Contact,
     search: &SplitSearch,
 ) -> Result<OptimalSplit, SteadyError> {
     if !(search.step_pct.is_finite() && search.step_pct > 0.0 && search.step_pct <= 100.0) {
@@ -444,7 +444,7 @@ pub fn optimal_split(
             split_rear: pct / 100.0,
             ..*run
         };
-        match steady_state(chassis, &cfg, tire, soil) {
+        match steady_state(chassis, &cfg, contact) {
             Ok(s) => Ok(Ok(s)),
             Err(e) if e.is_infeasible() => Ok(Err(e)),
             Err(e) => Err(e),
@@ -541,8 +541,7 @@ pub fn optimal_split(
 
 /// The scenario, with everything V-11 needs in SI units.
 struct Problem<'a> {
-    tire: &'a dyn TireModel,
-    soil: &'a dyn SoilModel,
+    contact: &'a dyn Contact,
     /// `λ` [-].
     lambda: f64,
     /// `V` \[m/s\].
@@ -632,8 +631,7 @@ impl<'a> Problem<'a> {
     fn new(
         chassis: &Chassis,
         run: &RunConfig,
-        tire: &'a dyn TireModel,
-        soil: &'a dyn SoilModel,
+        contact: &'a dyn Contact,
     ) -> Result<Self, SteadyError> {
         let bad = |field, value, range| {
             Err(SteadyError::InvalidInput {
@@ -655,7 +653,7 @@ impl<'a> Problem<'a> {
             return bad("slope_rad", alpha, "(-pi/2, pi/2) rad");
         }
         let p = chassis.params();
-        let r_u = tire.radius_m();
+        let r_u = contact.radius_m();
         let e = p.cg_height_m - r_u;
         if !(e.is_finite() && e > 0.0) {
             return bad(
@@ -684,8 +682,7 @@ impl<'a> Problem<'a> {
             (t_lift, false)
         };
         Ok(Self {
-            tire,
-            soil,
+            contact,
             lambda,
             v,
             sa,
@@ -740,8 +737,8 @@ impl<'a> Problem<'a> {
     ) -> Result<ContactSolution, SteadyError> {
         let q = ContactQuery::new(load, slip).with_history(history);
         let sol = self
-            .tire
-            .solve(self.soil, &q, warm.tire)
+            .contact
+            .solve(&q, warm.tire)
             .map_err(|source| SteadyError::Contact {
                 axle,
                 load_n: load,
@@ -912,7 +909,7 @@ impl<'a> Problem<'a> {
         }
         // First step: each N m of wheel torque gives about 1/R_u N of pull (exact for the
         // V-15 test tire), so T_1 = −R_u R(0).
-        let r_u = self.tire.radius_m();
+        let r_u = self.contact.radius_m();
         let mut t = (-r_u * lo.residual).min(self.t_cap);
         for _ in 0..MAX_BRACKET_STEPS {
             match self.eval(t, &mut warm)? {
@@ -1049,7 +1046,7 @@ impl<'a> Problem<'a> {
     /// V-11.3 outputs at a solved point.
     fn state(&self, p: &Point) -> SteadyState {
         let wheel = |w: &Wheel| {
-            let r_l = self.tire.rolling_radius_m(w.load);
+            let r_l = self.contact.rolling_radius_m(w.load);
             let s = w.sol.query.slip;
             WheelSteady {
                 load_n: w.load,

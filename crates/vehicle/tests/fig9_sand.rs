@@ -5,6 +5,7 @@
 mod common;
 
 use common::{NoSoil, TestTire};
+use tire::DirectContact;
 use vehicle::state::{self as ix, State};
 use vehicle::{Evaluation, Observer, Simulation, Vehicle, VehicleError};
 
@@ -23,7 +24,8 @@ fn t10_awd_reaches_25_kmh_like_fig9() {
     let tire = common::rigid_wheel();
     let mut cfg = common::run(50.0, 25.0, 20.0, 0.0);
     cfg.t_end = 15.0;
-    let v = Vehicle::new(common::chassis(), cfg, &tire, [&soil; 4]).unwrap();
+    let contact = DirectContact::new(&tire, &soil);
+    let v = Vehicle::new(common::chassis(), cfg, [&contact; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     let mut trace = Trace::default();
     let criteria = vehicle::SteadyCriteria {
@@ -68,11 +70,11 @@ fn non_finite_state_stops_with_time_and_dof() {
         nan_torque_above_load_n: Some(0.0),
         ..tire
     };
+    let contact2 = DirectContact::new(&tire, &soil);
     let v = Vehicle::new(
         common::chassis(),
         common::run(50.0, 25.0, 20.0, 0.0),
-        &tire,
-        [&soil; 4],
+        [&contact2; 4],
     )
     .unwrap();
     let mut sim = Simulation::new(v).unwrap();
@@ -80,11 +82,11 @@ fn non_finite_state_stops_with_time_and_dof() {
         sim.step().unwrap();
     }
     // Swap in a tire that returns a NaN torque: the wheel spin turns non-finite.
+    let contact3 = DirectContact::new(&bad, &soil);
     let v = Vehicle::new(
         common::chassis(),
         common::run(50.0, 25.0, 20.0, 0.0),
-        &bad,
-        [&soil; 4],
+        [&contact3; 4],
     )
     .unwrap();
     let y = *sim.state();

@@ -11,7 +11,10 @@ mod common;
 use std::sync::Arc;
 
 use terrain::{BekkerReece, MultiPass, SoilModel};
-use tire::{AutoTire, ContactQuery, TableGrid, TabulatedTire, TireMode, TireModel, TireParams};
+use tire::{
+    AutoTire, Contact, ContactQuery, DirectContact, SharedContact, TableGrid, TabulatedContact,
+    TireMode, TireModel, TireParams,
+};
 use vehicle::{Simulation, Vehicle, steady_state};
 
 fn tire_file() -> TireParams {
@@ -63,10 +66,11 @@ fn check_paths(soil: Arc<dyn SoilModel>, mode: TireMode) {
         previous_slip_knots: 0,
         ..TableGrid::vehicle_default()
     };
-    let table = TabulatedTire::build(auto.clone(), soil.clone(), grid);
+    let direct: Arc<dyn Contact> = Arc::new(SharedContact::new(auto.clone(), soil.clone()));
+    let table = TabulatedContact::build(direct, grid);
     let q_between = ContactQuery::new(8723.0, 0.11);
     assert!(table.answers(&q_between), "the table answers itself");
-    let tab = table.solve(&*soil, &q_between, None).unwrap();
+    let tab = table.solve(&q_between, None).unwrap();
     let dir = auto.solve(&*soil, &q_between, None).unwrap();
     assert_eq!(tab.mode, mode);
     assert_eq!(
@@ -77,7 +81,7 @@ fn check_paths(soil: Arc<dyn SoilModel>, mode: TireMode) {
     // Steady state: every wheel's R_l is the rule's, and ω = V/(R_l (1 − s)).
     let chassis = common::chassis();
     let run = common::run(50.0, 25.0, 25.0, 0.0);
-    let st = steady_state(&chassis, &run, auto.as_ref(), &*soil).unwrap();
+    let st = steady_state(&chassis, &run, &DirectContact::new(auto.as_ref(), &*soil)).unwrap();
     for w in [&st.front, &st.rear] {
         let r = expected_radius(&p, w.load_n);
         assert!((w.rolling_radius_m / r - 1.0).abs() < 1e-14, "steady R_l");
@@ -90,7 +94,8 @@ fn check_paths(soil: Arc<dyn SoilModel>, mode: TireMode) {
     }
     // Dynamic: after a few steps every wheel in contact reports the rule's radius, and its
     // slip is the kinematic slip with that radius.
-    let v = Vehicle::new(chassis, run, auto.as_ref(), [&*soil; 4]).unwrap();
+    let contact = DirectContact::new(auto.as_ref(), &*soil);
+    let v = Vehicle::new(chassis, run, [&contact; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     for _ in 0..20 {
         sim.step().unwrap();

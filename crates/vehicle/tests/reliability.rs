@@ -1,4 +1,4 @@
-//! Long runs and unstable steps (issue 6): a 600 s straight run stays bounded — speed, force
+//! Long runs and unstable steps: a 600 s straight run stays bounded — speed, force
 //! balance, rut memory — and its steady power equals a 20 s run's; a deliberately unstable
 //! step stops with the non-finite error carrying the time and the degree of freedom.
 #![allow(clippy::unwrap_used)] // tests
@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use common::{NoSoil, TestTire};
 use terrain::SoilModel;
-use tire::{TableGrid, TabulatedTire};
+use tire::{DirectContact, SharedContact, TableGrid, TabulatedContact};
 use vehicle::state as ix;
 use vehicle::{Simulation, Vehicle, VehicleError};
 
@@ -35,14 +35,11 @@ fn window(sim: &mut Simulation<'_>, n: usize) -> (f64, f64) {
 fn a_600_s_run_stays_bounded_and_matches_a_20_s_run() {
     // The k'φ × g sand: on the printed sand the AWD vehicle does not hold 25 km/h (V-14.2).
     let soil: Arc<dyn SoilModel> = Arc::new(common::sand_kphi_g());
-    let tire = TabulatedTire::build(
-        Arc::new(common::rigid_wheel()),
-        soil.clone(),
-        TableGrid::vehicle_default(),
-    );
+    let direct = SharedContact::new(Arc::new(common::rigid_wheel()), soil.clone());
+    let table = TabulatedContact::build(Arc::new(direct), TableGrid::vehicle_default());
     let mut cfg = common::run(50.0, 25.0, 25.0, 0.0);
     cfg.t_end = 600.0;
-    let v = Vehicle::new(common::chassis(), cfg, &tire, [&*soil; 4]).unwrap();
+    let v = Vehicle::new(common::chassis(), cfg, [&table; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     let capacity = [sim.ruts()[0].capacity(), sim.ruts()[1].capacity()];
     let target = 25.0 / 3.6;
@@ -105,7 +102,8 @@ fn an_unstable_step_stops_with_a_typed_divergence_error() {
     let tire = TestTire::new(0.05, 5.0);
     let mut cfg = common::run(50.0, 25.0, 25.0, 0.0);
     cfg.dt = 0.1;
-    let v = Vehicle::new(common::chassis(), cfg, &tire, [&soil; 4]).unwrap();
+    let contact2 = DirectContact::new(&tire, &soil);
+    let v = Vehicle::new(common::chassis(), cfg, [&contact2; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     let err = (0..10_000)
         .find_map(|_| sim.step().err())

@@ -5,6 +5,7 @@
 mod common;
 
 use common::{NoSoil, TestTire};
+use tire::DirectContact;
 use vehicle::{RutMap, RutSample, Simulation, Vehicle};
 
 const SOIL: NoSoil = NoSoil;
@@ -17,11 +18,11 @@ const TIRE: TestTire = TestTire {
 
 #[test]
 fn t8_rear_s0_steps_where_the_front_slip_stepped() {
+    let contact = DirectContact::new(&TIRE, &SOIL);
     let v = Vehicle::new(
         common::chassis(),
         common::run(0.0, 25.0, 25.0, 0.0),
-        &TIRE,
-        [&SOIL; 4],
+        [&contact; 4],
     )
     .unwrap();
     let mut sim = Simulation::new(v).unwrap();

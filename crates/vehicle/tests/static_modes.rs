@@ -6,6 +6,7 @@ mod common;
 
 use common::{NoSoil, TestTire};
 use nalgebra::DMatrix;
+use tire::DirectContact;
 use vehicle::state::{self as ix, State};
 use vehicle::{Chassis, Simulation, Vehicle};
 
@@ -16,6 +17,8 @@ const TIRE: TestTire = TestTire {
     c_s: 0.0,
     nan_torque_above_load_n: None,
 };
+/// The test tire bound to the test soil, for runs that outlive their function.
+static CONTACT: DirectContact<&TestTire, &NoSoil> = DirectContact::new(&TIRE, &SOIL);
 
 fn chassis(dampers: bool) -> Chassis {
     let mut p = common::vehicle_params();
@@ -31,8 +34,7 @@ fn sim(dampers: bool) -> Simulation<'static> {
     let v = Vehicle::new(
         chassis(dampers),
         common::run(50.0, 0.0, 0.0, 0.0),
-        &TIRE,
-        [&SOIL; 4],
+        [&CONTACT; 4],
     )
     .unwrap();
     Simulation::new(v).unwrap()

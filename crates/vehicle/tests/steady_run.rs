@@ -5,6 +5,7 @@
 mod common;
 
 use common::{NoSoil, TestTire};
+use tire::DirectContact;
 use vehicle::state as ix;
 use vehicle::{RunConfig, RunOutcome, RunParams, Simulation, Status, SteadyCriteria, Vehicle};
 
@@ -15,6 +16,8 @@ const TIRE: TestTire = TestTire {
     c_s: 5.0,
     nan_torque_above_load_n: None,
 };
+/// The test tire bound to the test soil, for runs that outlive their function.
+static CONTACT: DirectContact<&TestTire, &NoSoil> = DirectContact::new(&TIRE, &SOIL);
 
 fn run(grade: f64, split: f64, dt: f64) -> (RunOutcome, Simulation<'static>) {
     let cfg = RunConfig::try_from(RunParams {
@@ -27,7 +30,7 @@ fn run(grade: f64, split: f64, dt: f64) -> (RunOutcome, Simulation<'static>) {
         t_end_s: 40.0,
     })
     .unwrap();
-    let v = Vehicle::new(common::chassis(), cfg, &TIRE, [&SOIL; 4]).unwrap();
+    let v = Vehicle::new(common::chassis(), cfg, [&CONTACT; 4]).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     let out = vehicle::run_to_outcome(&mut sim, &SteadyCriteria::default(), &mut ()).unwrap();
     (out, sim)

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use common::{NoSoil, TestTire};
 use terrain::{BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams};
-use tire::{ChanSandu, RigidWheel, TireModel, TireParams};
+use tire::{ChanSandu, DirectContact, RigidWheel, TireModel, TireParams};
 use vehicle::{
     Axle, Chassis, RunConfig, RunParams, SplitSearch, SteadyError, SteadyState, optimal_split,
     steady_state,
@@ -186,7 +186,12 @@ fn v11_1_static_loads_flat_and_fig12_cg() {
         let mut p = c.params().clone();
         p.air_density_kg_per_m3 = 0.0;
         let c = Chassis::try_from(p).unwrap();
-        let s = steady_state(&c, &run(50.0, 25.0, 0.0, 240.0), &tire, &NoSoil).unwrap();
+        let s = steady_state(
+            &c,
+            &run(50.0, 25.0, 0.0, 240.0),
+            &DirectContact::new(&tire, &NoSoil),
+        )
+        .unwrap();
         assert!(s.torque_total_nm.abs() < 1e-3, "T {}", s.torque_total_nm);
         assert!(
             (s.front.load_n - f).abs() < 0.05,
@@ -209,7 +214,12 @@ fn t3_closed_form_torque_loads_and_balances_on_the_slope() {
     // V-15: T_tot = R_u (D + m_t g sin α + f_r m_t g cos α) = 1580.8 N m.
     let closed = 0.4 * (d + mt * g * sa + 0.05 * mt * g * ca);
     assert!((closed - 1580.8).abs() < 0.05);
-    let s = steady_state(&c, &run(50.0, 25.0, 0.1, 240.0), &TIRE, &NoSoil).unwrap();
+    let s = steady_state(
+        &c,
+        &run(50.0, 25.0, 0.1, 240.0),
+        &DirectContact::new(&TIRE, &NoSoil),
+    )
+    .unwrap();
     assert!(
         (s.torque_total_nm / 1580.8 - 1.0).abs() < 1e-3,
         "T {}",
@@ -231,7 +241,12 @@ fn t3_closed_form_torque_loads_and_balances_on_the_slope() {
     check_bookkeeping(&c, RadiusRule::TEST_TIRE, &s);
     // For the linear tire the total torque does not depend on the split; the power does.
     for pct in [0.0, 30.0, 100.0] {
-        let o = steady_state(&c, &run(pct, 25.0, 0.1, 240.0), &TIRE, &NoSoil).unwrap();
+        let o = steady_state(
+            &c,
+            &run(pct, 25.0, 0.1, 240.0),
+            &DirectContact::new(&TIRE, &NoSoil),
+        )
+        .unwrap();
         assert!((o.torque_total_nm - closed).abs() < 1e-3, "{pct}%: {o:?}");
         check_bookkeeping(&c, RadiusRule::TEST_TIRE, &o);
     }
@@ -248,7 +263,12 @@ fn weak_tire_fails_traction_at_the_closed_form_saturation_edge() {
     // FWD, flat: T/2 = R_u C_s s_max Fz_f(T) with Fz_f(T) = A − T/(2L).
     let (a_f, _) = v11_loads(&c, 25.0, 0.0, 0.0);
     let t_sat = k * a_f / (1.0 + k / l2);
-    let err = steady_state(&c, &run(0.0, 25.0, 0.0, 240.0), &tire, &NoSoil).unwrap_err();
+    let err = steady_state(
+        &c,
+        &run(0.0, 25.0, 0.0, 240.0),
+        &DirectContact::new(&tire, &NoSoil),
+    )
+    .unwrap_err();
     assert!(
         err.is_infeasible() && err.kind() == "failed_traction",
         "{err}"
@@ -274,7 +294,12 @@ fn weak_tire_fails_traction_at_the_closed_form_saturation_edge() {
     assert!((residual_n - resid).abs() < 0.05, "{residual_n} vs {resid}");
     assert!(residual_n < 0.0);
     // RWD saturates the rear axle; 50/50 can pull: T_tot = R_u (D + f_r m_t g).
-    let err = steady_state(&c, &run(100.0, 25.0, 0.0, 240.0), &tire, &NoSoil).unwrap_err();
+    let err = steady_state(
+        &c,
+        &run(100.0, 25.0, 0.0, 240.0),
+        &DirectContact::new(&tire, &NoSoil),
+    )
+    .unwrap_err();
     assert!(
         matches!(
             err,
@@ -285,20 +310,29 @@ fn weak_tire_fails_traction_at_the_closed_form_saturation_edge() {
         ),
         "{err}"
     );
-    let s = steady_state(&c, &run(50.0, 25.0, 0.0, 240.0), &tire, &NoSoil).unwrap();
+    let s = steady_state(
+        &c,
+        &run(50.0, 25.0, 0.0, 240.0),
+        &DirectContact::new(&tire, &NoSoil),
+    )
+    .unwrap();
     let closed = 0.4 * (c.drag_n(25.0 / 3.6) + 0.05 * c.total_mass_kg() * c.gravity());
     assert!((s.torque_total_nm - closed).abs() < 1e-3);
     check_bookkeeping(&c, RadiusRule::TEST_TIRE, &s);
     // On the 10 % incline no split of this tire can pull the grade (ΣFx ≤ 0.03 m_t g).
     for pct in [0.0, 50.0, 100.0] {
-        let e = steady_state(&c, &run(pct, 25.0, 0.1, 240.0), &tire, &NoSoil).unwrap_err();
+        let e = steady_state(
+            &c,
+            &run(pct, 25.0, 0.1, 240.0),
+            &DirectContact::new(&tire, &NoSoil),
+        )
+        .unwrap_err();
         assert!(e.is_infeasible(), "{pct}%: {e}");
     }
     let e = optimal_split(
         &c,
         &run(50.0, 25.0, 0.1, 240.0),
-        &tire,
-        &NoSoil,
+        &DirectContact::new(&tire, &NoSoil),
         &SplitSearch::default(),
     )
     .unwrap_err();
@@ -312,7 +346,12 @@ fn weak_tire_fails_traction_at_the_closed_form_saturation_edge() {
 fn bad_inputs_and_infeasible_scenarios_are_typed_outcomes() {
     let c = common::chassis();
     // Downhill 30 %: with zero torque the net force pushes the car: it would need brakes.
-    let err = steady_state(&c, &run(50.0, 25.0, -0.3, 240.0), &TIRE, &NoSoil).unwrap_err();
+    let err = steady_state(
+        &c,
+        &run(50.0, 25.0, -0.3, 240.0),
+        &DirectContact::new(&TIRE, &NoSoil),
+    )
+    .unwrap_err();
     let (sa, ca) = (-0.3f64).atan().sin_cos();
     let (mt, g) = (c.total_mass_kg(), c.gravity());
     let r0 = -0.05 * mt * g * ca - c.drag_n(25.0 / 3.6) - mt * g * sa;
@@ -327,7 +366,12 @@ fn bad_inputs_and_infeasible_scenarios_are_typed_outcomes() {
     let mut p = c.params().clone();
     p.cruise_control.max_torque_nm = 1000.0;
     let weak = Chassis::try_from(p).unwrap();
-    let err = steady_state(&weak, &run(50.0, 25.0, 0.1, 240.0), &TIRE, &NoSoil).unwrap_err();
+    let err = steady_state(
+        &weak,
+        &run(50.0, 25.0, 0.1, 240.0),
+        &DirectContact::new(&TIRE, &NoSoil),
+    )
+    .unwrap_err();
     let (sa, ca) = 0.1f64.atan().sin_cos();
     let r_max = 1000.0 / 0.4 - (c.drag_n(25.0 / 3.6) + mt * g * sa + 0.05 * mt * g * ca);
     match err {
@@ -381,7 +425,7 @@ fn bad_inputs_and_infeasible_scenarios_are_typed_outcomes() {
             "slope_rad",
         ),
     ] {
-        match steady_state(&c, &bad, &TIRE, &NoSoil) {
+        match steady_state(&c, &bad, &DirectContact::new(&TIRE, &NoSoil)) {
             Err(SteadyError::InvalidInput { field: f, .. }) => assert_eq!(f, field),
             other => panic!("{field}: {other:?}"),
         }
@@ -389,8 +433,7 @@ fn bad_inputs_and_infeasible_scenarios_are_typed_outcomes() {
     let e = optimal_split(
         &c,
         &good,
-        &TIRE,
-        &NoSoil,
+        &DirectContact::new(&TIRE, &NoSoil),
         &SplitSearch {
             step_pct: 0.0,
             tol_pct: 0.1,
@@ -401,10 +444,18 @@ fn bad_inputs_and_infeasible_scenarios_are_typed_outcomes() {
     // The real rigid wheel on sand up a 60 % grade or at 150 km/h: an outcome, not a panic.
     let soil = soil_file("dry_sand_kphi_g.toml");
     let wheel = common::rigid_wheel();
-    let steep = steady_state(&c, &run(50.0, 25.0, 0.6, 240.0), &wheel, &soil);
+    let steep = steady_state(
+        &c,
+        &run(50.0, 25.0, 0.6, 240.0),
+        &DirectContact::new(&wheel, &soil),
+    );
     let err = steep.unwrap_err();
     assert!(err.is_infeasible(), "{err}");
-    match steady_state(&c, &run(50.0, 150.0, 0.0, 240.0), &wheel, &soil) {
+    match steady_state(
+        &c,
+        &run(50.0, 150.0, 0.0, 240.0),
+        &DirectContact::new(&wheel, &soil),
+    ) {
         Ok(s) => check_bookkeeping(&c, RadiusRule::rigid_file(), &s),
         Err(e) => assert!(e.is_infeasible(), "{e}"),
     }
@@ -417,7 +468,13 @@ fn sand_flat_power_has_an_interior_minimum_near_50_pct_and_the_rear_sinks_less()
     let soil = soil_file("dry_sand_kphi_g.toml");
     let wheel = common::rigid_wheel();
     let cfg = run(50.0, 25.0, 0.0, 240.0);
-    let opt = optimal_split(&c, &cfg, &wheel, &soil, &SplitSearch::default()).unwrap();
+    let opt = optimal_split(
+        &c,
+        &cfg,
+        &DirectContact::new(&wheel, &soil),
+        &SplitSearch::default(),
+    )
+    .unwrap();
     let pts: Vec<_> = opt.feasible().collect();
     for (pct, s) in &pts {
         check_bookkeeping(&c, RadiusRule::rigid_file(), s);
@@ -461,7 +518,7 @@ fn sand_flat_power_has_an_interior_minimum_near_50_pct_and_the_rear_sinks_less()
     assert!(p_fwd.max(p_rwd) - p_opt > saved);
     // Multi-pass: the rear wheels sink less than the front wheels at 50/50, and the towed
     // axle of a 2WD run drags at negative slip (compaction resistance, V-10.2).
-    let s50 = steady_state(&c, &cfg, &wheel, &soil).unwrap();
+    let s50 = steady_state(&c, &cfg, &DirectContact::new(&wheel, &soil)).unwrap();
     assert!(s50.rear.sinkage_m < s50.front.sinkage_m, "{s50:?}");
     let fwd = opt.grid[0].result.as_ref().unwrap();
     assert!(fwd.rear.slip < 0.0 && fwd.rear.drawbar_pull_n < 0.0);
@@ -475,7 +532,13 @@ fn sand_incline_ends_are_infeasible_or_dearer_and_the_optimum_is_inside() {
     let soil = soil_file("dry_sand_kphi_g.toml");
     let wheel = common::rigid_wheel();
     let cfg = run(50.0, 25.0, 0.1, 240.0);
-    let opt = optimal_split(&c, &cfg, &wheel, &soil, &SplitSearch::default()).unwrap();
+    let opt = optimal_split(
+        &c,
+        &cfg,
+        &DirectContact::new(&wheel, &soil),
+        &SplitSearch::default(),
+    )
+    .unwrap();
     for p in &opt.grid {
         match &p.result {
             Ok(s) => {
@@ -523,10 +586,11 @@ fn t9_case(split_pct: f64, grade: f64) {
     let wheel: RigidWheel = common::rigid_wheel();
     let cfg = run(split_pct, 25.0, grade, 240.0);
     let t0 = Instant::now();
-    let st = steady_state(&c, &cfg, &wheel, &soil).unwrap();
+    let st = steady_state(&c, &cfg, &DirectContact::new(&wheel, &soil)).unwrap();
     let t_steady = t0.elapsed();
     let t0 = Instant::now();
-    let v = vehicle::Vehicle::new(c.clone(), cfg, &wheel, [&soil; 4]).unwrap();
+    let contact = DirectContact::new(&wheel, &soil);
+    let v = vehicle::Vehicle::new(c.clone(), cfg, [&contact; 4]).unwrap();
     let mut sim = vehicle::Simulation::new(v).unwrap();
     let out =
         vehicle::run_to_outcome(&mut sim, &vehicle::SteadyCriteria::default(), &mut ()).unwrap();
@@ -591,11 +655,13 @@ fn steady_solve_timing() {
     let cfg = run(50.0, 25.0, 0.0, 240.0);
     let fine = RigidWheel::from_params(&tire_file()).unwrap();
     for (name, wheel) in [("16 nodes", common::rigid_wheel()), ("48 nodes", fine)] {
-        let s = steady_state(&c, &cfg, &wheel, &soil).unwrap();
+        let s = steady_state(&c, &cfg, &DirectContact::new(&wheel, &soil)).unwrap();
         let n = 20;
         let t0 = Instant::now();
         for _ in 0..n {
-            std::hint::black_box(steady_state(&c, &cfg, &wheel, &soil).unwrap());
+            std::hint::black_box(
+                steady_state(&c, &cfg, &DirectContact::new(&wheel, &soil)).unwrap(),
+            );
         }
         let per = t0.elapsed().as_secs_f64() / f64::from(n);
         eprintln!(
@@ -604,7 +670,13 @@ fn steady_solve_timing() {
             s.power_w / 1e3
         );
         let t0 = Instant::now();
-        let o = optimal_split(&c, &cfg, &wheel, &soil, &SplitSearch::default()).unwrap();
+        let o = optimal_split(
+            &c,
+            &cfg,
+            &DirectContact::new(&wheel, &soil),
+            &SplitSearch::default(),
+        )
+        .unwrap();
         eprintln!(
             "optimal split ({name}): {:.1} ms, {:.2}% rear",
             t0.elapsed().as_secs_f64() * 1e3,
@@ -689,8 +761,7 @@ fn scenario_optima_follow_the_reference_trends() {
         let o = optimal_split(
             &s.chassis,
             &cfg,
-            tire.as_ref(),
-            soil,
+            &DirectContact::new(tire.as_ref(), soil),
             &SplitSearch::default(),
         )
         .unwrap();

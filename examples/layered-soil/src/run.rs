@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use experiments::table::{Table, TableError};
 use terrain::{PassHistory, SoilModel};
-use tire::{ContactError, ContactQuery, ContactSolution, RigidWheel, TireModel};
+use tire::{ContactError, ContactQuery, ContactSolution, DirectContact, RigidWheel, TireModel};
 use vehicle::{
     Chassis, OptimalSplit, RunConfig, RunParams, SplitSearch, SteadyError, SteadyState,
     VehicleParams, optimal_split, steady_state,
@@ -202,7 +202,10 @@ pub fn split_sweep(
                 split_rear: pct / 100.0,
                 ..*run
             };
-            (pct, steady_state(chassis, &cfg, tire, soil))
+            (
+                pct,
+                steady_state(chassis, &cfg, &DirectContact::new(tire, soil)),
+            )
         })
         .collect()
 }
@@ -349,7 +352,12 @@ fn split_rows(
                 result,
             });
         }
-        let best = optimal_split(chassis, run, wheel, soil.model, &search);
+        let best = optimal_split(
+            chassis,
+            run,
+            &DirectContact::new(wheel, soil.model),
+            &search,
+        );
         rows.push(SplitRow {
             soil: soil.name.clone(),
             case: "optimum",

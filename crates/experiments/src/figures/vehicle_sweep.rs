@@ -12,7 +12,7 @@ use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 use rayon::prelude::*;
 use terrain::SoilModel;
-use tire::{TableGrid, TabulatedTire, TireModel};
+use tire::{SharedContact, TableGrid, TabulatedContact, TireModel};
 use vehicle::{
     Evaluation, Observer, OptimalSplit, RunOutcome, Simulation, SplitSearch, State, Status,
     SteadyCriteria, SteadyState, Vehicle, VehicleError, WindowMeans, optimal_split, run_to_outcome,
@@ -26,14 +26,12 @@ use crate::scenario::{Scenario, ScenarioError, load_scenario, scenario_path};
 use crate::sweep::{Tire, TireSize};
 use crate::table::Table;
 
-/// The tire model of a vehicle on one soil: the soil's `tire_mode` model, tabulated on that
-/// soil (spec V-10.4), with the very soil object the table answers for.
+/// The contact of a vehicle's wheels on one soil: the soil's `tire_mode` model bound to that
+/// soil and tabulated (docs/model.md, "Tabulated contact").
 #[derive(Debug)]
 pub struct VehicleTire {
-    /// The soil (pass it to the vehicle as `[&*soil; 4]` so that the table answers).
-    pub soil: Arc<dyn SoilModel>,
-    /// The tabulated tire.
-    pub table: TabulatedTire,
+    /// The tabulated contact (pass it to the vehicle as `[&table; 4]`).
+    pub table: TabulatedContact,
 }
 
 type TireKey = (String, String, u64);
@@ -82,9 +80,9 @@ impl TireCache {
                 Tire::Auto(a) => Arc::new(a),
             };
             let soil: Arc<dyn SoilModel> = Arc::new(model);
-            let table =
-                TabulatedTire::build(inner, Arc::clone(&soil), TableGrid::vehicle_default());
-            Arc::new(VehicleTire { soil, table })
+            let direct = Arc::new(SharedContact::new(inner, soil));
+            let table = TabulatedContact::build(direct, TableGrid::vehicle_default());
+            Arc::new(VehicleTire { table })
         })))
     }
 }
@@ -327,7 +325,7 @@ fn simulation<'a>(
     split: f64,
 ) -> Result<Option<Simulation<'a>>, ScenarioError> {
     let cfg = s.run_config(split)?;
-    let v = Vehicle::new(s.chassis.clone(), cfg, &vt.table, [&*vt.soil; 4])
+    let v = Vehicle::new(s.chassis.clone(), cfg, [&vt.table; 4])
         .map_err(|e| run_error(s, soil, split, &e))?;
     match Simulation::new(v) {
         Ok(sim) => Ok(Some(sim)),
@@ -374,7 +372,7 @@ fn steady_row(
     split: f64,
 ) -> Result<SplitRow, ScenarioError> {
     let cfg = s.run_config(split)?;
-    let r = steady_state(&s.chassis, &cfg, &vt.table, &*vt.soil);
+    let r = steady_state(&s.chassis, &cfg, &vt.table);
     Ok(SplitRow {
         scenario: s.name.clone(),
         soil: soil.to_owned(),
@@ -433,14 +431,8 @@ pub fn run_sweeps(
         .par_iter()
         .map(|(s, soil, vt)| {
             let result = s.run_config(50.0).map(|cfg| {
-                optimal_split(
-                    &s.chassis,
-                    &cfg,
-                    &vt.table,
-                    &*vt.soil,
-                    &SplitSearch::default(),
-                )
-                .map_err(|e| format!("{}: {e}", e.kind()))
+                optimal_split(&s.chassis, &cfg, &vt.table, &SplitSearch::default())
+                    .map_err(|e| format!("{}: {e}", e.kind()))
             });
             ctx.progress.inc(1);
             result.map(|result| Optimum {
@@ -1047,14 +1039,7 @@ pub fn reference_optimum(
         .vehicle_tires
         .get(ctx.soil(figure, soil)?, &s.tire, s.inflation_pa())?;
     let cfg = s.run_config(50.0)?;
-    Ok(optimal_split(
-        &s.chassis,
-        &cfg,
-        &vt.table,
-        &*vt.soil,
-        &SplitSearch::default(),
-    )
-    .ok())
+    Ok(optimal_split(&s.chassis, &cfg, &vt.table, &SplitSearch::default()).ok())
 }
 
 /// `(max − min)/min` of the feasible grid powers of an optimum's sweep [-].

@@ -12,8 +12,8 @@ use std::sync::Arc;
 use proptest::prelude::*;
 use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, PassHistory, SoilModel};
 use tire::{
-    AutoTire, ChanSandu, ContactError, ContactQuery, ContactSolution, RigidWheel, TableGrid,
-    TabulatedTire, TireModel,
+    AutoTire, ChanSandu, Contact, ContactError, ContactQuery, ContactSolution, RigidWheel,
+    SharedContact, TableGrid, TabulatedContact, TireModel,
 };
 
 use crate::common::{HOLM, tire_params};
@@ -302,7 +302,8 @@ fn tabulated_tire_keeps_the_direct_contract() {
                 1 => Arc::new(ChanSandu::from_params(&tp).expect("valid")),
                 _ => Arc::new(AutoTire::from_params(&tp).expect("valid")),
             };
-            let table = TabulatedTire::build(tire.clone(), soil.clone(), FUZZ_GRID);
+            let direct: Arc<dyn Contact> = Arc::new(SharedContact::new(tire.clone(), soil.clone()));
+            let table = TabulatedContact::build(direct, FUZZ_GRID);
             let mut answered = 0u32;
             for _ in 0..queries {
                 let load = 400.0 + 12_600.0 * lcg(&mut seed);
@@ -310,7 +311,7 @@ fn tabulated_tire_keeps_the_direct_contract() {
                 let n = (4.0 * lcg(&mut seed)) as u32;
                 let h = PassHistory::new(n, -0.5 + 1.5 * lcg(&mut seed));
                 let q = ContactQuery::new(load, slip).with_history(h);
-                let (d, t) = (tire.solve(&*soil, &q, None), table.solve(&*soil, &q, None));
+                let (d, t) = (tire.solve(&*soil, &q, None), table.solve(&q, None));
                 let own = table.answers(&q);
                 answered += u32::from(own);
                 match (&d, &t) {

@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use crate::common::*;
 use terrain::{PassHistory, SoilModel};
-use tire::{ContactQuery, TableGrid, TabulatedTire, TireModel};
+use tire::{Contact, ContactQuery, SharedContact, TableGrid, TabulatedContact, TireModel};
 
 /// A deterministic pseudo-random sequence in [0, 1) (no RNG dependency needed).
 fn lcg(state: &mut u64) -> f64 {
@@ -17,7 +17,8 @@ fn lcg(state: &mut u64) -> f64 {
 
 fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
     let t0 = std::time::Instant::now();
-    let table = TabulatedTire::build(tire.clone(), soil.clone(), TableGrid::vehicle_default());
+    let direct: Arc<dyn Contact> = Arc::new(SharedContact::new(tire.clone(), soil.clone()));
+    let table = TabulatedContact::build(direct, TableGrid::vehicle_default());
     eprintln!(
         "{label}: table built in {:.2} s",
         t0.elapsed().as_secs_f64()
@@ -43,7 +44,7 @@ fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
             "{label}: the table does not answer {q:?}"
         );
         compared += 1;
-        let tab = table.solve(&*soil, &q, None).unwrap();
+        let tab = table.solve(&q, None).unwrap();
         // Relative to the value, with floors of 1 % of the load and of R Fz where the value
         // passes through zero.
         let e = rel(tab.drawbar_pull_n, direct.drawbar_pull_n, 0.01 * load);
@@ -64,23 +65,20 @@ fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
         worst_fx <= 2e-3 && worst_t <= 2e-3 && worst_z <= 2e-3,
         "{label}"
     );
-    // Outside the grid, and on another soil object, the answer is the direct one.
+    // Outside the grid (a load past it, a second earlier pass) the answer is the direct
+    // contact's, bit for bit; the table knows its soil because it was built from a contact.
     for q in [
         ContactQuery::new(20_000.0, 0.2),
         ContactQuery::new(7000.0, 0.2).with_history(PassHistory::new(2, 0.1)),
     ] {
-        let (a, b) = (tire.solve(&*soil, &q, None), table.solve(&*soil, &q, None));
+        assert!(!table.answers(&q));
+        let (a, b) = (tire.solve(&*soil, &q, None), table.solve(&q, None));
         assert_eq!(
             a.map(|s| s.drawbar_pull_n.to_bits()),
             b.map(|s| s.drawbar_pull_n.to_bits())
         );
     }
-    let other = loam();
-    let q = ContactQuery::new(7000.0, 0.3);
-    assert_eq!(
-        tire.solve(&other, &q, None).unwrap(),
-        table.solve(&other, &q, None).unwrap()
-    );
+    assert_eq!(table.soil().name(), soil.name());
 }
 
 #[test]
