@@ -151,17 +151,9 @@ fn fuzz(args: Vec<String>) -> Result<()> {
         .env("TRACTIVE_FUZZ_CASES", cases.to_string())
         .env("TRACTIVE_FUZZ_SEED", seed.to_string())
         .env("TRACTIVE_FUZZ_CASES_TABULATED", tables.to_string())
-        .args([
-            "test",
-            "--release",
-            "-p",
-            "terrain",
-            "-p",
-            "tire",
-            "-p",
-            "integration-tests",
-            "--",
-        ])
+        // The same package selection as the README's test command, so nothing is compiled
+        // twice; the filters select the property tests.
+        .args(["test", "--workspace", "--release", "--tests", "--"])
         .args(PROPERTY_FILTERS)
         .arg("--nocapture")
         .status()
