@@ -1,7 +1,7 @@
 //! Project automation, run as `cargo xtask <task>` (alias in `.cargo/config.toml`).
 //!
 //! * `cargo xtask figures \[--only ID ...\] \[--out DIR\] \[--quick\] \[--jobs N\]`: builds the
-//!   workspace in release and runs `experiments figures` with the given arguments.
+//!   workspace in release and runs `tractive figures` with the given arguments.
 //! * `cargo xtask fuzz --cases N \[--seed S\] \[--tables M\]`: fresh random exploration of
 //!   every property test (tire models, soil contract, tabulated tire, parameter files) with
 //!   `N` cases each (`M` tables of 1000 queries for the tabulated tire, default 100) from base
@@ -100,7 +100,7 @@ fn figures(args: Vec<String>) -> Result<()> {
         std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
     let exe = target
         .join("release")
-        .join(format!("experiments{}", std::env::consts::EXE_SUFFIX));
+        .join(format!("tractive{}", std::env::consts::EXE_SUFFIX));
     let status = Command::new(&exe)
         .current_dir(&root)
         .arg("figures")
@@ -108,7 +108,7 @@ fn figures(args: Vec<String>) -> Result<()> {
         .status()
         .with_context(|| format!("running {}", exe.display()))?;
     if !status.success() {
-        bail!("experiments figures failed ({status})");
+        bail!("tractive figures failed ({status})");
     }
     Ok(())
 }

@@ -22,9 +22,11 @@
 //! entry. Rows are sorted by soil, case, load and slip; outputs are byte-identical whatever
 //! the number of threads.
 
+pub mod cli;
 pub mod figures;
 pub mod params;
 pub mod plot;
+pub mod registry;
 pub mod report;
 pub mod run;
 pub mod scenario;

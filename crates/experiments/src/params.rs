@@ -1,16 +1,20 @@
 //! Parameter files: soil files (`data/soils/*.toml`) into validated soil models, tire files
 //! (`data/tires/*.toml`) into validated [`tire::TireParams`].
 //!
-//! A soil file has a top-level `tire_mode = "rigid" | "flexible" | "auto"` (how a tire behaves on this
-//! soil, spec S-7.1), a `\[bekker_reece\]` table ([`terrain::BekkerReeceParams`]) and a
-//! `\[multi_pass\]` table ([`terrain::MultiPassParams`]). Every error names the file, the
-//! field and the reason, with the line where it can be found.
+//! A soil file has a top-level `tire_mode = "rigid" | "flexible" | "auto"` (how the built-in
+//! tire pair behaves on this soil: docs/model.md, "The automatic rigid/flexible rule"), one
+//! model table whose name is a kind of the [`crate::registry::Registry`] (`\[bekker_reece\]`,
+//! `\[bekker\]`, or a user's), and optionally a `\[multi_pass\]` table
+//! ([`terrain::MultiPassParams`]). The free functions here use [`Registry::builtin`]. Every
+//! error names the file, the field and the reason, with the line where it can be found.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
-use serde::{Deserialize, Serialize};
-use terrain::{BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams, ParamError};
+use terrain::{BekkerReeceParams, MultiPassParams, ParamError, SoilModel};
 use tire::{ChanSandu, RigidWheel, TireChoice, TireParams};
+
+use crate::registry::Registry;
 
 /// Why a parameter file could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -72,10 +76,55 @@ pub enum ParamsError {
         path: PathBuf,
         /// 1-based line of the field, when found.
         line: Option<usize>,
-        /// The table holding the field (`bekker_reece`, `multi_pass`, `tire`).
-        table: &'static str,
+        /// The table holding the field (`bekker_reece`, `multi_pass`, `tire`, ...).
+        table: String,
         /// The validation error (names the field, the value and the range).
         source: ParamError,
+    },
+    /// A soil file's table names no registered model kind.
+    #[error(
+        "{}{}: unknown soil model `[{kind}]`: the known kinds are {}",
+        path.display(),
+        line_suffix(*line),
+        list(known)
+    )]
+    UnknownKind {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the table header, when found.
+        line: Option<usize>,
+        /// The table name.
+        kind: String,
+        /// The registered kinds.
+        known: Vec<String>,
+    },
+    /// A soil file without a model table.
+    #[error(
+        "{}: no soil model table: add one of {}",
+        path.display(),
+        list(known)
+    )]
+    NoModel {
+        /// The file.
+        path: PathBuf,
+        /// The registered kinds.
+        known: Vec<String>,
+    },
+    /// A soil file with two model tables.
+    #[error(
+        "{}{}: two soil model tables, `[{first}]` and `[{second}]`: a soil file has one",
+        path.display(),
+        line_suffix(*line)
+    )]
+    SeveralModels {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the second table's header, when found.
+        line: Option<usize>,
+        /// The first model table.
+        first: String,
+        /// The second.
+        second: String,
     },
     /// A soil or tire file name without a usable stem.
     #[error("{}: the file name has no UTF-8 stem to name the soil or tire by", path.display())]
@@ -94,6 +143,9 @@ impl ParamsError {
             | Self::MissingKey { path, .. }
             | Self::Invalid { path, .. }
             | Self::OutOfRange { path, .. }
+            | Self::UnknownKind { path, .. }
+            | Self::NoModel { path, .. }
+            | Self::SeveralModels { path, .. }
             | Self::BadName { path } => path,
         }
     }
@@ -104,8 +156,10 @@ impl ParamsError {
             Self::UnknownKey { line, .. }
             | Self::MissingKey { line, .. }
             | Self::Invalid { line, .. }
-            | Self::OutOfRange { line, .. } => *line,
-            Self::Io { .. } | Self::BadName { .. } => None,
+            | Self::OutOfRange { line, .. }
+            | Self::UnknownKind { line, .. }
+            | Self::SeveralModels { line, .. } => *line,
+            Self::Io { .. } | Self::BadName { .. } | Self::NoModel { .. } => None,
         }
     }
 }
@@ -114,16 +168,13 @@ fn line_suffix(line: Option<usize>) -> String {
     line.map(|l| format!(":{l}")).unwrap_or_default()
 }
 
-/// A soil file as written (`data/soils/*.toml`).
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct SoilFileParams {
-    /// How a tire behaves on this soil (spec S-7.1).
-    pub tire_mode: TireChoice,
-    /// Pressure-sinkage and shear parameters.
-    pub bekker_reece: BekkerReeceParams,
-    /// Holm's multi-pass constants.
-    pub multi_pass: MultiPassParams,
+/// `[a]`, `[b]` for an error message.
+fn list(kinds: &[String]) -> String {
+    kinds
+        .iter()
+        .map(|k| format!("`[{k}]`"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// A loaded, validated soil.
@@ -133,21 +184,39 @@ pub struct Soil {
     pub name: String,
     /// The file it was read from.
     pub path: PathBuf,
-    /// The parameters as read.
-    pub params: SoilFileParams,
-    /// The validated model: Bekker-Reece with Holm's pass history.
-    pub model: MultiPass<BekkerReece>,
+    /// The model kind: the name of its table (`bekker_reece`, `bekker`, or a user's).
+    pub kind: String,
+    /// How the built-in tire pair behaves on this soil.
+    pub tire_mode: TireChoice,
+    /// The resolved parameters (`tire_mode`, the model table, `multi_pass`), as they enter
+    /// the tables' metadata and its hash.
+    pub params: serde_json::Value,
+    /// Undisturbed bulk unit weight `γ_s` \[N/m³\], when the model has one.
+    pub unit_weight_n_per_m3: Option<f64>,
+    /// The validated model (wrapped in `terrain::MultiPass` when the file has
+    /// `\[multi_pass\]`).
+    pub model: Arc<dyn SoilModel>,
 }
 
 impl Soil {
-    /// How a tire behaves on this soil.
+    /// How the built-in tire pair behaves on this soil.
     pub fn tire_mode(&self) -> TireChoice {
-        self.params.tire_mode
+        self.tire_mode
     }
 
-    /// Undisturbed bulk unit weight `γ_s` \[N/m³\].
-    pub fn unit_weight_n_per_m3(&self) -> f64 {
-        self.params.bekker_reece.unit_weight_n_per_m3
+    /// The Bekker–Reece parameters, for a `\[bekker_reece\]` soil (the paper's figures vary
+    /// them).
+    pub fn bekker_reece(&self) -> Option<BekkerReeceParams> {
+        self.table("bekker_reece")
+    }
+
+    /// Holm's constants, when the file has `\[multi_pass\]`.
+    pub fn multi_pass(&self) -> Option<MultiPassParams> {
+        self.table("multi_pass")
+    }
+
+    fn table<T: serde::de::DeserializeOwned>(&self, key: &str) -> Option<T> {
+        serde_json::from_value(self.params.get(key)?.clone()).ok()
     }
 }
 
@@ -162,14 +231,14 @@ pub struct TireFile {
     pub params: TireParams,
 }
 
-fn read(path: &Path) -> Result<String, ParamsError> {
+pub(crate) fn read(path: &Path) -> Result<String, ParamsError> {
     std::fs::read_to_string(path).map_err(|source| ParamsError::Io {
         path: path.to_owned(),
         source,
     })
 }
 
-fn stem(path: &Path) -> Result<String, ParamsError> {
+pub(crate) fn stem(path: &Path) -> Result<String, ParamsError> {
     path.file_stem()
         .and_then(|s| s.to_str())
         .map(str::to_owned)
@@ -194,7 +263,10 @@ fn quoted(message: &str) -> Option<String> {
     Some(message[start..start + len].to_owned())
 }
 
-fn parse<T: serde::de::DeserializeOwned>(path: &Path, text: &str) -> Result<T, ParamsError> {
+pub(crate) fn parse<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    text: &str,
+) -> Result<T, ParamsError> {
     toml::from_str(text).map_err(|e: toml::de::Error| {
         let line = e.span().map(|s| line_of(text, s.start));
         let message = e.message().trim().to_owned();
@@ -237,7 +309,7 @@ fn key_on_line(text: &str, line: usize) -> Option<String> {
 }
 
 /// Line of `key = ...` inside `\[table\]` (or at the top level for `table = None`).
-fn key_line(text: &str, table: Option<&str>, key: &str) -> Option<usize> {
+pub(crate) fn key_line(text: &str, table: Option<&str>, key: &str) -> Option<usize> {
     let mut current: Option<String> = None;
     for (i, raw) in text.lines().enumerate() {
         let line = raw.split('#').next().unwrap_or("").trim();
@@ -256,7 +328,7 @@ fn key_line(text: &str, table: Option<&str>, key: &str) -> Option<usize> {
     None
 }
 
-fn field_of(e: &ParamError) -> &'static str {
+pub(crate) fn field_of(e: &ParamError) -> &'static str {
     match e {
         ParamError::NonFinite { field, .. } | ParamError::OutOfRange { field, .. } => field,
     }
@@ -272,31 +344,21 @@ fn out_of_range(
     ParamsError::OutOfRange {
         path: path.to_owned(),
         line: key_line(text, key_table, field_of(&source)),
-        table,
+        table: table.to_owned(),
         source,
     }
 }
 
-/// Loads and validates a soil file. The soil is named after the file stem.
+/// Loads and validates a soil file of a built-in kind ([`Registry::builtin`]). The soil is
+/// named after the file stem.
 pub fn load_soil(path: &Path) -> Result<Soil, ParamsError> {
-    parse_soil(path, &read(path)?)
+    Registry::builtin().load_soil(path)
 }
 
-/// Parses and validates the text of a soil file; `path` names the soil (its stem) and the
-/// file in errors. Never panics, whatever the text.
+/// Parses and validates the text of a soil file of a built-in kind; `path` names the soil
+/// (its stem) and the file in errors. Never panics, whatever the text.
 pub fn parse_soil(path: &Path, text: &str) -> Result<Soil, ParamsError> {
-    let name = stem(path)?;
-    let params: SoilFileParams = parse(path, text)?;
-    let inner = BekkerReece::try_from(params.bekker_reece.clone())
-        .map_err(|e| out_of_range(path, text, "bekker_reece", Some("bekker_reece"), e))?;
-    let model = MultiPass::new(inner, params.multi_pass)
-        .map_err(|e| out_of_range(path, text, "multi_pass", Some("multi_pass"), e))?;
-    Ok(Soil {
-        name,
-        path: path.to_owned(),
-        params,
-        model,
-    })
+    Registry::builtin().parse_soil(path, text)
 }
 
 /// Loads a tire file and validates its shared fields and its `\[rigid\]` and `\[flexible\]`
@@ -318,7 +380,7 @@ pub fn parse_tire(path: &Path, text: &str) -> Result<TireFile, ParamsError> {
             return Err(ParamsError::OutOfRange {
                 path: path.to_owned(),
                 line,
-                table: "flexible",
+                table: "flexible".into(),
                 source: e,
             });
         }
@@ -342,25 +404,9 @@ pub fn parse_tire(path: &Path, text: &str) -> Result<TireFile, ParamsError> {
     })
 }
 
-/// Loads every `*.toml` soil file of a directory, sorted by name.
+/// Loads every `*.toml` soil file of a directory (built-in kinds), sorted by name.
 pub fn load_soil_dir(dir: &Path) -> Result<Vec<Soil>, ParamsError> {
-    let entries = std::fs::read_dir(dir).map_err(|source| ParamsError::Io {
-        path: dir.to_owned(),
-        source,
-    })?;
-    let mut paths = Vec::new();
-    for entry in entries {
-        let entry = entry.map_err(|source| ParamsError::Io {
-            path: dir.to_owned(),
-            source,
-        })?;
-        let p = entry.path();
-        if p.extension().and_then(|e| e.to_str()) == Some("toml") {
-            paths.push(p);
-        }
-    }
-    paths.sort();
-    paths.iter().map(|p| load_soil(p)).collect()
+    Registry::builtin().load_soil_dir(dir)
 }
 
 /// Reads a parameter file ([`ParamsError::Io`] naming the file when it cannot).

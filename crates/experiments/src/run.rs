@@ -14,7 +14,8 @@ use rayon::prelude::*;
 use sha2::{Digest, Sha256};
 
 use crate::figures::{Context, Figure, FigureError, FigureOutput, FigurePaths, Grid, registry};
-use crate::params::{ParamsError, Soil, TireFile, load_soil_dir, load_tire};
+use crate::params::{ParamsError, Soil, TireFile, load_tire};
+use crate::registry::Registry;
 use crate::report::{FigureReport, render};
 use crate::scenario::{Scenario, load_scenario, scenario_path};
 use crate::table::{ColumnData, TableError, TableFormat, write_atomically};
@@ -23,8 +24,10 @@ use crate::table::{ColumnData, TableError, TableFormat, write_atomically};
 pub const NOMINAL_TIRE: &str = "p265_70r17";
 
 /// What to run.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone)]
 pub struct RunConfig {
+    /// The soil kinds the soil files may name.
+    pub registry: Registry,
     /// The data directory (holds `soils/` and `tires/`).
     pub data_dir: PathBuf,
     /// Where the outputs go (created if missing).
@@ -45,6 +48,7 @@ impl RunConfig {
     /// The defaults: the workspace's `data/`, `target/figures`, all figures, full grids.
     pub fn new(data_dir: PathBuf, out_dir: PathBuf) -> Self {
         Self {
+            registry: Registry::builtin(),
             data_dir,
             out_dir,
             only: Vec::new(),
@@ -357,7 +361,7 @@ pub fn remove_stale_temps(dir: &Path) -> Result<Vec<PathBuf>, RunError> {
 pub fn run(cfg: &RunConfig) -> Result<RunSummary, RunError> {
     let figures = select(&cfg.only)?;
     remove_stale_temps(&cfg.out_dir)?;
-    let soils = load_soil_dir(&cfg.data_dir.join("soils"))?;
+    let soils = cfg.registry.load_soil_dir(&cfg.data_dir.join("soils"))?;
     let tire = load_tire(
         &cfg.data_dir
             .join("tires")

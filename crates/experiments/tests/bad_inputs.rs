@@ -58,6 +58,9 @@ fn load(kind: Kind, path: &Path) -> Option<(String, String)> {
         ParamsError::Invalid { .. } => "Invalid",
         ParamsError::OutOfRange { .. } => "OutOfRange",
         ParamsError::BadName { .. } => "BadName",
+        ParamsError::UnknownKind { .. } => "UnknownKind",
+        ParamsError::NoModel { .. } => "NoModel",
+        ParamsError::SeveralModels { .. } => "SeveralModels",
     };
     let scenario_variant = |e: &ScenarioError| match e {
         ScenarioError::Params(p) => variant(p),
@@ -192,6 +195,38 @@ fn cases() -> Vec<Case> {
             Kind::Soil,
             "s11.toml",
             String::new(),
+            "NoModel",
+            &["no soil model table", "`[bekker_reece]`", "`[bekker]`"],
+        ),
+        c(
+            "soil model of an unregistered kind",
+            Kind::Soil,
+            "s21.toml",
+            soil.replace("[bekker_reece]", "[layered]"),
+            "UnknownKind",
+            &[
+                "`[layered]`",
+                "known kinds",
+                "`[bekker_reece]`",
+                "`[bekker]`",
+                "s21.toml:",
+            ],
+        ),
+        c(
+            "two soil model tables",
+            Kind::Soil,
+            "s22.toml",
+            format!(
+                "{soil}\n[bekker]\nname = \"x\"\nsinkage_exponent = 0.8\ncohesive_modulus_kn = 1.0\n"
+            ),
+            "SeveralModels",
+            &["`[bekker_reece]`", "`[bekker]`", "s22.toml:"],
+        ),
+        c(
+            "tire mode missing",
+            Kind::Soil,
+            "s23.toml",
+            without(&soil, "tire_mode"),
             "MissingKey",
             &["tire_mode"],
         ),
@@ -446,7 +481,7 @@ fn every_bad_file_gives_its_own_error_with_file_field_value_and_range() {
     );
 
     // `experiments validate` prints the library's message for each file and exits 2.
-    let exe = env!("CARGO_BIN_EXE_experiments");
+    let exe = env!("CARGO_BIN_EXE_tractive");
     for (case, path, message) in &written {
         let out = Command::new(exe)
             .arg("validate")

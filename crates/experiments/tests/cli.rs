@@ -15,7 +15,7 @@ use experiments::scenario::load_scenario;
 use polars::prelude::*;
 use tire::{ContactQuery, RigidWheel, TireModel};
 
-const EXE: &str = env!("CARGO_BIN_EXE_experiments");
+const EXE: &str = env!("CARGO_BIN_EXE_tractive");
 
 fn data_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data")
@@ -379,7 +379,7 @@ fn validate_reports_every_broken_file() {
         ),
         (
             write("soils/empty.toml", ""),
-            vec!["empty.toml".into(), "missing key `tire_mode`".into()],
+            vec!["empty.toml".into(), "no soil model table".into()],
         ),
         (
             {
@@ -634,5 +634,58 @@ fn optimize_split_matches_the_library() {
     ]);
     assert_eq!(code(&o), 2);
     assert!(text(&o.stderr).contains("no_such_soil.toml"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every command goes through the model registry: a Bekker-form soil (not the paper's
+/// Bekker–Reece form) solves a wheel and runs a vehicle scenario, named in the tables as the
+/// scenario names it.
+#[test]
+fn a_bekker_soil_runs_through_wheel_and_a_scenario() {
+    let soil = data_dir().join("soils/bekker/lete_sand.toml");
+    let tire = data_dir().join("tires/p265_70r17.toml");
+    let o = exe(&[
+        "wheel",
+        "--soil",
+        s(&soil),
+        "--tire",
+        s(&tire),
+        "--load",
+        "7000",
+        "--slip",
+        "0.2",
+    ]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    assert!(text(&o.stdout).contains("on soil lete_sand"));
+    let dir = temp_dir("bekker-scenario");
+    std::fs::create_dir_all(dir.join("scenarios")).unwrap();
+    let fig10 = std::fs::read_to_string(data_dir().join("scenarios/fig10.toml")).unwrap();
+    let scenario: String = fig10
+        .lines()
+        .map(|l| {
+            if l.starts_with("soils =") {
+                "soils = [\"bekker/lete_sand\"]".to_owned()
+            } else {
+                l.to_owned()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let path = dir.join("scenarios/lete.toml");
+    std::fs::write(&path, scenario).unwrap();
+    let out = dir.join("out");
+    let o = exe(&[
+        "run",
+        s(&path),
+        "--data",
+        s(&data_dir()),
+        "--quick",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    let (df, _) = read_parquet(&out.join("lete_sweep.parquet"));
+    assert!(strs(&df, "soil").iter().all(|v| v == "bekker/lete_sand"));
+    assert!(strs(&df, "status").iter().all(|v| v == "steady"), "{df}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant, SystemTime};
 
 use polars::prelude::*;
 
-const EXE: &str = env!("CARGO_BIN_EXE_experiments");
+const EXE: &str = env!("CARGO_BIN_EXE_tractive");
 const SINGLE_WHEEL: [&str; 7] = [
     "fig01", "fig02", "fig03", "fig04", "fig05", "fig06", "fig07",
 ];

@@ -55,12 +55,14 @@ impl Figure for Fig03 {
         for soil in &soils {
             for (case, _, s0) in LINES {
                 for n in 0..=MAX_PASSES {
-                    let gamma = soil
-                        .params
-                        .multi_pass
-                        .condition(PassHistory::new(n, s0))
-                        .map(|c| soil.unit_weight_n_per_m3() * c.unit_weight)
-                        .map_err(|_| "soil_history");
+                    // Holm's fit needs the soil's unit weight and its multi-pass constants.
+                    let gamma = match (soil.multi_pass(), soil.unit_weight_n_per_m3) {
+                        (Some(mp), Some(unit_weight)) => mp
+                            .condition(PassHistory::new(n, s0))
+                            .map(|c| unit_weight * c.unit_weight)
+                            .map_err(|_| "soil_history"),
+                        _ => Err("no_multi_pass"),
+                    };
                     points.push(Point {
                         soil: soil.name.clone(),
                         case,

@@ -176,18 +176,16 @@ impl Figure for Fig07 {
 
 /// The loam with `k_x × 5` (a diagnostic soil for the report, never written to a table).
 fn soft_shear_loam(loam: &Soil) -> Option<Soil> {
+    let mut br = loam.bekker_reece()?;
+    br.shear_modulus_m *= 5.0;
+    let model = MultiPass::new(BekkerReece::try_from(br.clone()).ok()?, loam.multi_pass()?).ok()?;
     let mut params = loam.params.clone();
-    params.bekker_reece.shear_modulus_m *= 5.0;
-    let model = MultiPass::new(
-        BekkerReece::try_from(params.bekker_reece.clone()).ok()?,
-        params.multi_pass,
-    )
-    .ok()?;
+    params["bekker_reece"] = serde_json::to_value(&br).ok()?;
     Some(Soil {
         name: format!("{LOAM}_kx_x5"),
-        path: loam.path.clone(),
         params,
-        model,
+        model: std::sync::Arc::new(model),
+        ..loam.clone()
     })
 }
 

@@ -11,7 +11,6 @@ use std::collections::BTreeMap;
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 use rayon::prelude::*;
-use terrain::SoilModel;
 use tire::{SharedContact, TableGrid, TabulatedContact, TireModel};
 use vehicle::{
     Evaluation, Observer, OptimalSplit, RunOutcome, Simulation, SplitSearch, State, Status,
@@ -62,7 +61,7 @@ impl TireCache {
             ScenarioError::Params(ParamsError::OutOfRange {
                 path: tire.path.clone(),
                 line: None,
-                table: "tire",
+                table: "tire".into(),
                 source,
             })
         })?;
@@ -72,14 +71,13 @@ impl TireCache {
             let mut map = self.entries.lock().unwrap_or_else(PoisonError::into_inner);
             Arc::clone(map.entry(key).or_default())
         };
-        let model = soil.model.clone();
+        let soil = Arc::clone(&soil.model);
         Ok(Arc::clone(cell.get_or_init(move || {
             let inner: Arc<dyn TireModel> = match built {
                 Tire::Rigid(w) => Arc::new(w),
                 Tire::Flexible(t) => Arc::new(t),
                 Tire::Auto(a) => Arc::new(a),
             };
-            let soil: Arc<dyn SoilModel> = Arc::new(model);
             let direct = Arc::new(SharedContact::new(inner, soil));
             let table = TabulatedContact::build(direct, TableGrid::vehicle_default());
             Arc::new(VehicleTire { table })

@@ -1,4 +1,4 @@
-//! The subcommands of the `experiments` binary. Errors are `anyhow` here (binary code);
+//! The subcommands of the `tractive` command line. Errors are `anyhow` here (command code);
 //! [`exit_code`] maps them to the exit codes: 2 for invalid input (bad arguments, invalid
 //! parameter or scenario files), 1 for everything else (physical outcomes, I/O).
 
@@ -7,24 +7,23 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use anyhow::{Context as _, anyhow};
-use experiments::figures::vehicle_sweep::{
+use crate::figures::vehicle_sweep::{
     Method, SweepResult, TireCache, Trace, drive_name, run_sweeps, run_traces, sweep_plot,
     sweep_table, trace_table,
 };
-use experiments::figures::{Context, FigureError, Grid};
-use experiments::params::{
-    ParamsError, Soil, line_of_key, load_soil, load_tire, parse_params, read_params_file,
-};
-use experiments::plot::{Panel, PlotSpec, Series, render};
-use experiments::run::{
+use crate::figures::{Context, FigureError, Grid};
+use crate::params::{ParamsError, Soil, load_tire, parse_params, read_params_file};
+use crate::plot::{Panel, PlotSpec, Series, render};
+use crate::registry::Registry;
+use crate::run::{
     TableInputs, default_data_dir, default_out_dir, remove_stale_temps, table_metadata,
 };
-use experiments::scenario::{Scenario, ScenarioError, load_scenario, load_vehicle};
-use experiments::sweep::{Tire, TireSize};
-use experiments::table::TableFormat;
-use experiments::{RunConfig, RunError, run};
-use terrain::{Bekker, BekkerParams, MultiPass, MultiPassParams, ParamError, PassHistory};
+use crate::scenario::{Scenario, ScenarioError, load_scenario, load_vehicle};
+use crate::sweep::{Tire, TireSize};
+use crate::table::TableFormat;
+use crate::{RunConfig, RunError, run};
+use anyhow::{Context as _, anyhow};
+use terrain::PassHistory;
 use tire::{ContactError, ContactQuery, TireChoice};
 use vehicle::{SplitSearch, optimal_split};
 
@@ -110,8 +109,9 @@ pub struct FiguresArgs {
 }
 
 /// `figures`: the paper's figures (the `experiments::run` pipeline).
-pub fn figures(a: &FiguresArgs) -> anyhow::Result<ExitCode> {
+pub fn figures(registry: &Registry, a: &FiguresArgs) -> anyhow::Result<ExitCode> {
     let cfg = RunConfig {
+        registry: registry.clone(),
         data_dir: a.data.clone().unwrap_or_else(default_data_dir),
         out_dir: a.out.clone().unwrap_or_else(default_out_dir),
         only: a.only.clone(),
@@ -181,11 +181,24 @@ fn load(path: &Path, data: Option<&Path>) -> anyhow::Result<(Scenario, PathBuf)>
 }
 
 /// The figures' context for one scenario: its own soils and tire.
-fn context(s: &Scenario, data_dir: &Path, grid: Grid) -> anyhow::Result<Context> {
+fn context(
+    registry: &Registry,
+    s: &Scenario,
+    data_dir: &Path,
+    grid: Grid,
+) -> anyhow::Result<Context> {
+    // Each soil is named as the scenario names it (`dry_sand`, `bekker/lete_sand`): the
+    // sweeps find their soils by that name, and it is the `soil` column of the tables.
     let soils = s
         .soil_paths
         .iter()
-        .map(|p| load_soil(p))
+        .zip(&s.params.soils)
+        .map(|(p, id)| {
+            registry.load_soil(p).map(|soil| Soil {
+                name: id.clone(),
+                ..soil
+            })
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let mut ctx = Context::new(soils, s.tire.clone(), grid);
     ctx.data_dir = data_dir.to_owned();
@@ -244,7 +257,7 @@ impl Writer<'_> {
     fn write(
         &self,
         suffix: &str,
-        table: &experiments::table::Table,
+        table: &crate::table::Table,
         plot: &PlotSpec,
     ) -> anyhow::Result<()> {
         let stem = format!("{}_{suffix}", self.scenario.name);
@@ -358,7 +371,12 @@ fn trace_plot(s: &Scenario, traces: &[Trace]) -> PlotSpec {
 
 /// `run SCENARIO.toml`: the scenario's split sweep (`outputs.sweep`) and time histories
 /// (`outputs.time_history`), with the figures' engine.
-pub fn run_scenario(path: &Path, o: &Output, quick: bool) -> anyhow::Result<ExitCode> {
+pub fn run_scenario(
+    registry: &Registry,
+    path: &Path,
+    o: &Output,
+    quick: bool,
+) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
     let (s, data_dir) = load(path, o.data.as_deref())?;
     let outputs = &s.params.outputs;
@@ -370,7 +388,7 @@ pub fn run_scenario(path: &Path, o: &Output, quick: bool) -> anyhow::Result<Exit
         .into());
     }
     let grid = if quick { Grid::Quick } else { Grid::Full };
-    let ctx = context(&s, &data_dir, grid)?;
+    let ctx = context(registry, &s, &data_dir, grid)?;
     let out = o.out.clone().unwrap_or_else(default_out_dir);
     prepare_out(&out)?;
     let w = Writer {
@@ -443,7 +461,12 @@ pub fn parse_split_grid(text: &str) -> Result<(f64, f64, f64), InvalidInput> {
 }
 
 /// `sweep SCENARIO.toml --split START:STOP:STEP`: the torque-split sweep on that grid.
-pub fn sweep(path: &Path, split: Option<&str>, o: &Output) -> anyhow::Result<ExitCode> {
+pub fn sweep(
+    registry: &Registry,
+    path: &Path,
+    split: Option<&str>,
+    o: &Output,
+) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
     let grid = split.map(parse_split_grid).transpose()?;
     let (mut s, data_dir) = load(path, o.data.as_deref())?;
@@ -453,7 +476,7 @@ pub fn sweep(path: &Path, split: Option<&str>, o: &Output) -> anyhow::Result<Exi
         s.params.splits.stop_pct = b;
         s.params.splits.step_pct = c;
     }
-    let ctx = context(&s, &data_dir, Grid::Full)?;
+    let ctx = context(registry, &s, &data_dir, Grid::Full)?;
     let out = o.out.clone().unwrap_or_else(default_out_dir);
     prepare_out(&out)?;
     let sp = &s.params.splits;
@@ -477,19 +500,27 @@ pub fn sweep(path: &Path, split: Option<&str>, o: &Output) -> anyhow::Result<Exi
 /// `optimize-split SCENARIO.toml [--soil STEM]`: `vehicle::optimal_split` on the scenario's
 /// tabulated tire, per soil. Exit 1 when a soil has no feasible split.
 pub fn optimize_split(
+    registry: &Registry,
     path: &Path,
     soil: Option<&str>,
     data: Option<&Path>,
 ) -> anyhow::Result<ExitCode> {
     let (s, data_dir) = load(path, data)?;
     let soils: Vec<Soil> = match soil {
-        Some(stem) => vec![load_soil(
-            &data_dir.join("soils").join(format!("{stem}.toml")),
-        )?],
+        Some(stem) => vec![Soil {
+            name: stem.to_owned(),
+            ..registry.load_soil(&data_dir.join("soils").join(format!("{stem}.toml")))?
+        }],
         None => s
             .soil_paths
             .iter()
-            .map(|p| load_soil(p))
+            .zip(&s.params.soils)
+            .map(|(p, id)| {
+                registry.load_soil(p).map(|soil| Soil {
+                    name: id.clone(),
+                    ..soil
+                })
+            })
             .collect::<Result<_, _>>()?,
     };
     let cfg = s.run_config(50.0)?;
@@ -566,8 +597,8 @@ pub struct WheelArgs {
 /// `wheel`: one contact solve with the model the figures use (`sweep::Tire`), printed as a
 /// table. A physical failure (buried wheel, ...) is an error with exit code 1; an invalid
 /// query (load, slip or history out of range) exit code 2.
-pub fn wheel(a: &WheelArgs) -> anyhow::Result<ExitCode> {
-    let soil = load_soil(&a.soil)?;
+pub fn wheel(registry: &Registry, a: &WheelArgs) -> anyhow::Result<ExitCode> {
+    let soil = registry.load_soil(&a.soil)?;
     let tire = load_tire(&a.tire)?;
     if a.previous_slip.is_some() && a.passes == 0 {
         return Err(InvalidInput("--previous-slip needs --passes of at least 1".into()).into());
@@ -638,10 +669,8 @@ pub fn wheel(a: &WheelArgs) -> anyhow::Result<ExitCode> {
 /// The kinds of file `validate` knows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Kind {
-    /// `data/soils/*.toml` (Bekker–Reece): [`load_soil`].
+    /// `data/soils/*.toml` (any registered model kind): [`Registry::load_soil`].
     Soil,
-    /// `data/soils/bekker/*.toml` (Bekker's original law).
-    BekkerSoil,
     /// `data/tires/*.toml`: [`load_tire`].
     Tire,
     /// `data/vehicles/*.toml`: [`load_vehicle`].
@@ -654,23 +683,20 @@ impl Kind {
     fn as_str(self) -> &'static str {
         match self {
             Self::Soil => "soil",
-            Self::BekkerSoil => "Bekker soil",
             Self::Tire => "tire",
             Self::Vehicle => "vehicle",
             Self::Scenario => "scenario",
         }
     }
 
-    /// From the folder the file lives in (and, among soils, the law's table).
-    fn of_folder(path: &Path, keys: Option<&toml::Table>) -> Option<Self> {
+    /// From the folder the file lives in (`soils/` and any folder below it are soils).
+    fn of_folder(path: &Path) -> Option<Self> {
         let folder = path.parent()?;
         let name = folder.file_name()?.to_str()?;
         let parent = folder.parent().and_then(Path::file_name);
-        let has = |k: &str| keys.is_some_and(|t| t.contains_key(k));
         match name {
-            "soils" if has("bekker") && !has("bekker_reece") => Some(Self::BekkerSoil),
             "soils" => Some(Self::Soil),
-            "bekker" if parent.is_some_and(|p| p == "soils") => Some(Self::BekkerSoil),
+            _ if parent.is_some_and(|p| p == "soils") => Some(Self::Soil),
             "tires" => Some(Self::Tire),
             "vehicles" => Some(Self::Vehicle),
             "scenarios" => Some(Self::Scenario),
@@ -679,12 +705,10 @@ impl Kind {
     }
 
     /// From the file's top-level keys.
-    fn of_keys(keys: &toml::Table) -> Option<Self> {
+    fn of_keys(registry: &Registry, text: &str, keys: &toml::Table) -> Option<Self> {
         let has = |k: &str| keys.contains_key(k);
-        if has("bekker_reece") {
+        if registry.looks_like_soil(text) {
             Some(Self::Soil)
-        } else if has("bekker") {
-            Some(Self::BekkerSoil)
         } else if has("splits") || has("soils") || has("outputs") {
             Some(Self::Scenario)
         } else if has("sprung_mass_kg") || has("cruise_control") {
@@ -697,58 +721,33 @@ impl Kind {
     }
 }
 
-/// A Bekker-form soil file (`data/soils/bekker/*.toml`).
-#[derive(Debug, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BekkerSoilFile {
-    #[allow(dead_code)] // validated by deserialising it; no run reads it yet
-    tire_mode: TireChoice,
-    bekker: BekkerParams,
-    multi_pass: MultiPassParams,
-}
-
-fn param_field(e: &ParamError) -> &'static str {
-    match e {
-        ParamError::NonFinite { field, .. } | ParamError::OutOfRange { field, .. } => field,
-    }
-}
-
-/// Bekker-form soils: no run reads them through `experiments::params` yet, so they are
-/// checked here with the same parser ([`parse_params`]) and the models' own validation
-/// (`Bekker::try_from`, `MultiPass::new`).
-fn validate_bekker(path: &Path, text: &str) -> Result<(), ParamsError> {
-    let f: BekkerSoilFile = parse_params(path, text)?;
-    let range = |table: &'static str, source: ParamError| ParamsError::OutOfRange {
-        path: path.to_owned(),
-        line: line_of_key(text, Some(table), param_field(&source)),
-        table,
-        source,
-    };
-    let soil = Bekker::try_from(f.bekker).map_err(|e| range("bekker", e))?;
-    MultiPass::new(soil, f.multi_pass).map_err(|e| range("multi_pass", e))?;
-    Ok(())
-}
-
 /// Validates one file with the loader the runs use; returns its kind.
-fn validate_one(path: &Path, data: Option<&Path>) -> anyhow::Result<Kind> {
+fn validate_one(registry: &Registry, path: &Path, data: Option<&Path>) -> anyhow::Result<Kind> {
     let text = read_params_file(path)?;
     let keys: Option<toml::Table> = toml::from_str(&text).ok();
-    let kind =
-        Kind::of_folder(path, keys.as_ref()).or_else(|| keys.as_ref().and_then(Kind::of_keys));
+    let kind = Kind::of_folder(path).or_else(|| {
+        keys.as_ref()
+            .and_then(|k| Kind::of_keys(registry, &text, k))
+    });
     let Some(kind) = kind else {
         // Not TOML: the parser's error names the line. TOML without known keys: say so.
         parse_params::<toml::Table>(path, &text)?;
         return Err(InvalidInput(format!(
-            "{}: cannot tell the kind of file: no key of a soil (`bekker_reece`, `bekker`), \
+            "{}: cannot tell the kind of file: no table of a soil model ({}), no key of a \
              tire (`radius_m`), vehicle (`sprung_mass_kg`) or scenario (`splits`) file; \
              put it in a soils/, tires/, vehicles/ or scenarios/ folder",
-            path.display()
+            path.display(),
+            registry
+                .soil_kinds()
+                .iter()
+                .map(|k| format!("`[{k}]`"))
+                .collect::<Vec<_>>()
+                .join(", ")
         ))
         .into());
     };
     match kind {
-        Kind::Soil => drop(load_soil(path)?),
-        Kind::BekkerSoil => validate_bekker(path, &text)?,
+        Kind::Soil => drop(registry.parse_soil(path, &text)?),
         Kind::Tire => drop(load_tire(path)?),
         Kind::Vehicle => drop(load_vehicle(path)?),
         Kind::Scenario => drop(load_scenario(path, &data_dir_for(path, data))?),
@@ -758,10 +757,14 @@ fn validate_one(path: &Path, data: Option<&Path>) -> anyhow::Result<Kind> {
 
 /// `validate FILE...`: every file is checked (the first error of each is printed with its
 /// file, line and field); exit 2 when any is invalid.
-pub fn validate(files: &[PathBuf], data: Option<&Path>) -> anyhow::Result<ExitCode> {
+pub fn validate(
+    registry: &Registry,
+    files: &[PathBuf],
+    data: Option<&Path>,
+) -> anyhow::Result<ExitCode> {
     let mut invalid = 0;
     for f in files {
-        match validate_one(f, data) {
+        match validate_one(registry, f, data) {
             Ok(kind) => println!("ok: {} ({})", f.display(), kind.as_str()),
             Err(e) => {
                 invalid += 1;

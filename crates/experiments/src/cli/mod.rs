@@ -1,0 +1,319 @@
+//! The `tractive` command line, as a library so that a user crate gets the whole of it with
+//! its own models registered:
+//!
+//! ```no_run
+//! use std::process::ExitCode;
+//! use experiments::registry::Registry;
+//! fn main() -> ExitCode {
+//!     // Registry::builtin().with_soil::<MySoil>("my_soil") adds a user's soil kind.
+//!     experiments::cli::main_with(Registry::builtin())
+//! }
+//! ```
+//!
+//! ```text
+//! tractive figures [--only ID ...] [--out DIR] [--quick] [--jobs N] [--data DIR] [--format F]
+//! tractive list
+//! tractive run SCENARIO.toml [--out DIR] [--format F] [--quick] [--jobs N] [--data DIR]
+//! tractive wheel --soil FILE --tire FILE --load N --slip S [--passes N --previous-slip S0] [--mode M]
+//! tractive sweep SCENARIO.toml [--split START:STOP:STEP] [--out DIR] [--format F] [--jobs N] [--data DIR]
+//! tractive optimize-split SCENARIO.toml [--soil STEM] [--data DIR]
+//! tractive validate FILE... [--data DIR]
+//! ```
+//!
+//! Exit codes: 0 success, 1 run failure (a physical outcome such as a buried wheel or no
+//! feasible split, or an I/O error), 2 invalid input (bad arguments, invalid parameter or
+//! scenario files; clap's usage errors also exit 2).
+
+mod commands;
+
+pub use commands::{InvalidInput, exit_code, message, parse_split_grid};
+
+use std::process::ExitCode;
+
+use std::path::PathBuf;
+
+use crate::registry::Registry;
+use crate::table::TableFormat;
+use clap::{Parser, Subcommand, ValueEnum};
+use tire::TireChoice;
+
+/// tractive: off-road wheels and vehicles on deformable soil. The figures of Senatore & Sandu
+/// (2011) from the parameter files, scenario runs, single contact solves, torque-split sweeps
+/// and optima, and validation of parameter files.
+#[derive(Debug, Parser)]
+#[command(name = "tractive", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Table file format of `--format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Format {
+    /// `<name>.parquet`.
+    Parquet,
+    /// `<name>.arrow` (Arrow IPC file, Feather v2).
+    Arrow,
+    /// Both files.
+    Both,
+}
+
+impl From<Format> for TableFormat {
+    fn from(f: Format) -> Self {
+        match f {
+            Format::Parquet => Self::Parquet,
+            Format::Arrow => Self::Arrow,
+            Format::Both => Self::Both,
+        }
+    }
+}
+
+/// Tire behaviour of `wheel --mode`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Mode {
+    /// Wong–Reece rigid wheel.
+    Rigid,
+    /// Chan–Sandu flexible tire.
+    Flexible,
+    /// The pressure rule of spec S-7.1 over both.
+    Auto,
+}
+
+impl From<Mode> for TireChoice {
+    fn from(m: Mode) -> Self {
+        match m {
+            Mode::Rigid => Self::Rigid,
+            Mode::Flexible => Self::Flexible,
+            Mode::Auto => Self::Auto,
+        }
+    }
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Compute the figures: Parquet (or Arrow) tables, PNG and SVG plots, REPORT.md.
+    Figures {
+        /// Only these figures (repeatable), e.g. `--only fig04`.
+        #[arg(long, value_name = "ID", num_args = 1..)]
+        only: Vec<String>,
+        /// Output directory [default: target/figures].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Coarser slip grids (for CI).
+        #[arg(long)]
+        quick: bool,
+        /// Worker threads [default: one per core]. Outputs do not depend on it.
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Data directory with `soils/` and `tires/` [default: the workspace's data/].
+        #[arg(long, value_name = "DIR")]
+        data: Option<PathBuf>,
+        /// Table file format.
+        #[arg(long, value_enum, default_value_t = Format::Parquet)]
+        format: Format,
+    },
+    /// List the figures of the registry.
+    List,
+    /// Run one scenario file: its split sweep and/or time histories, tables and plots.
+    Run {
+        /// The scenario file (`data/scenarios/*.toml` format).
+        scenario: PathBuf,
+        /// Output directory [default: target/figures].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Table file format.
+        #[arg(long, value_enum, default_value_t = Format::Parquet)]
+        format: Format,
+        /// Only the scenario's `quick_pct` splits.
+        #[arg(long)]
+        quick: bool,
+        /// Worker threads [default: one per core]. Outputs do not depend on it.
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Data directory with `soils/`, `tires/`, `vehicles/` [default: the parent of the
+        /// scenario's `scenarios/` folder, else the workspace's data/].
+        #[arg(long, value_name = "DIR")]
+        data: Option<PathBuf>,
+    },
+    /// One steady-state contact solve of a tire on a soil, printed as a table.
+    Wheel {
+        /// Soil file (`data/soils/*.toml` format).
+        #[arg(long, value_name = "FILE")]
+        soil: PathBuf,
+        /// Tire file (`data/tires/*.toml` format).
+        #[arg(long, value_name = "FILE")]
+        tire: PathBuf,
+        /// Vertical load `F_z` [N].
+        #[arg(long, value_name = "N", allow_negative_numbers = true)]
+        load: f64,
+        /// Longitudinal slip `s` [-], positive driving.
+        #[arg(long, value_name = "S", allow_negative_numbers = true)]
+        slip: f64,
+        /// Earlier passes over the soil [default: 0, virgin soil].
+        #[arg(long, value_name = "N", default_value_t = 0)]
+        passes: u32,
+        /// Slip of the previous pass `s0` [-] (needs `--passes` ≥ 1) [default: 0, towed].
+        #[arg(long, value_name = "S0", allow_negative_numbers = true)]
+        previous_slip: Option<f64>,
+        /// Tire behaviour [default: the soil file's `tire_mode`].
+        #[arg(long, value_enum)]
+        mode: Option<Mode>,
+    },
+    /// Torque-split sweep of a scenario over a split grid (dynamic and steady-state rows).
+    Sweep {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// Splits as `START:STOP:STEP` in % rear, e.g. `0:100:5` [default: the scenario's
+        /// `[splits]`].
+        #[arg(long, value_name = "START:STOP:STEP")]
+        split: Option<String>,
+        /// Output directory [default: target/figures].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Table file format.
+        #[arg(long, value_enum, default_value_t = Format::Parquet)]
+        format: Format,
+        /// Worker threads [default: one per core]. Outputs do not depend on it.
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Data directory [default: as for `run`].
+        #[arg(long, value_name = "DIR")]
+        data: Option<PathBuf>,
+    },
+    /// The steady-state minimum-power torque split of a scenario (`vehicle::optimal_split`).
+    OptimizeSplit {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// Only this soil (file stem in the data directory's `soils/`) [default: every soil
+        /// of the scenario].
+        #[arg(long, value_name = "STEM")]
+        soil: Option<String>,
+        /// Data directory [default: as for `run`].
+        #[arg(long, value_name = "DIR")]
+        data: Option<PathBuf>,
+    },
+    /// Parse and validate soil, tire, vehicle and scenario files; print every file's error.
+    Validate {
+        /// The files (kind from the folder name `soils/`, `tires/`, `vehicles/`,
+        /// `scenarios/`, else from the file's keys).
+        #[arg(required = true, value_name = "FILE")]
+        files: Vec<PathBuf>,
+        /// Data directory for the files a scenario names [default: as for `run`].
+        #[arg(long, value_name = "DIR")]
+        data: Option<PathBuf>,
+    },
+}
+
+fn dispatch(command: Command, registry: &Registry) -> anyhow::Result<ExitCode> {
+    match command {
+        Command::List => {
+            for f in crate::figures::registry() {
+                println!("{}  {}", f.id(), f.title());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Figures {
+            only,
+            out,
+            quick,
+            jobs,
+            data,
+            format,
+        } => commands::figures(
+            registry,
+            &commands::FiguresArgs {
+                only,
+                out,
+                quick,
+                jobs,
+                data,
+                format: format.into(),
+            },
+        ),
+        Command::Run {
+            scenario,
+            out,
+            format,
+            quick,
+            jobs,
+            data,
+        } => commands::run_scenario(
+            registry,
+            &scenario,
+            &commands::Output {
+                out,
+                format: format.into(),
+                jobs,
+                data,
+            },
+            quick,
+        ),
+        Command::Wheel {
+            soil,
+            tire,
+            load,
+            slip,
+            passes,
+            previous_slip,
+            mode,
+        } => commands::wheel(
+            registry,
+            &commands::WheelArgs {
+                soil,
+                tire,
+                load_n: load,
+                slip,
+                passes,
+                previous_slip,
+                mode: mode.map(TireChoice::from),
+            },
+        ),
+        Command::Sweep {
+            scenario,
+            split,
+            out,
+            format,
+            jobs,
+            data,
+        } => commands::sweep(
+            registry,
+            &scenario,
+            split.as_deref(),
+            &commands::Output {
+                out,
+                format: format.into(),
+                jobs,
+                data,
+            },
+        ),
+        Command::OptimizeSplit {
+            scenario,
+            soil,
+            data,
+        } => commands::optimize_split(registry, &scenario, soil.as_deref(), data.as_deref()),
+        Command::Validate { files, data } => commands::validate(registry, &files, data.as_deref()),
+    }
+}
+
+/// Runs the command line with the arguments of the process and the soil kinds of
+/// `registry`; returns the exit code (see the module docs).
+pub fn main_with(registry: Registry) -> ExitCode {
+    main_from(std::env::args_os(), registry)
+}
+
+/// Runs the command line with `args` (the first is the program name).
+pub fn main_from<I, T>(args: I, registry: Registry) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    // clap prints usage errors itself and exits with 2; `--help` and `--version` exit 0.
+    let args = Cli::parse_from(args);
+    match dispatch(args.command, &registry) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {}", message(&e));
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}

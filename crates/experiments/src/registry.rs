@@ -1,0 +1,386 @@
+//! The model registry: which soil models a soil file may name, and how a file becomes a
+//! model.
+//!
+//! A soil file names its model by the table that holds the model's parameters:
+//!
+//! ```toml
+//! tire_mode = "rigid"          # how the built-in tire pair behaves on this soil
+//!
+//! [bekker_reece]               # the model: a kind the registry knows
+//! name = "dry sand"
+//! # ... the model's parameters
+//!
+//! [multi_pass]                 # optional: Holm's pass history around the model
+//! k1 = 0.1178
+//! k2 = 0.1672
+//! k3 = 0.0348
+//! ```
+//!
+//! [`Registry::builtin`] knows `bekker_reece` ([`terrain::BekkerReece`]) and `bekker`
+//! ([`terrain::Bekker`]); a user crate adds its own kinds with [`Registry::with_soil`], for any
+//! model that implements [`SoilFromParams`]. The registry turns the file into an
+//! `Arc<dyn SoilModel>` (wrapped in [`terrain::MultiPass`] when the file has a `[multi_pass]`
+//! table), with its name (the file stem), its path and the resolved parameters that enter the
+//! tables' metadata hash. An unknown table is a typed error that lists the known kinds; every
+//! other error names the file, the line, the field and the valid range.
+
+use std::collections::BTreeMap;
+use std::marker::PhantomData;
+use std::path::Path;
+use std::sync::Arc;
+
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use terrain::{
+    Bekker, BekkerParams, BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams, ParamError,
+    SoilModel,
+};
+use tire::TireChoice;
+
+use crate::params::{ParamsError, Soil, field_of, key_line, parse, read, stem};
+
+/// A soil model that can be built from the parameter table of a soil file.
+///
+/// `Params` is the table's content (deserialised with serde; use
+/// `#[serde(deny_unknown_fields)]` so that a misspelt key is an error) and is serialised into
+/// the tables' metadata, so every parameter that changes the model must be in it.
+pub trait SoilFromParams: SoilModel + Sized + 'static {
+    /// The parameter table as written in the file.
+    type Params: DeserializeOwned + Serialize;
+
+    /// Validates the parameters and builds the model. A [`ParamError`] names the field, its
+    /// value and the valid range; the registry adds the file and the line.
+    fn from_params(params: Self::Params) -> Result<Self, ParamError>;
+
+    /// Undisturbed bulk unit weight `γ_s` \[N/m³\] of the soil, when the model has one (the
+    /// paper's density figure uses it).
+    fn unit_weight_n_per_m3(params: &Self::Params) -> Option<f64> {
+        let _ = params;
+        None
+    }
+}
+
+impl SoilFromParams for BekkerReece {
+    type Params = BekkerReeceParams;
+    fn from_params(params: BekkerReeceParams) -> Result<Self, ParamError> {
+        Self::try_from(params)
+    }
+    fn unit_weight_n_per_m3(params: &BekkerReeceParams) -> Option<f64> {
+        Some(params.unit_weight_n_per_m3)
+    }
+}
+
+impl SoilFromParams for Bekker {
+    type Params = BekkerParams;
+    fn from_params(params: BekkerParams) -> Result<Self, ParamError> {
+        Self::try_from(params)
+    }
+    fn unit_weight_n_per_m3(params: &BekkerParams) -> Option<f64> {
+        Some(params.unit_weight_n_per_m3)
+    }
+}
+
+/// What a soil kind makes of its table: the model, its resolved parameters and its unit
+/// weight.
+struct Built {
+    model: Arc<dyn SoilModel>,
+    params: serde_json::Value,
+    unit_weight_n_per_m3: Option<f64>,
+}
+
+/// One registered soil kind (object-safe face of a [`SoilFromParams`] type).
+trait SoilKind: Send + Sync {
+    /// Builds the model from the text of its table alone (`table_text`, line numbers kept),
+    /// wrapping it in `MultiPass` when `multi_pass` is given.
+    fn build(
+        &self,
+        path: &Path,
+        text: &str,
+        kind: &str,
+        table_text: &str,
+        multi_pass: Option<MultiPassParams>,
+    ) -> Result<Built, ParamsError>;
+}
+
+struct Typed<M>(PhantomData<fn() -> M>);
+
+impl<M: SoilFromParams> SoilKind for Typed<M> {
+    fn build(
+        &self,
+        path: &Path,
+        text: &str,
+        kind: &str,
+        table_text: &str,
+        multi_pass: Option<MultiPassParams>,
+    ) -> Result<Built, ParamsError> {
+        let params: M::Params = parse(path, table_text)?;
+        let resolved = serde_json::to_value(&params).map_err(|e| ParamsError::Invalid {
+            path: path.to_owned(),
+            line: None,
+            key: None,
+            message: format!("the [{kind}] parameters cannot be recorded: {e}"),
+        })?;
+        let unit_weight_n_per_m3 = M::unit_weight_n_per_m3(&params);
+        let out_of_range = |table: &str, source: ParamError| ParamsError::OutOfRange {
+            path: path.to_owned(),
+            line: key_line(text, Some(table), field_of(&source)),
+            table: table.to_owned(),
+            source,
+        };
+        let model = M::from_params(params).map_err(|e| out_of_range(kind, e))?;
+        let model: Arc<dyn SoilModel> = match multi_pass {
+            Some(mp) => {
+                Arc::new(MultiPass::new(model, mp).map_err(|e| out_of_range("multi_pass", e))?)
+            }
+            None => Arc::new(model),
+        };
+        Ok(Built {
+            model,
+            params: resolved,
+            unit_weight_n_per_m3,
+        })
+    }
+}
+
+/// The soil kinds a run knows (see the module docs).
+#[derive(Clone)]
+pub struct Registry {
+    soils: BTreeMap<String, Arc<dyn SoilKind>>,
+}
+
+impl std::fmt::Debug for Registry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Registry")
+            .field("soil_kinds", &self.soil_kinds())
+            .finish()
+    }
+}
+
+impl Default for Registry {
+    fn default() -> Self {
+        Self::builtin()
+    }
+}
+
+/// Top-level keys of a soil file besides its model table.
+const SOIL_KEYS: [&str; 2] = ["tire_mode", "multi_pass"];
+
+impl Registry {
+    /// The built-in kinds: `bekker_reece` and `bekker`.
+    pub fn builtin() -> Self {
+        Self {
+            soils: BTreeMap::new(),
+        }
+        .with_soil::<BekkerReece>("bekker_reece")
+        .with_soil::<Bekker>("bekker")
+    }
+
+    /// The registry with the soil model `M` known as the table `[kind]` (replacing a kind of
+    /// that name). `kind` must not be `tire_mode` or `multi_pass`.
+    ///
+    /// # Panics
+    /// When `kind` is one of the reserved keys: a programming error of the registering crate.
+    #[must_use]
+    pub fn with_soil<M: SoilFromParams>(mut self, kind: &str) -> Self {
+        assert!(
+            !SOIL_KEYS.contains(&kind),
+            "`{kind}` is a reserved key of soil files, not a model kind"
+        );
+        self.soils
+            .insert(kind.to_owned(), Arc::new(Typed::<M>(PhantomData)));
+        self
+    }
+
+    /// The known soil kinds, sorted.
+    pub fn soil_kinds(&self) -> Vec<String> {
+        self.soils.keys().cloned().collect()
+    }
+
+    /// Whether `text` (a TOML document) names a registered soil kind as a table.
+    pub fn looks_like_soil(&self, text: &str) -> bool {
+        toml::from_str::<toml::Table>(text)
+            .is_ok_and(|t| t.keys().any(|k| self.soils.contains_key(k)))
+    }
+
+    /// Loads and validates a soil file. The soil is named after the file stem.
+    pub fn load_soil(&self, path: &Path) -> Result<Soil, ParamsError> {
+        self.parse_soil(path, &read(path)?)
+    }
+
+    /// Parses and validates the text of a soil file; `path` names the soil (its stem) and
+    /// the file in errors. Never panics, whatever the text.
+    pub fn parse_soil(&self, path: &Path, text: &str) -> Result<Soil, ParamsError> {
+        let name = stem(path)?;
+        let top: toml::Table = parse(path, text)?;
+        let mut kinds = Vec::new();
+        for (key, value) in &top {
+            if SOIL_KEYS.contains(&key.as_str()) {
+                continue;
+            }
+            if self.soils.contains_key(key) {
+                kinds.push(key.clone());
+            } else if value.is_table() {
+                return Err(ParamsError::UnknownKind {
+                    path: path.to_owned(),
+                    line: table_line(text, key),
+                    kind: key.clone(),
+                    known: self.soil_kinds(),
+                });
+            } else {
+                return Err(ParamsError::UnknownKey {
+                    path: path.to_owned(),
+                    line: key_line(text, None, key),
+                    key: key.clone(),
+                    message: format!(
+                        "unknown field `{key}`, expected `tire_mode`, `multi_pass` or a model \
+                         table ({})",
+                        self.soil_kinds().join(", ")
+                    ),
+                });
+            }
+        }
+        let kind = match kinds.as_slice() {
+            [one] => one.clone(),
+            [] => {
+                return Err(ParamsError::NoModel {
+                    path: path.to_owned(),
+                    known: self.soil_kinds(),
+                });
+            }
+            [first, second, ..] => {
+                return Err(ParamsError::SeveralModels {
+                    path: path.to_owned(),
+                    line: table_line(text, second),
+                    first: first.clone(),
+                    second: second.clone(),
+                });
+            }
+        };
+        #[derive(serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Mode {
+            tire_mode: TireChoice,
+        }
+        let Mode { tire_mode } = parse(path, &top_level_text(text))?;
+        let multi_pass = match top.get("multi_pass") {
+            Some(_) => Some(parse::<MultiPassParams>(
+                path,
+                &table_text(text, "multi_pass"),
+            )?),
+            None => None,
+        };
+        let builder = &self.soils[&kind];
+        let built = builder.build(path, text, &kind, &table_text(text, &kind), multi_pass)?;
+        let mut params = serde_json::Map::new();
+        params.insert(
+            "tire_mode".into(),
+            serde_json::Value::from(tire_mode.as_str()),
+        );
+        params.insert(kind.clone(), built.params);
+        if let Some(mp) = multi_pass {
+            params.insert(
+                "multi_pass".into(),
+                serde_json::to_value(mp).unwrap_or(serde_json::Value::Null),
+            );
+        }
+        Ok(Soil {
+            name,
+            path: path.to_owned(),
+            kind,
+            tire_mode,
+            params: serde_json::Value::Object(params),
+            unit_weight_n_per_m3: built.unit_weight_n_per_m3,
+            model: built.model,
+        })
+    }
+
+    /// Loads every `*.toml` soil file of a directory, sorted by name.
+    pub fn load_soil_dir(&self, dir: &Path) -> Result<Vec<Soil>, ParamsError> {
+        let io = |source| ParamsError::Io {
+            path: dir.to_owned(),
+            source,
+        };
+        let mut paths = Vec::new();
+        for entry in std::fs::read_dir(dir).map_err(io)? {
+            let p = entry.map_err(io)?.path();
+            if p.extension().and_then(|e| e.to_str()) == Some("toml") {
+                paths.push(p);
+            }
+        }
+        paths.sort();
+        paths.iter().map(|p| self.load_soil(p)).collect()
+    }
+}
+
+/// The header `[table]` of a table: its 1-based line.
+fn table_line(text: &str, table: &str) -> Option<usize> {
+    text.lines()
+        .position(|l| header(l).is_some_and(|h| h == table))
+        .map(|i| i + 1)
+}
+
+/// The table name of a `[table]` header line.
+fn header(line: &str) -> Option<&str> {
+    let l = line.split('#').next().unwrap_or("").trim();
+    let inner = l.strip_prefix('[')?.strip_suffix(']')?;
+    (!inner.starts_with('[')).then(|| inner.trim())
+}
+
+/// The text of `[table]` alone, as a top-level document with the line numbers of the file:
+/// every other line is blanked, the header removed, and sub-table headers `[table.x]`
+/// become `[x]`. Parsing it gives errors at the file's own lines.
+fn table_text(text: &str, table: &str) -> String {
+    let mut inside = false;
+    let prefix = format!("{table}.");
+    text.lines()
+        .map(|line| {
+            if let Some(h) = header(line) {
+                if h == table {
+                    inside = true;
+                    return String::new();
+                }
+                if let Some(sub) = h.strip_prefix(&prefix) {
+                    inside = true;
+                    return format!("[{sub}]");
+                }
+                inside = false;
+                return String::new();
+            }
+            if inside {
+                line.to_owned()
+            } else {
+                String::new()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The top-level keys of a document (every table blanked), line numbers kept.
+fn top_level_text(text: &str) -> String {
+    let mut top = true;
+    text.lines()
+        .map(|line| {
+            if header(line).is_some() {
+                top = false;
+            }
+            if top { line.to_owned() } else { String::new() }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_text_keeps_lines_and_drops_other_tables() {
+        let text = "a = 1\n[x]\nb = 2\n[y]\nc = 3\n[x.z]\nd = 4\n";
+        let t = table_text(text, "x");
+        let lines: Vec<&str> = t.lines().collect();
+        assert_eq!(lines, ["", "", "b = 2", "", "", "[z]", "d = 4"]);
+        assert_eq!(top_level_text(text).lines().next(), Some("a = 1"));
+        assert_eq!(table_line(text, "y"), Some(4));
+    }
+}
