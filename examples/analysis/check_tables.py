@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Read every table a figures run wrote, with polars and with pyarrow/pandas, and check the
+"""Read every table a figures or scenario run wrote, with polars and with pyarrow/pandas, and check the
 output contract: units as field metadata on every column, no NaN, failed rows null, the sweep
 tables' columns. Exit status 1 on the first violated check (printed), 0 otherwise.
 
@@ -48,7 +48,8 @@ def check(path: Path) -> int:
     df = pl.read_parquet(path)
     if df.height == 0:
         fail(f"{path.name}: empty table")
-    expected = CONTRACT.get(path.stem)
+    # A scenario run's sweep table (`<scenario>_sweep`) has the figures' sweep contract.
+    expected = CONTRACT.get(path.stem) or (VEHICLE_SWEEP if path.stem.endswith("_sweep") else None)
     if expected is not None and df.columns[: len(expected)] != expected:
         fail(f"{path.name}: columns {df.columns[:len(expected)]} differ from the contract {expected}")
     for name, dtype in df.schema.items():

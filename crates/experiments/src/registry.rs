@@ -42,8 +42,10 @@ use crate::params::{ParamsError, Soil, field_of, key_line, parse, read, stem};
 /// A soil model that can be built from the parameter table of a soil file.
 ///
 /// `Params` is the table's content (deserialised with serde; use
-/// `#[serde(deny_unknown_fields)]` so that a misspelt key is an error) and is serialised into
-/// the tables' metadata, so every parameter that changes the model must be in it.
+/// `#[serde(deny_unknown_fields)]` so that a misspelt key is an error); sub-tables
+/// `[kind.sub]` of the file are its nested tables. It is serialised into the tables'
+/// metadata, so every parameter that changes the model must be in it. A [`ParamError`] whose
+/// field is dotted (`sub.key`) is located in the sub-table `[kind.sub]`.
 pub trait SoilFromParams: SoilModel + Sized + 'static {
     /// The parameter table as written in the file.
     type Params: DeserializeOwned + Serialize;
@@ -121,11 +123,19 @@ impl<M: SoilFromParams> SoilKind for Typed<M> {
             message: format!("the [{kind}] parameters cannot be recorded: {e}"),
         })?;
         let unit_weight_n_per_m3 = M::unit_weight_n_per_m3(&params);
-        let out_of_range = |table: &str, source: ParamError| ParamsError::OutOfRange {
-            path: path.to_owned(),
-            line: key_line(text, Some(table), field_of(&source)),
-            table: table.to_owned(),
-            source,
+        // A dotted field (`hardpan.depth_m`) lives in the sub-table `[kind.hardpan]`.
+        let out_of_range = |table: &str, source: ParamError| {
+            let field = field_of(&source);
+            let (table, key) = match field.rsplit_once('.') {
+                Some((sub, key)) => (format!("{table}.{sub}"), key),
+                None => (table.to_owned(), field),
+            };
+            ParamsError::OutOfRange {
+                path: path.to_owned(),
+                line: key_line(text, Some(&table), key),
+                table,
+                source,
+            }
         };
         let model = M::from_params(params).map_err(|e| out_of_range(kind, e))?;
         let model: Arc<dyn SoilModel> = match multi_pass {

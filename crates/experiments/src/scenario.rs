@@ -333,7 +333,8 @@ pub fn scenario_path(data_dir: &Path, name: &str) -> PathBuf {
 }
 
 /// Loads and validates the scenario file `path`, with the vehicle, tire and soil files it
-/// names from the data directory `data_dir` (`soils/`, `tires/`, `vehicles/`).
+/// names from the data directory `data_dir` (`soils/`, `tires/`, `vehicles/`); a soil file in
+/// the `soils/` folder beside the scenario's `scenarios/` folder takes precedence.
 pub fn load_scenario(path: &Path, data_dir: &Path) -> Result<Scenario, ScenarioError> {
     let text = read_params_file(path)?;
     let name = file_stem(path)?;
@@ -399,10 +400,24 @@ pub fn load_scenario(path: &Path, data_dir: &Path) -> Result<Scenario, ScenarioE
         "at least one soil",
         !params.soils.is_empty(),
     )?;
+    // A soil is looked up beside the scenario first (the `soils/` folder next to its
+    // `scenarios/` folder, so that a user crate can ship its own soils with its scenarios),
+    // then in the data directory.
+    let own_soils = path
+        .parent()
+        .filter(|p| p.file_name().is_some_and(|n| n == "scenarios"))
+        .and_then(Path::parent)
+        .map(|root| root.join("soils"));
     let soil_paths = params
         .soils
         .iter()
-        .map(|s| c.file("soils", data_dir.join("soils").join(format!("{s}.toml"))))
+        .map(|s| {
+            let file = format!("{s}.toml");
+            match own_soils.as_ref().map(|d| d.join(&file)) {
+                Some(own) if own.is_file() => Ok(own),
+                _ => c.file("soils", data_dir.join("soils").join(&file)),
+            }
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let tire_path = c.file(
         "tire",

@@ -1,27 +1,35 @@
 //! # layered-soil: a user crate that plugs its own soil into tractive
 //!
-//! This crate uses the tractive workspace exactly as an outside crate would, through public
-//! APIs only. It adds a soil model the library does not ship, [`LayeredSoil`] (a soft
-//! Bekker–Reece layer over a stiff hardpan), and runs it through the library's machinery:
-//! * [`terrain::SoilModel`] implemented here, checked by `terrain::testing::check_soil_model`
-//!   and wrapped unchanged in [`terrain::MultiPass`] for Holm's pass history;
-//! * the rigid wheel [`tire::RigidWheel`] solving its own sinkage on it;
-//! * the vehicle steady state [`vehicle::steady_state`] and [`vehicle::optimal_split`];
-//! * Parquet tables with unit metadata through [`experiments::table::Table`].
+//! This crate uses tractive exactly as an outside crate would, through public APIs only. It
+//! adds a soil model the library does not ship, [`LayeredSoil`] (a soft Bekker–Reece layer
+//! over a stiff hardpan), and registers it as the soil kind `layered`, so that every command
+//! of the `tractive` command line runs it: its binary is tractive's CLI with one more kind.
+//!
+//! It consists of four things:
+//! * the model ([`LayeredSoil`], a [`terrain::SoilModel`], built from [`LayeredSoilParams`]
+//!   through [`experiments::registry::SoilFromParams`]);
+//! * its registration ([`registry`]; the binary's `main` is one line);
+//! * a soil file with a `[layered]` table and a vehicle scenario that uses it
+//!   (`data/soils/sand_over_hardpan.toml`, `data/scenarios/hardpan_fig10.toml`);
+//! * its tests (the conformance kits, the hardpan's physics, file errors, the CLI end to end).
+//!
+//! ```sh
+//! cargo run --release -p layered-soil -- run examples/layered-soil/data/scenarios/hardpan_fig10.toml --data data --quick
+//! cargo run --release -p layered-soil -- wheel --soil examples/layered-soil/data/soils/sand_over_hardpan.toml --tire data/tires/p265_70r17.toml --load 7000 --slip 0.2
+//! ```
 //!
 //! ## Conventions
-//! Those of the workspace: SI units inside (m, N, Pa, rad), non-SI only in file keys with a
+//! Those of tractive: SI units inside (m, N, Pa, rad), non-SI only in file keys with a
 //! suffix; slip `s = 1 − V/(ωR)` positive when driving; pass history travels as data in
 //! [`terrain::SoilLoading`], never in hidden state.
-//!
-//! ## Main items
-//! [`LayeredSoil`] from [`LayeredSoilParams`] (`TryFrom`, errors [`LayeredSoilError`]),
-//! files through [`load_soil`] ([`LoadError`] names file, table, field, line), and
-//! [`run::run`] for both studies (the `layered-soil` binary).
 
-mod file;
-pub mod run;
 mod soil;
 
-pub use file::{LayeredSoilFile, LoadError, LoadedSoil, load_soil, parse_soil};
-pub use soil::{HardpanParams, LayeredSoil, LayeredSoilError, LayeredSoilParams};
+pub use soil::{HardpanParams, LayeredSoil, LayeredSoilParams};
+
+use experiments::registry::Registry;
+
+/// tractive's built-in soil kinds plus `layered` ([`LayeredSoil`]).
+pub fn registry() -> Registry {
+    Registry::builtin().with_soil::<LayeredSoil>("layered")
+}

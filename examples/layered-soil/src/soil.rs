@@ -93,7 +93,7 @@ use terrain::{
 
 /// The hardpan under the soft layer (`[hardpan]` table of a layered-soil file): its depth and
 /// the Reece moduli of its pressure term. Illustrative values live in
-/// `data/sand_over_hardpan.toml`.
+/// `data/soils/sand_over_hardpan.toml`.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct HardpanParams {
@@ -124,42 +124,6 @@ pub struct LayeredSoilParams {
     pub soft: BekkerReeceParams,
     /// The hardpan below it.
     pub hardpan: HardpanParams,
-}
-
-/// A parameter of a [`LayeredSoil`] outside its range, tagged with the table it belongs to.
-/// The inner [`ParamError`] names the field, the value and the valid range.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum LayeredSoilError {
-    /// A field of the soft layer (`[soft]`).
-    #[error("[soft] {0}")]
-    Soft(ParamError),
-    /// A field of the hardpan (`[hardpan]`).
-    #[error("[hardpan] {0}")]
-    Hardpan(ParamError),
-}
-
-impl LayeredSoilError {
-    /// The table of the offending field (`soft` or `hardpan`).
-    pub fn table(&self) -> &'static str {
-        match self {
-            Self::Soft(_) => "soft",
-            Self::Hardpan(_) => "hardpan",
-        }
-    }
-
-    /// The validation error, which names the field, the value and the range.
-    pub fn param_error(&self) -> &ParamError {
-        match self {
-            Self::Soft(e) | Self::Hardpan(e) => e,
-        }
-    }
-
-    /// The name of the offending field as written in the file.
-    pub fn field(&self) -> &'static str {
-        match self.param_error() {
-            ParamError::NonFinite { field, .. } | ParamError::OutOfRange { field, .. } => field,
-        }
-    }
 }
 
 /// The validated layered soil (see the module docs for the equations).
@@ -204,31 +168,77 @@ impl LayeredSoil {
     }
 }
 
-impl TryFrom<LayeredSoilParams> for LayeredSoil {
-    type Error = LayeredSoilError;
+/// The soft layer's field `field` as the dotted name of its sub-table (`soft.cohesion_pa`),
+/// so that the registry points an error at the line in `[layered.soft]`.
+fn soft_field(field: &'static str) -> &'static str {
+    match field {
+        "cohesive_modulus" => "soft.cohesive_modulus",
+        "frictional_modulus" => "soft.frictional_modulus",
+        "sinkage_exponent" => "soft.sinkage_exponent",
+        "cohesion_pa" => "soft.cohesion_pa",
+        "friction_angle_deg" => "soft.friction_angle_deg",
+        "shear_modulus_m" => "soft.shear_modulus_m",
+        "unit_weight_n_per_m3" => "soft.unit_weight_n_per_m3",
+        "slip_sinkage_n0" => "soft.slip_sinkage_n0",
+        "slip_sinkage_n1" => "soft.slip_sinkage_n1",
+        other => other,
+    }
+}
 
-    fn try_from(p: LayeredSoilParams) -> Result<Self, LayeredSoilError> {
-        let soft = BekkerReece::try_from(p.soft.clone()).map_err(LayeredSoilError::Soft)?;
+/// A soft-layer error with its field in the `soft.` sub-table.
+fn in_soft(e: ParamError) -> ParamError {
+    match e {
+        ParamError::NonFinite { field, value } => ParamError::NonFinite {
+            field: soft_field(field),
+            value,
+        },
+        ParamError::OutOfRange {
+            field,
+            value,
+            range,
+        } => ParamError::OutOfRange {
+            field: soft_field(field),
+            value,
+            range,
+        },
+    }
+}
+
+impl TryFrom<LayeredSoilParams> for LayeredSoil {
+    type Error = ParamError;
+
+    /// Validates both layers; an error names its field with the layer's sub-table
+    /// (`soft.friction_angle_deg`, `hardpan.depth_m`).
+    fn try_from(p: LayeredSoilParams) -> Result<Self, ParamError> {
+        let soft = BekkerReece::try_from(p.soft.clone()).map_err(in_soft)?;
         let h = &p.hardpan;
         let hardpan = || -> Result<[f64; 6], ParamError> {
-            let depth = check("depth_m", h.depth_m, "(0, 2] m", |v| v > 0.0 && v <= 2.0)?;
-            let kc = check("cohesive_modulus", h.cohesive_modulus, "[0, 1e5]", |v| {
-                (0.0..=1e5).contains(&v)
+            let depth = check("hardpan.depth_m", h.depth_m, "(0, 2] m", |v| {
+                v > 0.0 && v <= 2.0
             })?;
+            let kc = check(
+                "hardpan.cohesive_modulus",
+                h.cohesive_modulus,
+                "[0, 1e5]",
+                |v| (0.0..=1e5).contains(&v),
+            )?;
             let kphi = check(
-                "frictional_modulus",
+                "hardpan.frictional_modulus",
                 h.frictional_modulus,
                 "[0, 1e6]",
                 |v| (0.0..=1e6).contains(&v),
             )?;
-            let n = check("sinkage_exponent", h.sinkage_exponent, "(0, 2]", |v| {
-                v > 0.0 && v <= 2.0
-            })?;
-            let c = check("cohesion_pa", h.cohesion_pa, "[0, 1e7] Pa", |v| {
+            let n = check(
+                "hardpan.sinkage_exponent",
+                h.sinkage_exponent,
+                "(0, 2]",
+                |v| v > 0.0 && v <= 2.0,
+            )?;
+            let c = check("hardpan.cohesion_pa", h.cohesion_pa, "[0, 1e7] Pa", |v| {
                 (0.0..=1e7).contains(&v)
             })?;
             let gamma = check(
-                "unit_weight_n_per_m3",
+                "hardpan.unit_weight_n_per_m3",
                 h.unit_weight_n_per_m3,
                 "(0, 1e5] N/m^3",
                 |v| v > 0.0 && v <= 1e5,
@@ -237,15 +247,14 @@ impl TryFrom<LayeredSoilParams> for LayeredSoil {
                 // A hardpan that carries no pressure is no hardpan: the wheel would sink
                 // through it as if the soft layer's pressure stopped growing.
                 return Err(ParamError::OutOfRange {
-                    field: "frictional_modulus",
+                    field: "hardpan.frictional_modulus",
                     value: kphi,
                     range: "> 0 unless cohesion_pa * cohesive_modulus > 0 (the hardpan must carry pressure)",
                 });
             }
             Ok([depth, kc, kphi, n, c, gamma])
         };
-        let [depth_m, kc_h, kphi_h, n_h, cohesion_h_pa, gamma_h] =
-            hardpan().map_err(LayeredSoilError::Hardpan)?;
+        let [depth_m, kc_h, kphi_h, n_h, cohesion_h_pa, gamma_h] = hardpan()?;
         Ok(Self {
             params: p,
             soft,
@@ -289,5 +298,17 @@ impl SoilModel for LayeredSoil {
 
     fn name(&self) -> String {
         self.params.name.clone()
+    }
+}
+
+impl experiments::registry::SoilFromParams for LayeredSoil {
+    type Params = LayeredSoilParams;
+
+    fn from_params(params: LayeredSoilParams) -> Result<Self, ParamError> {
+        Self::try_from(params)
+    }
+
+    fn unit_weight_n_per_m3(params: &LayeredSoilParams) -> Option<f64> {
+        Some(params.soft.unit_weight_n_per_m3)
     }
 }

@@ -1,28 +1,73 @@
-//! Fixtures: the example's soil file, the P265/70 R17 rigid wheel, a temp dir.
+//! Fixtures: the example's soil file (loaded through the crate's registry), the P265/70 R17
+//! rigid wheel, a temp dir.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use layered_soil::run::{example_data_dir, workspace_data_dir};
-use layered_soil::{LayeredSoilFile, LoadedSoil, load_soil, parse_soil};
+use layered_soil::{LayeredSoil, LayeredSoilParams};
+use terrain::{BekkerReece, MultiPass, MultiPassParams};
 use tire::{ContactSolution, RigidWheel};
+
+/// The example's data folder (`soils/`, `scenarios/`).
+pub fn example_data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data")
+}
+
+/// The workspace's data folder (tires, vehicles, the paper's soils).
+pub fn workspace_data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data")
+}
 
 /// The example's soil file.
 pub fn soil_path() -> PathBuf {
-    example_data_dir().join("sand_over_hardpan.toml")
+    example_data_dir().join("soils/sand_over_hardpan.toml")
 }
 
-/// The example's soil file, loaded.
+/// The layered soil of a file, and the same soft layer without the hardpan.
+pub struct LoadedSoil {
+    /// The `[layered]` parameters as read.
+    pub params: LayeredSoilParams,
+    /// Holm's constants of the file.
+    pub multi_pass: MultiPassParams,
+    /// The layered soil with its pass history.
+    pub layered: MultiPass<LayeredSoil>,
+    /// The soft layer alone, with the same pass history.
+    pub homogeneous: MultiPass<BekkerReece>,
+}
+
+fn build(params: LayeredSoilParams, multi_pass: MultiPassParams) -> LoadedSoil {
+    let layered =
+        MultiPass::new(LayeredSoil::try_from(params.clone()).unwrap(), multi_pass).unwrap();
+    let homogeneous = MultiPass::new(
+        BekkerReece::try_from(params.soft.clone()).unwrap(),
+        multi_pass,
+    )
+    .unwrap();
+    LoadedSoil {
+        params,
+        multi_pass,
+        layered,
+        homogeneous,
+    }
+}
+
+/// The example's soil file, loaded through the crate's registry (as every command loads
+/// it), with its concrete models.
 pub fn soil() -> LoadedSoil {
-    load_soil(&soil_path()).expect("the shipped soil file loads")
+    let soil = layered_soil::registry()
+        .load_soil(&soil_path())
+        .expect("the shipped soil file loads");
+    assert_eq!(soil.kind, "layered");
+    let params: LayeredSoilParams = serde_json::from_value(soil.params["layered"].clone()).unwrap();
+    build(params, soil.multi_pass().expect("[multi_pass]"))
 }
 
-/// The example's soil file with its parameters changed by `edit`.
-pub fn soil_with(edit: impl FnOnce(&mut LayeredSoilFile)) -> LoadedSoil {
-    let mut file = soil().file;
-    edit(&mut file);
-    let text = toml::to_string(&file).expect("serialise");
-    parse_soil(Path::new("edited.toml"), &text).expect("the edited file is valid")
+/// The example's soil with its parameters changed by `edit`.
+pub fn soil_with(edit: impl FnOnce(&mut LayeredSoilParams)) -> LoadedSoil {
+    let s = soil();
+    let mut params = s.params;
+    edit(&mut params);
+    build(params, s.multi_pass)
 }
 
 /// The rigid wheel of `data/tires/p265_70r17.toml`, with the default (fast) entry-angle

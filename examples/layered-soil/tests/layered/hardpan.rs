@@ -104,7 +104,7 @@ fn hardpan_gives_more_drawbar_pull_when_the_soft_layer_sinks_past_it() {
 fn stiffer_hardpan_holds_the_wheel_closer_to_it() {
     // Ten times the hardpan's frictional modulus: the overshoot past d shrinks everywhere,
     // and the sinkage with it, towards the limit of a rigid floor at d.
-    let stiff = soil_with(|f| f.hardpan.frictional_modulus *= 10.0);
+    let stiff = soil_with(|p| p.hardpan.frictional_modulus *= 10.0);
     let (s, w) = (soil(), wheel());
     let d = s.layered.inner().hardpan_depth_m();
     let mut reached = 0;
@@ -136,7 +136,7 @@ fn stiffer_hardpan_holds_the_wheel_closer_to_it() {
 #[test]
 fn unreached_hardpan_gives_the_homogeneous_results() {
     // The same soil with the hardpan at 0.3 m, deeper than any sinkage on the grid.
-    let deep = soil_with(|f| f.hardpan.depth_m = 0.3);
+    let deep = soil_with(|p| p.hardpan.depth_m = 0.3);
     let w = wheel();
     let mut warm = None;
     for load in LOADS_N {

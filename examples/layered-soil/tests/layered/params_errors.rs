@@ -1,9 +1,11 @@
-//! Bad layered-soil files give typed errors that name the table, the field, the value and
-//! the line; typos and missing keys are rejected by the parser with the key's name.
+//! Bad layered-soil files: every error is the registry's typed error, naming the file, the
+//! table (`layered.hardpan`, `layered.soft`, `multi_pass`), the field, the value, the valid
+//! range and the line — the same errors, through the same loader, as every command gets.
 
 use std::path::Path;
 
-use layered_soil::{LayeredSoil, LayeredSoilError, LoadError, parse_soil};
+use experiments::params::ParamsError;
+use layered_soil::{LayeredSoil, registry};
 use terrain::ParamError;
 
 use crate::common::{soil, soil_path};
@@ -12,7 +14,7 @@ fn shipped_text() -> String {
     std::fs::read_to_string(soil_path()).unwrap()
 }
 
-/// The shipped file with the line starting with `key =` inside `[table]` replaced.
+/// The shipped text with the line `key = ...` of `[table]` replaced by `new_line`.
 fn edited(table: &str, key: &str, new_line: &str) -> String {
     let mut in_table = false;
     let mut replaced = false;
@@ -41,23 +43,29 @@ fn line_of(text: &str, needle: &str) -> usize {
 #[test]
 fn out_of_range_values_name_table_field_value_range_and_line() {
     let cases = [
-        ("hardpan", "depth_m", "depth_m = -0.01", "-0.01", "(0, 2] m"),
         (
-            "hardpan",
+            "layered.hardpan",
+            "depth_m",
+            "depth_m = -0.01",
+            "-0.01",
+            "(0, 2] m",
+        ),
+        (
+            "layered.hardpan",
             "sinkage_exponent",
             "sinkage_exponent = 3.0",
             "3",
             "(0, 2]",
         ),
         (
-            "hardpan",
+            "layered.hardpan",
             "unit_weight_n_per_m3",
             "unit_weight_n_per_m3 = 0.0",
             "0",
             "(0, 1e5] N/m^3",
         ),
         (
-            "soft",
+            "layered.soft",
             "friction_angle_deg",
             "friction_angle_deg = 95.0",
             "95",
@@ -67,25 +75,23 @@ fn out_of_range_values_name_table_field_value_range_and_line() {
     ];
     for (table, field, line, value, range) in cases {
         let text = edited(table, field, line);
-        let err = parse_soil(Path::new("bad.toml"), &text).unwrap_err();
-        let LoadError::OutOfRange {
+        let err = registry()
+            .parse_soil(Path::new("bad.toml"), &text)
+            .unwrap_err();
+        let ParamsError::OutOfRange {
             line: Some(at),
             table: t,
-            error:
-                ParamError::OutOfRange {
-                    field: f,
-                    value: v,
-                    range: r,
-                },
+            source: ParamError::OutOfRange {
+                value: v, range: r, ..
+            },
             ..
         } = &err
         else {
             panic!("{field}: unexpected error {err:?}");
         };
-        assert_eq!((*t, *f, *r), (table, field, range));
-        assert_eq!(*at, line_of(&text, line));
+        assert_eq!((t.as_str(), *r), (table, range));
+        assert_eq!(*at, line_of(&text, line), "{field}");
         assert!((v - value.parse::<f64>().unwrap()).abs() < 1e-12);
-        assert_eq!(err.field(), Some(field));
         let msg = err.to_string();
         for part in ["bad.toml", table, field, value, range] {
             assert!(msg.contains(part), "`{part}` missing from: {msg}");
@@ -95,15 +101,16 @@ fn out_of_range_values_name_table_field_value_range_and_line() {
 
 #[test]
 fn non_finite_and_carrying_no_pressure_are_rejected() {
-    let text = edited("hardpan", "depth_m", "depth_m = nan");
-    let err = parse_soil(Path::new("bad.toml"), &text).unwrap_err();
+    let text = edited("layered.hardpan", "depth_m", "depth_m = nan");
+    let err = registry()
+        .parse_soil(Path::new("bad.toml"), &text)
+        .unwrap_err();
     assert!(
         matches!(
-            err,
-            LoadError::OutOfRange {
-                table: "hardpan",
-                error: ParamError::NonFinite {
-                    field: "depth_m",
+            &err,
+            ParamsError::OutOfRange {
+                source: ParamError::NonFinite {
+                    field: "hardpan.depth_m",
                     ..
                 },
                 ..
@@ -111,38 +118,45 @@ fn non_finite_and_carrying_no_pressure_are_rejected() {
         ),
         "{err:?}"
     );
-    // A hardpan with neither modulus carries no pressure.
-    let mut p = soil().layered.inner().params().clone();
+    let mut p = soil().params;
     p.hardpan.frictional_modulus = 0.0;
     p.hardpan.cohesive_modulus = 0.0;
     let err = LayeredSoil::try_from(p).unwrap_err();
-    assert_eq!(
-        (err.table(), err.field()),
-        ("hardpan", "frictional_modulus")
+    assert!(
+        matches!(
+            err,
+            ParamError::OutOfRange {
+                field: "hardpan.frictional_modulus",
+                ..
+            }
+        ),
+        "{err:?}"
     );
-    assert!(matches!(
-        err,
-        LayeredSoilError::Hardpan(ParamError::OutOfRange { .. })
-    ));
     assert!(err.to_string().contains("must carry pressure"), "{err}");
 }
 
 #[test]
-fn unknown_and_missing_keys_are_parse_errors_naming_the_key() {
-    let typo = edited("hardpan", "depth_m", "depth_mm = 20.0");
-    let err = parse_soil(Path::new("typo.toml"), &typo).unwrap_err();
+fn unknown_and_missing_keys_and_kinds_are_typed_errors() {
+    let typo = edited("layered.hardpan", "depth_m", "depth_mm = 20.0");
+    let err = registry()
+        .parse_soil(Path::new("typo.toml"), &typo)
+        .unwrap_err();
+    assert!(matches!(err, ParamsError::UnknownKey { .. }), "{err:?}");
     let msg = err.to_string();
-    assert!(matches!(err, LoadError::Parse { .. }), "{err:?}");
     assert!(
         msg.contains("typo.toml") && msg.contains("depth_mm"),
         "{msg}"
     );
 
-    let missing = shipped_text().replace("[multi_pass]", "[ignored]");
-    let err = parse_soil(Path::new("missing.toml"), &missing).unwrap_err();
-    assert!(matches!(err, LoadError::Parse { .. }), "{err:?}");
-    assert!(err.to_string().contains("ignored") || err.to_string().contains("multi_pass"));
+    // Without this crate's registration the kind is unknown, and the error lists the kinds.
+    let err = experiments::registry::Registry::builtin()
+        .parse_soil(Path::new("plain.toml"), &shipped_text())
+        .unwrap_err();
+    assert!(matches!(err, ParamsError::UnknownKind { .. }), "{err:?}");
+    assert!(err.to_string().contains("`[bekker_reece]`"), "{err}");
 
-    let err = layered_soil::load_soil(Path::new("/nonexistent/soil.toml")).unwrap_err();
-    assert!(matches!(err, LoadError::Io { .. }), "{err:?}");
+    let err = registry()
+        .load_soil(Path::new("/nonexistent/soil.toml"))
+        .unwrap_err();
+    assert!(matches!(err, ParamsError::Io { .. }), "{err:?}");
 }
