@@ -25,12 +25,24 @@ pub struct ConformanceError {
 
 const WIDTHS_M: [f64; 4] = [0.05, 0.265, 0.5, 1.0];
 const SLIPS: [f64; 5] = [-0.9, -0.3, 0.0, 0.2, 0.9];
+/// Soil histories the checks run on: virgin soil and earlier passes, towed and driven. A
+/// model that cannot represent a non-virgin history says so from `prepare` (it is skipped).
+const HISTORIES: [(u32, f64); 5] = [(0, 0.0), (1, 0.0), (1, 0.3), (2, 0.5), (4, 1.0)];
+/// Shear displacements of the `τ(σ)` check \[m\]: from far below any shear modulus `K`
+/// (`j ≪ K`, where a shear modulus that grows with `σ` can make `τ` fall with `σ`) to far
+/// above it.
+const SHEAR_DISPLACEMENTS_M: [f64; 8] = [1e-7, 1e-5, 1e-4, 1e-3, 0.01, 0.05, 0.2, 1.0];
+const NORMAL_STRESSES_PA: [f64; 7] = [0.0, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7];
 
-/// Checks the contract of [`SoilModel`] on a grid of widths, slips, sinkages and shear
-/// displacements, for virgin soil:
-/// * `prepare` accepts virgin soil;
+/// Checks the contract of [`SoilModel`] on a grid of widths, slips, soil histories (virgin
+/// soil and one to four earlier passes, towed and driven), sinkages, normal stresses and
+/// shear displacements:
+/// * `prepare` accepts virgin soil (a non-virgin history it rejects is skipped: the model
+///   says it cannot represent it);
 /// * `σ(0) = 0`; `σ` finite, non-negative and non-decreasing in sinkage up to 2 m;
-/// * `τ(σ, 0) = 0`; `τ` finite, odd in `j`, non-decreasing in `j` and, for `j > 0`, in `σ`;
+/// * `τ(σ, 0) = 0`; `τ` finite, odd in `j`, non-decreasing in `j`;
+/// * for every `j > 0` of a grid from `1e-7 m` (far below any shear modulus) to 1 m, `τ` is
+///   non-decreasing in `σ` (Mohr–Coulomb: more normal stress never shears more easily);
 /// * every call is deterministic (bit-identical on repetition).
 pub fn check_soil_model(model: &dyn SoilModel) -> Result<(), ConformanceError> {
     let fail = |check: &'static str, detail: String| ConformanceError {
@@ -38,85 +50,112 @@ pub fn check_soil_model(model: &dyn SoilModel) -> Result<(), ConformanceError> {
         check,
         detail,
     };
-    for &b in &WIDTHS_M {
-        for &s in &SLIPS {
-            let at = model
-                .prepare(SoilLoading::new(b, s, PassHistory::VIRGIN))
-                .map_err(|e| fail("prepare accepts virgin soil", e.to_string()))?;
-            let sigma0 = model.normal_stress(0.0, &at);
-            if sigma0 != 0.0 {
-                return Err(fail(
-                    "sigma(0) = 0",
-                    format!("b = {b}, s = {s}: sigma(0) = {sigma0}"),
+    for &(n_passes, s0) in &HISTORIES {
+        let history = PassHistory::new(n_passes, s0);
+        for &b in &WIDTHS_M {
+            for &s in &SLIPS {
+                let at = match model.prepare(SoilLoading::new(b, s, history)) {
+                    Ok(at) => at,
+                    Err(_) if n_passes > 0 => continue,
+                    Err(e) => return Err(fail("prepare accepts virgin soil", e.to_string())),
+                };
+                let case = format!("b = {b}, s = {s}, {n_passes} passes at s0 = {s0}");
+                check_normal_stress(model, &at, &case).map_err(|(c, d)| fail(c, d))?;
+                check_shear_stress(model, &at, &case).map_err(|(c, d)| fail(c, d))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+type Violation = (&'static str, String);
+
+fn check_normal_stress(
+    model: &dyn SoilModel,
+    at: &SoilLoading,
+    case: &str,
+) -> Result<(), Violation> {
+    let sigma0 = model.normal_stress(0.0, at);
+    if sigma0 != 0.0 {
+        return Err(("sigma(0) = 0", format!("{case}: sigma(0) = {sigma0}")));
+    }
+    let mut prev = 0.0;
+    for i in 1..=200 {
+        let z = 0.01 * f64::from(i);
+        let sigma = model.normal_stress(z, at);
+        if !sigma.is_finite() || sigma < 0.0 {
+            return Err(("sigma finite and >= 0", format!("{case}, z = {z}: {sigma}")));
+        }
+        if sigma < prev {
+            return Err((
+                "sigma non-decreasing in z",
+                format!("{case}, z = {z}: {sigma} < {prev}"),
+            ));
+        }
+        if sigma.to_bits() != model.normal_stress(z, at).to_bits() {
+            return Err((
+                "deterministic",
+                format!("{case}: sigma at z = {z} changed on repetition"),
+            ));
+        }
+        prev = sigma;
+    }
+    Ok(())
+}
+
+fn check_shear_stress(
+    model: &dyn SoilModel,
+    at: &SoilLoading,
+    case: &str,
+) -> Result<(), Violation> {
+    for &sigma in &[0.0, 1e3, 1e5, 1e6] {
+        let t0 = model.shear_stress(sigma, 0.0, at);
+        if t0 != 0.0 {
+            return Err(("tau(j = 0) = 0", format!("{case}, sigma = {sigma}: {t0}")));
+        }
+        let mut prev_tau = 0.0;
+        for k in 1..=100 {
+            let j = 0.002 * f64::from(k) * f64::from(k);
+            let tau = model.shear_stress(sigma, j, at);
+            let tau_neg = model.shear_stress(sigma, -j, at);
+            if !tau.is_finite() || !tau_neg.is_finite() {
+                return Err((
+                    "tau finite",
+                    format!("{case}, sigma = {sigma}, j = {j}: {tau}, {tau_neg}"),
                 ));
             }
-            let mut prev = 0.0;
-            for i in 1..=200 {
-                let z = 0.01 * f64::from(i);
-                let sigma = model.normal_stress(z, &at);
-                if !sigma.is_finite() || sigma < 0.0 {
-                    return Err(fail(
-                        "sigma finite and >= 0",
-                        format!("b = {b}, s = {s}, z = {z}: {sigma}"),
-                    ));
-                }
-                if sigma < prev {
-                    return Err(fail(
-                        "sigma non-decreasing in z",
-                        format!("b = {b}, s = {s}, z = {z}: {sigma} < {prev}"),
-                    ));
-                }
-                if sigma.to_bits() != model.normal_stress(z, &at).to_bits() {
-                    return Err(fail(
-                        "deterministic",
-                        format!("sigma at z = {z} changed on repetition"),
-                    ));
-                }
-                prev = sigma;
+            if (tau + tau_neg).abs() > 1e-12 * tau.abs().max(1.0) {
+                return Err((
+                    "tau odd in j",
+                    format!("{case}, sigma = {sigma}, j = {j}: {tau} vs {tau_neg}"),
+                ));
             }
-            for &sigma in &[0.0, 1e3, 1e5, 1e6] {
-                let t0 = model.shear_stress(sigma, 0.0, &at);
-                if t0 != 0.0 {
-                    return Err(fail("tau(j = 0) = 0", format!("sigma = {sigma}: {t0}")));
-                }
-                let mut prev_tau = 0.0;
-                for k in 1..=100 {
-                    let j = 0.002 * f64::from(k) * f64::from(k);
-                    let tau = model.shear_stress(sigma, j, &at);
-                    let tau_neg = model.shear_stress(sigma, -j, &at);
-                    if !tau.is_finite() || !tau_neg.is_finite() {
-                        return Err(fail(
-                            "tau finite",
-                            format!("sigma = {sigma}, j = {j}: {tau}, {tau_neg}"),
-                        ));
-                    }
-                    if (tau + tau_neg).abs() > 1e-12 * tau.abs().max(1.0) {
-                        return Err(fail(
-                            "tau odd in j",
-                            format!("sigma = {sigma}, j = {j}: {tau} vs {tau_neg}"),
-                        ));
-                    }
-                    if tau < prev_tau {
-                        return Err(fail(
-                            "tau non-decreasing in j",
-                            format!("sigma = {sigma}, j = {j}: {tau} < {prev_tau}"),
-                        ));
-                    }
-                    prev_tau = tau;
-                }
+            if tau < prev_tau {
+                return Err((
+                    "tau non-decreasing in j",
+                    format!("{case}, sigma = {sigma}, j = {j}: {tau} < {prev_tau}"),
+                ));
             }
-            let j = 0.05;
-            let mut prev_tau = f64::NEG_INFINITY;
-            for &sigma in &[0.0, 1e3, 1e4, 1e5, 1e6] {
-                let tau = model.shear_stress(sigma, j, &at);
-                if tau < prev_tau {
-                    return Err(fail(
-                        "tau non-decreasing in sigma",
-                        format!("j = {j}, sigma = {sigma}: {tau} < {prev_tau}"),
-                    ));
-                }
-                prev_tau = tau;
+            if tau.to_bits() != model.shear_stress(sigma, j, at).to_bits() {
+                return Err((
+                    "deterministic",
+                    format!("{case}: tau at sigma = {sigma}, j = {j} changed on repetition"),
+                ));
             }
+            prev_tau = tau;
+        }
+    }
+    for &j in &SHEAR_DISPLACEMENTS_M {
+        let mut prev_tau = f64::NEG_INFINITY;
+        for &sigma in &NORMAL_STRESSES_PA {
+            let tau = model.shear_stress(sigma, j, at);
+            if tau < prev_tau {
+                return Err((
+                    "tau non-decreasing in sigma",
+                    format!("{case}, j = {j} m, sigma = {sigma} Pa: {tau} < {prev_tau}"),
+                ));
+            }
+            prev_tau = tau;
         }
     }
     Ok(())

@@ -52,6 +52,38 @@ fn shipped_soils_conform() {
     }
 }
 
+/// A soil whose shear modulus grows with the normal stress, `K(σ) = K_0 (1 + σ/σ_K)`,
+/// with a large cohesion: at shear displacements far below `K`, `τ ≈ (c + σ tan φ) j/K(σ)`
+/// falls with `σ` (because `c/σ_K > tan φ`), while at the 5 cm the kit used to probe alone
+/// `τ` is saturated and still rises. A user soil written like this is wrong (more normal
+/// stress must not shear more easily), and the kit must say so.
+#[derive(Debug)]
+struct GrowingShearModulus(BekkerReece);
+
+impl SoilModel for GrowingShearModulus {
+    fn normal_stress(&self, sinkage_m: f64, at: &SoilLoading) -> f64 {
+        self.0.normal_stress(sinkage_m, at)
+    }
+    fn shear_stress(&self, sigma: f64, j: f64, _at: &SoilLoading) -> f64 {
+        let (c, tan_phi, k0, sigma_k) = (50e3, 0.36, 0.002, 1e5);
+        let k = k0 * (1.0 + sigma / sigma_k);
+        (c + sigma * tan_phi) * j.signum() * (1.0 - (-j.abs() / k).exp())
+    }
+}
+
+#[test]
+fn the_kit_catches_shear_that_falls_with_normal_stress_at_small_displacement() {
+    let (p, _) = read_soil("dry_sand");
+    let soil = GrowingShearModulus(BekkerReece::try_from(p).unwrap());
+    let at = SoilLoading::new(0.265, 0.2, PassHistory::VIRGIN);
+    // At j = 5 cm the law looks fine; at j = 1e-5 m it is not.
+    assert!(soil.shear_stress(1e6, 0.05, &at) > soil.shear_stress(1e5, 0.05, &at));
+    assert!(soil.shear_stress(1e6, 1e-5, &at) < soil.shear_stress(1e5, 1e-5, &at));
+    let err = check_soil_model(&soil).unwrap_err();
+    assert_eq!(err.check, "tau non-decreasing in sigma", "{err}");
+    assert!(err.detail.contains("j = "), "{err}");
+}
+
 #[test]
 fn data_files_hold_table_1_as_printed_and_the_kphi_g_reading() {
     let (sand, m) = read_soil("dry_sand");

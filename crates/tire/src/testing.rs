@@ -10,9 +10,9 @@
 //! tire::testing::check_tire_model(&wheel, &soil, 7000.0).expect("the rigid wheel conforms");
 //! ```
 
-use terrain::SoilModel;
+use terrain::{PassHistory, SoilModel};
 
-use crate::model::{ContactQuery, ContactSolution, TireModel};
+use crate::model::{ContactError, ContactQuery, ContactSolution, TireModel};
 
 /// One violated property of the tire-model contract.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -26,8 +26,15 @@ pub struct ConformanceError {
     pub detail: String,
 }
 
-/// Checks the contract of [`TireModel`] on `soil` at vertical load `load_n` \[N\] (one the
-/// soil can carry) over slips −0.8 … 0.8:
+/// Fractions of the caller's load the checks run at.
+const LOAD_FRACTIONS: [f64; 3] = [0.5, 0.75, 1.0];
+/// Soil histories the checks run on: virgin soil and earlier passes, towed and driven.
+const HISTORIES: [(u32, f64); 4] = [(0, 0.0), (1, 0.0), (1, 0.3), (2, 0.6)];
+
+/// Checks the contract of [`TireModel`] on `soil` at vertical loads `0.5, 0.75, 1 × load_n`
+/// \[N\] (the largest one the soil must carry), on virgin soil and after one or two earlier
+/// passes (towed and driven; a history the soil rejects as not representable is skipped),
+/// each over slips −0.8 … 0.8:
 /// * every solve succeeds and every output is finite; sinkage and entry angle are positive;
 /// * the vertical balance closes: `|W − F_z| ≤ 1e-6 F_z` (eq 13);
 /// * the solution's rolling radius is [`TireModel::rolling_radius_m`] of the load, the same
@@ -44,16 +51,43 @@ pub fn check_tire_model(
     soil: &dyn SoilModel,
     load_n: f64,
 ) -> Result<(), ConformanceError> {
+    for &fraction in &LOAD_FRACTIONS {
+        for &(n_passes, s0) in &HISTORIES {
+            let history = PassHistory::new(n_passes, s0);
+            let probe = tire.solve(
+                soil,
+                &ContactQuery::new(fraction * load_n, 0.0).with_history(history),
+                None,
+            );
+            if n_passes > 0 && matches!(probe, Err(ContactError::Soil(_))) {
+                continue;
+            }
+            check_slip_sweep(tire, soil, fraction * load_n, history)?;
+        }
+    }
+    Ok(())
+}
+
+/// The contract over slips −0.8 … 0.8 at one load and history.
+fn check_slip_sweep(
+    tire: &dyn TireModel,
+    soil: &dyn SoilModel,
+    load_n: f64,
+    history: PassHistory,
+) -> Result<(), ConformanceError> {
     let fail = |check: &'static str, detail: String| ConformanceError {
         model: tire.name(),
         check,
-        detail,
+        detail: format!(
+            "Fz = {load_n} N, {} earlier passes at s0 = {}: {detail}",
+            history.n_passes, history.previous_slip
+        ),
     };
     let slips: Vec<f64> = (-16..=16).map(|i| f64::from(i) * 0.05).collect();
     let mut prev: Option<ContactSolution> = None;
     let mut braking: Vec<ContactSolution> = Vec::new();
     for &s in &slips {
-        let q = ContactQuery::new(load_n, s);
+        let q = ContactQuery::new(load_n, s).with_history(history);
         let sol = tire
             .solve(soil, &q, None)
             .map_err(|e| fail("solve succeeds", format!("s = {s}: {e}")))?;
