@@ -48,7 +48,7 @@ impl TireChoiceError {
     }
 }
 
-/// The tire model a soil's `tire_mode` asks for (spec S-7.1).
+/// The tire model a soil's `tire_mode` asks for (S-7.1).
 #[derive(Debug, Clone)]
 pub enum Tire {
     /// Wong–Reece rigid wheel.
@@ -101,9 +101,7 @@ impl Tire {
             (Self::Rigid(w), _) => w.stress_profile(soil, solution, n_points),
             (Self::Flexible(t), _) => t.stress_profile(soil, solution, n_points),
             (Self::Auto(a), TireMode::Rigid) => a.rigid().stress_profile(soil, solution, n_points),
-            (Self::Auto(a), TireMode::Flexible) => {
-                a.flexible().stress_profile(soil, solution, n_points)
-            }
+            (Self::Auto(a), _) => a.flexible().stress_profile(soil, solution, n_points),
         }
     }
 }
@@ -201,7 +199,7 @@ impl SweepRow {
 }
 
 /// Solves a curve sequentially, each point warm-started from the previous solution (which
-/// changes the cost only, never the root: spec S-9).
+/// changes the cost only, never the root: S-9).
 pub fn solve_curve(curve: &Curve<'_>) -> Vec<SweepRow> {
     let choice = curve.soil.tire_mode();
     let row = |slip: f64, tire_mode: TireMode, result| SweepRow {

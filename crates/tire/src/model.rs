@@ -7,28 +7,34 @@ use terrain::{ParamError, PassHistory, SoilModel};
 
 use crate::roots::RootError;
 
-/// Whether a tire behaves as a rigid wheel or deforms (spec S-7.1). Recorded in every output
-/// row as `tire_mode`.
+/// How a solution was obtained: the built-in rigid or flexible behaviour, or a user model's
+/// own. Recorded in every output row as `tire_mode`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum TireMode {
     /// Rigid wheel of radius `R_u` (Wong–Reece).
     Rigid,
     /// Flexible tire with the deformed shape of eq (9) (Chan–Sandu).
     Flexible,
+    /// A user tire model's own behaviour, by the name it gives it (written to tables as
+    /// that name), so that a user model need not claim to be rigid or flexible.
+    #[serde(skip)]
+    Model(&'static str),
 }
 
 impl TireMode {
-    /// The lower-case name used in tables (`rigid`, `flexible`).
+    /// The lower-case name used in tables (`rigid`, `flexible`, or a user model's name).
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Rigid => "rigid",
             Self::Flexible => "flexible",
+            Self::Model(name) => name,
         }
     }
 }
 
-/// Which tire behaviour a soil asks for (the `tire_mode` of a soil file, spec S-7.1).
+/// Which tire behaviour a soil asks for (the `tire_mode` of a soil file, S-7.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TireChoice {
@@ -96,7 +102,7 @@ pub struct WarmStart {
     pub slope_n_per_rad: f64,
 }
 
-/// The steady-state contact solution. All forces act on the wheel (spec S-1).
+/// The steady-state contact solution. All forces act on the wheel (S-1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactSolution {
     /// Which model produced the solution.
@@ -157,6 +163,7 @@ impl ContactSolution {
 
 /// Why a contact solve has no answer. Every variant carries the numbers.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ContactError {
     /// A query field is non-finite or out of range.
     #[error("invalid contact query: `{field}` = {value} is outside {range}")]
@@ -225,6 +232,18 @@ pub enum ContactError {
     /// The root finder failed (should not happen on a valid bracket).
     #[error("entry-angle solve failed: {0}")]
     Root(#[from] RootError),
+    /// A user tire model's own reason for having no solution (its `kind` is the `status` of
+    /// the point, its message the error's text), so that a user model need not pick a
+    /// built-in variant that does not fit.
+    #[error("{model}: {message}")]
+    Model {
+        /// The model's name.
+        model: String,
+        /// A short machine-readable kind (snake_case), written as the point's `status`.
+        kind: &'static str,
+        /// What happened, with the numbers.
+        message: String,
+    },
     /// The tire's deformed shape is invalid for this load (flexible tire).
     #[error("invalid tire shape: {reason} (deflection {deflection_m} m, radius {radius_m} m)")]
     InvalidShape {
@@ -249,6 +268,7 @@ impl ContactError {
             Self::Unresolvable { .. } => "unresolvable",
             Self::Root(_) => "no_convergence",
             Self::InvalidShape { .. } => "invalid_shape",
+            Self::Model { kind, .. } => kind,
         }
     }
 }
@@ -261,7 +281,7 @@ impl ContactError {
 /// the contract as tests.
 pub trait TireModel: Debug + Send + Sync {
     /// Solves the contact for `query` on `soil`, optionally starting from `warm`. The warm
-    /// start only changes the cost, never which root is returned (spec S-5, S-9).
+    /// start only changes the cost, never which root is returned (S-5, S-9).
     fn solve(
         &self,
         soil: &dyn SoilModel,
@@ -279,8 +299,8 @@ pub trait TireModel: Debug + Send + Sync {
     fn width_m(&self) -> f64;
 
     /// Rolling radius `R_l` \[m\] under vertical load `load_n` \[N\], the radius of the slip
-    /// definition (eq 4): `R_u` for a rigid wheel, `R_u − δ(F_z)` for a flexible tire, `R_u`
-    /// for [`crate::AutoTire`] in both modes.
+    /// definition (eq 4): `R_u` for a rigid wheel, `R_u − δ(F_z)` for a flexible tire and for
+    /// [`crate::AutoTire`] in both modes (docs/model.md, "Rolling radius: one per query").
     ///
     /// Contract: it depends on the load only (the slip is defined by it, so it cannot depend
     /// on the solve), and every solution of a query with this load reports the same number

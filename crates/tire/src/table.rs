@@ -1,8 +1,8 @@
-//! # Tabulated contact (spec V-10.4)
+//! # Tabulated contact (V-10.4)
 //!
 //! A vehicle simulation asks each wheel's contact model for a solution at every Runge–Kutta
 //! stage, several times per load solve: about a million contact solves for a 20 s run. The
-//! vehicle spec allows replacing the direct solve by interpolation in a table of direct
+//! vehicle model allows replacing the direct solve by interpolation in a table of direct
 //! solves over (load, slip, previous slip), validated against the direct model (max relative
 //! error 0.2 % in `F_x` and `T` over the operating range). [`TabulatedContact`] is that table:
 //! a [`Contact`] built from another contact (the direct one), answering for the same tire on
@@ -313,7 +313,12 @@ impl TabulatedContact {
                 }
             }
         }
-        Some(unpack(&acc, q, self.direct.rolling_radius_m(q.load_n)))
+        Some(unpack(
+            &acc,
+            q,
+            self.direct.rolling_radius_m(q.load_n),
+            self.direct.tire().mode(),
+        ))
     }
 }
 
@@ -328,18 +333,30 @@ fn pack(s: &ContactSolution) -> [f64; NV] {
         s.max_normal_stress_pa,
         s.deflection_m,
         s.slope_n_per_rad,
-        match s.mode {
-            TireMode::Rigid => 0.0,
-            TireMode::Flexible => 1.0,
-        },
+        mode_code(s.mode),
     ]
 }
 
-fn unpack(v: &[f64; NV], q: &ContactQuery, rolling_radius_m: f64) -> ContactSolution {
-    let mode = if v[NV - 1] > 0.5 {
-        TireMode::Flexible
-    } else {
-        TireMode::Rigid
+/// The mode of a knot as a number: 0 rigid, 1 flexible, 2 a user model's own mode (a user
+/// model is tabulated with the one mode its `TireModel::mode` reports).
+fn mode_code(mode: TireMode) -> f64 {
+    match mode {
+        TireMode::Rigid => 0.0,
+        TireMode::Flexible => 1.0,
+        _ => 2.0,
+    }
+}
+
+fn unpack(
+    v: &[f64; NV],
+    q: &ContactQuery,
+    rolling_radius_m: f64,
+    model_mode: TireMode,
+) -> ContactSolution {
+    let mode = match v[NV - 1] {
+        c if c < 0.5 => TireMode::Rigid,
+        c if c < 1.5 => TireMode::Flexible,
+        _ => model_mode,
     };
     ContactSolution {
         mode,
