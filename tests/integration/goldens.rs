@@ -1,4 +1,4 @@
-//! Determinism (issue 6): every figure's quick-mode table is byte-identical between
+//! Determinism: every figure's quick-mode table is byte-identical between
 //! `--jobs 1` and `--jobs 2`, and its SHA-256 equals the one stored in
 //! `tests/integration/goldens/quick_digests.txt`. A change of any table — a model change, a
 //! new column, a polars upgrade — fails this test on purpose. Re-minting the digests is a

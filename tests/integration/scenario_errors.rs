@@ -1,4 +1,4 @@
-//! Bad scenario and vehicle files (issue 4): each gives a typed error naming the file and the
+//! Bad scenario and vehicle files: each gives a typed error naming the file and the
 //! field (and the line where it can be found); the shipped scenario files all load.
 
 use std::path::{Path, PathBuf};

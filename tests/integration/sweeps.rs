@@ -103,7 +103,7 @@ fn a_flexible_soil_is_solved_by_the_flexible_tire() {
         assert_eq!(r.tire_mode, tire::TireMode::Flexible);
         assert_eq!(r.status(), "ok");
     }
-    // Spec S-7.5 reference point: loam, 7 kN, s = 0.2 -> z0 = 50.7 mm, eta_t = 0.586.
+    // S-7.5 reference point: loam, 7 kN, s = 0.2 -> z0 = 50.7 mm, eta_t = 0.586.
     let p = rows[1].result.as_ref().expect("solved");
     assert!(
         (p.sinkage_m - 0.0507).abs() < 5e-4

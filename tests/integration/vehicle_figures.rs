@@ -1,4 +1,4 @@
-//! The vehicle figures end to end (issue 4): a torque-split sweep (fig10) on the quick split
+//! The vehicle figures end to end: a torque-split sweep (fig10) on the quick split
 //! grid written to a temp dir and read back with polars — the table contract, units, nulls
 //! for failed splits, no NaN — and its physics: the dynamic runs against the project's own
 //! steady-state solver (V-15 T9), the central differential's split (V-6.4), the interior

@@ -95,7 +95,8 @@ pub fn render(figures: &[FigureReport], header: &[(String, String)]) -> String {
          nothing about, such as this project's additions and run diagnostics; they are listed \
          apart and are not counted as checks. The sand figures are computed for both readings \
          of the dry sand (docs/model.md, \"The two dry-sand readings\"): `dry_sand` (Table 1 \
-         as printed) and `dry_sand_kphi_g` (k'φ × g).\n"
+         as printed) and `dry_sand_kphi_g` (k'φ × g). Tags such as S-10a or V-15 T9 name the \
+         clauses of docs/model.md (its \"Clause index\").\n"
     );
     for (k, v) in header {
         let _ = writeln!(out, "- {k}: {v}");

@@ -459,7 +459,7 @@ mod tests {
             .unwrap_or_default()
     }
 
-    /// Issue 6: the parameter hash of a vehicle table changes with the scenario and the
+    /// The parameter hash of a vehicle table changes with the scenario and the
     /// vehicle file, not only with the soils and the tire.
     #[test]
     fn hash_covers_scenario_and_vehicle() {

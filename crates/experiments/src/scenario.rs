@@ -1,4 +1,4 @@
-//! Vehicle scenarios (`data/scenarios/*.toml`, spec VEHICLE_MODEL.md V-13) and vehicle files
+//! Vehicle scenarios (`data/scenarios/*.toml`, V-13) and vehicle files
 //! (`data/vehicles/*.toml`): loading and validation, every error naming the file, the field
 //! and, where it can be found, the line.
 //!
@@ -7,7 +7,7 @@
 //! outputs:
 //!
 //! ```toml
-//! # Source: Senatore & Sandu (2011), Fig. 10; VEHICLE_MODEL.md V-13 (S10).
+//! # Source: Senatore & Sandu (2011), Fig. 10; docs/model.md, "Vehicle: scenarios" (S10).
 //! description = "flat dry sand, 25 km/h"
 //! soils = ["dry_sand", "dry_sand_kphi_g"]
 //! tire = "p265_70r17"

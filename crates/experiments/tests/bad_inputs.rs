@@ -1,4 +1,4 @@
-//! Bad input, table-driven (issue 6): 41 distinct bad inputs across soil, tire, vehicle and
+//! Bad input, table-driven: 41 distinct bad inputs across soil, tire, vehicle and
 //! scenario files (35) and API calls (6). Each gives its own typed error variant whose message names
 //! the file, the field (and the line where the format has one), the value and the allowed
 //! range; `experiments validate` prints the same message for every file case and exits 2.

@@ -1,7 +1,7 @@
-//! The `experiments` command line (issue 5): every subcommand on a small case, its exit
+//! The `experiments` command line: every subcommand on a small case, its exit
 //! codes (0 success, 1 run failure, 2 invalid input), `validate` on broken files, `wheel`
 //! against the library, Arrow IPC output read back, and stale temporary files of a killed run
-//! removed (issue 6).
+//! removed.
 #![allow(missing_docs, clippy::unwrap_used)] // test code
 
 use std::fs::File;

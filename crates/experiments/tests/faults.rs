@@ -1,4 +1,4 @@
-//! Outputs survive faults (issue 6): a figures run killed with SIGKILL in the middle leaves
+//! Outputs survive faults: a figures run killed with SIGKILL in the middle leaves
 //! only complete, readable tables (the old or the new one, never a partial file), and a rerun
 //! completes; a write failure gives an error that names the path.
 #![allow(missing_docs, clippy::unwrap_used)] // test code

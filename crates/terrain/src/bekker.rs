@@ -173,7 +173,7 @@ impl SoilModel for Bekker {
         shear_displacement_m: f64,
         at: &SoilLoading,
     ) -> f64 {
-        // Paper eq (2), odd in j (spec S-4.4).
+        // Paper eq (2), odd in j (S-4.4).
         self.shear
             .stress(normal_stress_pa, shear_displacement_m, &at.condition)
     }

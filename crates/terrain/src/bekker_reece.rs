@@ -5,10 +5,10 @@
 //!
 //! ## Equations
 //! * Pressure–sinkage, paper eq (1): `σ = (c·k'_c + γ_s·b·k'_φ) · (z/b)^n`.
-//! * Slip-sinkage, paper eq (8) (spec S-4.3): `n = n0 + n1·|s|`, with `n0` from Table 3
+//! * Slip-sinkage, paper eq (8) (S-4.3): `n = n0 + n1·|s|`, with `n0` from Table 3
 //!   ([`ExponentReading::SlipSinkage`], the default) or `n0 = n` of Table 1
-//!   ([`ExponentReading::StaticExponent`], the alternative reading of spec S-10 (ii)).
-//! * Shear, paper eq (2), odd extension for `j < 0` (spec S-4.4):
+//!   ([`ExponentReading::StaticExponent`], the alternative reading of S-10 (ii)).
+//! * Shear, paper eq (2), odd extension for `j < 0` (S-4.4):
 //!   `τ = (c + σ tan φ) · sign(j) · (1 − exp(−|j|/k_x))`.
 //!
 //! The pass history is not handled here: wrap the model in [`crate::MultiPass`], which folds
@@ -59,7 +59,7 @@ use serde::Deserialize;
 use crate::error::{ParamError, check_param as check};
 use crate::soil::{JanosiShear, SoilLoading, SoilModel};
 
-/// Which sinkage exponent `n0` eq (8) starts from (spec S-4.3, S-10 (ii)).
+/// Which sinkage exponent `n0` eq (8) starts from (S-4.3, S-10 (ii)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ExponentReading {
@@ -226,7 +226,7 @@ impl SoilModel for BekkerReece {
         shear_displacement_m: f64,
         at: &SoilLoading,
     ) -> f64 {
-        // Paper eq (2), odd in j (spec S-4.4).
+        // Paper eq (2), odd in j (S-4.4).
         self.shear
             .stress(normal_stress_pa, shear_displacement_m, &at.condition)
     }

@@ -11,7 +11,7 @@
 //! * SI units everywhere: m, N, Pa, rad. Non-SI units appear only in parameter-file keys
 //!   with a unit suffix (`cohesion_kpa`, `friction_angle_deg`) and are converted on load.
 //! * Slip `s = 1 − V/(ωR)`: positive when driving, zero for pure rolling, negative when
-//!   braking or towed (spec S-1).
+//!   braking or towed (S-1; the clause tags are defined in docs/model.md, "Clause index").
 //! * Shear displacement `j` is positive when the soil is sheared backwards by a driving
 //!   wheel; the shear stress has the sign of `j`.
 //! * History lives in data, never in hidden state: the number of earlier passes and the

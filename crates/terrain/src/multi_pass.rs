@@ -4,7 +4,7 @@
 //! pass compacts the soil, raising its density and cohesion and stiffening its shear
 //! response, more so after a slipping (driven) pass than after a towed one.
 //!
-//! ## Equations (paper eqs 10–12 in the reading of spec S-3 / S-10 (i))
+//! ## Equations (paper eqs 10–12 in the reading of S-3 / S-10 (i))
 //! ```text
 //! f(s0, n_p) = (1 − exp(−|s0| / k1)) · k2 + k3 · n_p      (n_p ≥ 1; f = 0 for n_p = 0)
 //! γ_s,n = γ_s (1 + f)    c_n = c (1 + f)    k_x,n = k_x (1 − f)
@@ -59,7 +59,7 @@ impl MultiPassParams {
         Ok(())
     }
 
-    /// Holm's factor `f(s0, n_p)` [-] for a history (spec S-3); errors when the history is
+    /// Holm's factor `f(s0, n_p)` [-] for a history (S-3); errors when the history is
     /// non-finite or so long that `k_x (1 − f)` would not stay positive.
     pub fn factor(&self, history: PassHistory) -> Result<f64, ParamError> {
         if history.n_passes == 0 {

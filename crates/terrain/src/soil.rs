@@ -63,7 +63,7 @@ impl SoilCondition {
 }
 
 /// Mohr–Coulomb strength with Janosi–Hanamoto mobilisation (paper eq 2), odd in the shear
-/// displacement (spec S-4.4): `τ = (c + σ tan φ) · sign(j) · (1 − exp(−|j| / k_x))`, with
+/// displacement (S-4.4): `τ = (c + σ tan φ) · sign(j) · (1 − exp(−|j| / k_x))`, with
 /// the condition's factors on `c` and `k_x`. Shared by the soil models that use this law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JanosiShear {

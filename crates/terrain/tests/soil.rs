@@ -1,5 +1,5 @@
 //! Tests of the soil models: conformance, the equations' limits and the paper's numbers for
-//! the multi-pass factor (spec S-3), and bad parameter files.
+//! the multi-pass factor (S-3), and bad parameter files.
 #![allow(missing_docs, clippy::unwrap_used)] // test code: helpers need no docs, setup may unwrap
 
 use terrain::testing::check_soil_model;
@@ -90,7 +90,7 @@ fn data_files_hold_table_1_as_printed_and_the_kphi_g_reading() {
     assert_eq!(m, HOLM);
     let (variant, _) = read_soil("dry_sand_kphi_g");
     assert!((variant.frictional_modulus - sand.frictional_modulus * 9.81).abs() < 1e-9);
-    // Reece's K for the sand as printed and the variant (spec S-10 (vii)): 245.7 kPa, 2.07 MPa.
+    // Reece's K for the sand as printed and the variant (S-10 (vii)): 245.7 kPa, 2.07 MPa.
     let at = SoilLoading::new(0.265, 0.0, PassHistory::VIRGIN);
     let k = |p: BekkerReeceParams| BekkerReece::try_from(p).unwrap().pressure_coefficient(&at);
     assert!((k(sand) - 245.7e3).abs() < 0.1e3);
@@ -136,7 +136,7 @@ fn shear_law_limits() {
     );
 }
 
-/// Eqs (10)–(12) in the reading of spec S-3: the factor magnitudes the spec states, the
+/// Eqs (10)–(12) in the reading of S-3: the factor magnitudes docs/model.md states, the
 /// direction of each change, and Fig. 3's shape (largest jump at the first pass, driven
 /// passes compact more, densities within the figure's 1.5–2.3 g/cm³ axis).
 #[test]
@@ -439,7 +439,7 @@ fn bad_bekker_parameters_are_rejected() {
     }
 }
 
-/// The evidence of spec S-10 (vii), from the shipped files: at the tire width the LETE sand
+/// The evidence of S-10 (vii), from the shipped files: at the tire width the LETE sand
 /// (Wong's table, same φ = 31.1° as the paper's sand) carries (k_c/b + k_φ) b^n ≈ 1.99 MPa at
 /// z = b, within a few per cent of Reece's K of the k'φ × g reading (2.07 MPa), while the
 /// printed sand's K (246 kPa) is about eight times smaller.

@@ -1,4 +1,4 @@
-//! # Automatic rigid/flexible choice (spec S-7.1, optional rule)
+//! # Automatic rigid/flexible choice (S-7.1, optional rule)
 //!
 //! The paper: a tire "can be approximated as a rigid wheel if the pressure distribution along
 //! the contact patch does not exceed the carcass stiffness" (plus the inflation pressure).
@@ -25,7 +25,7 @@
 //! This is **not** the default for the paper's results: with Table 1 the rule does not
 //! reproduce the paper's statements (the rigid wheel's peak stresses on sand and loam overlap
 //! and stay below 240 kPa for most loads and slips), so the soil file's declared mode is used
-//! there (spec S-7.1).
+//! there (docs/model.md, "The automatic rigid/flexible rule").
 //!
 //! ## Parameters
 //! Those of the rigid wheel and the flexible tire of the same tire file; the threshold is the
@@ -42,7 +42,7 @@
 //! use tire::{AutoTire, ContactQuery, TireMode, TireModel};
 //! let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/tires/p265_70r17.toml"))?;
 //! let tire = AutoTire::from_params(&toml::from_str(&text)?)?;
-//! // The k'φ × g sand: the rigid wheel's peak pressure (258 kPa at 7 kN, s = 0.2, spec S-11)
+//! // The k'φ × g sand: the rigid wheel's peak pressure (258 kPa at 7 kN, s = 0.2, S-11)
 //! // exceeds the 240 kPa inflation pressure, so the carcass deforms.
 //! let sand = BekkerReece::try_from(BekkerReeceParams { name: "dry sand (k'phi x g)".into(),
 //!     cohesive_modulus: 34.0, frictional_modulus: 487.3608, sinkage_exponent: 0.70,
@@ -63,7 +63,7 @@ use crate::model::{
 use crate::params::TireParams;
 use crate::rigid::RigidWheel;
 
-/// The pressure rule of spec S-7.1 over a rigid wheel and a flexible tire of the same size.
+/// The pressure rule (S-7.1) over a rigid wheel and a flexible tire of the same size.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AutoTire {
     rigid: RigidWheel,

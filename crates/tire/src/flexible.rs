@@ -4,7 +4,7 @@
 //! periphery is a flat section at depth `R_u − δ` below the axle, joined to the round carcass
 //! by two logarithmic spirals (paper eq 9). The contact stresses act on this deformed shape.
 //!
-//! ## Equations (spec S-7)
+//! ## Equations (S-7)
 //! * Deflection (S-7.2): `δ = F_z / (k_t0 · p_i / p_0)`, or `δ = δ_nominal` with
 //!   [`DeflectionMode::Constant`].
 //! * Shape (eq 9, S-7.3), `λ_f = β(√(1+ζ²) + ζ)`, `λ_r = β(√(1+ζ²) − ζ)`:
@@ -86,7 +86,7 @@ pub struct TireShape {
 
 impl TireShape {
     /// Builds the shape for radius `radius_m`, deflection `deflection_m` and the ring
-    /// parameters `ζ`, `β` (spec S-7.3); errors on an impossible shape.
+    /// parameters `ζ`, `β` (S-7.3); errors on an impossible shape.
     pub fn new(
         radius_m: f64,
         deflection_m: f64,
@@ -165,7 +165,7 @@ impl TireShape {
     }
 
     /// Shear displacement `j(θ)` \[m\] of eq (3) with `R_eff` inside the integral, in closed
-    /// form (spec S-7.4): `∫_θ^{θ_e} R_eff(t)[1 − (1 − s) cos t] dt`, for `θ_r ≤ θ ≤ θ_e`.
+    /// form (S-7.4): `∫_θ^{θ_e} R_eff(t)[1 − (1 − s) cos t] dt`, for `θ_r ≤ θ ≤ θ_e`.
     pub fn shear_displacement(&self, theta_rad: f64, entry_angle_rad: f64, slip: f64) -> f64 {
         let q = 1.0 - slip;
         let shift = self.front_shift(q);
@@ -173,7 +173,7 @@ impl TireShape {
             - self.shear_antiderivative(theta_rad, q, shift)
     }
 
-    /// Antiderivative `A(t)` of `R_eff(t)(1 − q cos t)`, continuous across `θ_f` (spec S-7.4),
+    /// Antiderivative `A(t)` of `R_eff(t)(1 − q cos t)`, continuous across `θ_f` (S-7.4),
     /// for `t ≥ θ_r` (the contact never reaches the rear spiral). `shift` is
     /// [`Self::front_shift`] for the same `q`.
     fn shear_antiderivative(&self, t: f64, q: f64, shift: f64) -> f64 {
@@ -583,7 +583,7 @@ impl<'a> FlexContact<'a> {
         let sh = &self.shape;
         let tb = sh.theta_r_rad;
         let q = self.q;
-        // Breakpoints {θ_b, θ_m, θ_e} plus 0 and θ_f where inside (spec S-9).
+        // Breakpoints {θ_b, θ_m, θ_e} plus 0 and θ_f where inside (S-9).
         let mut cuts = [tb, e.theta_m, theta_e, 0.0, 0.0];
         let mut n_cuts = 3;
         for extra in [0.0, sh.theta_f_rad] {

@@ -4,11 +4,11 @@
 //! steady-state contact of one wheel on a [`terrain::SoilModel`] — its own sinkage from the
 //! vertical load, then drawbar pull, torque and tractive efficiency — the Wong–Reece
 //! [`RigidWheel`] and the Chan–Sandu flexible tire [`ChanSandu`], and the optional pressure
-//! rule that picks between them per contact ([`AutoTire`], spec S-7.1).
+//! rule that picks between them per contact ([`AutoTire`], S-7.1).
 //!
 //! ## Conventions
 //! * Angles `θ` from the downward vertical through the axle, positive forward; entry angle
-//!   `θ_e > 0`, exit angle `θ_b ≤ 0` (spec S-1).
+//!   `θ_e > 0`, exit angle `θ_b ≤ 0` (S-1; the clause tags are defined in docs/model.md, "Clause index").
 //! * Slip `s = 1 − V/(ω R_l)` ∈ [−0.9, 0.9], positive driving.
 //! * Forces act on the wheel: drawbar pull `F_x` positive forward and net of compaction
 //!   resistance; torque `T` positive in the driving sense; SI units (N, N·m, m, rad, Pa).

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 use terrain::ParamError;
 
-/// How the flexible tire's deflection is obtained (spec S-7.2, S-10 (iv)).
+/// How the flexible tire's deflection is obtained (S-7.2, S-10 (iv)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DeflectionMode {
@@ -21,7 +21,7 @@ pub struct RigidParams {
     pub theta_m_c0: f64,
     /// `c1` of eq (7) [-] (Table 3: 0.2).
     pub theta_m_c1: f64,
-    /// Exit (rear) angle `θ_b` \[deg\], ≤ 0 (spec S-10 (viii): 0, no rebound).
+    /// Exit (rear) angle `θ_b` \[deg\], ≤ 0 (S-10 (viii): 0, no rebound).
     pub exit_angle_deg: f64,
 }
 

@@ -4,7 +4,7 @@
 //! from zero at the entry angle to a peak at `θ_m` and falls back to zero at the exit angle;
 //! the shear stress follows from the shear displacement of each soil element.
 //!
-//! ## Equations (spec S-4, S-5)
+//! ## Equations (S-4, S-5)
 //! * `θ_m = (c0 + c1|s|) θ_e` (paper eq 7), `θ_b` fixed (0 by default, S-10 (viii)).
 //! * Front, `θ_m ≤ θ ≤ θ_e`: `σ = σ_soil(z(θ))` with local sinkage `z(θ) = R(cos θ − cos θ_e)`
 //!   (eq 5 for the Reece soil); rear, `θ_b ≤ θ < θ_m`: `σ = σ_soil(z(θ*))`,
@@ -55,7 +55,7 @@ use crate::params::{TireParams, check, check_theta_m_law};
 use crate::quadrature::GaussLegendre;
 use crate::solve::{Contact, Integrals, RootSearch, solve_entry_angle};
 
-/// Default number of Gauss–Legendre nodes per piece (spec S-9).
+/// Default number of Gauss–Legendre nodes per piece (S-9).
 pub const DEFAULT_NODES: usize = 48;
 /// Nodes per piece of the coarse screening rule.
 pub const COARSE_NODES: usize = 6;

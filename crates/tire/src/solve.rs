@@ -1,6 +1,6 @@
-//! The entry-angle search shared by every tire model (spec S-5, S-9).
+//! The entry-angle search shared by every tire model (S-5, S-9).
 //!
-//! The spec defines the answer: scan `g(θ_e) = W(θ_e) − F_z` on 45 equally spaced entry
+//! docs/model.md ("The entry-angle search") defines the answer: scan `g(θ_e) = W(θ_e) − F_z` on 45 equally spaced entry
 //! angles from the lower bound (+1e-6 rad) to 89°, take the first sign change from − to +,
 //! refine with Brent to 1e-13 rad. [`RootSearch::Literal`] does exactly that with the fine
 //! quadrature rule. [`RootSearch::Fast`] (the default) returns the same root for less work:
@@ -30,15 +30,15 @@
 use crate::model::ContactError;
 use crate::roots::{RootError, brent_to_residual};
 
-/// Number of scan points of the literal search (spec S-5).
+/// Number of scan points of the literal search (S-5).
 pub const SCAN_POINTS: usize = 45;
-/// Largest entry angle of the search, 89° \[rad\] (spec S-5).
+/// Largest entry angle of the search, 89° \[rad\] (S-5).
 pub const MAX_ENTRY_ANGLE_RAD: f64 = 89.0 * std::f64::consts::PI / 180.0;
-/// Offset of the first scan point above the lower bound \[rad\] (spec S-5).
+/// Offset of the first scan point above the lower bound \[rad\] (S-5).
 pub const LOWER_OFFSET_RAD: f64 = 1e-6;
 /// Relative band around the load in which the coarse rule's sign is not trusted.
 pub const COARSE_MARGIN: f64 = 0.05;
-/// Abscissa tolerance of the refinement \[rad\] (spec S-5).
+/// Abscissa tolerance of the refinement \[rad\] (S-5).
 pub const ANGLE_TOL_RAD: f64 = 1e-13;
 /// Relative vertical balance `|W − F_z| / F_z` that every returned solution closes [-].
 pub const BALANCE_TOL: f64 = 1e-6;
@@ -49,7 +49,7 @@ pub enum RootSearch {
     /// Coarse screening, bisection where monotone, secant refinement, warm starts.
     #[default]
     Fast,
-    /// The literal 45-point scan of spec S-5 with the fine rule, then Brent. The reference.
+    /// The literal 45-point scan of S-5 with the fine rule, then Brent. The reference.
     Literal,
 }
 

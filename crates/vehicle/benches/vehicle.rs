@@ -1,6 +1,6 @@
 //! Vehicle benchmarks: one RK4 step of the full vehicle (four rigid wheels, 48 nodes per
 //! piece) on dry sand at 25 km/h, AWD 50 %, with direct contact solves and with the tabulated
-//! contact of spec V-10.4; and one direct steady-state solve (V-11).
+//! contact of V-10.4; and one direct steady-state solve (V-11).
 #![allow(missing_docs, clippy::unwrap_used)] // benchmark harness; setup may unwrap
 
 use std::sync::Arc;

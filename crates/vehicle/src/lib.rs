@@ -1,6 +1,7 @@
 //! # vehicle: the 14-DOF off-road vehicle of Senatore & Sandu (2011)
 //!
-//! A four-wheeled vehicle on deformable soil (paper Section 3, spec `VEHICLE_MODEL.md`):
+//! A four-wheeled vehicle on deformable soil (paper Section 3; docs/model.md,
+//! the "Vehicle: …" sections, whose clause tags `V-…` the comments cite):
 //! a 6-DOF sprung body (Newton–Euler, eq 24), four unsprung vertical DOF (eq 25), four wheel
 //! spins, yaw–pitch–roll Euler angles (eq 26), linear suspension, aerodynamic drag, gravity on
 //! a slope, a central differential with a fixed torque split, a PI cruise controller

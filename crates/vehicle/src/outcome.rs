@@ -34,7 +34,7 @@ impl Status {
     }
 }
 
-/// Steady-state detection settings (V-12.3). `Default` gives the spec's values.
+/// Steady-state detection settings (V-12.3). `Default` gives the values of V-12.3 and V-12.4.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyCriteria {
     /// Sampling interval \[s\] (0.01).

@@ -169,7 +169,7 @@ impl Chassis {
     }
 
     /// Tire vertical stiffness `k_t(p) = k_t0 p / p_0` \[N/m\] at inflation pressure
-    /// `inflation_pa` \[Pa\] (V-2.2, TIRE_SOIL_MODEL S-7.2).
+    /// `inflation_pa` \[Pa\] (V-2.2, S-7.2).
     pub fn tire_stiffness_n_per_m(&self, inflation_pa: f64) -> f64 {
         self.kt0 * inflation_pa / self.p0
     }

@@ -328,7 +328,7 @@ impl SteadyError {
 /// returned as `Err` with [`SteadyError::is_infeasible`] true.
 ///
 /// # Example
-/// The Fig. 10 case at a 50 % split on the k'φ × g dry sand (spec V-13, S-10 (vii)):
+/// The Fig. 10 case at a 50 % split on the k'φ × g dry sand (V-13, S-10 (vii)):
 /// ```
 /// use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams};
 /// use vehicle::{Chassis, RunConfig, RunParams, VehicleParams};

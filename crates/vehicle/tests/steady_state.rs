@@ -62,7 +62,7 @@ fn tire_file() -> TireParams {
     toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-/// V-11.1 per-wheel loads at total torque `t` [N m], written out from the spec.
+/// V-11.1 per-wheel loads at total torque `t` [N m], written out from V-11.1.
 fn v11_loads(c: &Chassis, v_kmh: f64, grade: f64, t: f64) -> (f64, f64) {
     let p = c.params();
     let (ms, mu, a, b) = (
@@ -226,7 +226,7 @@ fn t3_closed_form_torque_loads_and_balances_on_the_slope() {
         s.torque_total_nm
     );
     assert!((s.torque_total_nm - closed).abs() < 1e-3);
-    // V-11.1 loads with this torque: 6224.5 / 6836.2 N (spec).
+    // V-11.1 loads with this torque: 6224.5 / 6836.2 N (V-15 T3).
     assert!((s.front.load_n - 6224.5).abs() < 0.1, "{}", s.front.load_n);
     assert!((s.rear.load_n - 6836.2).abs() < 0.1, "{}", s.rear.load_n);
     let (f, r) = v11_loads(&c, 25.0, 0.1, s.torque_total_nm);

@@ -42,7 +42,7 @@
 //!   the hardpan).
 //! * The pressure law has a kink at `z = d`. A coarse quadrature rule can misjudge the
 //!   vertical balance there; the tire crate's fast entry-angle search then falls back to the
-//!   literal scan of spec S-5, so the roots are the literal ones.
+//!   literal scan (docs/model.md, "The entry-angle search"), so the roots are the literal ones.
 //!
 //! ## References
 //! * Reece, A. R. (1965), Principles of soil-vehicle mechanics, Proc. IMechE 180(2A).

@@ -75,7 +75,7 @@ enum Mode {
     Rigid,
     /// Chan–Sandu flexible tire.
     Flexible,
-    /// The pressure rule of spec S-7.1 over both.
+    /// The pressure rule over both (docs/model.md, "The automatic rigid/flexible rule").
     Auto,
 }
 

@@ -2,7 +2,7 @@
 //! moist loam at s = 0.2 and 7 kN, with θ_f, θ_r, θ_e, θ_m marked.
 //!
 //! Coordinates: `x_m` forward, `z_m` up, origin at the axle. The shape depends only on the
-//! radius, the deflection δ (from the load and the inflation pressure, spec S-7.2) and the
+//! radius, the deflection δ (from the load and the inflation pressure, S-7.2) and the
 //! ring parameters β, ζ; on soft soil the contact extends past the flat section, up to the
 //! entry angle on the front spiral.
 
@@ -102,7 +102,7 @@ fn points(case: &'static str, shape: &TireShape, contact: Option<&ContactSolutio
         }
         Some(c) => {
             // Undisturbed surface ahead of the entry point, rut bottom behind the exit point
-            // (no rebound: at the level of the flat section, spec S-7.4).
+            // (no rebound: at the level of the flat section, S-7.4).
             let (xe, ze) = periphery(shape, c.entry_angle_rad);
             let (xr, _) = periphery(shape, shape.theta_r_rad);
             out.push(Point {

@@ -1,5 +1,5 @@
 //! Fig. 3: soil density vs number of passes 0…4 for previous-pass slips 0 (towed), 0.15 and
-//! 0.50, from Holm's factor (eq 10, spec S-3): `ρ = γ_s (1 + f) / g`.
+//! 0.50, from Holm's factor (eq 10, S-3): `ρ = γ_s (1 + f) / g`.
 
 use terrain::PassHistory;
 
@@ -194,7 +194,7 @@ fn soil_checks(soil: &str, line: &dyn Fn(&str) -> Vec<(f64, f64)>) -> Vec<Check>
     out.push(check(
         soil,
         "largest change, slipping lines (s0 = 0.15, 0.50)",
-        "greatest variation at the first pass (Fig. 3, spec S-10 (i))",
+        "greatest variation at the first pass (Fig. 3, S-10 (i))",
         if first_jump_largest {
             "first pass has the largest jump"
         } else {

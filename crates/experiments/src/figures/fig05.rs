@@ -1,6 +1,6 @@
 //! Fig. 5: multi-pass influence on drawbar pull (a) and sinkage (b) of the rigid wheel on dry
 //! sand, slip 0…0.8, `F_z` = 5, 7, 9 kN, first pass and second passes after a towed or a
-//! driven first pass (spec S-8). The sinkage of a second pass is below the rut.
+//! driven first pass (S-8). The sinkage of a second pass is below the rut.
 
 use terrain::PassHistory;
 

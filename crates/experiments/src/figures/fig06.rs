@@ -193,7 +193,7 @@ fn eta(rows: &[SweepRow], soil: &str, c: &Case) -> Vec<(f64, f64)> {
 }
 
 /// The driving part of an efficiency curve (`F_x > 0`, `T > 0`), the only part where η_t is
-/// meaningful (spec S-6); the table keeps every point.
+/// meaningful (S-6); the table keeps every point.
 fn eta_driving(rows: &[SweepRow], soil: &str, c: &Case) -> Vec<(f64, f64)> {
     xy(&curve_rows(rows, soil, c.name, c.load_n), |p| {
         p.tractive_efficiency

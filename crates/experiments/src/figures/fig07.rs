@@ -195,7 +195,7 @@ fn eta(rows: &[SweepRow], soil: &str, c: &Case) -> Vec<(f64, f64)> {
     })
 }
 
-/// The driving part of an efficiency curve (`F_x > 0`, `T > 0`, spec S-6).
+/// The driving part of an efficiency curve (`F_x > 0`, `T > 0`, S-6).
 fn eta_driving(rows: &[SweepRow], soil: &str, c: &Case) -> Vec<(f64, f64)> {
     xy(&curve_rows(rows, soil, c.name, c.load_n), |p| {
         p.tractive_efficiency
@@ -247,12 +247,12 @@ fn checks(rows: &[SweepRow], extra: &[SweepRow], soft: Option<&Soil>) -> Vec<Che
     ));
     // Why the loam peaks at low slip: k_x = 7.6 mm mobilises the shear strength within a few
     // millimetres of shear displacement, so thrust saturates at small slip while the slip loss
-    // 1 − s keeps growing (spec S-10 (v)). Shown by the same tire on the loam with 5 k_x.
+    // 1 − s keeps growing (S-10 (v)). Shown by the same tire on the loam with 5 k_x.
     let soft_peak = soft.and_then(|s| peak(&eta(extra, &s.name, &PANEL_A[0])));
     out.push(check(
         LOAM,
         "why the loam peak sits at low slip (k_x)",
-        "not stated in the paper; spec S-10 (v): a small k_x (7.6 mm) saturates the thrust at \
+        "not stated in the paper; S-10 (v): a small k_x (7.6 mm) saturates the thrust at \
          small slip. Check: with k_x × 5 the peak moves to a higher slip",
         format!(
             "nominal {}; k_x × 5: {}",
@@ -291,7 +291,7 @@ fn checks(rows: &[SweepRow], extra: &[SweepRow], soft: Option<&Soil>) -> Vec<Che
         ));
     }
     // The loam's peaks sit at the first grid point, so the load effect is read at s = 0.1,
-    // as in spec S-10a, for the loam and for both sand readings alike.
+    // as in S-10a, for the loam and for both sand readings alike.
     let at = |rows: &[SweepRow], soil: &str, c: &Case| {
         curve_rows(rows, soil, c.name, c.load_n)
             .iter()

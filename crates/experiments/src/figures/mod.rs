@@ -32,10 +32,10 @@ pub mod fig14a;
 pub mod fig14b;
 pub mod vehicle_sweep;
 
-/// The two dry-sand readings of spec S-10 (vii); every sand figure is computed for both.
+/// The two dry-sand readings of S-10 (vii); every sand figure is computed for both.
 pub const SAND: [&str; 2] = ["dry_sand", "dry_sand_kphi_g"];
 
-/// Nominal per-wheel load of the single-curve figures, spec S-8 \[N\].
+/// Nominal per-wheel load of the single-curve figures, S-8 \[N\].
 pub const NOMINAL_LOAD_N: f64 = 7000.0;
 
 /// The load set of Figs 4-6 \[N\].
@@ -65,7 +65,7 @@ pub fn registry() -> Vec<&'static dyn Figure> {
 /// Grid resolution of the slip sweeps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Grid {
-    /// The grids of issue 2 (e.g. slip step 0.05 for Fig 4).
+    /// The full grids (e.g. slip step 0.05 for Fig 4).
     Full,
     /// Coarser grids for CI.
     Quick,
@@ -235,7 +235,7 @@ impl Check {
 }
 
 /// Builds a check: the computed value against a range, trend or statement of the paper (or
-/// of the spec's reading of it); `matches` is the outcome of that comparison.
+/// of the reading of it that docs/model.md adopts); `matches` is the outcome of that comparison.
 pub fn check(
     soil: &str,
     quantity: impl Into<String>,

@@ -1,4 +1,4 @@
-//! The vehicle figures' engine (Figs 9–14, spec VEHICLE_MODEL.md V-12, V-13): the tabulated
+//! The vehicle figures' engine (Figs 9–14, V-12, V-13): the tabulated
 //! tire per soil, torque-split sweeps (each split run dynamically to steady state and solved
 //! directly, V-11), time histories at 100 Hz, the optimum split, their tables and plots.
 //!
@@ -445,7 +445,7 @@ pub fn run_sweeps(
     Ok(SweepResult { rows, optima })
 }
 
-/// The sweep table (output contract of issue 4): `scenario`, `soil`, `method`,
+/// The sweep table (its output contract, V-12.5): `scenario`, `soil`, `method`,
 /// `split_rear_pct`, `status`, `power_kw`, `slip_difference`, `slip_front`, `slip_rear`,
 /// `torque_total_nm`, `torque_front_axle_nm`, `torque_rear_axle_nm`, `load_front_n`,
 /// `load_rear_n`, `drawbar_pull_front_n`, `drawbar_pull_rear_n`, `sinkage_front_m`,

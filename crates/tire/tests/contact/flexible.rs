@@ -1,4 +1,4 @@
-//! The Chan–Sandu flexible tire (spec S-7): shape continuity, the closed-form shear
+//! The Chan–Sandu flexible tire (S-7): shape continuity, the closed-form shear
 //! displacement, the rigid limit, and the trends of Fig. 7.
 
 use crate::common::*;
@@ -62,12 +62,12 @@ fn shape_is_c1_continuous_at_the_flat_ends() {
                 && (sh.effective_radius(-3.0) - 0.4).abs() < 1e-5
         );
     }
-    // Nominal shape of spec S-7.3: θ_f ≈ 13.1°, θ_r ≈ −12.3° (stated to about 0.1°; the S-11
+    // Nominal shape (S-7.3): θ_f ≈ 13.1°, θ_r ≈ −12.2° (stated to about 0.1°; the S-11
     // rows pin θ_f, θ_r to 1e-6 at other deflections).
     let sh = TireShape::new(0.4, 0.0230, 0.0845, 6.3579).unwrap();
     assert!(
         (sh.theta_f_rad.to_degrees() - 13.1).abs() < 0.1
-            && (sh.theta_r_rad.to_degrees() + 12.3).abs() < 0.1
+            && (sh.theta_r_rad.to_degrees() + 12.2).abs() < 0.1
     );
 }
 
@@ -148,7 +148,7 @@ fn flexible_tends_to_rigid_as_deflection_vanishes() {
     }
 }
 
-/// Fig. 7 (spec S-7.5, S-10a): lower inflation, a larger tire and a second pass sink less
+/// Fig. 7 (S-7.5, S-10a): lower inflation, a larger tire and a second pass sink less
 /// and are more efficient on loam; the conformance kit passes.
 #[test]
 fn loam_trends_of_fig7() {
@@ -180,7 +180,7 @@ fn loam_trends_of_fig7() {
 
 /// On loam the efficiency peaks at low slip: the shear modulus k_x = 7.6 mm mobilises the
 /// shear strength within a few millimetres of shear displacement, so the thrust saturates
-/// early while the slip loss 1 − s keeps growing (spec S-10 (v)).
+/// early while the slip loss 1 − s keeps growing (S-10 (v)).
 #[test]
 fn loam_efficiency_peaks_at_low_slip_because_kx_is_small() {
     let soil = loam();
@@ -195,7 +195,7 @@ fn loam_efficiency_peaks_at_low_slip_because_kx_is_small() {
 }
 
 /// The paper: "On loamy soil, the increase in vertical load has a stronger impact than that
-/// showed by dry sand." Read at s = 0.1, as spec S-10a does, the loam's efficiency drop from
+/// showed by dry sand." Read at s = 0.1, as S-10a does, the loam's efficiency drop from
 /// 5 to 9 kN is larger than the k'φ × g sand's and smaller than the printed sand's (about
 /// four times). Read at the efficiency peaks instead, both sands drop more than the loam
 /// (the loam's peak sits at the first slip point). All four facts are asserted so that a

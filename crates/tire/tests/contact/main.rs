@@ -1,4 +1,4 @@
-//! Contact-model tests of the `tire` crate: the spec's reference vectors, physical
+//! Contact-model tests of the `tire` crate: the reference vectors (S-11), physical
 //! properties of both tire models, the conformance kit, and bad inputs.
 #![allow(missing_docs, clippy::unwrap_used)] // test code: setup may unwrap, helpers need no docs
 

@@ -1,5 +1,5 @@
 //! Physical properties of the rigid wheel and the flexible tire that follow from the
-//! equations or that the paper states (spec S-4 to S-6, S-10a).
+//! equations or that the paper states (S-4 to S-6, S-10a).
 
 use crate::common::*;
 use terrain::{PassHistory, SoilModel};
@@ -50,7 +50,7 @@ fn vertical_balance_residual_is_tiny_everywhere() {
     }
 }
 
-/// The fast search returns the first root of the literal 45-point scan (spec S-5, S-9),
+/// The fast search returns the first root of the literal 45-point scan (S-5, S-9),
 /// cold and warm-started from the previous slip, over the test grid.
 #[test]
 fn fast_search_finds_the_literal_scan_root() {
@@ -118,7 +118,7 @@ fn rigid_normal_stress_is_continuous_and_vanishes_at_the_ends() {
 }
 
 /// Doubling the nodes per piece changes the results by less than 1e-5 (relative, with an
-/// absolute floor where contributions cancel: spec S-11).
+/// absolute floor where contributions cancel: S-11).
 #[test]
 fn quadrature_48_and_96_nodes_agree() {
     let flex = flexible();
@@ -141,7 +141,7 @@ fn quadrature_48_and_96_nodes_agree() {
                     a.name()
                 );
                 // Floors Fz/4 and R Fz/4: where Fx or T is small because its positive and negative
-                // contributions cancel (strong braking, spec S-11), the error is measured against
+                // contributions cancel (strong braking, S-11), the error is measured against
                 // a quarter of the natural force and moment scales instead.
                 let fx_floor = 0.25 * load;
                 let t_floor = 0.25 * a.radius_m() * load;
@@ -232,7 +232,7 @@ fn peak(curve: &[(f64, f64)]) -> (f64, f64) {
 
 /// Fig. 6: the tractive efficiency of a driven rigid wheel peaks strictly inside (0, 0.9)
 /// and is bounded by the slip efficiency 1 − s; a larger, a wider tire and a second pass are
-/// more efficient (spec S-10a).
+/// more efficient (S-10a).
 #[test]
 fn rigid_efficiency_peaks_inside_and_improves_with_size_and_passes() {
     for soil in [sand(), sand_kphi_g()] {

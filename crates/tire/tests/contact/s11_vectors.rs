@@ -1,4 +1,5 @@
-//! The S-11 test vectors of the tire–soil spec (independent reference implementation):
+//! The S-11 test vectors (docs/model.md, "Reference cases and test vectors"; an independent
+//! reference implementation):
 //! relative error ≤ 1e-6 on θ_e, z0, Fx, T, η_t and σ_max.
 use crate::common::*;
 use terrain::{PassHistory, SoilModel};

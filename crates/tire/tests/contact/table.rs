@@ -1,4 +1,4 @@
-//! The tabulated contact of spec V-10.4: within 0.2 % of the direct solve in F_x and T over
+//! The tabulated contact of V-10.4: within 0.2 % of the direct solve in F_x and T over
 //! the operating range of the vehicle runs, exact fallback elsewhere.
 
 use std::sync::Arc;
