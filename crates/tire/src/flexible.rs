@@ -61,7 +61,9 @@ use crate::params::{DeflectionMode, TireParams, check, check_theta_m_law};
 use crate::quadrature::GaussLegendre;
 use crate::rigid::{COARSE_NODES, DEFAULT_NODES, StressSample};
 use crate::roots::brent;
-use crate::solve::{Contact, Integrals, MAX_ENTRY_ANGLE_RAD, RootSearch, solve_entry_angle};
+use crate::solve::{
+    ContactIntegrals, Integrals, MAX_ENTRY_ANGLE_RAD, RootSearch, solve_entry_angle,
+};
 
 /// The deformed shape of eq (9) for one deflection: flat section and two spirals.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -656,7 +658,7 @@ impl<'a> FlexContact<'a> {
     }
 }
 
-impl Contact for FlexContact<'_> {
+impl ContactIntegrals for FlexContact<'_> {
     fn lower_bound(&self) -> f64 {
         self.shape.theta_f_rad
     }
@@ -671,7 +673,7 @@ impl Contact for FlexContact<'_> {
         self.integrals(&self.tire.coarse, theta_e).w
     }
 
-    fn fine(&self, theta_e: f64) -> Integrals {
+    fn integrals_at(&self, theta_e: f64) -> Integrals {
         self.integrals(&self.tire.fine, theta_e)
     }
 

@@ -26,7 +26,7 @@ mod params;
 mod quadrature;
 mod rigid;
 pub mod roots;
-mod solve;
+pub mod solve;
 pub mod table;
 pub mod testing;
 
@@ -39,5 +39,8 @@ pub use model::{
 pub use params::{DeflectionMode, FlexibleParams, RigidParams, TireParams};
 pub use quadrature::GaussLegendre;
 pub use rigid::{COARSE_NODES, DEFAULT_NODES, RigidWheel, StressSample};
-pub use solve::{MAX_ENTRY_ANGLE_RAD, RootSearch, SCAN_POINTS};
+pub use solve::{
+    BALANCE_TOL, ContactIntegrals, Integrals, MAX_ENTRY_ANGLE_RAD, Root, RootSearch, SCAN_POINTS,
+    solve_entry_angle,
+};
 pub use table::{TableGrid, TabulatedContact};

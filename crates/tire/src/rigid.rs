@@ -53,7 +53,7 @@ use crate::model::{
 };
 use crate::params::{TireParams, check, check_theta_m_law};
 use crate::quadrature::GaussLegendre;
-use crate::solve::{Contact, Integrals, RootSearch, solve_entry_angle};
+use crate::solve::{ContactIntegrals, Integrals, RootSearch, solve_entry_angle};
 
 /// Default number of Gauss–Legendre nodes per piece (S-9).
 pub const DEFAULT_NODES: usize = 48;
@@ -343,7 +343,7 @@ impl RigidContact<'_> {
     }
 }
 
-impl Contact for RigidContact<'_> {
+impl ContactIntegrals for RigidContact<'_> {
     fn lower_bound(&self) -> f64 {
         // θ_e must exceed both θ_b and 0 so that θ_b < θ_m < θ_e.
         self.wheel.exit_angle_rad.max(0.0)
@@ -358,7 +358,7 @@ impl Contact for RigidContact<'_> {
         self.integrals(&self.wheel.coarse, theta_e).w
     }
 
-    fn fine(&self, theta_e: f64) -> Integrals {
+    fn integrals_at(&self, theta_e: f64) -> Integrals {
         self.integrals(&self.wheel.fine, theta_e)
     }
 

@@ -7,7 +7,7 @@
 //! * it screens the scan with a coarse quadrature rule, deciding a grid point's sign with the
 //!   fine rule whenever the coarse value lies within [`COARSE_MARGIN`] of the load;
 //! * where the model guarantees that `W` increases with `θ_e` (driving slip, see
-//!   [`Contact::monotone`]) the first sign change is the only one, so it bisects the grid
+//!   [`ContactIntegrals::monotone`]) the first sign change is the only one, so it bisects the grid
 //!   instead of scanning it, and accepts a warm start;
 //! * it refines with a secant iteration on the fine rule started from the coarse root,
 //!   safeguarded by the grid bracket, falling back to Brent there, and to the literal scan
@@ -64,30 +64,55 @@ pub struct Integrals {
     pub t: f64,
 }
 
-/// What a tire model offers the search: its integrals at a given entry angle.
-pub(crate) trait Contact {
-    /// Smallest admissible entry angle (exclusive) \[rad\].
+/// What a wheel geometry offers the entry-angle search: its contact integrals (13)–(15) as
+/// functions of the entry angle, for one query on one soil. A new wheel geometry consists of
+/// its integrals: implement this trait and call [`solve_entry_angle`], and the search (the
+/// literal scan, the fast screening, warm starts, the balance check) is the built-in tires'.
+///
+/// Each method evaluates whole integrals at one `θ_e`, so an implementation is free to batch
+/// the soil evaluations of all its quadrature nodes inside one call.
+pub trait ContactIntegrals {
+    /// Smallest admissible entry angle (exclusive) \[rad\]: the search starts 1e-6 rad above it.
     fn lower_bound(&self) -> f64;
-    /// Whether `W(θ_e)` is guaranteed to increase with `θ_e` for this query.
+
+    /// Whether `W(θ_e)` is guaranteed to increase with `θ_e` for this query (then the first
+    /// sign change is the only one, and the search may bisect its grid and use warm starts).
     fn monotone(&self) -> bool;
-    /// `W` by the coarse rule.
-    fn coarse_w(&self, theta_e: f64) -> f64;
-    /// All integrals by the fine rule.
-    fn fine(&self, theta_e: f64) -> Integrals;
+
+    /// All integrals at `θ_e` \[rad\] by the accurate rule: the solution is balanced on these.
+    fn integrals_at(&self, theta_e: f64) -> Integrals;
+
+    /// `W(θ_e)` \[N\] by a cheaper rule, used only to screen the scan (a point whose coarse
+    /// value is within 5 % of the load is decided by [`Self::integrals_at`]). Defaults to the
+    /// accurate rule.
+    fn coarse_w(&self, theta_e: f64) -> f64 {
+        self.integrals_at(theta_e).w
+    }
+
+    /// `dW/dθ_e` \[N/rad\] at `θ_e`, when the geometry knows it; the refinement then takes
+    /// Newton steps instead of secant steps. `None` (the default): secant steps.
+    fn dw_dtheta_e(&self, theta_e: f64) -> Option<f64> {
+        let _ = theta_e;
+        None
+    }
+
     /// Name of the soil model, for errors.
     fn soil_name(&self) -> String;
 }
 
-/// A converged entry angle with the fine integrals there.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Root {
+/// A converged entry angle with the accurate integrals there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Root {
+    /// Entry angle `θ_e` \[rad\], with `|W − F_z| ≤ 1e-6 F_z`.
     pub theta_e: f64,
+    /// The integrals at `θ_e` (accurate rule).
     pub integrals: Integrals,
+    /// `dW/dθ_e` there \[N/rad\] (the warm start of the next solve).
     pub slope: f64,
 }
 
-fn checked<C: Contact>(c: &C, theta_e: f64) -> Result<Integrals, ContactError> {
-    let i = c.fine(theta_e);
+fn checked<C: ContactIntegrals + ?Sized>(c: &C, theta_e: f64) -> Result<Integrals, ContactError> {
+    let i = c.integrals_at(theta_e);
     for (q, v) in [("W", i.w), ("Fx", i.fx), ("T", i.t)] {
         if !v.is_finite() {
             return Err(ContactError::NonFinite {
@@ -100,14 +125,16 @@ fn checked<C: Contact>(c: &C, theta_e: f64) -> Result<Integrals, ContactError> {
     Ok(i)
 }
 
-fn grid(c: &impl Contact) -> (f64, f64) {
+fn grid<C: ContactIntegrals + ?Sized>(c: &C) -> (f64, f64) {
     let lo = c.lower_bound() + LOWER_OFFSET_RAD;
     let step = (MAX_ENTRY_ANGLE_RAD - lo) / (SCAN_POINTS - 1) as f64;
     (lo, step)
 }
 
-/// Solves `W(θ_e) = load` for the first root from below.
-pub(crate) fn solve_entry_angle<C: Contact>(
+/// Solves `W(θ_e) = load` \[N\] for the first root from below with the strategy `search`,
+/// optionally from a warm start (which changes only the cost, never the root). Every `Ok`
+/// closes the balance to `1e-6 load` (module docs).
+pub fn solve_entry_angle<C: ContactIntegrals + ?Sized>(
     c: &C,
     load: f64,
     search: RootSearch,
@@ -144,7 +171,7 @@ fn balanced(residual: f64, load: f64) -> bool {
 }
 
 /// The literal S-5 algorithm with the fine rule.
-fn literal<C: Contact>(c: &C, load: f64) -> Result<Root, ContactError> {
+fn literal<C: ContactIntegrals + ?Sized>(c: &C, load: f64) -> Result<Root, ContactError> {
     let (lo, step) = grid(c);
     let t = |k: usize| {
         if k == SCAN_POINTS - 1 {
@@ -175,7 +202,7 @@ fn literal<C: Contact>(c: &C, load: f64) -> Result<Root, ContactError> {
     })
 }
 
-fn refine_brent<C: Contact>(
+fn refine_brent<C: ContactIntegrals + ?Sized>(
     c: &C,
     load: f64,
     a: f64,
@@ -184,7 +211,7 @@ fn refine_brent<C: Contact>(
     gb: f64,
 ) -> Result<Root, ContactError> {
     let theta_e = brent_to_residual(
-        |x| c.fine(x).w - load,
+        |x| c.integrals_at(x).w - load,
         (a, b),
         (ga, gb),
         ANGLE_TOL_RAD,
@@ -210,7 +237,11 @@ fn refine_brent<C: Contact>(
 }
 
 /// Sign of `g` at a grid point: the coarse rule unless it is within the margin of the load.
-fn decided_sign<C: Contact>(c: &C, load: f64, theta: f64) -> Result<(f64, bool), ContactError> {
+fn decided_sign<C: ContactIntegrals + ?Sized>(
+    c: &C,
+    load: f64,
+    theta: f64,
+) -> Result<(f64, bool), ContactError> {
     let gc = c.coarse_w(theta) - load;
     if gc.abs() > COARSE_MARGIN * load.max((gc + load).abs()) {
         return Ok((gc, gc > 0.0));
@@ -219,7 +250,7 @@ fn decided_sign<C: Contact>(c: &C, load: f64, theta: f64) -> Result<(f64, bool),
     Ok((gf, gf >= 0.0))
 }
 
-fn fast<C: Contact>(c: &C, load: f64) -> Result<Root, ContactError> {
+fn fast<C: ContactIntegrals + ?Sized>(c: &C, load: f64) -> Result<Root, ContactError> {
     let (lo, step) = grid(c);
     let t = |k: usize| {
         if k == SCAN_POINTS - 1 {
@@ -314,7 +345,7 @@ fn fast<C: Contact>(c: &C, load: f64) -> Result<Root, ContactError> {
 
 /// Illinois false position on the coarse rule in `[a, b]`; returns the midpoint when the
 /// coarse rule does not bracket a root there. Also returns the last secant slope.
-fn coarse_root<C: Contact>(c: &C, load: f64, a: f64, b: f64) -> (f64, f64) {
+fn coarse_root<C: ContactIntegrals + ?Sized>(c: &C, load: f64, a: f64, b: f64) -> (f64, f64) {
     let (mut a, mut b) = (a, b);
     let mut fa = c.coarse_w(a) - load;
     let mut fb = c.coarse_w(b) - load;
@@ -351,7 +382,7 @@ fn coarse_root<C: Contact>(c: &C, load: f64, a: f64, b: f64) -> (f64, f64) {
     (x, (fb - fa) / (b - a))
 }
 
-fn warm_secant<C: Contact>(
+fn warm_secant<C: ContactIntegrals + ?Sized>(
     c: &C,
     load: f64,
     warm: crate::WarmStart,
@@ -376,7 +407,7 @@ fn warm_secant<C: Contact>(
 
 /// Secant iteration on the fine rule from `x0` with an initial slope, kept inside `bounds`.
 /// `None` when it leaves the bounds or does not converge (the caller falls back).
-fn secant<C: Contact>(
+fn secant<C: ContactIntegrals + ?Sized>(
     c: &C,
     load: f64,
     x0: f64,
@@ -413,7 +444,9 @@ fn secant<C: Contact>(
         let i_new = checked(c, x_new)?;
         let g_new = i_new.w - load;
         let dx = x_new - x;
-        if (g_new - g).abs() > 0.0 {
+        if let Some(d) = c.dw_dtheta_e(x_new) {
+            slope = d;
+        } else if (g_new - g).abs() > 0.0 {
             slope = (g_new - g) / dx;
         }
         x = x_new;

@@ -364,3 +364,69 @@ fn fast_search_equals_literal_on_a_kinked_pressure_law() {
         }
     }
 }
+
+/// A wheel geometry of its own through the public entry-angle search: `W(θ_e) = k θ_e³`,
+/// `F_x = W/10`, `T = W/20`. The search finds the first root, closes the balance, and gives
+/// the same root with secant steps (no derivative) and with Newton steps (the derivative).
+#[test]
+fn a_user_geometry_is_solved_by_the_public_entry_angle_search() {
+    use tire::{ContactIntegrals, Integrals, RootSearch, solve_entry_angle};
+    struct Cubic {
+        k: f64,
+        derivative: bool,
+    }
+    impl ContactIntegrals for Cubic {
+        fn lower_bound(&self) -> f64 {
+            0.0
+        }
+        fn monotone(&self) -> bool {
+            true
+        }
+        fn integrals_at(&self, theta_e: f64) -> Integrals {
+            let w = self.k * theta_e.powi(3);
+            Integrals {
+                w,
+                fx: 0.1 * w,
+                t: 0.05 * w,
+            }
+        }
+        fn dw_dtheta_e(&self, theta_e: f64) -> Option<f64> {
+            self.derivative.then_some(3.0 * self.k * theta_e * theta_e)
+        }
+        fn soil_name(&self) -> String {
+            "cubic".into()
+        }
+    }
+    let (k, load) = (2.0e5_f64, 7000.0_f64);
+    let exact = (load / k).cbrt();
+    for search in [RootSearch::Fast, RootSearch::Literal] {
+        for derivative in [false, true] {
+            let root = solve_entry_angle(&Cubic { k, derivative }, load, search, None).unwrap();
+            assert!(
+                (root.theta_e - exact).abs() < 1e-12,
+                "{search:?} {derivative}: {root:?}"
+            );
+            assert!((root.integrals.w - load).abs() <= 1e-6 * load);
+            // A warm start from the root itself returns it.
+            let warm = tire::WarmStart {
+                entry_angle_rad: root.theta_e,
+                slope_n_per_rad: root.slope,
+            };
+            let again =
+                solve_entry_angle(&Cubic { k, derivative }, load, search, Some(warm)).unwrap();
+            assert!((again.theta_e - exact).abs() < 1e-12);
+        }
+    }
+    // Past 89 degrees the wheel is buried, with the largest load carried.
+    let err = solve_entry_angle(
+        &Cubic {
+            k: 1.0,
+            derivative: false,
+        },
+        load,
+        RootSearch::Fast,
+        None,
+    )
+    .unwrap_err();
+    assert_eq!(err.kind(), "buried");
+}
