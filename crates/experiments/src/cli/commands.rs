@@ -180,17 +180,11 @@ fn load(path: &Path, data: Option<&Path>) -> anyhow::Result<(Scenario, PathBuf)>
     Ok((s, data_dir))
 }
 
-/// The figures' context for one scenario: its own soils and tire.
-fn context(
-    registry: &Registry,
-    s: &Scenario,
-    data_dir: &Path,
-    grid: Grid,
-) -> anyhow::Result<Context> {
-    // Each soil is named as the scenario names it (`dry_sand`, `bekker/lete_sand`): the
-    // sweeps find their soils by that name, and it is the `soil` column of the tables.
-    let soils = s
-        .soil_paths
+/// The soils of a scenario through the registry, each named as the scenario names it
+/// (`dry_sand`, `bekker/lete_sand`): the sweeps find their soils by that name, and it is the
+/// `soil` column of the tables.
+fn scenario_soils(registry: &Registry, s: &Scenario) -> Result<Vec<Soil>, ParamsError> {
+    s.soil_paths
         .iter()
         .zip(&s.params.soils)
         .map(|(p, id)| {
@@ -199,7 +193,17 @@ fn context(
                 ..soil
             })
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect()
+}
+
+/// The figures' context for one scenario: its own soils and tire.
+fn context(
+    registry: &Registry,
+    s: &Scenario,
+    data_dir: &Path,
+    grid: Grid,
+) -> anyhow::Result<Context> {
+    let soils = scenario_soils(registry, s)?;
     let mut ctx = Context::new(soils, s.tire.clone(), grid);
     ctx.data_dir = data_dir.to_owned();
     Ok(ctx)
@@ -511,17 +515,7 @@ pub fn optimize_split(
             name: stem.to_owned(),
             ..registry.load_soil(&data_dir.join("soils").join(format!("{stem}.toml")))?
         }],
-        None => s
-            .soil_paths
-            .iter()
-            .zip(&s.params.soils)
-            .map(|(p, id)| {
-                registry.load_soil(p).map(|soil| Soil {
-                    name: id.clone(),
-                    ..soil
-                })
-            })
-            .collect::<Result<_, _>>()?,
+        None => scenario_soils(registry, &s)?,
     };
     let cfg = s.run_config(50.0)?;
     let cache = TireCache::default();
