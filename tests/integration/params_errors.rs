@@ -59,7 +59,7 @@ fn kind(e: &ParamsError) -> Kind {
         ParamsError::Invalid { .. } => Kind::Invalid,
         ParamsError::OutOfRange { .. } => Kind::Range,
         ParamsError::BadName { .. } => Kind::Invalid,
-        ParamsError::UnknownKind { .. } => Kind::Unknown,
+        ParamsError::UnknownKind { .. } | ParamsError::UnknownTireKind { .. } => Kind::Unknown,
         ParamsError::NoModel { .. } | ParamsError::SeveralModels { .. } => Kind::Missing,
     }
 }

@@ -18,13 +18,13 @@ fn warm_started_sweep_equals_cold_solves() {
     let curve = Curve {
         soil: &soil,
         case: "nominal".into(),
-        tire: &tire.params,
-        size: TireSize::of(&tire.params),
+        tire: tire.pair().unwrap(),
+        size: TireSize::of(tire.pair().unwrap()),
         load_n: 7000.0,
         history: HistoryRule::PreviousAtSameSlip { n_passes: 1 },
         slips: slip_grid(-80, 80, 10),
     };
-    let wheel = RigidWheel::from_params(&tire.params).expect("wheel");
+    let wheel = RigidWheel::from_params(tire.pair().unwrap()).expect("wheel");
     for row in solve_curve(&curve) {
         let cold = wheel
             .solve(
@@ -56,8 +56,8 @@ fn failed_points_are_statuses_with_nulls_never_nan() {
         rows.extend(solve_curve(&Curve {
             soil: &soil,
             case: "load".into(),
-            tire: &tire.params,
-            size: TireSize::of(&tire.params),
+            tire: tire.pair().unwrap(),
+            size: TireSize::of(tire.pair().unwrap()),
             load_n,
             history: HistoryRule::Virgin,
             slips: vec![0.0, 0.2],
@@ -92,8 +92,8 @@ fn a_flexible_soil_is_solved_by_the_flexible_tire() {
     let rows = solve_curve(&Curve {
         soil: &soil,
         case: "nominal".into(),
-        tire: &tire.params,
-        size: TireSize::of(&tire.params),
+        tire: tire.pair().unwrap(),
+        size: TireSize::of(tire.pair().unwrap()),
         load_n: 7000.0,
         history: HistoryRule::Virgin,
         slips: vec![0.1, 0.2],

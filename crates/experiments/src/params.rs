@@ -1,5 +1,6 @@
 //! Parameter files: soil files (`data/soils/*.toml`) into validated soil models, tire files
-//! (`data/tires/*.toml`) into validated [`tire::TireParams`].
+//! (`data/tires/*.toml`) into the built-in tire pair's validated [`tire::TireParams`] or a
+//! user tire model.
 //!
 //! A soil file has a top-level `tire_mode = "rigid" | "flexible" | "auto"` (how the built-in
 //! tire pair behaves on this soil: docs/model.md, "The automatic rigid/flexible rule"), one
@@ -12,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use terrain::{BekkerReeceParams, MultiPassParams, ParamError, SoilModel};
-use tire::{ChanSandu, RigidWheel, TireChoice, TireParams};
+use tire::{ChanSandu, RigidWheel, TireChoice, TireModel, TireParams};
 
 use crate::registry::Registry;
 
@@ -98,6 +99,23 @@ pub enum ParamsError {
         /// The registered kinds.
         known: Vec<String>,
     },
+    /// A tire file's `kind` names no registered tire kind.
+    #[error(
+        "{}{}: unknown tire kind `{kind}`: the known kinds are {}",
+        path.display(),
+        line_suffix(*line),
+        known.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
+    )]
+    UnknownTireKind {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line of the `kind` key, when found.
+        line: Option<usize>,
+        /// The kind as written.
+        kind: String,
+        /// The registered kinds.
+        known: Vec<String>,
+    },
     /// A soil file without a model table.
     #[error(
         "{}: no soil model table: add one of {}",
@@ -144,6 +162,7 @@ impl ParamsError {
             | Self::Invalid { path, .. }
             | Self::OutOfRange { path, .. }
             | Self::UnknownKind { path, .. }
+            | Self::UnknownTireKind { path, .. }
             | Self::NoModel { path, .. }
             | Self::SeveralModels { path, .. }
             | Self::BadName { path } => path,
@@ -158,6 +177,7 @@ impl ParamsError {
             | Self::Invalid { line, .. }
             | Self::OutOfRange { line, .. }
             | Self::UnknownKind { line, .. }
+            | Self::UnknownTireKind { line, .. }
             | Self::SeveralModels { line, .. } => *line,
             Self::Io { .. } | Self::BadName { .. } | Self::NoModel { .. } => None,
         }
@@ -227,8 +247,53 @@ pub struct TireFile {
     pub name: String,
     /// The file it was read from.
     pub path: PathBuf,
-    /// The parameters (shared fields and `\[rigid\]` validated).
-    pub params: TireParams,
+    /// The tire kind: [`PAIR_KIND`] for the built-in rigid/flexible pair, else a kind a user
+    /// crate registered ([`Registry::with_tire`]).
+    pub kind: String,
+    /// The resolved parameters, as they enter the tables' metadata hash.
+    pub params: serde_json::Value,
+    /// The model the file describes.
+    pub model: TireSpec,
+}
+
+/// The kind of the built-in rigid/flexible tire pair, the default of a tire file's `kind`.
+pub const PAIR_KIND: &str = "rigid_flexible";
+
+/// What a tire file describes.
+#[derive(Debug, Clone)]
+pub enum TireSpec {
+    /// The built-in pair (Wong–Reece rigid wheel, Chan–Sandu flexible tire): which of them
+    /// runs is the soil's `tire_mode`, and a case or scenario may change its size and
+    /// inflation pressure.
+    Pair(TireParams),
+    /// A user tire model, used as it is on every soil (it reports its own mode).
+    Model(Arc<dyn TireModel>),
+}
+
+impl TireFile {
+    /// The built-in pair's parameters; `None` for a user tire.
+    pub fn pair(&self) -> Option<&TireParams> {
+        match &self.model {
+            TireSpec::Pair(p) => Some(p),
+            TireSpec::Model(_) => None,
+        }
+    }
+
+    /// Undeformed radius `R_u` \[m\] of the file's tire.
+    pub fn radius_m(&self) -> f64 {
+        match &self.model {
+            TireSpec::Pair(p) => p.radius_m,
+            TireSpec::Model(m) => m.radius_m(),
+        }
+    }
+
+    /// Width `b` \[m\] of the file's tire.
+    pub fn width_m(&self) -> f64 {
+        match &self.model {
+            TireSpec::Pair(p) => p.width_m,
+            TireSpec::Model(m) => m.width_m(),
+        }
+    }
 }
 
 pub(crate) fn read(path: &Path) -> Result<String, ParamsError> {
@@ -361,16 +426,21 @@ pub fn parse_soil(path: &Path, text: &str) -> Result<Soil, ParamsError> {
     Registry::builtin().parse_soil(path, text)
 }
 
-/// Loads a tire file and validates its shared fields and its `\[rigid\]` and `\[flexible\]`
-/// tables (through [`RigidWheel::from_params`] and [`ChanSandu::from_params`]).
+/// Loads a tire file of a built-in kind ([`Registry::builtin`]).
 pub fn load_tire(path: &Path) -> Result<TireFile, ParamsError> {
-    parse_tire(path, &read(path)?)
+    Registry::builtin().load_tire(path)
 }
 
-/// Parses and validates the text of a tire file (both its rigid and its flexible tables);
-/// `path` names the tire and the file in errors. Never panics, whatever the text.
+/// Parses the text of a tire file of a built-in kind; `path` names the tire and the file in
+/// errors. Never panics, whatever the text.
 pub fn parse_tire(path: &Path, text: &str) -> Result<TireFile, ParamsError> {
-    let name = stem(path)?;
+    Registry::builtin().parse_tire(path, text)
+}
+
+/// Parses and validates the built-in pair's file (`kind` masked out): its shared fields and
+/// its `\[rigid\]` and `\[flexible\]` tables, through [`RigidWheel::from_params`] and
+/// [`ChanSandu::from_params`].
+pub(crate) fn parse_pair(path: &Path, text: &str) -> Result<TireParams, ParamsError> {
     let params: TireParams = parse(path, text)?;
     if let Err(e) = ChanSandu::from_params(&params) {
         // Shared fields live at the top level; the flexible ones are named `flexible.<key>`.
@@ -397,11 +467,7 @@ pub fn parse_tire(path: &Path, text: &str) -> Result<TireFile, ParamsError> {
         };
         return Err(out_of_range(path, text, "tire", table, e));
     }
-    Ok(TireFile {
-        name,
-        path: path.to_owned(),
-        params,
-    })
+    Ok(params)
 }
 
 /// Loads every `*.toml` soil file of a directory (built-in kinds), sorted by name.

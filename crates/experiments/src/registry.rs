@@ -1,5 +1,5 @@
-//! The model registry: which soil models a soil file may name, and how a file becomes a
-//! model.
+//! The model registry: which soil and tire models a parameter file may name, and how a file
+//! becomes a model.
 //!
 //! A soil file names its model by the table that holds the model's parameters:
 //!
@@ -23,6 +23,13 @@
 //! table), with its name (the file stem), its path and the resolved parameters that enter the
 //! tables' metadata hash. An unknown table is a typed error that lists the known kinds; every
 //! other error names the file, the line, the field and the valid range.
+//!
+//! A tire file names its kind with a top-level `kind` key. Without one (or with
+//! `kind = "rigid_flexible"`) it is the built-in pair, the rigid wheel and the flexible tire
+//! whose `[rigid]` and `[flexible]` tables it holds, and a soil's `tire_mode` picks which of
+//! them runs. Any other kind is a user tire registered with [`Registry::with_tire`] for a
+//! model that implements [`TireFromParams`]; its parameters are the table of its kind's
+//! name, and it reports its own mode on every soil.
 
 use std::collections::BTreeMap;
 use std::marker::PhantomData;
@@ -35,9 +42,12 @@ use terrain::{
     Bekker, BekkerParams, BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams, ParamError,
     SoilModel,
 };
-use tire::TireChoice;
+use tire::{TireChoice, TireModel};
 
-use crate::params::{ParamsError, Soil, field_of, key_line, parse, read, stem};
+use crate::params::{
+    PAIR_KIND, ParamsError, Soil, TireFile, TireSpec, field_of, key_line, parse, parse_pair, read,
+    stem,
+};
 
 /// A soil model that can be built from the parameter table of a soil file.
 ///
@@ -82,6 +92,82 @@ impl SoilFromParams for Bekker {
     }
 }
 
+/// A tire model that can be built from the parameter table of a tire file.
+///
+/// A user tire file names its kind with a top-level `kind` key and holds its parameters in
+/// the table of that name:
+///
+/// ```toml
+/// kind = "plate_wheel"
+///
+/// [plate_wheel]
+/// radius_m = 0.4
+/// # ... the model's parameters
+/// ```
+///
+/// `Params` is that table's content (use `#[serde(deny_unknown_fields)]`); it is serialised
+/// into the tables' metadata, so every parameter that changes the model must be in it. A
+/// user tire is used as it is on every soil: a soil's `tire_mode` and a scenario's or
+/// case's size and inflation pressure apply to the built-in pair only, and the model
+/// reports its own [`tire::TireMode`]. Check it with `tire::testing::check_tire_model`.
+pub trait TireFromParams: TireModel + Sized + 'static {
+    /// The parameter table as written in the file.
+    type Params: DeserializeOwned + Serialize;
+
+    /// Validates the parameters and builds the model. A [`ParamError`] names the field, its
+    /// value and the valid range; the registry adds the file and the line.
+    fn from_params(params: Self::Params) -> Result<Self, ParamError>;
+}
+
+/// One registered tire kind (object-safe face of a [`TireFromParams`] type).
+trait TireKind: Send + Sync {
+    /// The model and its resolved parameters from the text of its table (line numbers kept).
+    fn build(
+        &self,
+        path: &Path,
+        text: &str,
+        kind: &str,
+        table_text: &str,
+    ) -> Result<(Arc<dyn TireModel>, serde_json::Value), ParamsError>;
+}
+
+impl<T: TireFromParams> TireKind for Typed<T> {
+    fn build(
+        &self,
+        path: &Path,
+        text: &str,
+        kind: &str,
+        table_text: &str,
+    ) -> Result<(Arc<dyn TireModel>, serde_json::Value), ParamsError> {
+        let params: T::Params = parse(path, table_text)?;
+        let resolved = record(path, kind, &params)?;
+        let model = T::from_params(params).map_err(|source| {
+            let field = field_of(&source);
+            ParamsError::OutOfRange {
+                path: path.to_owned(),
+                line: key_line(text, Some(kind), field),
+                table: kind.to_owned(),
+                source,
+            }
+        })?;
+        Ok((Arc::new(model), resolved))
+    }
+}
+
+/// The parameters of `[kind]` as JSON for the metadata hash.
+fn record<P: Serialize>(
+    path: &Path,
+    kind: &str,
+    params: &P,
+) -> Result<serde_json::Value, ParamsError> {
+    serde_json::to_value(params).map_err(|e| ParamsError::Invalid {
+        path: path.to_owned(),
+        line: None,
+        key: None,
+        message: format!("the [{kind}] parameters cannot be recorded: {e}"),
+    })
+}
+
 /// What a soil kind makes of its table: the model, its resolved parameters and its unit
 /// weight.
 struct Built {
@@ -116,12 +202,7 @@ impl<M: SoilFromParams> SoilKind for Typed<M> {
         multi_pass: Option<MultiPassParams>,
     ) -> Result<Built, ParamsError> {
         let params: M::Params = parse(path, table_text)?;
-        let resolved = serde_json::to_value(&params).map_err(|e| ParamsError::Invalid {
-            path: path.to_owned(),
-            line: None,
-            key: None,
-            message: format!("the [{kind}] parameters cannot be recorded: {e}"),
-        })?;
+        let resolved = record(path, kind, &params)?;
         let unit_weight_n_per_m3 = M::unit_weight_n_per_m3(&params);
         // A dotted field (`hardpan.depth_m`) lives in the sub-table `[kind.hardpan]`.
         let out_of_range = |table: &str, source: ParamError| {
@@ -152,16 +233,18 @@ impl<M: SoilFromParams> SoilKind for Typed<M> {
     }
 }
 
-/// The soil kinds a run knows (see the module docs).
+/// The soil and tire kinds a run knows (see the module docs).
 #[derive(Clone)]
 pub struct Registry {
     soils: BTreeMap<String, Arc<dyn SoilKind>>,
+    tires: BTreeMap<String, Arc<dyn TireKind>>,
 }
 
 impl std::fmt::Debug for Registry {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Registry")
             .field("soil_kinds", &self.soil_kinds())
+            .field("tire_kinds", &self.tire_kinds())
             .finish()
     }
 }
@@ -176,10 +259,12 @@ impl Default for Registry {
 const SOIL_KEYS: [&str; 2] = ["tire_mode", "multi_pass"];
 
 impl Registry {
-    /// The built-in kinds: `bekker_reece` and `bekker`.
+    /// The built-in kinds: the soils `bekker_reece` and `bekker`, the tire pair
+    /// `rigid_flexible`.
     pub fn builtin() -> Self {
         Self {
             soils: BTreeMap::new(),
+            tires: BTreeMap::new(),
         }
         .with_soil::<BekkerReece>("bekker_reece")
         .with_soil::<Bekker>("bekker")
@@ -199,6 +284,108 @@ impl Registry {
         self.soils
             .insert(kind.to_owned(), Arc::new(Typed::<M>(PhantomData)));
         self
+    }
+
+    /// The registry with the tire model `T` known as the tire kind `kind` (replacing a kind
+    /// of that name).
+    ///
+    /// # Panics
+    /// When `kind` is the built-in pair's `rigid_flexible`: a programming error of the
+    /// registering crate.
+    #[must_use]
+    pub fn with_tire<T: TireFromParams>(mut self, kind: &str) -> Self {
+        assert!(
+            kind != PAIR_KIND,
+            "`{kind}` is the built-in tire pair's kind"
+        );
+        self.tires
+            .insert(kind.to_owned(), Arc::new(Typed::<T>(PhantomData)));
+        self
+    }
+
+    /// The known tire kinds, sorted (the built-in pair included).
+    pub fn tire_kinds(&self) -> Vec<String> {
+        let mut kinds: Vec<String> = self.tires.keys().cloned().collect();
+        kinds.push(PAIR_KIND.to_owned());
+        kinds.sort();
+        kinds
+    }
+
+    /// Loads and validates a tire file. The tire is named after the file stem.
+    pub fn load_tire(&self, path: &Path) -> Result<TireFile, ParamsError> {
+        self.parse_tire(path, &read(path)?)
+    }
+
+    /// Parses and validates the text of a tire file: the built-in pair when it has no `kind`
+    /// key or `kind = "rigid_flexible"`, else the registered kind, whose parameters are the
+    /// table of its name. `path` names the tire and the file in errors. Never panics,
+    /// whatever the text.
+    pub fn parse_tire(&self, path: &Path, text: &str) -> Result<TireFile, ParamsError> {
+        let name = stem(path)?;
+        let top: toml::Table = parse(path, text)?;
+        let kind = match top.get("kind") {
+            None => PAIR_KIND.to_owned(),
+            Some(toml::Value::String(k)) => k.clone(),
+            Some(other) => {
+                return Err(ParamsError::Invalid {
+                    path: path.to_owned(),
+                    line: key_line(text, None, "kind"),
+                    key: Some("kind".into()),
+                    message: format!("`kind` is a string naming the tire kind, not {other}"),
+                });
+            }
+        };
+        // The `kind` line is blanked, so that the model's own parsing keeps the file's lines.
+        let without_kind = mask_top_key(text, "kind");
+        if kind == PAIR_KIND {
+            let params = parse_pair(path, &without_kind)?;
+            return Ok(TireFile {
+                name,
+                path: path.to_owned(),
+                kind,
+                params: record(path, PAIR_KIND, &params)?,
+                model: TireSpec::Pair(params),
+            });
+        }
+        let Some(builder) = self.tires.get(&kind) else {
+            return Err(ParamsError::UnknownTireKind {
+                path: path.to_owned(),
+                line: key_line(text, None, "kind"),
+                kind,
+                known: self.tire_kinds(),
+            });
+        };
+        // Only `kind` and the model's table may be there.
+        #[derive(serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Top {}
+        parse::<Top>(path, &top_level_text(&without_kind))?;
+        if let Some(other) = top.keys().find(|k| *k != "kind" && **k != kind) {
+            return Err(ParamsError::UnknownKey {
+                path: path.to_owned(),
+                line: table_line(text, other),
+                key: other.clone(),
+                message: format!(
+                    "a `{kind}` tire file has the key `kind` and the table `[{kind}]` only"
+                ),
+            });
+        }
+        if !top.contains_key(&kind) {
+            return Err(ParamsError::MissingKey {
+                path: path.to_owned(),
+                line: None,
+                key: kind.clone(),
+                message: format!("a `{kind}` tire file holds its parameters in `[{kind}]`"),
+            });
+        }
+        let (model, params) = builder.build(path, text, &kind, &table_text(text, &kind))?;
+        Ok(TireFile {
+            name,
+            path: path.to_owned(),
+            kind,
+            params,
+            model: TireSpec::Model(model),
+        })
     }
 
     /// The known soil kinds, sorted.
@@ -362,6 +549,16 @@ fn table_text(text: &str, table: &str) -> String {
                 String::new()
             }
         })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// `text` with the top-level `key = ...` line blanked (line numbers kept).
+fn mask_top_key(text: &str, key: &str) -> String {
+    let line = key_line(text, None, key);
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| if Some(i + 1) == line { "" } else { l })
         .collect::<Vec<_>>()
         .join("\n")
 }

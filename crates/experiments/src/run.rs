@@ -14,7 +14,7 @@ use rayon::prelude::*;
 use sha2::{Digest, Sha256};
 
 use crate::figures::{Context, Figure, FigureError, FigureOutput, FigurePaths, Grid, registry};
-use crate::params::{ParamsError, Soil, TireFile, load_tire};
+use crate::params::{ParamsError, Soil, TireFile};
 use crate::registry::Registry;
 use crate::report::{FigureReport, render};
 use crate::scenario::{Scenario, load_scenario, scenario_path};
@@ -362,7 +362,7 @@ pub fn run(cfg: &RunConfig) -> Result<RunSummary, RunError> {
     let figures = select(&cfg.only)?;
     remove_stale_temps(&cfg.out_dir)?;
     let soils = cfg.registry.load_soil_dir(&cfg.data_dir.join("soils"))?;
-    let tire = load_tire(
+    let tire = cfg.registry.load_tire(
         &cfg.data_dir
             .join("tires")
             .join(format!("{NOMINAL_TIRE}.toml")),
@@ -370,6 +370,7 @@ pub fn run(cfg: &RunConfig) -> Result<RunSummary, RunError> {
     let grid = if cfg.quick { Grid::Quick } else { Grid::Full };
     let mut ctx = Context::new(soils, tire, grid);
     ctx.data_dir = cfg.data_dir.clone();
+    ctx.registry = cfg.registry.clone();
     if cfg.progress {
         let bar = ProgressBar::new(0);
         if let Ok(style) = ProgressStyle::with_template(

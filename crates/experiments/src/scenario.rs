@@ -42,8 +42,9 @@ use vehicle::{Chassis, RunConfig, RunParams, VehicleParams};
 
 use crate::figures::Grid;
 use crate::params::{
-    ParamsError, TireFile, file_stem, line_of_key, load_tire, parse_params, read_params_file,
+    ParamsError, TireFile, file_stem, line_of_key, parse_params, read_params_file,
 };
+use crate::registry::Registry;
 
 /// Why a scenario or vehicle file could not be loaded, or a scenario's run could not be done.
 #[derive(Debug, thiserror::Error)]
@@ -332,10 +333,22 @@ pub fn scenario_path(data_dir: &Path, name: &str) -> PathBuf {
     data_dir.join("scenarios").join(format!("{name}.toml"))
 }
 
-/// Loads and validates the scenario file `path`, with the vehicle, tire and soil files it
-/// names from the data directory `data_dir` (`soils/`, `tires/`, `vehicles/`); a soil file in
-/// the `soils/` folder beside the scenario's `scenarios/` folder takes precedence.
+/// Loads and validates the scenario file `path` with the built-in kinds
+/// ([`load_scenario_with`] and [`Registry::builtin`]).
 pub fn load_scenario(path: &Path, data_dir: &Path) -> Result<Scenario, ScenarioError> {
+    load_scenario_with(path, data_dir, &Registry::builtin())
+}
+
+/// Loads and validates the scenario file `path`, with the vehicle, tire and soil files it
+/// names from the data directory `data_dir` (`soils/`, `tires/`, `vehicles/`); a soil or tire
+/// file in the `soils/` or `tires/` folder beside the scenario's `scenarios/` folder takes
+/// precedence. The tire file is loaded through `registry` (the soils are loaded by the run
+/// that uses them, through the same registry).
+pub fn load_scenario_with(
+    path: &Path,
+    data_dir: &Path,
+    registry: &Registry,
+) -> Result<Scenario, ScenarioError> {
     let text = read_params_file(path)?;
     let name = file_stem(path)?;
     let params: ScenarioParams = parse_params(path, &text)?;
@@ -403,11 +416,11 @@ pub fn load_scenario(path: &Path, data_dir: &Path) -> Result<Scenario, ScenarioE
     // A soil is looked up beside the scenario first (the `soils/` folder next to its
     // `scenarios/` folder, so that a user crate can ship its own soils with its scenarios),
     // then in the data directory.
-    let own_soils = path
+    let own_root = path
         .parent()
         .filter(|p| p.file_name().is_some_and(|n| n == "scenarios"))
-        .and_then(Path::parent)
-        .map(|root| root.join("soils"));
+        .and_then(Path::parent);
+    let own_soils = own_root.map(|root| root.join("soils"));
     let soil_paths = params
         .soils
         .iter()
@@ -419,10 +432,11 @@ pub fn load_scenario(path: &Path, data_dir: &Path) -> Result<Scenario, ScenarioE
             }
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let tire_path = c.file(
-        "tire",
-        data_dir.join("tires").join(format!("{}.toml", params.tire)),
-    )?;
+    let tire_file = format!("{}.toml", params.tire);
+    let tire_path = match own_root.map(|r| r.join("tires").join(&tire_file)) {
+        Some(own) if own.is_file() => own,
+        _ => c.file("tire", data_dir.join("tires").join(&tire_file))?,
+    };
     let vehicle_path = c.file(
         "vehicle",
         data_dir
@@ -444,7 +458,7 @@ pub fn load_scenario(path: &Path, data_dir: &Path) -> Result<Scenario, ScenarioE
         line: line_of_key(&text, None, vehicle_field(&source)),
         source,
     })?;
-    let tire = load_tire(&tire_path)?;
+    let tire = registry.load_tire(&tire_path)?;
     let (vehicle, nominal) = load_vehicle(&vehicle_path)?;
     let chassis = match &params.cg {
         None => nominal,

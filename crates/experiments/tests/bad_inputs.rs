@@ -59,6 +59,7 @@ fn load(kind: Kind, path: &Path) -> Option<(String, String)> {
         ParamsError::OutOfRange { .. } => "OutOfRange",
         ParamsError::BadName { .. } => "BadName",
         ParamsError::UnknownKind { .. } => "UnknownKind",
+        ParamsError::UnknownTireKind { .. } => "UnknownTireKind",
         ParamsError::NoModel { .. } => "NoModel",
         ParamsError::SeveralModels { .. } => "SeveralModels",
     };
@@ -519,9 +520,10 @@ fn bad_api_calls_are_typed_errors() {
     use tire::{ContactError, ContactQuery, RigidWheel, TireModel};
     let soil = load_soil(&data_dir().join("soils/dry_sand.toml")).unwrap();
     let wheel = RigidWheel::from_params(
-        &load_tire(&data_dir().join("tires/p265_70r17.toml"))
+        load_tire(&data_dir().join("tires/p265_70r17.toml"))
             .unwrap()
-            .params,
+            .pair()
+            .unwrap(),
     )
     .unwrap();
     let queries = [

@@ -196,7 +196,7 @@ fn wheel_matches_the_library() {
     let tire_path = data_dir().join("tires/p265_70r17.toml");
     let soil = load_soil(&soil_path).unwrap();
     let tire = load_tire(&tire_path).unwrap();
-    let wheel = RigidWheel::from_params(&tire.params).unwrap();
+    let wheel = RigidWheel::from_params(tire.pair().unwrap()).unwrap();
     for (passes, s0) in [(0_u32, None), (1, Some(0.3))] {
         let mut args = vec![
             "wheel".to_owned(),

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::Arc;
 use std::time::Instant;
 
 use crate::figures::vehicle_sweep::{
@@ -12,19 +13,19 @@ use crate::figures::vehicle_sweep::{
     sweep_table, trace_table,
 };
 use crate::figures::{Context, FigureError, Grid};
-use crate::params::{ParamsError, Soil, load_tire, parse_params, read_params_file};
+use crate::params::{ParamsError, Soil, TireSpec, parse_params, read_params_file};
 use crate::plot::{Panel, PlotSpec, Series, render};
 use crate::registry::Registry;
 use crate::run::{
     TableInputs, default_data_dir, default_out_dir, remove_stale_temps, table_metadata,
 };
-use crate::scenario::{Scenario, ScenarioError, load_scenario, load_vehicle};
+use crate::scenario::{Scenario, ScenarioError, load_scenario_with, load_vehicle};
 use crate::sweep::{Tire, TireSize};
 use crate::table::TableFormat;
 use crate::{RunConfig, RunError, run};
 use anyhow::{Context as _, anyhow};
 use terrain::PassHistory;
-use tire::{ContactError, ContactQuery, TireChoice};
+use tire::{ContactError, ContactQuery, TireChoice, TireModel};
 use vehicle::{SplitSearch, optimal_split};
 
 /// Invalid input found by the command line itself (a bad argument, a file of unknown kind):
@@ -85,7 +86,7 @@ fn scenario_invalid(e: &ScenarioError) -> bool {
 
 fn figure_invalid(e: &FigureError) -> bool {
     match e {
-        FigureError::MissingSoil { .. } => true,
+        FigureError::MissingSoil { .. } | FigureError::NotThePair { .. } => true,
         FigureError::Scenario(s) => scenario_invalid(s),
         FigureError::Table(_) | FigureError::Plot(_) => false,
     }
@@ -174,9 +175,13 @@ fn data_dir_for(file: &Path, data: Option<&Path>) -> PathBuf {
     }
 }
 
-fn load(path: &Path, data: Option<&Path>) -> anyhow::Result<(Scenario, PathBuf)> {
+fn load(
+    registry: &Registry,
+    path: &Path,
+    data: Option<&Path>,
+) -> anyhow::Result<(Scenario, PathBuf)> {
     let data_dir = data_dir_for(path, data);
-    let s = load_scenario(path, &data_dir)?;
+    let s = load_scenario_with(path, &data_dir, registry)?;
     Ok((s, data_dir))
 }
 
@@ -382,7 +387,7 @@ pub fn run_scenario(
     quick: bool,
 ) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
-    let (s, data_dir) = load(path, o.data.as_deref())?;
+    let (s, data_dir) = load(registry, path, o.data.as_deref())?;
     let outputs = &s.params.outputs;
     if !outputs.sweep && !outputs.time_history {
         return Err(InvalidInput(format!(
@@ -473,7 +478,7 @@ pub fn sweep(
 ) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
     let grid = split.map(parse_split_grid).transpose()?;
-    let (mut s, data_dir) = load(path, o.data.as_deref())?;
+    let (mut s, data_dir) = load(registry, path, o.data.as_deref())?;
     if let Some((a, b, c)) = grid {
         // The same grid rule as the scenario file's `[splits]` (Scenario::splits, Full).
         s.params.splits.start_pct = a;
@@ -509,7 +514,7 @@ pub fn optimize_split(
     soil: Option<&str>,
     data: Option<&Path>,
 ) -> anyhow::Result<ExitCode> {
-    let (s, data_dir) = load(path, data)?;
+    let (s, data_dir) = load(registry, path, data)?;
     let soils: Vec<Soil> = match soil {
         Some(stem) => vec![Soil {
             name: stem.to_owned(),
@@ -593,26 +598,42 @@ pub struct WheelArgs {
 /// query (load, slip or history out of range) exit code 2.
 pub fn wheel(registry: &Registry, a: &WheelArgs) -> anyhow::Result<ExitCode> {
     let soil = registry.load_soil(&a.soil)?;
-    let tire = load_tire(&a.tire)?;
+    let tire = registry.load_tire(&a.tire)?;
     if a.previous_slip.is_some() && a.passes == 0 {
         return Err(InvalidInput("--previous-slip needs --passes of at least 1".into()).into());
     }
-    let choice = a.mode.unwrap_or_else(|| soil.tire_mode());
-    let model = Tire::build(choice, &tire.params, TireSize::of(&tire.params))
-        .map_err(|e| InvalidInput(format!("{}: {e}", tire.path.display())))?;
+    // The built-in pair runs in the soil's (or `--mode`'s) behaviour; a user tire as it is.
+    let (model, behaviour): (Arc<dyn TireModel>, String) = match &tire.model {
+        TireSpec::Pair(params) => {
+            let choice = a.mode.unwrap_or_else(|| soil.tire_mode());
+            let built = Tire::build(choice, params, TireSize::of(params))
+                .map_err(|e| InvalidInput(format!("{}: {e}", tire.path.display())))?;
+            let model: Arc<dyn TireModel> = match built {
+                Tire::Rigid(w) => Arc::new(w),
+                Tire::Flexible(t) => Arc::new(t),
+                Tire::Auto(t) => Arc::new(t),
+            };
+            (model, choice.as_str().to_owned())
+        }
+        TireSpec::Model(model) => {
+            if a.mode.is_some() {
+                return Err(InvalidInput(format!(
+                    "--mode applies to the built-in tire pair; {} is a `{}` tire",
+                    tire.path.display(),
+                    tire.kind
+                ))
+                .into());
+            }
+            (Arc::clone(model), tire.kind.clone())
+        }
+    };
     let history = PassHistory::new(a.passes, a.previous_slip.unwrap_or(0.0));
     let query = ContactQuery::new(a.load_n, a.slip).with_history(history);
     let what = format!(
-        "tire {} on soil {} ({}), load {} N, slip {}, {} earlier passes (s0 = {})",
-        tire.name,
-        soil.name,
-        choice.as_str(),
-        a.load_n,
-        a.slip,
-        a.passes,
-        history.previous_slip
+        "tire {} on soil {} ({behaviour}), load {} N, slip {}, {} earlier passes (s0 = {})",
+        tire.name, soil.name, a.load_n, a.slip, a.passes, history.previous_slip
     );
-    let sol = match model.model().solve(&soil.model, &query, None) {
+    let sol = match model.solve(&soil.model, &query, None) {
         Ok(sol) => sol,
         Err(e @ (ContactError::InvalidQuery { .. } | ContactError::Soil(_))) => {
             return Err(InvalidInput(format!("{what}: {e}")).into());
@@ -742,9 +763,13 @@ fn validate_one(registry: &Registry, path: &Path, data: Option<&Path>) -> anyhow
     };
     match kind {
         Kind::Soil => drop(registry.parse_soil(path, &text)?),
-        Kind::Tire => drop(load_tire(path)?),
+        Kind::Tire => drop(registry.load_tire(path)?),
         Kind::Vehicle => drop(load_vehicle(path)?),
-        Kind::Scenario => drop(load_scenario(path, &data_dir_for(path, data))?),
+        Kind::Scenario => drop(load_scenario_with(
+            path,
+            &data_dir_for(path, data),
+            registry,
+        )?),
     }
     Ok(kind)
 }

@@ -1,7 +1,7 @@
 //! Fig. 1: normal (a) and shear (b) stress along the contact of a driven rigid wheel
 //! (s = 0.2) on dry sand at the nominal load (both sand readings).
 
-use tire::{ContactQuery, StressSample};
+use tire::{ContactQuery, StressSample, TireParams};
 
 use super::{Check, Context, Figure, FigureError, FigureOutput, NOMINAL_LOAD_N, SAND, check, fmax};
 use crate::plot::{Panel, PlotSpec, Series};
@@ -35,8 +35,7 @@ struct Solved {
     samples: Vec<tire::StressSample>,
 }
 
-fn profile(ctx: &Context, soil: &crate::params::Soil) -> Profile {
-    let tire = &ctx.tire.params;
+fn profile(ctx: &Context, tire: &TireParams, soil: &crate::params::Soil) -> Profile {
     let size = TireSize::of(tire);
     let choice = soil.tire_mode();
     let mut mode = choice.first_mode();
@@ -80,7 +79,8 @@ impl Figure for Fig01 {
         let soils = ctx.soils_named(self.id(), &SAND)?;
         ctx.progress.inc_length(soils.len() as u64);
         // Sorted by soil (SAND is in name order), then θ.
-        let profiles: Vec<Profile> = soils.iter().map(|s| profile(ctx, s)).collect();
+        let tire = ctx.tire_params(self.id())?;
+        let profiles: Vec<Profile> = soils.iter().map(|s| profile(ctx, tire, s)).collect();
         let table = table(&profiles);
         let mut panels = Vec::new();
         let mut checks = Vec::new();

@@ -150,7 +150,8 @@ impl Figure for Fig02 {
     fn compute(&self, ctx: &Context) -> Result<FigureOutput, FigureError> {
         let loam = ctx.soil(self.id(), LOAM)?;
         ctx.progress.inc_length(1);
-        let tire = ChanSandu::from_params(&ctx.tire.params);
+        let params = ctx.tire_params(self.id())?;
+        let tire = ChanSandu::from_params(params);
         let solved = tire.as_ref().map_err(|_| "invalid_tire").and_then(|t| {
             let shape = t.shape(NOMINAL_LOAD_N).map_err(|e| e.kind())?;
             let sol = t
@@ -180,7 +181,7 @@ impl Figure for Fig02 {
         };
         let (deflection, inflation) = match (&solved, &tire) {
             (Ok((shape, _)), Ok(t)) => (Some(shape.deflection_m), t.inflation_pa()),
-            _ => (None, ctx.tire.params.inflation_pa()),
+            _ => (None, params.inflation_pa()),
         };
         let n = rows.len().max(1);
         let table = if rows.is_empty() {
@@ -188,7 +189,7 @@ impl Figure for Fig02 {
                 .str("case", vec![ROLLING.to_owned()])
                 .str("soil", vec![LOAM.to_owned()])
                 .str("tire_mode", vec![TireMode::Flexible.as_str().to_owned()])
-                .f64_all("radius_m", "m", vec![ctx.tire.params.radius_m])
+                .f64_all("radius_m", "m", vec![params.radius_m])
                 .f64_all("inflation_pa", "Pa", vec![inflation])
                 .f64_all("load_n", "N", vec![NOMINAL_LOAD_N])
                 .f64("slip", "-", vec![Some(SLIP)])
@@ -215,7 +216,7 @@ impl Figure for Fig02 {
                         .collect(),
                 )
                 .str("tire_mode", vec![TireMode::Flexible.as_str().to_owned(); n])
-                .f64_all("radius_m", "m", vec![ctx.tire.params.radius_m; n])
+                .f64_all("radius_m", "m", vec![params.radius_m; n])
                 .f64_all("inflation_pa", "Pa", vec![inflation; n])
                 .f64_all("load_n", "N", vec![NOMINAL_LOAD_N; n])
                 .f64(

@@ -52,7 +52,7 @@ impl Figure for Fig05 {
 
     fn compute(&self, ctx: &Context) -> Result<FigureOutput, FigureError> {
         let soils = ctx.soils_named(self.id(), &SAND)?;
-        let tire = &ctx.tire.params;
+        let tire = ctx.tire_params(self.id())?;
         let mut curves = Vec::new();
         for soil in &soils {
             for (case, _, history) in CASES {

@@ -124,7 +124,7 @@ impl Figure for Fig06 {
 
     fn compute(&self, ctx: &Context) -> Result<FigureOutput, FigureError> {
         let soils = ctx.soils_named(self.id(), &SAND)?;
-        let tire = &ctx.tire.params;
+        let tire = ctx.tire_params(self.id())?;
         let nominal = TireSize::of(tire);
         let mut curves = Vec::new();
         for soil in &soils {

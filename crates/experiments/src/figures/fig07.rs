@@ -2,6 +2,7 @@
 //! inflation pressure, tire size and the multi-pass effect at 7 kN, (b) loads 5, 7, 9 kN.
 
 use terrain::{BekkerReece, MultiPass};
+use tire::TireParams;
 
 use super::{
     Check, Context, Figure, FigureError, FigureOutput, LOADS_N, NOMINAL_LOAD_N, SAND,
@@ -85,8 +86,7 @@ const PANEL_B: [Case; 3] = [
     load_case("load_9000", "Fz = 9000 N", LOADS_N[2]),
 ];
 
-fn curve<'a>(ctx: &'a Context, soil: &'a Soil, c: &Case) -> Curve<'a> {
-    let tire = &ctx.tire.params;
+fn curve<'a>(ctx: &Context, tire: &'a TireParams, soil: &'a Soil, c: &Case) -> Curve<'a> {
     let nominal = TireSize::of(tire);
     Curve {
         soil,
@@ -114,10 +114,11 @@ impl Figure for Fig07 {
 
     fn compute(&self, ctx: &Context) -> Result<FigureOutput, FigureError> {
         let loam = ctx.soil(self.id(), LOAM)?;
+        let tire = ctx.tire_params(self.id())?;
         let curves: Vec<Curve<'_>> = PANEL_A
             .iter()
             .chain(&PANEL_B)
-            .map(|c| curve(ctx, loam, c))
+            .map(|c| curve(ctx, tire, loam, c))
             .collect();
         let rows = ctx.solve(&curves);
         // For the comparison the paper makes with dry sand (Sec. 2.4): the nominal rigid wheel
@@ -126,12 +127,12 @@ impl Figure for Fig07 {
         let sands = ctx.soils_named(self.id(), &SAND)?;
         let mut extra: Vec<Curve<'_>> = Vec::new();
         for soil in &sands {
-            extra.push(curve(ctx, soil, &PANEL_B[0]));
-            extra.push(curve(ctx, soil, &PANEL_B[2]));
+            extra.push(curve(ctx, tire, soil, &PANEL_B[0]));
+            extra.push(curve(ctx, tire, soil, &PANEL_B[2]));
         }
         let soft = soft_shear_loam(loam);
         if let Some(soft) = &soft {
-            extra.push(curve(ctx, soft, &PANEL_A[0]));
+            extra.push(curve(ctx, tire, soft, &PANEL_A[0]));
         }
         let extra_rows = ctx.solve(&extra);
 

@@ -30,9 +30,10 @@ impl Figure for Fig14b {
             slip_axis: 0.15,
             paper: "Fig. 14b",
         };
-        let scenario = crate::scenario::load_scenario(
+        let scenario = crate::scenario::load_scenario_with(
             &crate::scenario::scenario_path(&ctx.data_dir, SCENARIO),
             &ctx.data_dir,
+            &ctx.registry,
         )?;
         // "≈ 10 % less power than Fig. 13": the nominal-pressure optimum on each soil.
         let mut nominal = Vec::new();

@@ -10,8 +10,11 @@ use std::path::PathBuf;
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 
+use tire::TireParams;
+
 use crate::params::{Soil, TireFile};
 use crate::plot::{PlotError, PlotSpec};
+use crate::registry::Registry;
 use crate::sweep::{Curve, SweepRow, solve_curve};
 use crate::table::{Table, TableError};
 
@@ -92,6 +95,19 @@ pub enum FigureError {
         /// Soil stem.
         soil: String,
     },
+    /// A single-wheel figure of the paper was given a user tire: those figures vary the
+    /// built-in pair's size, pressure and mode.
+    #[error(
+        "figure {figure}: needs the built-in rigid/flexible tire pair, and `{tire}` is a `{kind}` tire"
+    )]
+    NotThePair {
+        /// Figure id.
+        figure: &'static str,
+        /// Tire file stem.
+        tire: String,
+        /// Its kind.
+        kind: String,
+    },
     /// The table could not be built or written.
     #[error(transparent)]
     Table(#[from] TableError),
@@ -119,6 +135,8 @@ pub struct Context {
     pub data_dir: PathBuf,
     /// Tabulated tires of the vehicle figures, built once per soil, tire and pressure.
     pub vehicle_tires: vehicle_sweep::TireCache,
+    /// The model kinds the vehicle figures' scenario files are loaded with.
+    pub registry: Registry,
 }
 
 impl Context {
@@ -131,6 +149,7 @@ impl Context {
             progress: ProgressBar::hidden(),
             data_dir: crate::run::default_data_dir(),
             vehicle_tires: vehicle_sweep::TireCache::default(),
+            registry: Registry::builtin(),
         }
     }
 
@@ -143,6 +162,15 @@ impl Context {
                 figure,
                 soil: name.to_owned(),
             })
+    }
+
+    /// The built-in pair's parameters of the nominal tire.
+    pub fn tire_params(&self, figure: &'static str) -> Result<&TireParams, FigureError> {
+        self.tire.pair().ok_or_else(|| FigureError::NotThePair {
+            figure,
+            tire: self.tire.name.clone(),
+            kind: self.tire.kind.clone(),
+        })
     }
 
     /// The soils of a figure.

@@ -19,9 +19,9 @@ use vehicle::{
 };
 
 use super::{Check, Context, FigureError, check, fmt_opt, info};
-use crate::params::{ParamsError, Soil, TireFile};
+use crate::params::{ParamsError, Soil, TireFile, TireSpec};
 use crate::plot::{Panel, PlotSpec, Series};
-use crate::scenario::{Scenario, ScenarioError, load_scenario, scenario_path};
+use crate::scenario::{Scenario, ScenarioError, load_scenario_with, scenario_path};
 use crate::sweep::{Tire, TireSize};
 use crate::table::Table;
 
@@ -43,28 +43,39 @@ pub struct TireCache {
 }
 
 impl TireCache {
-    /// The tabulated tire of `tire` at inflation `inflation_pa` \[Pa\] on `soil` (the model
-    /// `soil.tire_mode()` asks for), built on first use.
+    /// The tabulated contact of `tire` on `soil`, built on first use: for the built-in pair,
+    /// the model `soil.tire_mode()` asks for at inflation `inflation_pa` \[Pa\]; a user tire
+    /// as its file describes it (the pressure then enters only the vehicle's tire stiffness).
     pub fn get(
         &self,
         soil: &Soil,
         tire: &TireFile,
         inflation_pa: f64,
     ) -> Result<Arc<VehicleTire>, ScenarioError> {
-        let size = TireSize {
-            radius_m: tire.params.radius_m,
-            width_m: tire.params.width_m,
-            inflation_pa,
+        let inner: Arc<dyn TireModel> = match &tire.model {
+            TireSpec::Pair(params) => {
+                let size = TireSize {
+                    radius_m: params.radius_m,
+                    width_m: params.width_m,
+                    inflation_pa,
+                };
+                let built = Tire::build(soil.tire_mode(), params, size).map_err(|e| {
+                    let crate::sweep::TireChoiceError::Params(source) = e;
+                    ScenarioError::Params(ParamsError::OutOfRange {
+                        path: tire.path.clone(),
+                        line: None,
+                        table: "tire".into(),
+                        source,
+                    })
+                })?;
+                match built {
+                    Tire::Rigid(w) => Arc::new(w),
+                    Tire::Flexible(t) => Arc::new(t),
+                    Tire::Auto(a) => Arc::new(a),
+                }
+            }
+            TireSpec::Model(model) => Arc::clone(model),
         };
-        let built = Tire::build(soil.tire_mode(), &tire.params, size).map_err(|e| {
-            let crate::sweep::TireChoiceError::Params(source) = e;
-            ScenarioError::Params(ParamsError::OutOfRange {
-                path: tire.path.clone(),
-                line: None,
-                table: "tire".into(),
-                source,
-            })
-        })?;
         let key = (soil.name.clone(), tire.name.clone(), inflation_pa.to_bits());
         let cell = {
             // A panic elsewhere cannot leave the map half-updated: entries are inserted whole.
@@ -73,11 +84,6 @@ impl TireCache {
         };
         let soil = Arc::clone(&soil.model);
         Ok(Arc::clone(cell.get_or_init(move || {
-            let inner: Arc<dyn TireModel> = match built {
-                Tire::Rigid(w) => Arc::new(w),
-                Tire::Flexible(t) => Arc::new(t),
-                Tire::Auto(a) => Arc::new(a),
-            };
             let direct = Arc::new(SharedContact::new(inner, soil));
             let table = TabulatedContact::build(direct, TableGrid::vehicle_default());
             Arc::new(VehicleTire { table })
@@ -280,7 +286,13 @@ impl SweepResult {
 pub fn load_scenarios(ctx: &Context, names: &[&str]) -> Result<Vec<Scenario>, FigureError> {
     names
         .iter()
-        .map(|n| load_scenario(&scenario_path(&ctx.data_dir, n), &ctx.data_dir))
+        .map(|n| {
+            load_scenario_with(
+                &scenario_path(&ctx.data_dir, n),
+                &ctx.data_dir,
+                &ctx.registry,
+            )
+        })
         .collect::<Result<Vec<_>, _>>()
         .map_err(FigureError::from)
 }
@@ -1032,7 +1044,11 @@ pub fn reference_optimum(
     name: &str,
     soil: &str,
 ) -> Result<Option<OptimalSplit>, FigureError> {
-    let s = load_scenario(&scenario_path(&ctx.data_dir, name), &ctx.data_dir)?;
+    let s = load_scenario_with(
+        &scenario_path(&ctx.data_dir, name),
+        &ctx.data_dir,
+        &ctx.registry,
+    )?;
     let vt = ctx
         .vehicle_tires
         .get(ctx.soil(figure, soil)?, &s.tire, s.inflation_pa())?;

@@ -77,7 +77,7 @@ pub fn soil_with(edit: impl FnOnce(&mut LayeredSoilParams)) -> LoadedSoil {
 pub fn wheel() -> RigidWheel {
     let tire = experiments::params::load_tire(&workspace_data_dir().join("tires/p265_70r17.toml"))
         .expect("tire file");
-    RigidWheel::from_params(&tire.params).expect("rigid wheel")
+    RigidWheel::from_params(tire.pair().expect("the built-in pair")).expect("rigid wheel")
 }
 
 /// Local sinkage `R (cos θ_m − cos θ_e)` \[m\] at the angle of maximum normal stress: the
