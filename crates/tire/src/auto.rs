@@ -58,7 +58,8 @@ use terrain::{ParamError, SoilModel};
 
 use crate::flexible::ChanSandu;
 use crate::model::{
-    ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart, validate_query,
+    ContactError, ContactQuery, ContactSolution, MAX_SLIP, SLIP_RANGE_TEXT, TireMode, TireModel,
+    WarmStart, validate_query,
 };
 use crate::params::TireParams;
 use crate::rigid::RigidWheel;
@@ -120,11 +121,11 @@ impl TireModel for AutoTire {
             return self.flexible.solve(soil, query, warm);
         }
         let slip_r = self.rigid_slip(query.load_n, query.slip);
-        if !(-0.9..=0.9).contains(&slip_r) {
+        if !(-MAX_SLIP..=MAX_SLIP).contains(&slip_r) {
             return Err(ContactError::InvalidQuery {
                 field: "rigid-mode slip (1 - (1 - s) (R_u - delta) / R_u)",
                 value: slip_r,
-                range: "[-0.9, 0.9]",
+                range: SLIP_RANGE_TEXT,
             });
         }
         // A warm start is only meaningful for the behaviour it came from; entry angles of the

@@ -34,7 +34,8 @@ pub use auto::AutoTire;
 pub use contact::{Contact, DirectContact, SharedContact};
 pub use flexible::{ChanSandu, TireShape};
 pub use model::{
-    ContactError, ContactQuery, ContactSolution, TireChoice, TireMode, TireModel, WarmStart,
+    ContactError, ContactQuery, ContactSolution, MAX_SLIP, SLIP_RANGE_TEXT, TireChoice, TireMode,
+    TireModel, WarmStart,
 };
 pub use params::{DeflectionMode, FlexibleParams, RigidParams, TireParams};
 pub use quadrature::GaussLegendre;

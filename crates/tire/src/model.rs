@@ -65,6 +65,13 @@ impl TireChoice {
     }
 }
 
+/// Largest slip magnitude `|s|` \[-\] a contact query may ask for: every tire model solves
+/// slips in `[−MAX_SLIP, MAX_SLIP]` (docs/model.md, "Solving a contact: the balance every solution closes").
+pub const MAX_SLIP: f64 = 0.9;
+
+/// [`MAX_SLIP`]'s range as error messages print it.
+pub const SLIP_RANGE_TEXT: &str = "[-0.9, 0.9]";
+
 /// One steady-state contact question: carry `load_n` at slip `slip` on soil with `history`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactQuery {
@@ -361,8 +368,8 @@ pub(crate) fn validate_query(q: &ContactQuery) -> Result<(), ContactError> {
     if !(q.load_n.is_finite() && q.load_n > 0.0) {
         return bad("load_n", q.load_n, "(0, inf) N");
     }
-    if !(q.slip.is_finite() && (-0.9..=0.9).contains(&q.slip)) {
-        return bad("slip", q.slip, "[-0.9, 0.9]");
+    if !(q.slip.is_finite() && (-MAX_SLIP..=MAX_SLIP).contains(&q.slip)) {
+        return bad("slip", q.slip, SLIP_RANGE_TEXT);
     }
     if q.history.n_passes > 0
         && !(q.history.previous_slip.is_finite() && q.history.previous_slip.abs() <= 1.0)

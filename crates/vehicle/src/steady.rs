@@ -37,6 +37,7 @@ use terrain::PassHistory;
 use tire::roots::{RootError, brent};
 use tire::{Contact, ContactError, ContactQuery, ContactSolution, WarmStart};
 
+use crate::load::MIN_LOAD_N;
 use crate::outcome::Status;
 use crate::params::{Chassis, RunConfig};
 
@@ -48,9 +49,6 @@ pub const TORQUE_TOL_NM: f64 = 1e-4;
 
 /// Absolute tolerance on the slip of the torque inversion [-].
 pub const SLIP_TOL: f64 = 1e-10;
-
-/// Smallest wheel load treated as contact \[N\] (V-6.5).
-const MIN_LOAD_N: f64 = 10.0;
 
 /// Brent iteration budget (slip inversion and force balance).
 const MAX_BRENT_ITER: u32 = 200;

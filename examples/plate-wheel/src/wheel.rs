@@ -133,7 +133,7 @@ impl ContactIntegrals for Rim<'_> {
     }
 }
 
-/// The query's own checks: the load positive and finite, the slip in [−0.9, 0.9].
+/// The query's own checks: the load positive and finite, `|s| ≤` [`tire::MAX_SLIP`].
 fn validate(query: &ContactQuery) -> Result<(), ContactError> {
     if !(query.load_n.is_finite() && query.load_n > 0.0) {
         return Err(ContactError::InvalidQuery {
@@ -142,11 +142,11 @@ fn validate(query: &ContactQuery) -> Result<(), ContactError> {
             range: "(0, inf) N",
         });
     }
-    if !(query.slip.is_finite() && (-0.9..=0.9).contains(&query.slip)) {
+    if !(query.slip.is_finite() && query.slip.abs() <= tire::MAX_SLIP) {
         return Err(ContactError::InvalidQuery {
             field: "slip",
             value: query.slip,
-            range: "[-0.9, 0.9]",
+            range: tire::SLIP_RANGE_TEXT,
         });
     }
     Ok(())
