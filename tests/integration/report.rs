@@ -3,7 +3,7 @@
 //! checks of its own.
 
 use experiments::figures::{Verdict, check, info};
-use experiments::report::{FigureReport, Tally, render};
+use experiments::figures::report::{FigureReport, Tally, render};
 
 use crate::common::{TempDir, quick_config};
 

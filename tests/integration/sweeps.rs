@@ -5,7 +5,7 @@ use std::fs::File;
 
 use experiments::figures::sweep_table;
 use experiments::params::{load_soil, load_tire};
-use experiments::sweep::{Curve, HistoryRule, TireSize, slip_grid, solve_curve};
+use experiments::engine::slip::{Curve, HistoryRule, TireSize, slip_grid, solve_curve};
 use polars::prelude::*;
 use tire::{ContactQuery, RigidWheel, TireModel};
 

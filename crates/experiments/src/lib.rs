@@ -1,17 +1,22 @@
-//! # experiments: the paper's figures from the parameter files
+//! # experiments: the engine, the files and the command line of tractive
 //!
-//! Turns the soil and tire files of `data/` into one long-format Parquet table, a PNG and an
-//! SVG plot per figure of Senatore & Sandu (2011), and a `REPORT.md` that sets the paper's
-//! stated ranges and trends beside the computed values.
+//! Four layers, each importing only from those before it:
+//! * [`engine`]: slip sweeps, torque-split sweeps, time histories, the optimum split and the
+//!   tabulated-contact cache, with typed row statuses; no files, tables or plots;
+//! * [`io`]: parameter and scenario files into the engine's models through the model
+//!   [`registry`] (built-in kinds and a user crate's), and the engine's results into tables
+//!   with their metadata and plots, every file written atomically;
+//! * [`figures`]: the paper's figures (their data and their `REPORT.md` checks) and the
+//!   pipeline that writes them ([`run`](fn@run));
+//! * [`cli`]: the `tractive` command line, built on the engine (`cli::main_with(registry)`
+//!   gives a user crate the whole command line with its own model kinds).
 //!
-//! * [`params`]: soil and tire files into validated models, errors naming file, line, field.
-//! * [`sweep`]: the tire model a soil's `tire_mode` calls for, and warm-started slip sweeps.
-//! * [`figures`]: the figure registry, one module per figure.
-//! * [`table`]: the table builder, the only module that knows polars and Parquet.
-//! * [`plot`]: plotters panels with the embedded DejaVu Sans font.
-//! * [`report`]: the generated `REPORT.md`.
-//! * [`scenario`]: vehicle scenario and vehicle files (Figs 9–14), errors naming file and field.
-//! * [`run`](mod@run): the whole pipeline, as called by the `experiments figures` binary.
+//! [`params`], [`registry`] and [`scenario`] are shortcuts to the modules of [`io`].
+//!
+//! ## Features
+//! `outputs` (default): tables (polars, Parquet, Arrow IPC), plots (plotters), the figures and
+//! the command line. Without it (`default-features = false`) the crate is the engine and the
+//! parameter files only, and compiles neither polars nor plotters.
 //!
 //! ## Output contract
 //! `<out>/<id>.parquet` with the columns `soil` (file stem), `case`, `tire_mode`, `radius_m`,
@@ -22,15 +27,15 @@
 //! entry. Rows are sorted by soil, case, load and slip; outputs are byte-identical whatever
 //! the number of threads.
 
-pub mod cli;
-pub mod figures;
-pub mod params;
-pub mod plot;
-pub mod registry;
-pub mod report;
-pub mod run;
-pub mod scenario;
-pub mod sweep;
-pub mod table;
+pub mod engine;
+pub mod io;
 
-pub use run::{RunConfig, RunError, RunSummary, run};
+#[cfg(feature = "outputs")]
+pub mod cli;
+#[cfg(feature = "outputs")]
+pub mod figures;
+
+pub use io::{params, registry, scenario};
+
+#[cfg(feature = "outputs")]
+pub use figures::run::{RunConfig, RunError, RunSummary, run};

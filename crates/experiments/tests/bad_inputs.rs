@@ -68,7 +68,6 @@ fn load(kind: Kind, path: &Path) -> Option<(String, String)> {
         ScenarioError::OutOfRange { .. } => "ScenarioOutOfRange",
         ScenarioError::Vehicle { .. } => "VehicleOutOfRange",
         ScenarioError::MissingFile { .. } => "MissingFile",
-        ScenarioError::Run { .. } => "Run",
     };
     match kind {
         Kind::Soil => load_soil(path)

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::SystemTime;
 
-use experiments::figures::vehicle_sweep::TireCache;
+use experiments::engine::vehicle::ContactCache;
 use experiments::params::{load_soil, load_tire};
 use experiments::scenario::load_scenario;
 use polars::prelude::*;
@@ -607,7 +607,7 @@ fn optimize_split_matches_the_library() {
 
     let sc = load_scenario(&scenario, &data_dir()).unwrap();
     let soil = load_soil(&data_dir().join("soils/dry_sand_kphi_g.toml")).unwrap();
-    let vt = TireCache::default()
+    let vt = ContactCache::default()
         .get(&soil, &sc.tire, sc.inflation_pa())
         .unwrap();
     let lib = vehicle::optimal_split(

@@ -8,25 +8,29 @@ use std::process::ExitCode;
 use std::sync::Arc;
 use std::time::Instant;
 
-use crate::figures::vehicle_sweep::{
-    Method, SweepResult, TireCache, Trace, drive_name, run_sweeps, run_traces, sweep_plot,
-    sweep_table, trace_table,
-};
-use crate::figures::{Context, FigureError, Grid};
-use crate::params::{ParamsError, Soil, TireSpec, parse_params, read_params_file};
-use crate::plot::{Panel, PlotSpec, Series, render};
-use crate::registry::Registry;
-use crate::run::{
-    TableInputs, default_data_dir, default_out_dir, remove_stale_temps, table_metadata,
-};
-use crate::scenario::{Scenario, ScenarioError, load_scenario_with, load_vehicle};
-use crate::sweep::{Tire, TireSize};
-use crate::table::TableFormat;
-use crate::{RunConfig, RunError, run};
 use anyhow::{Context as _, anyhow};
 use terrain::PassHistory;
 use tire::{ContactError, ContactQuery, TireChoice, TireModel};
-use vehicle::{SplitSearch, optimal_split};
+
+use crate::engine::models::{Soil, TireSpec};
+use crate::engine::slip::{Tire, TireSize};
+use crate::engine::vehicle::{
+    ContactCache, EngineError, Method, SweepResult, Trace, VehicleCase, drive_name, run_sweeps,
+    run_traces,
+};
+use crate::engine::{Grid, SplitGrid};
+use crate::figures::FigureError;
+use crate::figures::vehicle::sweep_plot;
+use crate::io::files::remove_stale_temps;
+use crate::io::metadata::{TableInputs, table_metadata};
+use crate::io::params::{ParamsError, parse_params, read_params_file};
+use crate::io::plot::{Panel, PlotSpec, Series, render};
+use crate::io::registry::Registry;
+use crate::io::scenario::{Scenario, ScenarioError, load_scenario_with, load_vehicle};
+use crate::io::table::TableFormat;
+use crate::io::tables::{split_table, trace_table};
+use crate::io::{default_data_dir, default_out_dir};
+use crate::{RunConfig, RunError, run};
 
 /// Invalid input found by the command line itself (a bad argument, a file of unknown kind):
 /// exit code 2.
@@ -63,8 +67,11 @@ fn is_invalid_input(e: &(dyn std::error::Error + 'static)) -> bool {
     if e.is::<InvalidInput>() || e.is::<ParamsError>() {
         return true;
     }
-    if let Some(e) = e.downcast_ref::<ScenarioError>() {
-        return scenario_invalid(e);
+    if e.is::<ScenarioError>() {
+        return true;
+    }
+    if let Some(e) = e.downcast_ref::<EngineError>() {
+        return engine_invalid(e);
     }
     if let Some(e) = e.downcast_ref::<FigureError>() {
         return figure_invalid(e);
@@ -79,15 +86,17 @@ fn is_invalid_input(e: &(dyn std::error::Error + 'static)) -> bool {
     false
 }
 
-/// A scenario error is invalid input unless a run stopped (non-finite state etc.).
-fn scenario_invalid(e: &ScenarioError) -> bool {
-    !matches!(e, ScenarioError::Run { .. })
+/// An engine error is invalid input unless a run stopped (non-finite state etc.).
+fn engine_invalid(e: &EngineError) -> bool {
+    !matches!(e, EngineError::Run { .. })
 }
 
 fn figure_invalid(e: &FigureError) -> bool {
     match e {
-        FigureError::MissingSoil { .. } | FigureError::NotThePair { .. } => true,
-        FigureError::Scenario(s) => scenario_invalid(s),
+        FigureError::MissingSoil { .. }
+        | FigureError::NotThePair { .. }
+        | FigureError::Scenario(_) => true,
+        FigureError::Engine(e) => engine_invalid(e),
         FigureError::Table(_) | FigureError::Plot(_) => false,
     }
 }
@@ -201,17 +210,40 @@ fn scenario_soils(registry: &Registry, s: &Scenario) -> Result<Vec<Soil>, Params
         .collect()
 }
 
-/// The figures' context for one scenario: its own soils and tire.
-fn context(
-    registry: &Registry,
-    s: &Scenario,
-    data_dir: &Path,
+/// One scenario command's inputs: the scenario, its soils (through the registry), where its
+/// data live, its grid, and the contacts its cases share.
+struct Job {
+    scenario: Scenario,
+    soils: Vec<Soil>,
+    data_dir: PathBuf,
     grid: Grid,
-) -> anyhow::Result<Context> {
-    let soils = scenario_soils(registry, s)?;
-    let mut ctx = Context::new(soils, s.tire.clone(), grid);
-    ctx.data_dir = data_dir.to_owned();
-    Ok(ctx)
+    contacts: ContactCache,
+}
+
+impl Job {
+    fn new(
+        registry: &Registry,
+        scenario: Scenario,
+        data_dir: PathBuf,
+        grid: Grid,
+    ) -> anyhow::Result<Self> {
+        let soils = scenario_soils(registry, &scenario)?;
+        Ok(Self {
+            scenario,
+            soils,
+            data_dir,
+            grid,
+            contacts: ContactCache::default(),
+        })
+    }
+
+    /// The engine's cases: the scenario on each of its soils.
+    fn cases(&self) -> Result<Vec<VehicleCase>, EngineError> {
+        self.soils
+            .iter()
+            .map(|soil| self.scenario.case(soil, &self.contacts, self.grid))
+            .collect()
+    }
 }
 
 fn pool(jobs: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
@@ -235,7 +267,7 @@ fn prepare_out(out: &Path) -> anyhow::Result<()> {
 /// What a scenario command writes: the tables' metadata and where they go.
 struct Writer<'a> {
     scenario: &'a Scenario,
-    ctx: &'a Context,
+    job: &'a Job,
     out: PathBuf,
     format: TableFormat,
     command: &'static str,
@@ -244,17 +276,17 @@ struct Writer<'a> {
 
 impl Writer<'_> {
     fn metadata(&self) -> Vec<(String, String)> {
-        let soils: Vec<&Soil> = self.ctx.soils.iter().collect();
+        let soils: Vec<&Soil> = self.job.soils.iter().collect();
         let inputs = TableInputs {
             soils: &soils,
             tires: &[&self.scenario.tire],
             scenarios: &[self.scenario],
         };
-        let data_dir = &self.ctx.data_dir;
+        let data_dir = &self.job.data_dir;
         let mut meta = table_metadata(
             data_dir,
             ("tractive.scenario", &self.scenario.name),
-            self.ctx.grid,
+            self.job.grid,
             &inputs,
         );
         meta.insert(2, ("tractive.command".into(), self.command.into()));
@@ -266,7 +298,7 @@ impl Writer<'_> {
     fn write(
         &self,
         suffix: &str,
-        table: &crate::table::Table,
+        table: &crate::io::table::Table,
         plot: &PlotSpec,
     ) -> anyhow::Result<()> {
         let stem = format!("{}_{suffix}", self.scenario.name);
@@ -317,7 +349,7 @@ fn sweep_outputs(w: &Writer<'_>, sweep: &SweepResult) -> anyhow::Result<()> {
     let s = w.scenario;
     let title = format!("{}: {}", s.name, s.params.description);
     let plot = sweep_plot(&title, sweep, &[s.name.as_str()], &s.params.soils);
-    w.write("sweep", &sweep_table(&sweep.rows), &plot)?;
+    w.write("sweep", &split_table(&sweep.rows), &plot)?;
     print_sweep(sweep, s);
     Ok(())
 }
@@ -396,33 +428,36 @@ pub fn run_scenario(
         ))
         .into());
     }
+    let (sweep_wanted, history_wanted) = (outputs.sweep, outputs.time_history);
     let grid = if quick { Grid::Quick } else { Grid::Full };
-    let ctx = context(registry, &s, &data_dir, grid)?;
+    let job = Job::new(registry, s, data_dir, grid)?;
+    let s = &job.scenario;
     let out = o.out.clone().unwrap_or_else(default_out_dir);
     prepare_out(&out)?;
     let w = Writer {
-        scenario: &s,
-        ctx: &ctx,
+        scenario: s,
+        job: &job,
         out,
         format: o.format,
         command: "run",
         extra: Vec::new(),
     };
     let pool = pool(o.jobs)?;
-    if outputs.sweep {
-        let sweep = pool.install(|| run_sweeps(&ctx, "run", std::slice::from_ref(&s)))?;
+    let cases = pool.install(|| job.cases())?;
+    if sweep_wanted {
+        let sweep = pool.install(|| run_sweeps(&cases, &()))?;
         sweep_outputs(&w, &sweep)?;
     }
-    if outputs.time_history {
-        let traces = pool.install(|| run_traces(&ctx, "run", std::slice::from_ref(&s)))?;
-        w.write("history", &trace_table(&traces), &trace_plot(&s, &traces))?;
+    if history_wanted {
+        let traces = pool.install(|| run_traces(&cases, &()))?;
+        w.write("history", &trace_table(&traces), &trace_plot(s, &traces))?;
         for t in &traces {
             println!(
                 "  {} {:.0} %: {} samples, {}",
                 t.soil,
                 t.split_rear_pct,
                 t.samples.len(),
-                t.status
+                t.status.as_str()
             );
         }
     }
@@ -430,9 +465,9 @@ pub fn run_scenario(
     Ok(ExitCode::SUCCESS)
 }
 
-/// A split grid `START:STOP:STEP` \[%\]: `0 ≤ START ≤ STOP ≤ 100`, `0 < STEP ≤ 100`, a whole
-/// number of steps from START to STOP.
-pub fn parse_split_grid(text: &str) -> Result<(f64, f64, f64), InvalidInput> {
+/// A split grid `START:STOP:STEP` \[%\] ([`SplitGrid`]: `0 ≤ START ≤ STOP ≤ 100`,
+/// `0 < STEP ≤ 100`, a whole number of steps from START to STOP).
+pub fn parse_split_grid(text: &str) -> Result<SplitGrid, InvalidInput> {
     let bad = |why: &str| {
         InvalidInput(format!(
             "--split `{text}`: {why} (expected START:STOP:STEP in % rear, e.g. 0:100:5)"
@@ -450,23 +485,18 @@ pub fn parse_split_grid(text: &str) -> Result<(f64, f64, f64), InvalidInput> {
             .ok_or_else(|| bad(&format!("{name} `{s}` is not a finite number")))
     };
     let (start, stop, step) = (num("START", a)?, num("STOP", b)?, num("STEP", c)?);
-    if !(0.0..=100.0).contains(&start) {
-        return Err(bad(&format!("START {start} is outside [0, 100] %")));
-    }
-    if !(start..=100.0).contains(&stop) {
-        return Err(bad(&format!("STOP {stop} is outside [START, 100] %")));
-    }
-    if !(step > 0.0 && step <= 100.0) {
-        return Err(bad(&format!("STEP {step} is outside (0, 100] %")));
-    }
-    let steps = (stop - start) / step;
-    if (steps - steps.round()).abs() > 1e-9 {
-        return Err(bad(&format!(
-            "STEP {step} does not divide STOP − START = {} into whole steps",
-            stop - start
-        )));
-    }
-    Ok((start, stop, step))
+    SplitGrid::new(start, stop, step).map_err(|e| {
+        let name = match e.field {
+            "start_pct" => "START",
+            "stop_pct" => "STOP",
+            _ => "STEP",
+        };
+        let range = e
+            .range
+            .replace("start_pct", "START")
+            .replace("stop_pct", "STOP");
+        bad(&format!("{name} {} is outside {range}", e.value))
+    })
 }
 
 /// `sweep SCENARIO.toml --split START:STOP:STEP`: the torque-split sweep on that grid.
@@ -479,19 +509,21 @@ pub fn sweep(
     let start = Instant::now();
     let grid = split.map(parse_split_grid).transpose()?;
     let (mut s, data_dir) = load(registry, path, o.data.as_deref())?;
-    if let Some((a, b, c)) = grid {
-        // The same grid rule as the scenario file's `[splits]` (Scenario::splits, Full).
-        s.params.splits.start_pct = a;
-        s.params.splits.stop_pct = b;
-        s.params.splits.step_pct = c;
+    if let Some(g) = grid {
+        // The grid replaces the file's `[splits]`, in the metadata too.
+        s.split_grid = g;
+        s.params.splits.start_pct = g.start_pct();
+        s.params.splits.stop_pct = g.stop_pct();
+        s.params.splits.step_pct = g.step_pct();
     }
-    let ctx = context(registry, &s, &data_dir, Grid::Full)?;
+    let job = Job::new(registry, s, data_dir, Grid::Full)?;
+    let s = &job.scenario;
     let out = o.out.clone().unwrap_or_else(default_out_dir);
     prepare_out(&out)?;
     let sp = &s.params.splits;
     let w = Writer {
-        scenario: &s,
-        ctx: &ctx,
+        scenario: s,
+        job: &job,
         out,
         format: o.format,
         command: "sweep",
@@ -500,7 +532,9 @@ pub fn sweep(
             format!("{}:{}:{}", sp.start_pct, sp.stop_pct, sp.step_pct),
         )],
     };
-    let sweep = pool(o.jobs)?.install(|| run_sweeps(&ctx, "sweep", std::slice::from_ref(&s)))?;
+    let pool = pool(o.jobs)?;
+    let cases = pool.install(|| job.cases())?;
+    let sweep = pool.install(|| run_sweeps(&cases, &()))?;
     sweep_outputs(&w, &sweep)?;
     println!("done in {:.1} s", start.elapsed().as_secs_f64());
     Ok(ExitCode::SUCCESS)
@@ -522,8 +556,7 @@ pub fn optimize_split(
         }],
         None => scenario_soils(registry, &s)?,
     };
-    let cfg = s.run_config(50.0)?;
-    let cache = TireCache::default();
+    let contacts = ContactCache::default();
     println!(
         "{:<12} {:<18} {:>22} {:>10} {:>14} {:>13} {:>29}",
         "scenario",
@@ -536,8 +569,8 @@ pub fn optimize_split(
     );
     let mut failed = Vec::new();
     for soil in &soils {
-        let vt = cache.get(soil, &s.tire, s.inflation_pa())?;
-        match optimal_split(&s.chassis, &cfg, &vt.table, &SplitSearch::default()) {
+        let case = s.case(soil, &contacts, Grid::Full)?;
+        match case.optimal_split()? {
             Ok(o) => println!(
                 "{:<12} {:<18} {:>22.3} {:>10.4} {:>14} {:>13} {:>29.0}",
                 s.name,

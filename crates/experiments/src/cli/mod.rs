@@ -32,8 +32,8 @@ use std::process::ExitCode;
 
 use std::path::PathBuf;
 
-use crate::registry::Registry;
-use crate::table::TableFormat;
+use crate::io::registry::Registry;
+use crate::io::table::TableFormat;
 use clap::{Parser, Subcommand, ValueEnum};
 use tire::TireChoice;
 

@@ -4,9 +4,9 @@
 use tire::{ContactQuery, StressSample, TireParams};
 
 use super::{Check, Context, Figure, FigureError, FigureOutput, NOMINAL_LOAD_N, SAND, check, fmax};
-use crate::plot::{Panel, PlotSpec, Series};
-use crate::sweep::{Tire, TireSize};
-use crate::table::Table;
+use crate::engine::slip::{Tire, TireSize};
+use crate::io::plot::{Panel, PlotSpec, Series};
+use crate::io::table::Table;
 
 /// Fig. 1 of the paper.
 #[derive(Debug, Clone, Copy)]
@@ -35,7 +35,7 @@ struct Solved {
     samples: Vec<tire::StressSample>,
 }
 
-fn profile(ctx: &Context, tire: &TireParams, soil: &crate::params::Soil) -> Profile {
+fn profile(ctx: &Context, tire: &TireParams, soil: &crate::io::params::Soil) -> Profile {
     let size = TireSize::of(tire);
     let choice = soil.tire_mode();
     let mut mode = choice.first_mode();

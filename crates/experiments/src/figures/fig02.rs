@@ -11,8 +11,8 @@ use tire::{ChanSandu, ContactQuery, ContactSolution, TireMode, TireModel, TireSh
 use super::{
     Check, Context, Figure, FigureError, FigureOutput, NOMINAL_LOAD_N, check, fig07::LOAM,
 };
-use crate::plot::{Panel, PlotSpec, Series};
-use crate::table::Table;
+use crate::io::plot::{Panel, PlotSpec, Series};
+use crate::io::table::Table;
 
 /// Fig. 2 of the paper.
 #[derive(Debug, Clone, Copy)]

@@ -4,8 +4,8 @@
 use terrain::PassHistory;
 
 use super::{Check, Context, Figure, FigureError, FigureOutput, SAND, check, fmax, fmin};
-use crate::plot::{Panel, PlotSpec, Series};
-use crate::table::Table;
+use crate::io::plot::{Panel, PlotSpec, Series};
+use crate::io::table::Table;
 
 /// Fig. 3 of the paper.
 #[derive(Debug, Clone, Copy)]

@@ -5,8 +5,8 @@ use super::{
     Context, Figure, FigureError, FigureOutput, Grid, LOADS_N, SAND, all_solved_check, check,
     curve_rows, fmax, fmin, sweep_table, xy,
 };
-use crate::plot::{Panel, PlotSpec, Series};
-use crate::sweep::{Curve, HistoryRule, SweepRow, TireSize, slip_grid};
+use crate::engine::slip::{Curve, HistoryRule, SweepRow, TireSize, slip_grid};
+use crate::io::plot::{Panel, PlotSpec, Series};
 
 /// Fig. 4 of the paper.
 #[derive(Debug, Clone, Copy)]
@@ -53,7 +53,7 @@ impl Figure for Fig04 {
         let mut panels = Vec::new();
         let mut checks = Vec::new();
         for soil in SAND {
-            let per_load = |f: fn(&crate::sweep::PointSolution) -> Option<f64>| {
+            let per_load = |f: fn(&crate::engine::slip::PointSolution) -> Option<f64>| {
                 LOADS_N
                     .iter()
                     .map(|&l| Series {
@@ -97,7 +97,7 @@ fn at(points: &[(f64, f64)], s: f64) -> Option<f64> {
 }
 
 fn soil_checks(rows: &[SweepRow], soil: &str) -> Vec<super::Check> {
-    let curve = |l: f64, f: fn(&crate::sweep::PointSolution) -> f64| {
+    let curve = |l: f64, f: fn(&crate::engine::slip::PointSolution) -> f64| {
         xy(&curve_rows(rows, soil, CASE, l), |p| Some(f(p)))
     };
     let fx: Vec<Vec<(f64, f64)>> = LOADS_N

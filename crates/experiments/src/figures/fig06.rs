@@ -5,8 +5,8 @@ use super::{
     Check, Context, Figure, FigureError, FigureOutput, Grid, LOADS_N, NOMINAL_LOAD_N, SAND,
     all_solved_check, check, curve_rows, fmt_opt, peak, sweep_table, xy,
 };
-use crate::plot::{Panel, PlotSpec, Series};
-use crate::sweep::{Curve, HistoryRule, SweepRow, TireSize, slip_grid};
+use crate::engine::slip::{Curve, HistoryRule, SweepRow, TireSize, slip_grid};
+use crate::io::plot::{Panel, PlotSpec, Series};
 
 /// Fig. 6 of the paper.
 #[derive(Debug, Clone, Copy)]

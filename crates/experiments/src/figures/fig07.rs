@@ -8,9 +8,9 @@ use super::{
     Check, Context, Figure, FigureError, FigureOutput, LOADS_N, NOMINAL_LOAD_N, SAND,
     all_solved_check, check, curve_rows, fig06, fmt_opt, peak, sweep_table, xy,
 };
-use crate::params::Soil;
-use crate::plot::{Panel, PlotSpec, Series};
-use crate::sweep::{Curve, HistoryRule, SweepRow, TireSize};
+use crate::engine::slip::{Curve, HistoryRule, SweepRow, TireSize};
+use crate::io::params::Soil;
+use crate::io::plot::{Panel, PlotSpec, Series};
 
 /// Fig. 7 of the paper.
 #[derive(Debug, Clone, Copy)]

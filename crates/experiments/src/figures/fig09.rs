@@ -1,9 +1,10 @@
 //! Fig. 9: speed (a) and axle torques (b) vs time, 0–15 s at 100 Hz, for FWD, RWD and AWD
 //! 50/50 on flat dry sand, 20 → 25 km/h (scenario `fig09`, V-13 S9), both sand readings.
 
-use super::vehicle_sweep::{Trace, drive_name, load_scenarios, run_traces, trace_table};
+use super::vehicle::{Trace, drive_name, load_scenarios, run_traces};
 use super::{Check, Context, Figure, FigureError, FigureOutput, check, fmax, fmin, fmt_opt};
-use crate::plot::{Panel, PlotSpec, Series};
+use crate::io::plot::{Panel, PlotSpec, Series};
+use crate::io::tables::trace_table;
 
 /// Fig. 9 of the paper.
 #[derive(Debug, Clone, Copy)]
@@ -29,7 +30,7 @@ impl Figure for Fig09 {
         let mut checks = Vec::new();
         for soil in &soils {
             let mine: Vec<&Trace> = traces.iter().filter(|t| &t.soil == soil).collect();
-            let series = |f: fn(&super::vehicle_sweep::TraceSample) -> f64, axle: &str| {
+            let series = |f: fn(&super::vehicle::TraceSample) -> f64, axle: &str| {
                 mine.iter()
                     .map(|t| Series {
                         label: format!("{}{axle}", drive_name(t.split_rear_pct)),
@@ -89,7 +90,7 @@ fn soil_checks(soil: &str, traces: &[&Trace], target_kmh: f64) -> Vec<Check> {
                 fmt_opt(reach, 2),
                 fmt_opt(end.map(|s| s.speed_kmh), 2),
                 fmt_opt(end.map(|s| s.t_s), 2),
-                t.status
+                t.status.as_str()
             ),
             end.is_some_and(|s| s.t_s >= 15.0 - 1e-6 && (s.speed_kmh - target_kmh).abs() <= 0.25),
         ));
@@ -196,7 +197,7 @@ fn soil_checks(soil: &str, traces: &[&Trace], target_kmh: f64) -> Vec<Check> {
                 format!(
                     "{} {} at {} s",
                     drive_name(t.split_rear_pct),
-                    t.status,
+                    t.status.as_str(),
                     fmt_opt(last(t).map(|s| s.t_s), 2)
                 )
             })

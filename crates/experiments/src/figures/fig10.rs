@@ -1,7 +1,7 @@
 //! Fig. 10: power and slip difference vs torque split on flat dry sand at 25 km/h
 //! (scenario `fig10`, V-13 S10), dynamic runs and the steady-state solver, both sand readings.
 
-use super::vehicle_sweep::{Method, SweepFigure, SweepResult, optimum_pct, sweep_figure};
+use super::vehicle::{Method, SweepFigure, SweepResult, optimum_pct, sweep_figure};
 use super::{Check, Context, Figure, FigureError, FigureOutput, check, fmt_opt};
 
 /// Fig. 10 of the paper.

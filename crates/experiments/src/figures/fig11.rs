@@ -1,9 +1,7 @@
 //! Fig. 11: power and slip difference vs torque split on dry sand, 10 % incline, 25 km/h
 //! (scenario `fig11`, V-13 S11), dynamic runs and the steady-state solver, both sand readings.
 
-use super::vehicle_sweep::{
-    Method, SweepFigure, SweepResult, ends_failed, optimum_pct, sweep_figure,
-};
+use super::vehicle::{Method, SweepFigure, SweepResult, ends_failed, optimum_pct, sweep_figure};
 use super::{Check, Context, Figure, FigureError, FigureOutput, check, fmt_opt};
 
 /// Fig. 11 of the paper.

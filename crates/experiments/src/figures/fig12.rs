@@ -2,7 +2,7 @@
 //! CG moved toward the front axle (scenario `fig12`, V-13 S12), next to the nominal-CG
 //! reference (scenario `sand50`, S12-ref), dynamic runs and the steady-state solver.
 
-use super::vehicle_sweep::{SweepFigure, SweepResult, optimum_pct, sweep_figure};
+use super::vehicle::{SweepFigure, SweepResult, optimum_pct, sweep_figure};
 use super::{Check, Context, Figure, FigureError, FigureOutput, check, fmt_opt};
 
 /// Fig. 12b of the paper (the load history of Fig. 12a is [`super::fig12a::Fig12a`]).

@@ -2,9 +2,10 @@
 //! 50 km/h with the CG moved toward the front axle (scenario `fig12`, V-13 S12a, 0–15 s at
 //! 100 Hz), both sand readings.
 
-use super::vehicle_sweep::{Trace, drive_name, load_scenarios, run_traces, trace_table};
+use super::vehicle::{Trace, drive_name, load_scenarios, run_traces};
 use super::{Check, Context, Figure, FigureError, FigureOutput, check, fmax, fmin, fmt_opt};
-use crate::plot::{Panel, PlotSpec, Series};
+use crate::io::plot::{Panel, PlotSpec, Series};
+use crate::io::tables::trace_table;
 
 /// Fig. 12a of the paper.
 #[derive(Debug, Clone, Copy)]
@@ -91,7 +92,7 @@ fn soil_checks(soil: &str, traces: &[&Trace]) -> Vec<Check> {
                 "{} … {} kN; run {}",
                 fmt_opt(lo.map(|x| x / 1e3), 3),
                 fmt_opt(hi.map(|x| x / 1e3), 3),
-                t.status
+                t.status.as_str()
             ),
             matches!((lo, hi), (Some(a), Some(b)) if a >= 5500.0 && b <= 7500.0),
         ));

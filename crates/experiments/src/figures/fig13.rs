@@ -1,7 +1,7 @@
 //! Fig. 13: power and slip difference vs torque split on flat moist loam at 50 km/h
 //! (scenario `fig13`, V-13 S13), dynamic runs and the steady-state solver.
 
-use super::vehicle_sweep::{SweepFigure, SweepResult, optimum_pct, sweep_figure};
+use super::vehicle::{SweepFigure, SweepResult, optimum_pct, sweep_figure};
 use super::{Check, Context, Figure, FigureError, FigureOutput, check, fmt_opt};
 
 /// Fig. 13 of the paper.

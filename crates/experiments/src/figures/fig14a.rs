@@ -1,7 +1,7 @@
 //! Fig. 14a: power and slip difference vs torque split on moist loam, 10 % incline, 50 km/h
 //! (scenario `fig14a`, V-13 S14a), dynamic runs and the steady-state solver.
 
-use super::vehicle_sweep::{
+use super::vehicle::{
     SweepFigure, SweepResult, ends_failed, optimum_pct, power_variation, reference_optimum,
     sweep_figure,
 };

@@ -1,9 +1,7 @@
 //! Fig. 14b: power and slip difference vs torque split on flat moist loam at 50 km/h with the
 //! tire at 168 kPa (scenario `fig14b`, V-13 S14b), dynamic runs and the steady-state solver.
 
-use super::vehicle_sweep::{
-    SweepFigure, SweepResult, optimum_pct, reference_optimum, sweep_figure,
-};
+use super::vehicle::{SweepFigure, SweepResult, optimum_pct, reference_optimum, sweep_figure};
 use super::{Check, Context, Figure, FigureError, FigureOutput, check, fmt_opt};
 
 /// Fig. 14b of the paper.
@@ -30,8 +28,8 @@ impl Figure for Fig14b {
             slip_axis: 0.15,
             paper: "Fig. 14b",
         };
-        let scenario = crate::scenario::load_scenario_with(
-            &crate::scenario::scenario_path(&ctx.data_dir, SCENARIO),
+        let scenario = crate::io::scenario::load_scenario_with(
+            &crate::io::scenario::scenario_path(&ctx.data_dir, SCENARIO),
             &ctx.data_dir,
             &ctx.registry,
         )?;

@@ -8,15 +8,16 @@
 use std::path::PathBuf;
 
 use indicatif::ProgressBar;
-use rayon::prelude::*;
-
 use tire::TireParams;
 
-use crate::params::{Soil, TireFile};
-use crate::plot::{PlotError, PlotSpec};
-use crate::registry::Registry;
-use crate::sweep::{Curve, SweepRow, solve_curve};
-use crate::table::{Table, TableError};
+pub use crate::engine::Grid;
+use crate::engine::Progress;
+use crate::engine::models::{Soil, TireFile};
+use crate::engine::slip::{Curve, SweepRow, solve_curves};
+use crate::engine::vehicle::{ContactCache, EngineError};
+use crate::io::plot::{PlotError, PlotSpec};
+use crate::io::registry::Registry;
+use crate::io::table::{Table, TableError};
 
 pub mod fig01;
 pub mod fig02;
@@ -33,7 +34,9 @@ pub mod fig12a;
 pub mod fig13;
 pub mod fig14a;
 pub mod fig14b;
-pub mod vehicle_sweep;
+pub mod report;
+pub mod run;
+pub mod vehicle;
 
 /// The two dry-sand readings of S-10 (vii); every sand figure is computed for both.
 pub const SAND: [&str; 2] = ["dry_sand", "dry_sand_kphi_g"];
@@ -63,25 +66,6 @@ pub fn registry() -> Vec<&'static dyn Figure> {
         &fig14a::Fig14a,
         &fig14b::Fig14b,
     ]
-}
-
-/// Grid resolution of the slip sweeps.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Grid {
-    /// The full grids (e.g. slip step 0.05 for Fig 4).
-    Full,
-    /// Coarser grids for CI.
-    Quick,
-}
-
-impl Grid {
-    /// `full` or `quick`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Full => "full",
-            Self::Quick => "quick",
-        }
-    }
 }
 
 /// Why a figure could not be computed.
@@ -114,9 +98,12 @@ pub enum FigureError {
     /// The plot could not be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),
-    /// A scenario or vehicle file is invalid, or a vehicle run stopped with an error.
+    /// A scenario or vehicle file is invalid.
     #[error(transparent)]
-    Scenario(#[from] crate::scenario::ScenarioError),
+    Scenario(#[from] crate::io::scenario::ScenarioError),
+    /// A vehicle run stopped with an error.
+    #[error(transparent)]
+    Engine(#[from] EngineError),
 }
 
 /// What a figure computes from.
@@ -134,7 +121,7 @@ pub struct Context {
     /// figures.
     pub data_dir: PathBuf,
     /// Tabulated tires of the vehicle figures, built once per soil, tire and pressure.
-    pub vehicle_tires: vehicle_sweep::TireCache,
+    pub vehicle_tires: ContactCache,
     /// The model kinds the vehicle figures' scenario files are loaded with.
     pub registry: Registry,
 }
@@ -147,8 +134,8 @@ impl Context {
             tire,
             grid,
             progress: ProgressBar::hidden(),
-            data_dir: crate::run::default_data_dir(),
-            vehicle_tires: vehicle_sweep::TireCache::default(),
+            data_dir: run::default_data_dir(),
+            vehicle_tires: ContactCache::default(),
             registry: Registry::builtin(),
         }
     }
@@ -186,30 +173,17 @@ impl Context {
     /// warm starts), and returns all rows sorted by soil, case, load and slip: the same
     /// rows in the same order whatever the number of threads.
     pub fn solve(&self, curves: &[Curve<'_>]) -> Vec<SweepRow> {
-        self.progress.inc_length(curves.len() as u64);
-        let mut rows: Vec<SweepRow> = curves
-            .par_iter()
-            .map(|c| {
-                let r = solve_curve(c);
-                self.progress.inc(1);
-                r
-            })
-            .collect::<Vec<_>>()
-            .concat();
-        sort_rows(&mut rows);
-        rows
+        solve_curves(curves, &self.progress)
     }
 }
 
-/// Sorts sweep rows by soil, case, load, slip.
-pub fn sort_rows(rows: &mut [SweepRow]) {
-    rows.sort_by(|a, b| {
-        a.soil
-            .cmp(&b.soil)
-            .then_with(|| a.case.cmp(&b.case))
-            .then_with(|| a.load_n.total_cmp(&b.load_n))
-            .then_with(|| a.slip.total_cmp(&b.slip))
-    });
+impl Progress for ProgressBar {
+    fn planned(&self, n: u64) {
+        self.inc_length(n);
+    }
+    fn done(&self, n: u64) {
+        self.inc(n);
+    }
 }
 
 /// What a line of `REPORT.md` is: a comparison with the paper and its outcome, or
@@ -320,59 +294,7 @@ pub trait Figure: Sync {
     fn compute(&self, ctx: &Context) -> Result<FigureOutput, FigureError>;
 }
 
-/// The standard sweep table of the output contract, one row per point, in `rows` order.
-pub fn sweep_table(rows: &[SweepRow]) -> Table {
-    let col = |f: fn(&crate::sweep::PointSolution) -> f64| -> Vec<Option<f64>> {
-        rows.iter().map(|r| r.result.as_ref().ok().map(f)).collect()
-    };
-    Table::new()
-        .str("soil", rows.iter().map(|r| r.soil.clone()).collect())
-        .str("case", rows.iter().map(|r| r.case.clone()).collect())
-        .str(
-            "tire_mode",
-            rows.iter()
-                .map(|r| r.tire_mode.as_str().to_owned())
-                .collect(),
-        )
-        .f64_all(
-            "radius_m",
-            "m",
-            rows.iter().map(|r| r.size.radius_m).collect(),
-        )
-        .f64_all(
-            "width_m",
-            "m",
-            rows.iter().map(|r| r.size.width_m).collect(),
-        )
-        .f64_all(
-            "inflation_pa",
-            "Pa",
-            rows.iter().map(|r| r.size.inflation_pa).collect(),
-        )
-        .f64_all("load_n", "N", rows.iter().map(|r| r.load_n).collect())
-        .f64_all("slip", "-", rows.iter().map(|r| r.slip).collect())
-        .f64("drawbar_pull_n", "N", col(|p| p.drawbar_pull_n))
-        .f64("torque_nm", "N*m", col(|p| p.torque_nm))
-        .f64("sinkage_m", "m", col(|p| p.sinkage_m))
-        .f64("entry_angle_rad", "rad", col(|p| p.entry_angle_rad))
-        .f64("exit_angle_rad", "rad", col(|p| p.exit_angle_rad))
-        .f64(
-            "max_normal_stress_pa",
-            "Pa",
-            col(|p| p.max_normal_stress_pa),
-        )
-        .f64(
-            "tractive_efficiency",
-            "-",
-            rows.iter()
-                .map(|r| r.result.as_ref().ok().and_then(|p| p.tractive_efficiency))
-                .collect(),
-        )
-        .str(
-            "status",
-            rows.iter().map(|r| r.status().to_owned()).collect(),
-        )
-}
+pub use crate::io::tables::slip_table as sweep_table;
 
 /// The rows of one soil, case and load, in slip order (rows must be sorted).
 pub fn curve_rows<'a>(
@@ -389,7 +311,7 @@ pub fn curve_rows<'a>(
 /// `(slip, value)` of the solved points of a curve.
 pub fn xy(
     rows: &[&SweepRow],
-    f: impl Fn(&crate::sweep::PointSolution) -> Option<f64>,
+    f: impl Fn(&crate::engine::slip::PointSolution) -> Option<f64>,
 ) -> Vec<(f64, f64)> {
     rows.iter()
         .filter_map(|r| r.result.as_ref().ok().and_then(&f).map(|v| (r.slip, v)))

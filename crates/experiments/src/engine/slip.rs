@@ -1,13 +1,15 @@
-//! Slip sweeps: which tire model a soil calls for, and one curve (fixed soil, tire, load and
-//! pass history rule) solved point by point with warm starts.
+//! Slip sweeps: which tire model a soil calls for, and curves (fixed soil, tire, load and
+//! pass history rule) solved point by point with warm starts, many curves in parallel.
 
+use rayon::prelude::*;
 use terrain::{ParamError, PassHistory};
 use tire::{
     AutoTire, ChanSandu, ContactError, ContactQuery, ContactSolution, RigidWheel, StressSample,
     TireChoice, TireMode, TireModel, TireParams,
 };
 
-use crate::params::Soil;
+use super::Progress;
+use super::models::Soil;
 
 /// Size and inflation of the tire of one curve (a case may change the file's values).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -252,6 +254,35 @@ fn point(s: tire::ContactSolution) -> PointSolution {
         max_normal_stress_pa: s.max_normal_stress_pa,
         tractive_efficiency: s.tractive_efficiency().filter(|e| e.is_finite()),
     }
+}
+
+/// Sorts sweep rows by soil, case, load, slip.
+pub fn sort_rows(rows: &mut [SweepRow]) {
+    rows.sort_by(|a, b| {
+        a.soil
+            .cmp(&b.soil)
+            .then_with(|| a.case.cmp(&b.case))
+            .then_with(|| a.load_n.total_cmp(&b.load_n))
+            .then_with(|| a.slip.total_cmp(&b.slip))
+    });
+}
+
+/// Solves curves in parallel on the current rayon pool (each curve sequentially, with warm
+/// starts), and returns all rows sorted by soil, case, load and slip: the same rows in the
+/// same order whatever the number of threads. `progress` learns of one unit per curve.
+pub fn solve_curves(curves: &[Curve<'_>], progress: &dyn Progress) -> Vec<SweepRow> {
+    progress.planned(curves.len() as u64);
+    let mut rows: Vec<SweepRow> = curves
+        .par_iter()
+        .map(|c| {
+            let r = solve_curve(c);
+            progress.done(1);
+            r
+        })
+        .collect::<Vec<_>>()
+        .concat();
+    sort_rows(&mut rows);
+    rows
 }
 
 /// A slip grid in exact hundredths: `start`, `start + step`, ... up to `stop` inclusive, each

@@ -10,13 +10,13 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
-use crate::table::{commit_temp, temp_path};
+use crate::io::files::{commit_temp, temp_path};
 
 /// The font family name the embedded font is registered under.
 const FONT: &str = "sans-serif";
 /// DejaVu Sans (licence in `assets/fonts/DejaVu-LICENSE.txt`), embedded so that plots never
 /// depend on system fonts.
-static FONT_BYTES: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+static FONT_BYTES: &[u8] = include_bytes!("../../../../assets/fonts/DejaVuSans.ttf");
 
 /// Why a plot could not be drawn.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

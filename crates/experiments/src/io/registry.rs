@@ -44,7 +44,7 @@ use terrain::{
 };
 use tire::{TireChoice, TireModel};
 
-use crate::params::{
+use crate::io::params::{
     PAIR_KIND, ParamsError, Soil, TireFile, TireSpec, field_of, key_line, parse, parse_pair, read,
     stem,
 };

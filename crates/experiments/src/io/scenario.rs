@@ -40,13 +40,13 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use vehicle::{Chassis, RunConfig, RunParams, VehicleParams};
 
-use crate::figures::Grid;
-use crate::params::{
-    ParamsError, TireFile, file_stem, line_of_key, parse_params, read_params_file,
-};
-use crate::registry::Registry;
+use crate::engine::models::{Soil, TireFile};
+use crate::engine::vehicle::{ContactCache, EngineError, VehicleCase};
+use crate::engine::{Grid, SplitGrid};
+use crate::io::params::{ParamsError, file_stem, line_of_key, parse_params, read_params_file};
+use crate::io::registry::Registry;
 
-/// Why a scenario or vehicle file could not be loaded, or a scenario's run could not be done.
+/// Why a scenario or vehicle file could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     /// Unreadable file, unknown or missing key, invalid value (file, line, key).
@@ -88,19 +88,6 @@ pub enum ScenarioError {
         field: &'static str,
         /// The file that is missing.
         missing: PathBuf,
-    },
-    /// A run of a scenario stopped with an error (a non-finite state, with its time and
-    /// degree of freedom, or a vehicle that cannot be built).
-    #[error("scenario {scenario}, soil {soil}, split {split_rear_pct} % rear: {message}")]
-    Run {
-        /// Scenario name.
-        scenario: String,
-        /// Soil file stem.
-        soil: String,
-        /// Rear-axle share \[%\].
-        split_rear_pct: f64,
-        /// The vehicle model's error message.
-        message: String,
     },
 }
 
@@ -207,41 +194,71 @@ pub struct Scenario {
     pub tire: TireFile,
     /// The soil files named by the scenario.
     pub soil_paths: Vec<PathBuf>,
+    /// The validated `[splits]` grid (a command line may replace it, `--split`).
+    pub split_grid: SplitGrid,
 }
 
 impl Scenario {
     /// The splits \[%\] of the grid (`Full`: start..=stop by step; `Quick`: `quick_pct`), in
     /// increasing order without duplicates.
     pub fn splits(&self, grid: Grid) -> Vec<f64> {
-        let s = &self.params.splits;
         let mut v: Vec<f64> = match grid {
-            Grid::Full => {
-                let n = ((s.stop_pct - s.start_pct) / s.step_pct).round() as usize;
-                // Each split from integers, so that grids never drift (`5 × 3` is 15 exactly).
-                (0..=n)
-                    .map(|k| s.start_pct + k as f64 * s.step_pct)
-                    .collect()
-            }
-            Grid::Quick => s.quick_pct.clone(),
+            Grid::Full => self.split_grid.splits(),
+            Grid::Quick => self.params.splits.quick_pct.clone(),
         };
         v.sort_by(f64::total_cmp);
         v.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
         v
     }
 
-    /// The validated run settings at split `split_rear_pct` \[%\].
-    pub fn run_config(&self, split_rear_pct: f64) -> Result<RunConfig, ScenarioError> {
+    /// The run settings as written (`split_rear_pct` 50 %; a case sets its own per split).
+    pub fn run_params(&self) -> RunParams {
         let p = &self.params;
-        let raw = RunParams {
-            split_rear_pct,
+        RunParams {
+            split_rear_pct: 50.0,
             target_speed_kmh: p.target_speed_kmh,
             initial_speed_kmh: p.initial_speed_kmh,
             grade: p.grade,
             inflation_kpa: p.inflation_kpa,
             dt_s: p.dt_s,
             t_end_s: p.t_end_s,
-        };
-        RunConfig::try_from(raw).map_err(|source| ScenarioError::Vehicle {
+        }
+    }
+
+    /// The engine's case of this scenario on `soil` (named as the scenario names it): its
+    /// chassis, run settings, the splits of `grid`, the time-history splits when
+    /// `outputs.time_history` is set, and the tabulated contact of its tire on the soil from
+    /// `cache` (built on first use).
+    pub fn case(
+        &self,
+        soil: &Soil,
+        cache: &ContactCache,
+        grid: Grid,
+    ) -> Result<VehicleCase, EngineError> {
+        let o = &self.params.outputs;
+        Ok(VehicleCase {
+            scenario: self.name.clone(),
+            soil: soil.name.clone(),
+            chassis: self.chassis.clone(),
+            run: self.run_params(),
+            contact: cache.get(soil, &self.tire, self.inflation_pa())?,
+            splits_pct: self.splits(grid),
+            trace_splits_pct: if o.time_history {
+                o.time_history_splits_pct.clone()
+            } else {
+                Vec::new()
+            },
+            trace_duration_s: o.time_history_duration_s,
+        })
+    }
+
+    /// The validated run settings at split `split_rear_pct` \[%\].
+    pub fn run_config(&self, split_rear_pct: f64) -> Result<RunConfig, ScenarioError> {
+        RunConfig::try_from(RunParams {
+            split_rear_pct,
+            ..self.run_params()
+        })
+        .map_err(|source| ScenarioError::Vehicle {
             path: self.path.clone(),
             line: None,
             source,
@@ -356,28 +373,15 @@ pub fn load_scenario_with(
     let pct = "[0, 100] %";
     let s = &params.splits;
     let sp = Some("splits");
-    c.range(
-        sp,
-        "start_pct",
-        s.start_pct,
-        pct,
-        (0.0..=100.0).contains(&s.start_pct),
-    )?;
-    c.range(
-        sp,
-        "stop_pct",
-        s.stop_pct,
-        "[start_pct, 100] %",
-        s.stop_pct >= s.start_pct && s.stop_pct <= 100.0,
-    )?;
-    let steps = (s.stop_pct - s.start_pct) / s.step_pct;
-    c.range(
-        sp,
-        "step_pct",
-        s.step_pct,
-        "(0, 100] %, a whole number of steps from start_pct to stop_pct",
-        s.step_pct > 0.0 && s.step_pct <= 100.0 && (steps - steps.round()).abs() < 1e-9,
-    )?;
+    let split_grid = SplitGrid::new(s.start_pct, s.stop_pct, s.step_pct).map_err(|e| {
+        ScenarioError::OutOfRange {
+            path: path.to_owned(),
+            line: line_of_key(&text, sp, e.field),
+            field: format!("splits.{}", e.field),
+            value: e.value,
+            range: e.range.to_owned(),
+        }
+    })?;
     c.range(
         sp,
         "quick_pct",
@@ -481,5 +485,6 @@ pub fn load_scenario_with(
         chassis,
         tire,
         soil_paths,
+        split_grid,
     })
 }

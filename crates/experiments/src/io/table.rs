@@ -19,9 +19,9 @@
 //! as the schema-level custom metadata entry `units` (a JSON object), next to the caller's
 //! entries; pyarrow shows them as `schema.metadata`, polars as `IpcReader::custom_metadata`.
 
+use crate::io::files;
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use polars::io::ipc::IpcWriter;
@@ -362,50 +362,14 @@ impl Table {
     }
 }
 
-/// A temporary path next to `path` whose name keeps `path`'s extension (image encoders pick
-/// the format from it).
-pub fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".tmp-{}-{name}", std::process::id()))
-}
-
-/// Moves a finished temporary file into place: fsync, rename, fsync the directory.
-pub fn commit_temp(tmp: &Path, path: &Path) -> Result<(), std::io::Error> {
-    File::open(tmp)?.sync_all()?;
-    std::fs::rename(tmp, path)?;
-    if let Some(dir) = path.parent() {
-        // Persist the rename itself; directories cannot be opened for syncing on every
-        // platform, so a failure here is not an error.
-        if let Ok(d) = File::open(dir) {
-            let _ = d.sync_all();
-        }
-    }
-    Ok(())
-}
-
 /// Writes `path` through a temporary file in the same directory and renames it into place,
-/// so that readers never see a half-written file.
+/// so that readers never see a half-written file ([`files::write_atomically`]).
 pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut File) -> Result<(), TableError>,
 ) -> Result<(), TableError> {
-    let tmp = temp_path(path);
-    let io = |source| TableError::Io {
+    files::write_atomically(path, write, |source| TableError::Io {
         path: path.to_owned(),
         source,
-    };
-    let result = (|| {
-        let mut file = File::create(&tmp).map_err(io)?;
-        write(&mut file)?;
-        file.flush().map_err(io)?;
-        drop(file);
-        commit_temp(&tmp, path).map_err(io)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    })
 }

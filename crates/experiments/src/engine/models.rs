@@ -1,0 +1,137 @@
+//! What the engine computes with: a soil model with its name and recorded parameters
+//! ([`Soil`]), and a tire as a file describes it ([`TireFile`]: the built-in rigid/flexible
+//! pair or a user model). The parameter files of `crate::io` produce them; a program may also
+//! build them directly.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use terrain::{BekkerReeceParams, MultiPassParams, SoilModel};
+use tire::{TireChoice, TireModel, TireParams};
+
+/// A loaded, validated soil.
+#[derive(Debug, Clone)]
+pub struct Soil {
+    /// The file stem (`dry_sand`), the soil's name in every output.
+    pub name: String,
+    /// The file it was read from.
+    pub path: PathBuf,
+    /// The model kind: the name of its table (`bekker_reece`, `bekker`, or a user's).
+    pub kind: String,
+    /// How the built-in tire pair behaves on this soil.
+    pub tire_mode: TireChoice,
+    /// The resolved parameters (`tire_mode`, the model table, `multi_pass`), as they enter
+    /// the tables' metadata and its hash.
+    pub params: serde_json::Value,
+    /// Undisturbed bulk unit weight `γ_s` \[N/m³\], when the model has one.
+    pub unit_weight_n_per_m3: Option<f64>,
+    /// The validated model (wrapped in `terrain::MultiPass` when the file has
+    /// `\[multi_pass\]`).
+    pub model: Arc<dyn SoilModel>,
+}
+
+impl Soil {
+    /// A soil built in code rather than read from a file: `model` named `name`, with
+    /// `tire_mode` for the built-in tire pair. It has no path, its kind is `custom` and its
+    /// recorded parameters are empty (a table's metadata then cannot tell two such soils
+    /// apart: record what you need beside it).
+    pub fn new(name: &str, model: Arc<dyn SoilModel>, tire_mode: TireChoice) -> Self {
+        Self {
+            name: name.to_owned(),
+            path: PathBuf::new(),
+            kind: "custom".to_owned(),
+            tire_mode,
+            params: serde_json::Value::Null,
+            unit_weight_n_per_m3: None,
+            model,
+        }
+    }
+
+    /// How the built-in tire pair behaves on this soil.
+    pub fn tire_mode(&self) -> TireChoice {
+        self.tire_mode
+    }
+
+    /// The Bekker–Reece parameters, for a `\[bekker_reece\]` soil (the paper's figures vary
+    /// them).
+    pub fn bekker_reece(&self) -> Option<BekkerReeceParams> {
+        self.table("bekker_reece")
+    }
+
+    /// Holm's constants, when the file has `\[multi_pass\]`.
+    pub fn multi_pass(&self) -> Option<MultiPassParams> {
+        self.table("multi_pass")
+    }
+
+    fn table<T: serde::de::DeserializeOwned>(&self, key: &str) -> Option<T> {
+        serde_json::from_value(self.params.get(key)?.clone()).ok()
+    }
+}
+
+/// A loaded, validated tire file.
+#[derive(Debug, Clone)]
+pub struct TireFile {
+    /// The file stem (`p265_70r17`).
+    pub name: String,
+    /// The file it was read from.
+    pub path: PathBuf,
+    /// The tire kind: [`PAIR_KIND`] for the built-in rigid/flexible pair, else a kind a user
+    /// crate registered ([`Registry::with_tire`](crate::io::registry::Registry::with_tire)).
+    pub kind: String,
+    /// The resolved parameters, as they enter the tables' metadata hash.
+    pub params: serde_json::Value,
+    /// The model the file describes.
+    pub model: TireSpec,
+}
+
+/// The kind of the built-in rigid/flexible tire pair, the default of a tire file's `kind`.
+pub const PAIR_KIND: &str = "rigid_flexible";
+
+/// What a tire file describes.
+#[derive(Debug, Clone)]
+pub enum TireSpec {
+    /// The built-in pair (Wong–Reece rigid wheel, Chan–Sandu flexible tire): which of them
+    /// runs is the soil's `tire_mode`, and a case or scenario may change its size and
+    /// inflation pressure.
+    Pair(TireParams),
+    /// A user tire model, used as it is on every soil (it reports its own mode).
+    Model(Arc<dyn TireModel>),
+}
+
+impl TireFile {
+    /// A tire built in code: the user model `model` named `name` (no path, kind `custom`,
+    /// no recorded parameters).
+    pub fn from_model(name: &str, model: Arc<dyn TireModel>) -> Self {
+        Self {
+            name: name.to_owned(),
+            path: PathBuf::new(),
+            kind: "custom".to_owned(),
+            params: serde_json::Value::Null,
+            model: TireSpec::Model(model),
+        }
+    }
+
+    /// The built-in pair's parameters; `None` for a user tire.
+    pub fn pair(&self) -> Option<&TireParams> {
+        match &self.model {
+            TireSpec::Pair(p) => Some(p),
+            TireSpec::Model(_) => None,
+        }
+    }
+
+    /// Undeformed radius `R_u` \[m\] of the file's tire.
+    pub fn radius_m(&self) -> f64 {
+        match &self.model {
+            TireSpec::Pair(p) => p.radius_m,
+            TireSpec::Model(m) => m.radius_m(),
+        }
+    }
+
+    /// Width `b` \[m\] of the file's tire.
+    pub fn width_m(&self) -> f64 {
+        match &self.model {
+            TireSpec::Pair(p) => p.width_m,
+            TireSpec::Model(m) => m.width_m(),
+        }
+    }
+}

@@ -1,0 +1,49 @@
+//! Files in and out: parameter and scenario files into the engine's models, and the
+//! engine's results into tables, metadata and plots, every file written atomically.
+//!
+//! Inputs (always built):
+//! * [`params`]: soil and tire files, errors naming file, line, field and range;
+//! * [`registry`]: which soil and tire kinds a file may name (built-in or a user crate's);
+//! * [`scenario`]: vehicle scenario and vehicle files into [`crate::engine::vehicle::VehicleCase`]s;
+//! * [`files`]: atomic writes and the removal of temporary files a killed run left.
+//!
+//! Outputs (the default feature `outputs`, which brings polars and plotters):
+//! * [`table`]: the table builder, the only module that knows polars and Parquet;
+//! * [`tables`]: the engine's results as tables (the output contract of every table);
+//! * [`metadata`]: the file-level metadata of a table (inputs and their parameter hash);
+//! * [`plot`]: plotters panels with the embedded DejaVu Sans font.
+
+use std::path::{Path, PathBuf};
+
+pub mod files;
+pub mod params;
+pub mod registry;
+pub mod scenario;
+
+#[cfg(feature = "outputs")]
+pub mod metadata;
+#[cfg(feature = "outputs")]
+pub mod plot;
+#[cfg(feature = "outputs")]
+pub mod table;
+#[cfg(feature = "outputs")]
+pub mod tables;
+
+/// The workspace root (this crate lives in `crates/experiments`, known at compile time).
+fn workspace_root() -> PathBuf {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    manifest
+        .ancestors()
+        .nth(2)
+        .map_or_else(|| manifest.join("../.."), Path::to_path_buf)
+}
+
+/// The workspace's data directory.
+pub fn default_data_dir() -> PathBuf {
+    workspace_root().join("data")
+}
+
+/// The workspace's default output directory, `target/figures`.
+pub fn default_out_dir() -> PathBuf {
+    workspace_root().join("target").join("figures")
+}

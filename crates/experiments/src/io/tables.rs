@@ -1,0 +1,164 @@
+//! The engine's results as tables: the output contract of every table the commands write
+//! (columns, units, nulls for failed points, never NaN).
+
+use crate::engine::slip::SweepRow;
+use crate::engine::vehicle::{SplitRow, SplitValues, Trace, TraceSample, drive_name};
+use crate::io::table::Table;
+
+/// The slip-sweep table of the output contract (the crate docs), one row per point, in
+/// `rows` order.
+pub fn slip_table(rows: &[SweepRow]) -> Table {
+    let col = |f: fn(&crate::engine::slip::PointSolution) -> f64| -> Vec<Option<f64>> {
+        rows.iter().map(|r| r.result.as_ref().ok().map(f)).collect()
+    };
+    Table::new()
+        .str("soil", rows.iter().map(|r| r.soil.clone()).collect())
+        .str("case", rows.iter().map(|r| r.case.clone()).collect())
+        .str(
+            "tire_mode",
+            rows.iter()
+                .map(|r| r.tire_mode.as_str().to_owned())
+                .collect(),
+        )
+        .f64_all(
+            "radius_m",
+            "m",
+            rows.iter().map(|r| r.size.radius_m).collect(),
+        )
+        .f64_all(
+            "width_m",
+            "m",
+            rows.iter().map(|r| r.size.width_m).collect(),
+        )
+        .f64_all(
+            "inflation_pa",
+            "Pa",
+            rows.iter().map(|r| r.size.inflation_pa).collect(),
+        )
+        .f64_all("load_n", "N", rows.iter().map(|r| r.load_n).collect())
+        .f64_all("slip", "-", rows.iter().map(|r| r.slip).collect())
+        .f64("drawbar_pull_n", "N", col(|p| p.drawbar_pull_n))
+        .f64("torque_nm", "N*m", col(|p| p.torque_nm))
+        .f64("sinkage_m", "m", col(|p| p.sinkage_m))
+        .f64("entry_angle_rad", "rad", col(|p| p.entry_angle_rad))
+        .f64("exit_angle_rad", "rad", col(|p| p.exit_angle_rad))
+        .f64(
+            "max_normal_stress_pa",
+            "Pa",
+            col(|p| p.max_normal_stress_pa),
+        )
+        .f64(
+            "tractive_efficiency",
+            "-",
+            rows.iter()
+                .map(|r| r.result.as_ref().ok().and_then(|p| p.tractive_efficiency))
+                .collect(),
+        )
+        .str(
+            "status",
+            rows.iter().map(|r| r.status().to_owned()).collect(),
+        )
+}
+
+/// The sweep table (its output contract, V-12.5): `scenario`, `soil`, `method`,
+/// `split_rear_pct`, `status`, `power_kw`, `slip_difference`, `slip_front`, `slip_rear`,
+/// `torque_total_nm`, `torque_front_axle_nm`, `torque_rear_axle_nm`, `load_front_n`,
+/// `load_rear_n`, `drawbar_pull_front_n`, `drawbar_pull_rear_n`, `sinkage_front_m`,
+/// `sinkage_rear_m`, `speed_kmh`, then `run_end_s` and `peak_driven_axle_torque_nm`
+/// (dynamic rows only). Failed splits are null.
+pub fn split_table(rows: &[SplitRow]) -> Table {
+    let col = |f: fn(&SplitValues) -> f64| -> Vec<Option<f64>> {
+        rows.iter().map(|r| r.values.as_ref().map(f)).collect()
+    };
+    Table::new()
+        .str(
+            "scenario",
+            rows.iter().map(|r| r.scenario.clone()).collect(),
+        )
+        .str("soil", rows.iter().map(|r| r.soil.clone()).collect())
+        .str(
+            "method",
+            rows.iter().map(|r| r.method.as_str().to_owned()).collect(),
+        )
+        .f64_all(
+            "split_rear_pct",
+            "%",
+            rows.iter().map(|r| r.split_rear_pct).collect(),
+        )
+        .str(
+            "status",
+            rows.iter().map(|r| r.status.as_str().to_owned()).collect(),
+        )
+        .f64("power_kw", "kW", col(|v| v.power_kw))
+        .f64("slip_difference", "-", col(|v| v.slip_difference))
+        .f64("slip_front", "-", col(|v| v.slip_front))
+        .f64("slip_rear", "-", col(|v| v.slip_rear))
+        .f64("torque_total_nm", "N*m", col(|v| v.torque_total_nm))
+        .f64(
+            "torque_front_axle_nm",
+            "N*m",
+            col(|v| v.torque_front_axle_nm),
+        )
+        .f64("torque_rear_axle_nm", "N*m", col(|v| v.torque_rear_axle_nm))
+        .f64("load_front_n", "N", col(|v| v.load_front_n))
+        .f64("load_rear_n", "N", col(|v| v.load_rear_n))
+        .f64("drawbar_pull_front_n", "N", col(|v| v.drawbar_pull_front_n))
+        .f64("drawbar_pull_rear_n", "N", col(|v| v.drawbar_pull_rear_n))
+        .f64("sinkage_front_m", "m", col(|v| v.sinkage_front_m))
+        .f64("sinkage_rear_m", "m", col(|v| v.sinkage_rear_m))
+        .f64("speed_kmh", "km/h", col(|v| v.speed_kmh))
+        .f64("run_end_s", "s", rows.iter().map(|r| r.run_end_s).collect())
+        .f64(
+            "peak_driven_axle_torque_nm",
+            "N*m",
+            rows.iter().map(|r| r.peak_driven_axle_torque_nm).collect(),
+        )
+}
+
+/// The time-history table: `scenario`, `soil`, `drive`, `split_rear_pct`, `t_s`,
+/// `speed_kmh`, `torque_front_axle_nm`, `torque_rear_axle_nm`, `load_front_n`, `load_rear_n`,
+/// `slip_front`, `slip_rear`, `sinkage_front_m`, `sinkage_rear_m`, `status`.
+pub fn trace_table(traces: &[Trace]) -> Table {
+    let rows: Vec<(&Trace, &TraceSample)> = traces
+        .iter()
+        .flat_map(|t| t.samples.iter().map(move |s| (t, s)))
+        .collect();
+    let col = |f: fn(&TraceSample) -> f64| -> Vec<f64> { rows.iter().map(|(_, s)| f(s)).collect() };
+    Table::new()
+        .str(
+            "scenario",
+            rows.iter().map(|(t, _)| t.scenario.clone()).collect(),
+        )
+        .str("soil", rows.iter().map(|(t, _)| t.soil.clone()).collect())
+        .str(
+            "drive",
+            rows.iter()
+                .map(|(t, _)| drive_name(t.split_rear_pct).to_owned())
+                .collect(),
+        )
+        .f64_all(
+            "split_rear_pct",
+            "%",
+            rows.iter().map(|(t, _)| t.split_rear_pct).collect(),
+        )
+        .f64_all("t_s", "s", col(|s| s.t_s))
+        .f64_all("speed_kmh", "km/h", col(|s| s.speed_kmh))
+        .f64_all(
+            "torque_front_axle_nm",
+            "N*m",
+            col(|s| s.torque_front_axle_nm),
+        )
+        .f64_all("torque_rear_axle_nm", "N*m", col(|s| s.torque_rear_axle_nm))
+        .f64_all("load_front_n", "N", col(|s| s.load_front_n))
+        .f64_all("load_rear_n", "N", col(|s| s.load_rear_n))
+        .f64_all("slip_front", "-", col(|s| s.slip_front))
+        .f64_all("slip_rear", "-", col(|s| s.slip_rear))
+        .f64_all("sinkage_front_m", "m", col(|s| s.sinkage_front_m))
+        .f64_all("sinkage_rear_m", "m", col(|s| s.sinkage_rear_m))
+        .str(
+            "status",
+            rows.iter()
+                .map(|(t, _)| t.status.as_str().to_owned())
+                .collect(),
+        )
+}
