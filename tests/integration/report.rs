@@ -2,8 +2,8 @@
 //! ✓ and ✗ rows), information rows carry neither mark, and every sand and loam figure has
 //! checks of its own.
 
-use experiments::figures::{Verdict, check, info};
 use experiments::figures::report::{FigureReport, Tally, render};
+use experiments::figures::{Verdict, check, info};
 
 use crate::common::{TempDir, quick_config};
 

@@ -3,9 +3,9 @@
 
 use std::fs::File;
 
+use experiments::engine::slip::{Curve, HistoryRule, TireSize, slip_grid, solve_curve};
 use experiments::figures::sweep_table;
 use experiments::params::{load_soil, load_tire};
-use experiments::engine::slip::{Curve, HistoryRule, TireSize, slip_grid, solve_curve};
 use polars::prelude::*;
 use tire::{ContactQuery, RigidWheel, TireModel};
 

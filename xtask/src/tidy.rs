@@ -8,6 +8,11 @@
 //! * Invariant 4: only `experiments` (and binaries) do I/O: no `std::fs`, `File::` or
 //!   printing in the library code of `terrain`, `tire`, `vehicle`, and none of them depends
 //!   on polars or plotters (`cargo tree`).
+//! * Invariant 5: the layers of `experiments` (engine, io, figures, cli) import only from the
+//!   layers before them; `io`'s file inputs (`params`, `registry`, `scenario`, `files`) never
+//!   import its outputs (`table`, `tables`, `metadata`, `plot`); the engine does no I/O and
+//!   names neither polars nor plotters; and `experiments` without its default features
+//!   depends on neither (`cargo tree`).
 //! * Every data file (`data/**/*.toml`) opens with a `# Source:` line.
 //!
 //! Comment lines (`//`, `///`, `//!`) are not code: doc examples may use concrete models.
@@ -60,6 +65,8 @@ pub fn run(root: &Path) -> Result<()> {
     )?;
     manifest_deps(root, "tire", &["vehicle", "experiments"], &mut problems)?;
     manifest_deps(root, "vehicle", &["experiments"], &mut problems)?;
+    layers(root, &mut problems)?;
+    engine_only_tree(root, &mut problems)?;
     provenance(&root.join("data"), &mut problems)?;
     if problems.is_empty() {
         println!("tidy: code map and architecture invariants hold");
@@ -197,6 +204,125 @@ fn no_io(root: &Path, krate: &str, problems: &mut Vec<String>) -> Result<()> {
                     problems.push(format!("{}:{n}: I/O (`{io}`) in `{krate}`", f.display()));
                 }
             }
+        }
+    }
+    Ok(())
+}
+
+/// The layers of `experiments`, lowest first, with the module paths that name each (the
+/// crate root re-exports `params`, `registry` and `scenario` of `io`).
+const LAYERS: [(&str, &[&str]); 4] = [
+    ("engine", &["crate::engine"]),
+    (
+        "io",
+        &[
+            "crate::io",
+            "crate::params",
+            "crate::registry",
+            "crate::scenario",
+        ],
+    ),
+    (
+        "figures",
+        &["crate::figures", "crate::run", "crate::RunConfig"],
+    ),
+    ("cli", &["crate::cli"]),
+];
+
+/// `io`'s output modules, which its input modules must not import.
+const IO_OUTPUTS: [&str; 4] = [
+    "crate::io::table",
+    "crate::io::tables",
+    "crate::io::metadata",
+    "crate::io::plot",
+];
+
+/// Invariant 5 on the code lines of `crates/experiments/src/<layer>/`.
+fn layers(root: &Path, problems: &mut Vec<String>) -> Result<()> {
+    let src = root.join("crates/experiments/src");
+    for (i, (layer, _)) in LAYERS.iter().enumerate() {
+        let mut files = Vec::new();
+        rust_files(&src.join(layer), &mut files)?;
+        for f in files {
+            let text = std::fs::read_to_string(&f)?;
+            let name = f.file_stem().and_then(|n| n.to_str()).unwrap_or("");
+            let io_input = *layer == "io"
+                && ["params", "registry", "scenario", "files", "mod"].contains(&name);
+            for (n, line) in code_lines(&text) {
+                for (higher, paths) in &LAYERS[i + 1..] {
+                    if let Some(p) = paths.iter().find(|p| line.contains(*p)) {
+                        problems.push(format!(
+                            "{}:{n}: `{layer}` imports `{p}` of the higher layer `{higher}` (invariant 5)",
+                            f.display()
+                        ));
+                    }
+                }
+                if let Some(p) = IO_OUTPUTS
+                    .iter()
+                    .find(|p| io_input && name != "mod" && line.contains(*p))
+                {
+                    problems.push(format!(
+                        "{}:{n}: io's file inputs import its output module `{p}` (invariant 5)",
+                        f.display()
+                    ));
+                }
+                if *layer == "engine" {
+                    for banned in [
+                        "polars",
+                        "plotters",
+                        "indicatif",
+                        "clap",
+                        "std::fs",
+                        "File::",
+                        "println!",
+                        "eprintln!",
+                    ] {
+                        if line.contains(banned) {
+                            problems.push(format!(
+                                "{}:{n}: the engine names `{banned}` (invariant 5)",
+                                f.display()
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `experiments` without default features compiles neither polars nor plotters.
+fn engine_only_tree(root: &Path, problems: &mut Vec<String>) -> Result<()> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let out = Command::new(cargo)
+        .current_dir(root)
+        .args([
+            "tree",
+            "-p",
+            "experiments",
+            "--no-default-features",
+            "-e",
+            "normal,build",
+            "--prefix",
+            "none",
+        ])
+        .output()
+        .context("running cargo tree")?;
+    if !out.status.success() {
+        bail!(
+            "cargo tree -p experiments --no-default-features failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let name = line.split_whitespace().next().unwrap_or("");
+        if ["polars", "parquet", "plotters", "arrow"]
+            .iter()
+            .any(|f| name.starts_with(f))
+        {
+            problems.push(format!(
+                "`experiments` without default features depends on `{name}` (invariant 5)"
+            ));
         }
     }
     Ok(())

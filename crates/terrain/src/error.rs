@@ -24,6 +24,16 @@ pub enum ParamError {
     },
 }
 
+impl ParamError {
+    /// The field the error is about, as it appears in the parameter file (a dotted
+    /// `table.key` for a nested table).
+    pub fn field(&self) -> &'static str {
+        match self {
+            Self::NonFinite { field, .. } | Self::OutOfRange { field, .. } => field,
+        }
+    }
+}
+
 /// Checks that `value` is finite and satisfies `ok`, reporting `range` otherwise: the
 /// validation helper of every parameter set here, public so that users' models (and the
 /// `tire` crate) report ranges the same way.

@@ -4,50 +4,13 @@ use tire::ContactError;
 
 use crate::state::Dof;
 
-/// A vehicle or run parameter outside its valid range. The message names the field (as it
-/// appears in the parameter file), the value and the range, so that a caller reading a file
-/// can prefix the file name and be done.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ParamError {
-    /// A value is NaN or infinite.
-    #[error("field `{field}`: value {value} is not finite")]
-    NonFinite {
-        /// Name of the parameter as it appears in the parameter file.
-        field: &'static str,
-        /// The offending value.
-        value: f64,
-    },
-    /// A finite value outside the admissible range.
-    #[error("field `{field}`: value {value} is outside the valid range {range}")]
-    OutOfRange {
-        /// Name of the parameter as it appears in the parameter file.
-        field: &'static str,
-        /// The offending value (in the file's unit).
-        value: f64,
-        /// Human-readable description of the valid range, with its unit.
-        range: &'static str,
-    },
-}
+/// A vehicle or run parameter outside its valid range: the one parameter error of every
+/// tractive crate ([`terrain::ParamError`]), naming the field as it appears in the parameter
+/// file, the value and the range, so that a caller reading a file can prefix the file name.
+pub use terrain::ParamError;
 
 /// Checks that `value` is finite and satisfies `ok`, reporting `range` otherwise.
-pub(crate) fn check(
-    field: &'static str,
-    value: f64,
-    range: &'static str,
-    ok: impl Fn(f64) -> bool,
-) -> Result<f64, ParamError> {
-    if !value.is_finite() {
-        return Err(ParamError::NonFinite { field, value });
-    }
-    if !ok(value) {
-        return Err(ParamError::OutOfRange {
-            field,
-            value,
-            range,
-        });
-    }
-    Ok(value)
-}
+pub(crate) use terrain::check_param as check;
 
 /// Why the per-wheel vertical load solve of V-10.3 found no load.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

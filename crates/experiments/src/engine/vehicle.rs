@@ -291,7 +291,7 @@ pub enum SplitStatus {
     /// The outcome of a dynamic run, or `Steady` for a solved steady state.
     Run(Status),
     /// The direct steady-state solver has no operating point: its error kind
-    /// ([`vehicle::SteadyStateError::kind`]: `failed_traction`, `torque_limit`, ...).
+    /// ([`vehicle::SteadyError::kind`]: `failed_traction`, `torque_limit`, ...).
     Unsolved(&'static str),
 }
 

@@ -294,12 +294,6 @@ pub(crate) fn key_line(text: &str, table: Option<&str>, key: &str) -> Option<usi
     None
 }
 
-pub(crate) fn field_of(e: &ParamError) -> &'static str {
-    match e {
-        ParamError::NonFinite { field, .. } | ParamError::OutOfRange { field, .. } => field,
-    }
-}
-
 fn out_of_range(
     path: &Path,
     text: &str,
@@ -309,7 +303,7 @@ fn out_of_range(
 ) -> ParamsError {
     ParamsError::OutOfRange {
         path: path.to_owned(),
-        line: key_line(text, key_table, field_of(&source)),
+        line: key_line(text, key_table, source.field()),
         table: table.to_owned(),
         source,
     }
@@ -345,7 +339,7 @@ pub(crate) fn parse_pair(path: &Path, text: &str) -> Result<TireParams, ParamsEr
     let params: TireParams = parse(path, text)?;
     if let Err(e) = ChanSandu::from_params(&params) {
         // Shared fields live at the top level; the flexible ones are named `flexible.<key>`.
-        let field = field_of(&e);
+        let field = e.field();
         if let Some(key) = field.strip_prefix("flexible.") {
             let line = key_line(text, Some("flexible"), key);
             return Err(ParamsError::OutOfRange {
@@ -361,7 +355,7 @@ pub(crate) fn parse_pair(path: &Path, text: &str) -> Result<TireParams, ParamsEr
     }
     if let Err(e) = RigidWheel::from_params(&params) {
         // The shared fields live at the top level, the θ_m law and exit angle in [rigid].
-        let table = if key_line(text, None, field_of(&e)).is_some() {
+        let table = if key_line(text, None, e.field()).is_some() {
             None
         } else {
             Some("rigid")

@@ -45,8 +45,7 @@ use terrain::{
 use tire::{TireChoice, TireModel};
 
 use crate::io::params::{
-    PAIR_KIND, ParamsError, Soil, TireFile, TireSpec, field_of, key_line, parse, parse_pair, read,
-    stem,
+    PAIR_KIND, ParamsError, Soil, TireFile, TireSpec, key_line, parse, parse_pair, read, stem,
 };
 
 /// A soil model that can be built from the parameter table of a soil file.
@@ -142,7 +141,7 @@ impl<T: TireFromParams> TireKind for Typed<T> {
         let params: T::Params = parse(path, table_text)?;
         let resolved = record(path, kind, &params)?;
         let model = T::from_params(params).map_err(|source| {
-            let field = field_of(&source);
+            let field = source.field();
             ParamsError::OutOfRange {
                 path: path.to_owned(),
                 line: key_line(text, Some(kind), field),
@@ -206,7 +205,7 @@ impl<M: SoilFromParams> SoilKind for Typed<M> {
         let unit_weight_n_per_m3 = M::unit_weight_n_per_m3(&params);
         // A dotted field (`hardpan.depth_m`) lives in the sub-table `[kind.hardpan]`.
         let out_of_range = |table: &str, source: ParamError| {
-            let field = field_of(&source);
+            let field = source.field();
             let (table, key) = match field.rsplit_once('.') {
                 Some((sub, key)) => (format!("{table}.{sub}"), key),
                 None => (table.to_owned(), field),

@@ -278,13 +278,6 @@ fn vehicle_field_line(text: &str, field: &str) -> Option<usize> {
     }
 }
 
-fn vehicle_field(e: &vehicle::ParamError) -> &'static str {
-    match e {
-        vehicle::ParamError::NonFinite { field, .. }
-        | vehicle::ParamError::OutOfRange { field, .. } => field,
-    }
-}
-
 /// Loads and validates a vehicle file (`data/vehicles/*.toml`).
 pub fn load_vehicle(path: &Path) -> Result<(VehicleFile, Chassis), ScenarioError> {
     let text = read_params_file(path)?;
@@ -292,7 +285,7 @@ pub fn load_vehicle(path: &Path) -> Result<(VehicleFile, Chassis), ScenarioError
     let params: VehicleParams = parse_params(path, &text)?;
     let chassis = Chassis::try_from(params.clone()).map_err(|source| ScenarioError::Vehicle {
         path: path.to_owned(),
-        line: vehicle_field_line(&text, vehicle_field(&source)),
+        line: vehicle_field_line(&text, source.field()),
         source,
     })?;
     Ok((
@@ -459,7 +452,7 @@ pub fn load_scenario_with(
     };
     RunConfig::try_from(run).map_err(|source| ScenarioError::Vehicle {
         path: path.to_owned(),
-        line: line_of_key(&text, None, vehicle_field(&source)),
+        line: line_of_key(&text, None, source.field()),
         source,
     })?;
     let tire = registry.load_tire(&tire_path)?;
@@ -472,7 +465,7 @@ pub fn load_scenario_with(
             p.cg_to_rear_axle_m = cg.cg_to_rear_axle_m;
             Chassis::try_from(p).map_err(|source| ScenarioError::Vehicle {
                 path: path.to_owned(),
-                line: line_of_key(&text, Some("cg"), vehicle_field(&source)),
+                line: line_of_key(&text, Some("cg"), source.field()),
                 source,
             })?
         }

@@ -32,7 +32,7 @@ const RADIUS_M: f64 = 0.4;
 #[test]
 fn without_shear_the_drawbar_pull_is_bekkers_compaction_resistance() {
     let wheel = tire();
-    for (k, n) in [(2.0e6, 1.0), (8.0e6, 1.1), (3.0e5, 0.6)] {
+    for (k, n, linear) in [(2.0e6, 1.0, true), (8.0e6, 1.1, false), (3.0e5, 0.6, false)] {
         let soil = Frictionless { k, n };
         for load_n in [2000.0, 7000.0, 12000.0] {
             for slip in [-0.5, 0.0, 0.4] {
@@ -46,9 +46,13 @@ fn without_shear_the_drawbar_pull_is_bekkers_compaction_resistance() {
                     "k {k}, n {n}, {load_n} N, s {slip}: Fx {} N vs -{resistance} N",
                     sol.drawbar_pull_n
                 );
-                assert_eq!(sol.torque_nm, 0.0, "no shear, no torque");
+                assert!(
+                    sol.torque_nm.abs() <= f64::MIN_POSITIVE,
+                    "no shear, no torque: {} N m",
+                    sol.torque_nm
+                );
                 assert!((sol.vertical_force_n - load_n).abs() <= 1e-6 * load_n);
-                if n == 1.0 {
+                if linear {
                     let te = sol.entry_angle_rad;
                     let w = WIDTH_M * RADIUS_M * RADIUS_M * k * (te - te.sin() * te.cos()) / 2.0;
                     assert!((w - load_n).abs() <= 1e-6 * load_n, "closed form W {w} N");
