@@ -186,16 +186,38 @@ pub struct SweepRow {
     pub load_n: f64,
     /// Slip \[-\].
     pub slip: f64,
-    /// The solution, or the status (error kind) of a failed point.
-    pub result: Result<PointSolution, &'static str>,
+    /// The solution, or why the point has none.
+    pub result: Result<PointSolution, PointError>,
+}
+
+/// Why a point of a slip sweep has no solution: the curve's tire could not be built, or the
+/// contact solve failed (with its numbers).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PointError {
+    /// The case's tire size or pressure is invalid.
+    #[error(transparent)]
+    Tire(#[from] TireChoiceError),
+    /// The contact has no solution at this point.
+    #[error(transparent)]
+    Contact(#[from] ContactError),
+}
+
+impl PointError {
+    /// The `status` written for the point (`invalid_tire`, `buried`, ...).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Tire(e) => e.kind(),
+            Self::Contact(e) => e.kind(),
+        }
+    }
 }
 
 impl SweepRow {
     /// `ok` or the error kind.
     pub fn status(&self) -> &'static str {
-        match self.result {
+        match &self.result {
             Ok(_) => "ok",
-            Err(kind) => kind,
+            Err(e) => e.kind(),
         }
     }
 }
@@ -216,11 +238,10 @@ pub fn solve_curve(curve: &Curve<'_>) -> Vec<SweepRow> {
     let tire = match Tire::build(choice, curve.tire, curve.size) {
         Ok(t) => t,
         Err(e) => {
-            let kind = e.kind();
             return curve
                 .slips
                 .iter()
-                .map(|&s| row(s, choice.first_mode(), Err(kind)))
+                .map(|&s| row(s, choice.first_mode(), Err(PointError::Tire(e.clone()))))
                 .collect();
         }
     };
@@ -235,11 +256,7 @@ pub fn solve_curve(curve: &Curve<'_>) -> Vec<SweepRow> {
             warm = solved.as_ref().ok().map(|s| s.warm_start());
             // The mode the point was solved in (the pressure rule may switch per point).
             let mode = solved.as_ref().map_or(choice.first_mode(), |s| s.mode);
-            row(
-                slip,
-                mode,
-                solved.map(point).map_err(|e: ContactError| e.kind()),
-            )
+            row(slip, mode, solved.map(point).map_err(PointError::Contact))
         })
         .collect()
 }

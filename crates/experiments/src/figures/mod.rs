@@ -13,7 +13,7 @@ use tire::TireParams;
 pub use crate::engine::Grid;
 use crate::engine::Progress;
 use crate::engine::models::{Soil, TireFile};
-use crate::engine::slip::{Curve, SweepRow, solve_curves};
+use crate::engine::slip::{Curve, PointError, SweepRow, solve_curves};
 use crate::engine::vehicle::{ContactCache, EngineError};
 use crate::io::plot::{PlotError, PlotSpec};
 use crate::io::registry::Registry;
@@ -328,7 +328,7 @@ pub fn all_solved_check(rows: &[SweepRow], soil: &str) -> Check {
     let mine: Vec<&SweepRow> = rows.iter().filter(|r| r.soil == soil).collect();
     let failed: Vec<&str> = mine
         .iter()
-        .filter_map(|r| r.result.as_ref().err().copied())
+        .filter_map(|r| r.result.as_ref().err().map(PointError::kind))
         .collect();
     check(
         soil,
