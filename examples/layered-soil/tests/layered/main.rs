@@ -9,3 +9,4 @@ mod end_to_end;
 mod hardpan;
 mod multi_pass;
 mod params_errors;
+mod readme;
