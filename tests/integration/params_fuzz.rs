@@ -1,5 +1,7 @@
 //! Parameter-file loading never panics: arbitrary bytes and structured mutations of
-//! the shipped soil and tire files either load or give a `ParamsError` naming the file.
+//! the shipped soil and tire files, and of the user crates' `[layered]` soil and
+//! `plate_wheel` tire files through their registries, either load or give a `ParamsError`
+//! naming the file.
 
 use std::path::Path;
 
@@ -112,6 +114,32 @@ fn check_tire(text: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// A file of a user crate (`examples/<krate>/data/<rel>`).
+fn example_file(krate: &str, rel: &str) -> String {
+    std::fs::read_to_string(
+        data_dir()
+            .join("../examples")
+            .join(krate)
+            .join("data")
+            .join(rel),
+    )
+    .expect("example file")
+}
+
+/// The user kinds' parsing (`[kind]` tables masked with their lines, the `kind` key, the
+/// stray-key checks) through the user crates' registries.
+fn check_user_kinds(soil: &str, tire: &str) -> Result<(), TestCaseError> {
+    let soil_path = Path::new("/nowhere/fuzzed_user_soil.toml");
+    if let Err(e) = layered_soil::registry().parse_soil(soil_path, soil) {
+        prop_assert!(e.to_string().contains("fuzzed_user_soil.toml"), "{e}");
+    }
+    let tire_path = Path::new("/nowhere/fuzzed_user_tire.toml");
+    if let Err(e) = plate_wheel::registry().parse_tire(tire_path, tire) {
+        prop_assert!(e.to_string().contains("fuzzed_user_tire.toml"), "{e}");
+    }
+    Ok(())
+}
+
 // Fixed seeds (`fuzzkit`): the same cases on every run; `cargo xtask fuzz` explores afresh.
 proptest! {
     #![proptest_config(fuzzkit::config("params_soil_files", 20_000))]
@@ -131,6 +159,17 @@ proptest! {
     fn mutated_tire_files_never_panic(ms in prop::collection::vec(mutation(), 1..4)) {
         let text = ms.iter().fold(shipped("tires/p265_70r17.toml"), |t, m| apply(&t, m));
         check_tire(&text)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(fuzzkit::config("params_user_kinds", 20_000))]
+
+    #[test]
+    fn mutated_user_kind_files_never_panic(ms in prop::collection::vec(mutation(), 1..4)) {
+        let soil = ms.iter().fold(example_file("layered-soil", "soils/sand_over_hardpan.toml"), |t, m| apply(&t, m));
+        let tire = ms.iter().fold(example_file("plate-wheel", "tires/plate_p265.toml"), |t, m| apply(&t, m));
+        check_user_kinds(&soil, &tire)?;
     }
 }
 

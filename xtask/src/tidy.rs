@@ -250,12 +250,25 @@ fn layers(root: &Path, problems: &mut Vec<String>) -> Result<()> {
                 && ["params", "registry", "scenario", "files", "mod"].contains(&name);
             for (n, line) in code_lines(&text) {
                 for (higher, paths) in &LAYERS[i + 1..] {
-                    if let Some(p) = paths.iter().find(|p| line.contains(*p)) {
+                    let grouped = grouped_import_names(line, higher);
+                    if let Some(p) = paths
+                        .iter()
+                        .find(|p| line.contains(*p))
+                        .copied()
+                        .or(grouped)
+                    {
                         problems.push(format!(
                             "{}:{n}: `{layer}` imports `{p}` of the higher layer `{higher}` (invariant 5)",
                             f.display()
                         ));
                     }
+                }
+                if line.contains("super::super") {
+                    problems.push(format!(
+                        "{}:{n}: `super::super` reaches across layers; name the module by its \
+                         `crate::` path (invariant 5)",
+                        f.display()
+                    ));
                 }
                 if let Some(p) = IO_OUTPUTS
                     .iter()
@@ -289,6 +302,16 @@ fn layers(root: &Path, problems: &mut Vec<String>) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// `crate::higher` when `line` is a grouped import (`use crate::{…}`) naming the module
+/// `higher` inside its braces.
+fn grouped_import_names(line: &str, higher: &str) -> Option<&'static str> {
+    let inside = line.split_once("crate::{")?.1;
+    let named = inside
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .any(|word| word == higher);
+    named.then_some("crate::{…}")
 }
 
 /// `experiments` without default features compiles neither polars nor plotters.

@@ -44,4 +44,4 @@ pub use solve::{
     BALANCE_TOL, ContactIntegrals, Integrals, MAX_ENTRY_ANGLE_RAD, Root, RootSearch, SCAN_POINTS,
     solve_entry_angle,
 };
-pub use table::{TableGrid, TabulatedContact};
+pub use table::{TableGrid, TabulatedContact, VEHICLE_SLIP_RANGE};

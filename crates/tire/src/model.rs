@@ -69,7 +69,7 @@ impl TireChoice {
 /// slips in `[−MAX_SLIP, MAX_SLIP]` (docs/model.md, "Solving a contact: the balance every solution closes").
 pub const MAX_SLIP: f64 = 0.9;
 
-/// [`MAX_SLIP`]'s range as error messages print it.
+/// [`MAX_SLIP`]'s range as error messages print it (a test keeps the two in step).
 pub const SLIP_RANGE_TEXT: &str = "[-0.9, 0.9]";
 
 /// One steady-state contact question: carry `load_n` at slip `slip` on soil with `history`.
@@ -91,6 +91,14 @@ impl ContactQuery {
             slip,
             history: PassHistory::VIRGIN,
         }
+    }
+
+    /// Checks what every tire model requires of a query: a finite load `> 0` \[N\], a finite
+    /// slip with `|s| ≤` [`MAX_SLIP`], and, after earlier passes, a finite previous slip in
+    /// \[−1, 1\]. A tire model calls it first, so that a bad query is an
+    /// [`ContactError::InvalidQuery`] naming the field, never a NaN.
+    pub fn validate(&self) -> Result<(), ContactError> {
+        validate(self)
     }
 
     /// The same query over soil with the given history.
@@ -356,8 +364,12 @@ macro_rules! forward_tire_model {
 
 forward_tire_model!(&T, Box<T>, Arc<T>);
 
-/// Validates the query fields common to every tire model.
+/// Validates the query fields common to every tire model ([`ContactQuery::validate`]).
 pub(crate) fn validate_query(q: &ContactQuery) -> Result<(), ContactError> {
+    q.validate()
+}
+
+fn validate(q: &ContactQuery) -> Result<(), ContactError> {
     let bad = |field, value, range| {
         Err(ContactError::InvalidQuery {
             field,
@@ -377,4 +389,14 @@ pub(crate) fn validate_query(q: &ContactQuery) -> Result<(), ContactError> {
         return bad("previous_slip", q.history.previous_slip, "[-1, 1]");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slip_range_text_says_max_slip() {
+        assert_eq!(SLIP_RANGE_TEXT, format!("[-{MAX_SLIP}, {MAX_SLIP}]"));
+    }
 }

@@ -98,7 +98,7 @@ pub(crate) fn check_theta_m_law(
 ) -> Result<(), ParamError> {
     check(c0_field, c0, "(0, 1)", |v| v > 0.0 && v < 1.0)?;
     check(c1_field, c1, "[0, 1) with c0 + 0.9 c1 < 1", |v| {
-        v >= 0.0 && c0 + 0.9 * v < 1.0
+        v >= 0.0 && c0 + crate::MAX_SLIP * v < 1.0
     })?;
     Ok(())
 }

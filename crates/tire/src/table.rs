@@ -65,8 +65,12 @@ use crate::model::{ContactError, ContactQuery, ContactSolution, TireMode, TireMo
 
 /// Number of tabulated quantities per knot.
 const NV: usize = 10;
-const SLIP_MIN: f64 = -0.8;
-const SLIP_MAX: f64 = 0.9;
+/// The slips a vehicle asks its contacts about, and so the range a tabulated contact covers
+/// \[-\]: braking to −0.8, driving to [`crate::MAX_SLIP`] (docs/model.md, "Vehicle:
+/// kinematics and the slip guard").
+pub const VEHICLE_SLIP_RANGE: (f64, f64) = (-0.8, crate::MAX_SLIP);
+const SLIP_MIN: f64 = VEHICLE_SLIP_RANGE.0;
+const SLIP_MAX: f64 = VEHICLE_SLIP_RANGE.1;
 /// Largest tabulated previous slip (Holm's history accepts |s0| ≤ 1).
 const PREVIOUS_SLIP_MAX: f64 = 1.0;
 

@@ -45,12 +45,15 @@ const HISTORIES: [(u32, f64); 4] = [(0, 0.0), (1, 0.0), (1, 0.3), (2, 0.6)];
 ///   0.8: with the slip-sinkage exponent of eq (8) the wheel sinks deeper as it slips and
 ///   the compaction resistance eventually wins, as it does for the paper's soils.)
 /// * a warm start from the neighbouring slip returns the same solution (to 1e-9 rad);
-/// * solving twice gives bit-identical results.
+/// * solving twice gives bit-identical results;
+/// * an invalid query (non-finite or non-positive load, `|s| > 0.9`, a previous slip outside
+///   \[−1, 1\] after an earlier pass) is an [`ContactError::InvalidQuery`], never a solution.
 pub fn check_tire_model(
     tire: &dyn TireModel,
     soil: &dyn SoilModel,
     load_n: f64,
 ) -> Result<(), ConformanceError> {
+    check_invalid_queries(tire, soil, load_n)?;
     for &fraction in &LOAD_FRACTIONS {
         for &(n_passes, s0) in &HISTORIES {
             let history = PassHistory::new(n_passes, s0);
@@ -63,6 +66,38 @@ pub fn check_tire_model(
                 continue;
             }
             check_slip_sweep(tire, soil, fraction * load_n, history)?;
+        }
+    }
+    Ok(())
+}
+
+/// Queries every tire model must refuse, whatever the soil.
+fn check_invalid_queries(
+    tire: &dyn TireModel,
+    soil: &dyn SoilModel,
+    load_n: f64,
+) -> Result<(), ConformanceError> {
+    let after_pass = |s0: f64| PassHistory::new(1, s0);
+    let queries = [
+        ContactQuery::new(f64::NAN, 0.2),
+        ContactQuery::new(-load_n, 0.2),
+        ContactQuery::new(0.0, 0.2),
+        ContactQuery::new(load_n, f64::INFINITY),
+        ContactQuery::new(load_n, 0.95),
+        ContactQuery::new(load_n, -0.95),
+        ContactQuery::new(load_n, 0.2).with_history(after_pass(5.0)),
+        ContactQuery::new(load_n, 0.2).with_history(after_pass(f64::NAN)),
+    ];
+    for q in queries {
+        match tire.solve(soil, &q, None) {
+            Err(ContactError::InvalidQuery { .. }) => {}
+            other => {
+                return Err(ConformanceError {
+                    model: tire.name(),
+                    check: "invalid queries are refused",
+                    detail: format!("{q:?} gave {other:?}, not ContactError::InvalidQuery"),
+                });
+            }
         }
     }
     Ok(())

@@ -19,8 +19,8 @@ pub const MIN_LOAD_N: f64 = 10.0;
 pub const LOAD_TOL_M: f64 = 1e-8;
 /// Smallest circumferential speed `ω R_l` \[m/s\] used in the slip (V-5.3 guard).
 pub const MIN_WHEEL_SPEED_M_PER_S: f64 = 0.01;
-/// Slip range passed to the tire model (V-5.3).
-pub const SLIP_RANGE: (f64, f64) = (-0.8, 0.9);
+/// Slip range passed to the tire model (V-5.3): the range the tabulated contact covers.
+pub const SLIP_RANGE: (f64, f64) = tire::VEHICLE_SLIP_RANGE;
 const MAX_ITER: u32 = 60;
 
 /// Warm start for one wheel's load solve: where the last accepted solve ended.

@@ -70,7 +70,7 @@ impl Default for SteadyCriteria {
             torque_abs_tol_nm: 1.0,
             slip_band: 0.002,
             traction_time_s: 1.0,
-            slip_limit: 0.9,
+            slip_limit: tire::MAX_SLIP,
             speed_deficit_m_per_s: 1.0 / 3.6,
         }
     }

@@ -277,7 +277,7 @@ impl TryFrom<VehicleParams> for Chassis {
             "(0, 100] m/s^2",
             100.0,
         )?;
-        let s_max = pos("failure_slip", p.failure_slip, "(0, 0.9]", 0.9)?;
+        let s_max = pos("failure_slip", p.failure_slip, "(0, 0.9]", tire::MAX_SLIP)?;
         let cc = &p.cruise_control;
         let kp = nonneg(
             "cruise_control.kp_nm_per_m_per_s",

@@ -42,7 +42,7 @@ use crate::outcome::Status;
 use crate::params::{Chassis, RunConfig};
 
 /// Lower end of the slip bracket `[−0.8, s_max]` of the torque inversion [-] (V-11.2).
-pub const SLIP_MIN: f64 = -0.8;
+pub const SLIP_MIN: f64 = crate::load::SLIP_RANGE.0;
 
 /// Absolute tolerance on `T_tot` of the force-balance root \[N m\] (V-11.2).
 pub const TORQUE_TOL_NM: f64 = 1e-4;

@@ -28,8 +28,14 @@ use tire::{
     ContactError, ContactQuery, ContactSolution, GaussLegendre, TireMode, TireModel, WarmStart,
 };
 
-/// Gauss–Legendre nodes of the contact integrals (the built-in rigid wheel's order).
+/// Gauss–Legendre nodes of the contact integrals. The normal stress behaves like
+/// `(θ_e − θ)ⁿ` at the entry angle, so the rule converges algebraically, not geometrically;
+/// 64 nodes keep the compaction resistance within 1e-6 of its closed form on the test soils.
 pub const NODES: usize = 64;
+
+/// Nodes of the cheap rule that only screens the entry-angle scan
+/// ([`ContactIntegrals::coarse_w`]; points near the load are decided by the full rule).
+pub const COARSE_NODES: usize = 12;
 
 /// The `[plate_wheel]` table of a tire file.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -49,6 +55,7 @@ pub struct PlateWheel {
     radius_m: f64,
     width_m: f64,
     rule: GaussLegendre,
+    coarse: GaussLegendre,
 }
 
 impl TryFrom<PlateWheelParams> for PlateWheel {
@@ -60,6 +67,7 @@ impl TryFrom<PlateWheelParams> for PlateWheel {
             radius_m: check_param("radius_m", p.radius_m, "(0, 5] m", size)?,
             width_m: check_param("width_m", p.width_m, "(0, 5] m", size)?,
             rule: GaussLegendre::new(NODES),
+            coarse: GaussLegendre::new(COARSE_NODES),
         })
     }
 }
@@ -97,23 +105,34 @@ impl ContactIntegrals for Rim<'_> {
     }
 
     /// When driving (`s ≥ 0`) every rim point sinks deeper and shears further as `θ_e`
-    /// grows (`∂j/∂θ_e = R (1 − (1 − s) cos θ_e) ≥ 0`), and τ grows with σ and `j`, so `W`
-    /// grows with `θ_e`. Braking can make `τ sin θ` negative, and the search then scans.
+    /// grows (`∂j/∂θ_e = R (1 − (1 − s) cos θ_e) ≥ 0`), so `W` grows with `θ_e` for a soil
+    /// whose pressure grows with sinkage and whose shear stress grows with σ and `j` (what
+    /// `terrain::testing::check_soil_model` checks; `SoilModel` itself does not promise it).
+    /// Braking can make `τ sin θ` negative, and the search then scans.
     fn monotone(&self) -> bool {
         self.slip >= 0.0
     }
 
     fn integrals_at(&self, theta_e: f64) -> Integrals {
+        self.integrals_with(&self.wheel.rule, theta_e)
+    }
+
+    fn coarse_w(&self, theta_e: f64) -> f64 {
+        self.integrals_with(&self.wheel.coarse, theta_e).w
+    }
+
+    fn soil_name(&self) -> String {
+        self.soil.name()
+    }
+}
+
+impl Rim<'_> {
+    /// The three integrals at `theta_e` by the rule `rule` on `[0, θ_e]`.
+    fn integrals_with(&self, rule: &GaussLegendre, theta_e: f64) -> Integrals {
         let (b, r) = (self.wheel.width_m, self.wheel.radius_m);
         let half = 0.5 * theta_e;
         let mut sum = Integrals::default();
-        for (&x, &w) in self
-            .wheel
-            .rule
-            .nodes()
-            .iter()
-            .zip(self.wheel.rule.weights())
-        {
+        for (&x, &w) in rule.nodes().iter().zip(rule.weights()) {
             let theta = half * (x + 1.0);
             let (sigma, tau) = self.stresses(theta, theta_e);
             let (s, c) = theta.sin_cos();
@@ -127,29 +146,6 @@ impl ContactIntegrals for Rim<'_> {
             t: b * r * r * half * sum.t,
         }
     }
-
-    fn soil_name(&self) -> String {
-        self.soil.name()
-    }
-}
-
-/// The query's own checks: the load positive and finite, `|s| ≤` [`tire::MAX_SLIP`].
-fn validate(query: &ContactQuery) -> Result<(), ContactError> {
-    if !(query.load_n.is_finite() && query.load_n > 0.0) {
-        return Err(ContactError::InvalidQuery {
-            field: "load_n",
-            value: query.load_n,
-            range: "(0, inf) N",
-        });
-    }
-    if !(query.slip.is_finite() && query.slip.abs() <= tire::MAX_SLIP) {
-        return Err(ContactError::InvalidQuery {
-            field: "slip",
-            value: query.slip,
-            range: tire::SLIP_RANGE_TEXT,
-        });
-    }
-    Ok(())
 }
 
 impl TireModel for PlateWheel {
@@ -159,7 +155,7 @@ impl TireModel for PlateWheel {
         query: &ContactQuery,
         warm: Option<WarmStart>,
     ) -> Result<ContactSolution, ContactError> {
-        validate(query)?;
+        query.validate()?;
         let at = soil.prepare(SoilLoading::new(self.width_m, query.slip, query.history))?;
         let rim = Rim {
             wheel: self,

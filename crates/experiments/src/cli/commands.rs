@@ -339,7 +339,7 @@ fn print_sweep(sweep: &SweepResult, s: &Scenario) {
                 o.split_rear_pct,
                 o.optimum.power_w / 1e3
             ),
-            Some(Err(e)) => println!("  {soil} optimum: none ({e})"),
+            Some(Err(e)) => println!("  {soil} optimum: none ({}: {e})", e.kind()),
             None => {}
         }
     }
@@ -626,7 +626,8 @@ pub struct WheelArgs {
     pub mode: Option<TireChoice>,
 }
 
-/// `wheel`: one contact solve with the model the figures use (`sweep::Tire`), printed as a
+/// `wheel`: one contact solve with the model the figures use (the built-in pair in the soil's
+/// `tire_mode`, [`Tire`]) or a user tire as its file describes it, printed as a
 /// table. A physical failure (buried wheel, ...) is an error with exit code 1; an invalid
 /// query (load, slip or history out of range) exit code 2.
 pub fn wheel(registry: &Registry, a: &WheelArgs) -> anyhow::Result<ExitCode> {
@@ -719,11 +720,11 @@ pub fn wheel(registry: &Registry, a: &WheelArgs) -> anyhow::Result<ExitCode> {
 enum Kind {
     /// `data/soils/*.toml` (any registered model kind): [`Registry::load_soil`].
     Soil,
-    /// `data/tires/*.toml`: [`load_tire`].
+    /// `data/tires/*.toml`: [`Registry::load_tire`].
     Tire,
     /// `data/vehicles/*.toml`: [`load_vehicle`].
     Vehicle,
-    /// `data/scenarios/*.toml`: [`load_scenario`].
+    /// `data/scenarios/*.toml`: [`load_scenario_with`].
     Scenario,
 }
 
@@ -761,7 +762,7 @@ impl Kind {
             Some(Self::Scenario)
         } else if has("sprung_mass_kg") || has("cruise_control") {
             Some(Self::Vehicle)
-        } else if has("radius_m") || has("rigid") || has("flexible") {
+        } else if has("kind") || has("radius_m") || has("rigid") || has("flexible") {
             Some(Self::Tire)
         } else {
             None
@@ -782,7 +783,7 @@ fn validate_one(registry: &Registry, path: &Path, data: Option<&Path>) -> anyhow
         parse_params::<toml::Table>(path, &text)?;
         return Err(InvalidInput(format!(
             "{}: cannot tell the kind of file: no table of a soil model ({}), no key of a \
-             tire (`radius_m`), vehicle (`sprung_mass_kg`) or scenario (`splits`) file; \
+             tire (`kind`, `radius_m`), vehicle (`sprung_mass_kg`) or scenario (`splits`) file; \
              put it in a soils/, tires/, vehicles/ or scenarios/ folder",
             path.display(),
             registry

@@ -75,11 +75,35 @@ pub struct VehicleTire {
     pub table: TabulatedContact,
 }
 
+/// What a tabulated contact depends on: the soil (name, kind, `tire_mode`, resolved
+/// parameters), the tire (name, kind, resolved parameters) and, for the built-in pair, the
+/// inflation pressure's bits. A soil or tire built in code records no parameters; it is then
+/// told apart by the address of its shared model.
 type TireKey = (String, String, u64);
 
-/// Tabulated contacts shared by the runs of one process, built once per (soil, tire file,
-/// inflation pressure): tabulating costs about 10 s of direct solves per soil and tire, and
-/// makes every later solve a table lookup.
+fn soil_key(soil: &Soil) -> String {
+    let code_built = soil.params.is_null();
+    format!(
+        "{}|{}|{}|{}|{:?}",
+        soil.name,
+        soil.kind,
+        soil.tire_mode().as_str(),
+        soil.params,
+        code_built.then(|| Arc::as_ptr(&soil.model).cast::<()>() as usize)
+    )
+}
+
+fn tire_key(tire: &TireFile) -> String {
+    let model = match &tire.model {
+        TireSpec::Model(m) if tire.params.is_null() => Some(Arc::as_ptr(m).cast::<()>() as usize),
+        _ => None,
+    };
+    format!("{}|{}|{}|{model:?}", tire.name, tire.kind, tire.params)
+}
+
+/// Tabulated contacts shared by the runs of one process, built once per soil, tire and (for
+/// the built-in pair) inflation pressure: tabulating costs 1–5 s of direct solves per soil
+/// and tire on two cores, and makes every later solve a table lookup.
 #[derive(Debug, Default)]
 pub struct ContactCache {
     entries: Mutex<BTreeMap<TireKey, Arc<OnceLock<Arc<VehicleTire>>>>>,
@@ -116,7 +140,12 @@ impl ContactCache {
             }
             TireSpec::Model(model) => Arc::clone(model),
         };
-        let key = (soil.name.clone(), tire.name.clone(), inflation_pa.to_bits());
+        // A user tire does not depend on the pressure (only the vehicle's tire stiffness does).
+        let pressure = match tire.model {
+            TireSpec::Pair(_) => inflation_pa.to_bits(),
+            TireSpec::Model(_) => 0,
+        };
+        let key = (soil_key(soil), tire_key(tire), pressure);
         let cell = {
             // A panic elsewhere cannot leave the map half-updated: entries are inserted whole.
             let mut map = self.entries.lock().unwrap_or_else(PoisonError::into_inner);
@@ -176,13 +205,6 @@ impl VehicleCase {
             &self.contact.table,
             &SplitSearch::default(),
         ))
-    }
-
-    /// [`Self::optimal_split`] with the reason as `kind: message`.
-    pub fn optimum(&self) -> Result<Result<OptimalSplit, String>, EngineError> {
-        Ok(self
-            .optimal_split()?
-            .map_err(|e| format!("{}: {e}", e.kind())))
     }
 }
 
@@ -286,13 +308,13 @@ impl SplitValues {
 }
 
 /// How one split ended: a dynamic run's outcome, or the direct solver's answer.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum SplitStatus {
     /// The outcome of a dynamic run, or `Steady` for a solved steady state.
     Run(Status),
-    /// The direct steady-state solver has no operating point: its error kind
-    /// ([`vehicle::SteadyError::kind`]: `failed_traction`, `torque_limit`, ...).
-    Unsolved(&'static str),
+    /// The direct steady-state solver has no operating point: why, with its numbers (its
+    /// [`SteadyError::kind`] is the status: `failed_traction`, `torque_limit`, ...).
+    Unsolved(SteadyError),
 }
 
 impl std::fmt::Display for SplitStatus {
@@ -303,10 +325,10 @@ impl std::fmt::Display for SplitStatus {
 
 impl SplitStatus {
     /// The name written to tables (`steady`, `not_steady`, ..., or the solver's kind).
-    pub fn as_str(self) -> &'static str {
+    pub fn as_str(&self) -> &'static str {
         match self {
             Self::Run(s) => s.as_str(),
-            Self::Unsolved(kind) => kind,
+            Self::Unsolved(e) => e.kind(),
         }
     }
 }
@@ -346,8 +368,8 @@ pub struct Optimum {
     pub scenario: String,
     /// Soil file stem.
     pub soil: String,
-    /// The optimum, or the reason there is none.
-    pub result: Result<OptimalSplit, String>,
+    /// The optimum, or the solver's reason there is none.
+    pub result: Result<OptimalSplit, SteadyError>,
 }
 
 /// The result of [`run_sweeps`].
@@ -470,7 +492,7 @@ pub fn steady_row(c: &VehicleCase, split: f64) -> Result<SplitRow, EngineError> 
         split_rear_pct: split,
         status: match &r {
             Ok(_) => SplitStatus::Run(Status::Steady),
-            Err(e) => SplitStatus::Unsolved(e.kind()),
+            Err(e) => SplitStatus::Unsolved(e.clone()),
         },
         values: r.as_ref().ok().map(SplitValues::of_steady),
         run_end_s: None,
@@ -514,7 +536,7 @@ pub fn run_sweeps(
     let optima: Vec<Optimum> = cases
         .par_iter()
         .map(|c| {
-            let result = c.optimum();
+            let result = c.optimal_split();
             progress.done(1);
             result.map(|result| Optimum {
                 scenario: c.scenario.clone(),

@@ -237,7 +237,7 @@ pub fn common_checks(
             format!("{scenario}: optimum split (steady-state solver)"),
             "a minimum-power split exists: the power curve has a minimum over the split \
              ({figure})",
-            format!("none: {e}"),
+            format!("none: {}: {e}", e.kind()),
             false,
         )),
         None => {}

@@ -138,7 +138,7 @@ impl<T: TireFromParams> TireKind for Typed<T> {
         kind: &str,
         table_text: &str,
     ) -> Result<(Arc<dyn TireModel>, serde_json::Value), ParamsError> {
-        let params: T::Params = parse(path, table_text)?;
+        let params: T::Params = parse_table(path, text, kind, table_text)?;
         let resolved = record(path, kind, &params)?;
         let model = T::from_params(params).map_err(|source| {
             let field = source.field();
@@ -151,6 +151,61 @@ impl<T: TireFromParams> TireKind for Typed<T> {
         })?;
         Ok((Arc::new(model), resolved))
     }
+}
+
+/// Parses the masked text of `[table]` (`table_text`, the file's lines kept). A missing key has
+/// no line of its own: it is reported at the table's header.
+fn parse_table<T: DeserializeOwned>(
+    path: &Path,
+    text: &str,
+    table: &str,
+    table_text: &str,
+) -> Result<T, ParamsError> {
+    parse(path, table_text).map_err(|e| match e {
+        ParamsError::MissingKey {
+            path, key, message, ..
+        } => ParamsError::MissingKey {
+            path,
+            line: table_line(text, table),
+            key,
+            message: format!("{message} in `[{table}]`"),
+        },
+        other => other,
+    })
+}
+
+/// A model's parameters must be a `[table]` of the file: inline tables and dotted keys
+/// (`kind = { … }`, `kind.key = …`) are refused with that advice, not misread.
+fn require_table_header(path: &Path, text: &str, table: &str) -> Result<(), ParamsError> {
+    if table_line(text, table).is_some() {
+        return Ok(());
+    }
+    Err(ParamsError::Invalid {
+        path: path.to_owned(),
+        line: key_line(text, None, table).or_else(|| dotted_line(text, table)),
+        key: Some(table.to_owned()),
+        message: format!(
+            "write the `{table}` parameters as a `[{table}]` table (one `key = value` per line), \
+             not as an inline table or dotted keys"
+        ),
+    })
+}
+
+/// The first top-level line that starts with `table.` (a dotted key).
+fn dotted_line(text: &str, table: &str) -> Option<usize> {
+    let prefix = format!("{table}.");
+    text.lines()
+        .position(|l| l.trim_start().starts_with(&prefix))
+        .map(|i| i + 1)
+}
+
+/// Whether `name` can be a model kind: a bare TOML key (letters, digits, `_`, `-`), so that
+/// `[name]` is its table header.
+fn bare_key(name: &str) -> bool {
+    !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 /// The parameters of `[kind]` as JSON for the metadata hash.
@@ -200,7 +255,7 @@ impl<M: SoilFromParams> SoilKind for Typed<M> {
         table_text: &str,
         multi_pass: Option<MultiPassParams>,
     ) -> Result<Built, ParamsError> {
-        let params: M::Params = parse(path, table_text)?;
+        let params: M::Params = parse_table(path, text, kind, table_text)?;
         let resolved = record(path, kind, &params)?;
         let unit_weight_n_per_m3 = M::unit_weight_n_per_m3(&params);
         // A dotted field (`hardpan.depth_m`) lives in the sub-table `[kind.hardpan]`.
@@ -273,12 +328,14 @@ impl Registry {
     /// that name). `kind` must not be `tire_mode` or `multi_pass`.
     ///
     /// # Panics
-    /// When `kind` is one of the reserved keys: a programming error of the registering crate.
+    /// When `kind` is one of the reserved keys or not a bare TOML key (letters, digits, `_`,
+    /// `-`): a programming error of the registering crate.
     #[must_use]
     pub fn with_soil<M: SoilFromParams>(mut self, kind: &str) -> Self {
         assert!(
-            !SOIL_KEYS.contains(&kind),
-            "`{kind}` is a reserved key of soil files, not a model kind"
+            !SOIL_KEYS.contains(&kind) && bare_key(kind),
+            "`{kind}` cannot name a soil kind: it must be a bare key (letters, digits, `_`, `-`) \
+             other than `tire_mode` and `multi_pass`"
         );
         self.soils
             .insert(kind.to_owned(), Arc::new(Typed::<M>(PhantomData)));
@@ -289,13 +346,14 @@ impl Registry {
     /// of that name).
     ///
     /// # Panics
-    /// When `kind` is the built-in pair's `rigid_flexible`: a programming error of the
-    /// registering crate.
+    /// When `kind` is not a bare TOML key, is `kind` or is the built-in pair's
+    /// `rigid_flexible`: a programming error of the registering crate.
     #[must_use]
     pub fn with_tire<T: TireFromParams>(mut self, kind: &str) -> Self {
         assert!(
-            kind != PAIR_KIND,
-            "`{kind}` is the built-in tire pair's kind"
+            kind != PAIR_KIND && kind != "kind" && bare_key(kind),
+            "`{kind}` cannot name a tire kind: it must be a bare key (letters, digits, `_`, `-`) \
+             other than `kind` and the built-in pair's `rigid_flexible`"
         );
         self.tires
             .insert(kind.to_owned(), Arc::new(Typed::<T>(PhantomData)));
@@ -328,7 +386,7 @@ impl Registry {
             Some(other) => {
                 return Err(ParamsError::Invalid {
                     path: path.to_owned(),
-                    line: key_line(text, None, "kind"),
+                    line: key_line(text, None, "kind").or_else(|| table_line(text, "kind")),
                     key: Some("kind".into()),
                     message: format!("`kind` is a string naming the tire kind, not {other}"),
                 });
@@ -354,6 +412,9 @@ impl Registry {
                 known: self.tire_kinds(),
             });
         };
+        if top.contains_key(&kind) {
+            require_table_header(path, text, &kind)?;
+        }
         // Only `kind` and the model's table may be there.
         #[derive(serde::Deserialize)]
         #[serde(deny_unknown_fields)]
@@ -452,6 +513,7 @@ impl Registry {
                 });
             }
         };
+        require_table_header(path, text, &kind)?;
         #[derive(serde::Deserialize)]
         #[serde(deny_unknown_fields)]
         struct Mode {
@@ -459,8 +521,10 @@ impl Registry {
         }
         let Mode { tire_mode } = parse(path, &top_level_text(text))?;
         let multi_pass = match top.get("multi_pass") {
-            Some(_) => Some(parse::<MultiPassParams>(
+            Some(_) => Some(parse_table::<MultiPassParams>(
                 path,
+                text,
+                "multi_pass",
                 &table_text(text, "multi_pass"),
             )?),
             None => None,

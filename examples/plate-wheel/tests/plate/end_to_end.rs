@@ -140,6 +140,25 @@ fn wheel_and_validate_take_the_plate_wheel_file() {
         text.contains("plate_p265") && text.contains("plate_wheel"),
         "{text}"
     );
+    // The printed numbers are the library's solve of the same files, to the last digit.
+    let printed = |name: &str| -> f64 {
+        text.lines()
+            .find_map(|l| {
+                let mut w = l.split_whitespace();
+                (w.nth(1) == Some(name)).then(|| w.next().unwrap().parse().unwrap())
+            })
+            .unwrap_or_else(|| panic!("no {name} in {text}"))
+    };
+    let loam = crate::common::soil("moist_loam");
+    let sol = crate::common::tire()
+        .solve(&loam.model, &tire::ContactQuery::new(7000.0, 0.2), None)
+        .unwrap();
+    assert_eq!(
+        printed("drawbar_pull_n").to_bits(),
+        sol.drawbar_pull_n.to_bits()
+    );
+    assert_eq!(printed("torque_nm").to_bits(), sol.torque_nm.to_bits());
+    assert_eq!(printed("sinkage_m").to_bits(), sol.sinkage_m.to_bits());
     let o = run(&["validate", tire]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("1 of 1 files valid"));
 }
