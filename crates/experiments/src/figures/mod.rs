@@ -33,6 +33,7 @@ pub mod fig12a;
 pub mod fig13;
 pub mod fig14a;
 pub mod fig14b;
+pub mod slip;
 pub mod vehicle_sweep;
 
 /// The two dry-sand readings of S-10 (vii); every sand figure is computed for both.
