@@ -2,19 +2,15 @@
 //! inflation pressure, tire size and the multi-pass effect at 7 kN, (b) loads 5, 7, 9 kN.
 
 use terrain::{BekkerReece, MultiPass};
-use tire::TireParams;
 
-use super::{
-    Check, Context, Figure, FigureError, FigureOutput, LOADS_N, NOMINAL_LOAD_N, SAND,
-    all_solved_check, check, curve_rows, fig06, fmt_opt, peak, sweep_table, xy,
+use super::slip::{
+    BeatsNominal, CaseSet, Claim, ClaimContext, Direction, Interval, Measure, NOMINAL,
+    PeakSlipWithin, Quantity, RangeWithin, Sample, SeriesOf, SlipCase, SlipFigure, SlipPanel,
+    Statement, Trend, fmt_peak, points, value_at,
 };
+use super::{Check, FigureError, LOADS_N, NOMINAL_LOAD_N, SAND, check, fig06, fmt_opt, peak};
 use crate::params::Soil;
-use crate::plot::{Panel, PlotSpec, Series};
-use crate::sweep::{Curve, HistoryRule, SweepRow, TireSize};
-
-/// Fig. 7 of the paper.
-#[derive(Debug, Clone, Copy)]
-pub struct Fig07;
+use crate::sweep::{HistoryRule, SweepRow};
 
 /// The soil of the figure.
 pub const LOAM: &str = "moist_loam";
@@ -22,157 +18,130 @@ pub const LOAM: &str = "moist_loam";
 /// The reduced inflation pressure of panel (a) \[Pa\].
 pub const REDUCED_INFLATION_PA: f64 = 168e3;
 
-/// One case: name, legend label, radius override \[m\], inflation override \[Pa\], load \[N\],
-/// history.
-#[derive(Debug, Clone, Copy)]
-struct Case {
-    name: &'static str,
-    label: &'static str,
-    radius_m: Option<f64>,
-    inflation_pa: Option<f64>,
-    load_n: f64,
-    history: HistoryRule,
-}
+const SECOND_PASS: &str = "second_pass_after_driven";
+const LARGER: &str = "radius_0.45";
+const SOFTER: &str = "inflation_168kpa";
+/// The cases of panel (b): the nominal tire at 5, 7 and 9 kN.
+const LOAD_CASES: [&str; 3] = ["load_5000", "load_7000", "load_9000"];
 
-const PANEL_A: [Case; 4] = [
-    Case {
-        name: "nominal",
-        label: "Nominal (R = 0.4 m, 240 kPa)",
-        radius_m: None,
-        inflation_pa: None,
-        load_n: NOMINAL_LOAD_N,
-        history: HistoryRule::Virgin,
-    },
-    Case {
-        name: "second_pass_after_driven",
-        label: "2nd pass (1st pass driven)",
-        radius_m: None,
-        inflation_pa: None,
-        load_n: NOMINAL_LOAD_N,
-        history: HistoryRule::PreviousAtSameSlip { n_passes: 1 },
-    },
-    Case {
-        name: "radius_0.45",
-        label: "R = 0.45 m",
-        radius_m: Some(0.45),
-        inflation_pa: None,
-        load_n: NOMINAL_LOAD_N,
-        history: HistoryRule::Virgin,
-    },
-    Case {
-        name: "inflation_168kpa",
-        label: "p = 168 kPa",
-        radius_m: None,
-        inflation_pa: Some(REDUCED_INFLATION_PA),
-        load_n: NOMINAL_LOAD_N,
-        history: HistoryRule::Virgin,
-    },
-];
+/// The slip at which the load effect is read \[-\]: the loam's peaks sit at the first grid
+/// point, so the load effect is read at s = 0.1, as in S-10a, for the loam and for both sand
+/// readings alike.
+const LOAD_EFFECT_SLIP: f64 = 0.1;
 
-const fn load_case(name: &'static str, label: &'static str, load_n: f64) -> Case {
-    Case {
-        name,
-        label,
-        radius_m: None,
-        inflation_pa: None,
-        load_n,
-        history: HistoryRule::Virgin,
-    }
-}
-
-const PANEL_B: [Case; 3] = [
-    load_case("load_5000", "Fz = 5000 N", LOADS_N[0]),
-    load_case("load_7000", "Fz = 7000 N", LOADS_N[1]),
-    load_case("load_9000", "Fz = 9000 N", LOADS_N[2]),
-];
-
-fn curve<'a>(ctx: &Context, tire: &'a TireParams, soil: &'a Soil, c: &Case) -> Curve<'a> {
-    let nominal = TireSize::of(tire);
-    Curve {
-        soil,
-        case: c.name.to_owned(),
-        tire,
-        size: TireSize {
-            radius_m: c.radius_m.unwrap_or(nominal.radius_m),
-            inflation_pa: c.inflation_pa.unwrap_or(nominal.inflation_pa),
-            ..nominal
+/// Fig. 7 of the paper, on the slip grid of Fig. 6.
+pub static FIG07: SlipFigure = SlipFigure {
+    id: "fig07",
+    title: "Fig. 7: tractive efficiency vs slip, flexible tire on moist loam",
+    soils: &[LOAM],
+    cases: &[
+        SlipCase::new(NOMINAL, "Nominal (R = 0.4 m, 240 kPa)"),
+        SlipCase::new(SECOND_PASS, "2nd pass (1st pass driven)")
+            .history(HistoryRule::PreviousAtSameSlip { n_passes: 1 }),
+        SlipCase::new(LARGER, "R = 0.45 m").radius(0.45),
+        SlipCase::new(SOFTER, "p = 168 kPa").inflation(REDUCED_INFLATION_PA),
+        SlipCase::new(LOAD_CASES[0], "Fz = 5000 N").load(LOADS_N[0]),
+        SlipCase::new(LOAD_CASES[1], "Fz = 7000 N").load(LOADS_N[1]),
+        SlipCase::new(LOAD_CASES[2], "Fz = 9000 N").load(LOADS_N[2]),
+    ],
+    loads: &[NOMINAL_LOAD_N],
+    slips: fig06::SLIPS,
+    panels: &[
+        SlipPanel {
+            title: "(a) {soil}, flexible tire, Fz = 7000 N",
+            y_label: "tractive efficiency [-]",
+            quantity: Quantity::DrivingEfficiency,
+            series: SeriesOf::Cases {
+                cases: &[NOMINAL, SECOND_PASS, LARGER, SOFTER],
+                load_n: None,
+            },
         },
-        load_n: c.load_n,
-        history: c.history,
-        slips: fig06::slips(ctx.grid),
-    }
+        SlipPanel {
+            title: "(b) {soil}, flexible tire, nominal size and pressure",
+            y_label: "tractive efficiency [-]",
+            quantity: Quantity::DrivingEfficiency,
+            series: SeriesOf::Cases {
+                cases: &LOAD_CASES,
+                load_n: None,
+            },
+        },
+    ],
+    claims: &[
+        Claim::PeakSlipWithin(PeakSlipWithin {
+            says: Statement {
+                quantity: "slip of the η_t peak, every case",
+                paper: "peak in the range 10–20 % slip (Sec. 2.4)",
+            },
+            of: Quantity::TractiveEfficiency,
+            cases: CaseSet::All,
+            slip: Interval::closed(0.10, 0.20),
+        }),
+        Claim::RangeWithin(RangeWithin {
+            says: Statement {
+                quantity: "η_t peak level, every case",
+                paper: "axis 0–1 (Fig. 7); read as peaks in the upper half, 0.5–1",
+            },
+            of: Quantity::TractiveEfficiency,
+            cases: CaseSet::All,
+            sample: Sample::Each(Measure::Peak),
+            min: Interval::at_least(0.5),
+            max: Interval::at_most(1.0),
+            largest_magnitude: Interval::ANY,
+        }),
+        Claim::Custom(low_slip_peak),
+        more_efficient(
+            SOFTER,
+            "lower inflation pressure is more efficient (Sec. 2.4)",
+        ),
+        less_sinkage(SOFTER),
+        more_efficient(LARGER, "a larger tire is more efficient (Sec. 2.4)"),
+        less_sinkage(LARGER),
+        more_efficient(
+            SECOND_PASS,
+            "a successive pass is more efficient (Sec. 2.4)",
+        ),
+        less_sinkage(SECOND_PASS),
+        Claim::Trend(Trend {
+            says: Statement {
+                quantity: "η_t at s = 0.1 at 5 / 7 / 9 kN",
+                paper: "higher load, lower efficiency (Fig. 7b)",
+            },
+            of: Quantity::TractiveEfficiency,
+            measure: Measure::AtSlip(LOAD_EFFECT_SLIP),
+            cases: &LOAD_CASES,
+            each: Direction::Lower,
+            max_drop: None,
+        }),
+        Claim::Custom(load_effect_vs_sand),
+    ],
+};
+
+/// Claim: `case` has a higher peak η_t than the nominal case.
+const fn more_efficient(case: &'static str, paper: &'static str) -> Claim {
+    Claim::BeatsNominal(BeatsNominal {
+        says: Statement {
+            quantity: "peak η_t: {case} vs nominal",
+            paper,
+        },
+        case,
+        of: Quantity::TractiveEfficiency,
+        measure: Measure::Peak,
+        better: Direction::Higher,
+    })
 }
 
-impl Figure for Fig07 {
-    fn id(&self) -> &'static str {
-        "fig07"
-    }
-
-    fn title(&self) -> &'static str {
-        "Fig. 7: tractive efficiency vs slip, flexible tire on moist loam"
-    }
-
-    fn compute(&self, ctx: &Context) -> Result<FigureOutput, FigureError> {
-        let loam = ctx.soil(self.id(), LOAM)?;
-        let tire = ctx.tire_params(self.id())?;
-        let curves: Vec<Curve<'_>> = PANEL_A
-            .iter()
-            .chain(&PANEL_B)
-            .map(|c| curve(ctx, tire, loam, c))
-            .collect();
-        let rows = ctx.solve(&curves);
-        // For the comparison the paper makes with dry sand (Sec. 2.4): the nominal rigid wheel
-        // at 5 and 9 kN on both sand readings, and, to show why the loam peaks at low slip,
-        // the loam with a five times larger shear modulus k_x. Neither is written to the table.
-        let sands = ctx.soils_named(self.id(), &SAND)?;
-        let mut extra: Vec<Curve<'_>> = Vec::new();
-        for soil in &sands {
-            extra.push(curve(ctx, tire, soil, &PANEL_B[0]));
-            extra.push(curve(ctx, tire, soil, &PANEL_B[2]));
-        }
-        let soft = soft_shear_loam(loam);
-        if let Some(soft) = &soft {
-            extra.push(curve(ctx, tire, soft, &PANEL_A[0]));
-        }
-        let extra_rows = ctx.solve(&extra);
-
-        let series = |cases: &[Case]| {
-            cases
-                .iter()
-                .map(|c| Series {
-                    label: c.label.to_owned(),
-                    points: eta_driving(&rows, LOAM, c),
-                    markers: false,
-                })
-                .collect::<Vec<_>>()
-        };
-        let panels = vec![
-            Panel {
-                title: format!("(a) {LOAM}, flexible tire, Fz = {NOMINAL_LOAD_N:.0} N"),
-                x_label: "slip s [-]".into(),
-                y_label: "tractive efficiency [-]".into(),
-                series: series(&PANEL_A),
-            },
-            Panel {
-                title: format!("(b) {LOAM}, flexible tire, nominal size and pressure"),
-                x_label: "slip s [-]".into(),
-                y_label: "tractive efficiency [-]".into(),
-                series: series(&PANEL_B),
-            },
-        ];
-        let checks = checks(&rows, &extra_rows, soft.as_ref());
-        Ok(FigureOutput {
-            table: sweep_table(&rows),
-            plot: PlotSpec {
-                title: self.title().into(),
-                rows: 1,
-                cols: 2,
-                panels,
-            },
-            checks,
-            soils: vec![LOAM.to_owned()],
-        })
-    }
+/// Claim: `case` sinks less than the nominal case at s = 0.2.
+const fn less_sinkage(case: &'static str) -> Claim {
+    Claim::BeatsNominal(BeatsNominal {
+        says: Statement {
+            quantity: "sinkage at s = 0.2: {case} vs nominal",
+            paper: "in these conditions sinkage decreases (Sec. 2.4)",
+        },
+        case,
+        of: Quantity::Sinkage,
+        measure: Measure::AtSlip(0.2),
+        better: Direction::Lower,
+    })
 }
 
 /// The loam with `k_x × 5` (a diagnostic soil for the report, never written to a table).
@@ -190,149 +159,70 @@ fn soft_shear_loam(loam: &Soil) -> Option<Soil> {
     })
 }
 
-fn eta(rows: &[SweepRow], soil: &str, c: &Case) -> Vec<(f64, f64)> {
-    xy(&curve_rows(rows, soil, c.name, c.load_n), |p| {
-        p.tractive_efficiency
-    })
-}
-
-/// The driving part of an efficiency curve (`F_x > 0`, `T > 0`, S-6).
-fn eta_driving(rows: &[SweepRow], soil: &str, c: &Case) -> Vec<(f64, f64)> {
-    xy(&curve_rows(rows, soil, c.name, c.load_n), |p| {
-        p.tractive_efficiency
-            .filter(|_| p.drawbar_pull_n > 0.0 && p.torque_nm > 0.0)
-    })
-}
-
-fn sinkage_at(rows: &[SweepRow], c: &Case, slip: f64) -> Option<f64> {
-    curve_rows(rows, LOAM, c.name, c.load_n)
-        .iter()
-        .find(|r| (r.slip - slip).abs() < 1e-9)
-        .and_then(|r| r.result.as_ref().ok().map(|p| p.sinkage_m))
-}
-
-fn fmt_peak(p: Option<(f64, f64)>) -> String {
-    p.map_or_else(
-        || "n/a".to_owned(),
-        |(s, e)| format!("{e:.3} at s = {s:.2}"),
-    )
-}
-
-fn checks(rows: &[SweepRow], extra: &[SweepRow], soft: Option<&Soil>) -> Vec<Check> {
-    let pk = |c: &Case| peak(&eta(rows, LOAM, c));
-    let all: Vec<(&Case, Option<(f64, f64)>)> =
-        PANEL_A.iter().chain(&PANEL_B).map(|c| (c, pk(c))).collect();
-    let mut out = vec![all_solved_check(rows, LOAM)];
-    out.push(check(
-        LOAM,
-        "slip of the η_t peak, every case",
-        "peak in the range 10–20 % slip (Sec. 2.4)",
-        all.iter()
-            .map(|(c, p)| format!("{} {}", c.name, fmt_opt(p.map(|p| p.0), 2)))
-            .collect::<Vec<_>>()
-            .join(", "),
-        all.iter()
-            .all(|(_, p)| p.is_some_and(|(s, _)| (0.10 - 1e-9..=0.20 + 1e-9).contains(&s))),
-    ));
-    let levels: Vec<f64> = all.iter().filter_map(|(_, p)| p.map(|p| p.1)).collect();
-    let (lo, hi) = (
-        super::fmin(levels.iter().copied()),
-        super::fmax(levels.iter().copied()),
-    );
-    out.push(check(
-        LOAM,
-        "η_t peak level, every case",
-        "axis 0–1 (Fig. 7); read as peaks in the upper half, 0.5–1",
-        format!("{} … {}", fmt_opt(lo, 3), fmt_opt(hi, 3)),
-        matches!((lo, hi), (Some(lo), Some(hi)) if lo >= 0.5 && hi <= 1.0),
-    ));
-    // Why the loam peaks at low slip: k_x = 7.6 mm mobilises the shear strength within a few
-    // millimetres of shear displacement, so thrust saturates at small slip while the slip loss
-    // 1 − s keeps growing (S-10 (v)). Shown by the same tire on the loam with 5 k_x.
-    let soft_peak = soft.and_then(|s| peak(&eta(extra, &s.name, &PANEL_A[0])));
-    out.push(check(
-        LOAM,
+/// Why the loam peaks at low slip: k_x = 7.6 mm mobilises the shear strength within a few
+/// millimetres of shear displacement, so thrust saturates at small slip while the slip loss
+/// 1 − s keeps growing (S-10 (v)). Shown by the same tire on the loam with 5 k_x, a soil of
+/// the report's own, which the vocabulary does not reach.
+fn low_slip_peak(cx: &ClaimContext<'_>) -> Result<Vec<Check>, FigureError> {
+    let loam = cx.ctx.soil(cx.figure.id, cx.soil)?;
+    let eta = Quantity::TractiveEfficiency;
+    let nominal = peak(&cx.points(NOMINAL, NOMINAL_LOAD_N, eta));
+    let soft_peak = soft_shear_loam(loam).and_then(|soft| {
+        let rows = cx.solve_on(&soft, &[NOMINAL]);
+        peak(&points(&rows, &soft.name, NOMINAL, NOMINAL_LOAD_N, eta))
+    });
+    Ok(vec![check(
+        cx.soil,
         "why the loam peak sits at low slip (k_x)",
         "not stated in the paper; S-10 (v): a small k_x (7.6 mm) saturates the thrust at \
          small slip. Check: with k_x × 5 the peak moves to a higher slip",
         format!(
             "nominal {}; k_x × 5: {}",
-            fmt_peak(pk(&PANEL_A[0])),
-            fmt_peak(soft_peak)
+            fmt_peak(nominal, eta.digits()),
+            fmt_peak(soft_peak, eta.digits())
         ),
-        matches!((pk(&PANEL_A[0]), soft_peak), (Some(a), Some(b)) if b.0 > a.0),
-    ));
-    let nominal = pk(&PANEL_A[0]);
-    let z_nominal = sinkage_at(rows, &PANEL_A[0], 0.2);
-    for c in [&PANEL_A[3], &PANEL_A[2], &PANEL_A[1]] {
-        let claim = match c.name {
-            "inflation_168kpa" => "lower inflation pressure is more efficient (Sec. 2.4)",
-            "radius_0.45" => "a larger tire is more efficient (Sec. 2.4)",
-            _ => "a successive pass is more efficient (Sec. 2.4)",
+        matches!((nominal, soft_peak), (Some(a), Some(b)) if b.0 > a.0),
+    )])
+}
+
+/// The loam's load effect against the rigid wheel's on each sand reading: the drop of
+/// η_t(s = 0.1) from 5 to 9 kN, which needs curves on soils outside the figure.
+fn load_effect_vs_sand(cx: &ClaimContext<'_>) -> Result<Vec<Check>, FigureError> {
+    let sands = cx.ctx.soils_named(cx.figure.id, &SAND)?;
+    let (light, heavy) = ((LOAD_CASES[0], LOADS_N[0]), (LOAD_CASES[2], LOADS_N[2]));
+    let drop = |rows: &[SweepRow], soil: &str| {
+        let at = |(case, load_n): (&str, f64)| {
+            value_at(
+                &points(rows, soil, case, load_n, Quantity::TractiveEfficiency),
+                LOAD_EFFECT_SLIP,
+            )
         };
-        let p = pk(c);
+        match (at(light), at(heavy)) {
+            (Some(a), Some(c)) => Some(a - c),
+            _ => None,
+        }
+    };
+    let loam_drop = drop(cx.rows, cx.soil);
+    let mut out = Vec::new();
+    for sand in sands {
+        let rows = cx.solve_on(sand, &[light.0, heavy.0]);
+        let sand_drop = drop(&rows, &sand.name);
         out.push(check(
-            LOAM,
-            format!("peak η_t: {} vs nominal", c.name),
-            claim,
-            format!("{} vs {}", fmt_peak(p), fmt_peak(nominal)),
-            matches!((p, nominal), (Some(a), Some(b)) if a.1 > b.1),
-        ));
-        let z = sinkage_at(rows, c, 0.2);
-        out.push(check(
-            LOAM,
-            format!("sinkage at s = 0.2: {} vs nominal", c.name),
-            "in these conditions sinkage decreases (Sec. 2.4)",
+            cx.soil,
             format!(
-                "{} mm vs {} mm",
-                fmt_opt(z.map(|v| v * 1e3), 1),
-                fmt_opt(z_nominal.map(|v| v * 1e3), 1)
+                "load effect vs {}: drop of η_t(s = 0.1) from 5 to 9 kN",
+                sand.name
             ),
-            matches!((z, z_nominal), (Some(a), Some(b)) if a < b),
-        ));
-    }
-    // The loam's peaks sit at the first grid point, so the load effect is read at s = 0.1,
-    // as in S-10a, for the loam and for both sand readings alike.
-    let at = |rows: &[SweepRow], soil: &str, c: &Case| {
-        curve_rows(rows, soil, c.name, c.load_n)
-            .iter()
-            .find(|r| (r.slip - 0.1).abs() < 1e-9)
-            .and_then(|r| r.result.as_ref().ok().and_then(|p| p.tractive_efficiency))
-    };
-    let loads: Vec<Option<f64>> = PANEL_B.iter().map(|c| at(rows, LOAM, c)).collect();
-    out.push(check(
-        LOAM,
-        "η_t at s = 0.1 at 5 / 7 / 9 kN",
-        "higher load, lower efficiency (Fig. 7b)",
-        loads
-            .iter()
-            .map(|v| fmt_opt(*v, 3))
-            .collect::<Vec<_>>()
-            .join(" / "),
-        matches!(loads.as_slice(), [Some(a), Some(b), Some(c)] if a > b && b > c),
-    ));
-    let drop = |rows: &[SweepRow], soil: &str| match (
-        at(rows, soil, &PANEL_B[0]),
-        at(rows, soil, &PANEL_B[2]),
-    ) {
-        (Some(a), Some(c)) => Some(a - c),
-        _ => None,
-    };
-    let loam_drop = drop(rows, LOAM);
-    for sand in SAND {
-        let sand_drop = drop(extra, sand);
-        out.push(check(
-            LOAM,
-            format!("load effect vs {sand}: drop of η_t(s = 0.1) from 5 to 9 kN"),
             "on loamy soil the increase in vertical load has a stronger impact than on dry sand \
              (Sec. 2.4)",
             format!(
-                "loam {} vs {sand} (rigid) {}",
+                "loam {} vs {} (rigid) {}",
                 fmt_opt(loam_drop, 3),
+                sand.name,
                 fmt_opt(sand_drop, 3)
             ),
             matches!((loam_drop, sand_drop), (Some(l), Some(s)) if l > s),
         ));
     }
-    out
+    Ok(out)
 }

@@ -1077,6 +1077,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_paper_slip_figures_name_only_their_own_cases() {
+        for fig in [
+            &super::super::fig04::FIG04,
+            &super::super::fig05::FIG05,
+            &super::super::fig06::FIG06,
+            &super::super::fig07::FIG07,
+        ] {
+            assert!(
+                fig.unknown_cases().is_empty(),
+                "{}: {:?}",
+                fig.id,
+                fig.unknown_cases()
+            );
+        }
+    }
+
+    #[test]
     fn interval_ends_are_open_closed_or_absent() {
         let i = Interval::new(Bound::Closed(-15.0), Bound::Open(-10.0));
         assert!(i.contains(-15.0) && i.contains(-10.5) && !i.contains(-10.0));
