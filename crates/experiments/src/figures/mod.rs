@@ -36,6 +36,7 @@ pub mod fig14a;
 pub mod fig14b;
 pub mod report;
 pub mod run;
+pub mod slip;
 pub mod vehicle;
 
 /// The two dry-sand readings of S-10 (vii); every sand figure is computed for both.
@@ -53,10 +54,10 @@ pub fn registry() -> Vec<&'static dyn Figure> {
         &fig01::Fig01,
         &fig02::Fig02,
         &fig03::Fig03,
-        &fig04::Fig04,
-        &fig05::Fig05,
-        &fig06::Fig06,
-        &fig07::Fig07,
+        &fig04::FIG04,
+        &fig05::FIG05,
+        &fig06::FIG06,
+        &fig07::FIG07,
         &fig09::Fig09,
         &fig10::Fig10,
         &fig11::Fig11,
