@@ -1123,6 +1123,15 @@ mod tests {
         claims: &[],
     };
 
+    /// A failed point: the wheel buried before carrying its load.
+    fn buried() -> crate::engine::slip::PointError {
+        tire::ContactError::Buried {
+            load_n: 1000.0,
+            max_load_n: 900.0,
+        }
+        .into()
+    }
+
     fn row(case: &str, slip: f64, fx_kn: Option<f64>) -> SweepRow {
         SweepRow {
             soil: "s".into(),
@@ -1135,7 +1144,7 @@ mod tests {
             },
             load_n: 1000.0,
             slip,
-            result: fx_kn.map_or(Err("no_equilibrium"), |fx| {
+            result: fx_kn.map_or(Err(buried()), |fx| {
                 Ok(PointSolution {
                     drawbar_pull_n: fx * 1e3,
                     torque_nm: 1.0,
