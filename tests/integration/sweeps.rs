@@ -3,7 +3,7 @@
 
 use std::fs::File;
 
-use experiments::engine::slip::{Curve, HistoryRule, TireSize, slip_grid, solve_curve};
+use experiments::engine::slip::{Curve, CurveTire, HistoryRule, slip_grid, solve_curve};
 use experiments::figures::sweep_table;
 use experiments::params::{load_soil, load_tire};
 use polars::prelude::*;
@@ -18,8 +18,7 @@ fn warm_started_sweep_equals_cold_solves() {
     let curve = Curve {
         soil: &soil,
         case: "nominal".into(),
-        tire: tire.pair().unwrap(),
-        size: TireSize::of(tire.pair().unwrap()),
+        tire: CurveTire::pair(tire.pair().unwrap()),
         load_n: 7000.0,
         history: HistoryRule::PreviousAtSameSlip { n_passes: 1 },
         slips: slip_grid(-80, 80, 10),
@@ -56,8 +55,7 @@ fn failed_points_are_statuses_with_nulls_never_nan() {
         rows.extend(solve_curve(&Curve {
             soil: &soil,
             case: "load".into(),
-            tire: tire.pair().unwrap(),
-            size: TireSize::of(tire.pair().unwrap()),
+            tire: CurveTire::pair(tire.pair().unwrap()),
             load_n,
             history: HistoryRule::Virgin,
             slips: vec![0.0, 0.2],
@@ -92,8 +90,7 @@ fn a_flexible_soil_is_solved_by_the_flexible_tire() {
     let rows = solve_curve(&Curve {
         soil: &soil,
         case: "nominal".into(),
-        tire: tire.pair().unwrap(),
-        size: TireSize::of(tire.pair().unwrap()),
+        tire: CurveTire::pair(tire.pair().unwrap()),
         load_n: 7000.0,
         history: HistoryRule::Virgin,
         slips: vec![0.1, 0.2],

@@ -19,10 +19,11 @@
 //! parameter files only, and compiles neither polars nor plotters.
 //!
 //! ## Output contract
-//! `<out>/<id>.parquet` with the columns `soil` (file stem), `case`, `tire_mode`, `radius_m`,
+//! A slip-sweep table (`<out>/<id>.parquet` of Figs 1–7, [`io::tables::slip_table`]) has the columns `soil` (file stem), `case`, `tire_mode`, `radius_m`,
 //! `width_m`, `inflation_pa`, `load_n`, `slip`, `drawbar_pull_n`, `torque_nm`, `sinkage_m`,
 //! `entry_angle_rad`, `exit_angle_rad`, `max_normal_stress_pa`, `tractive_efficiency`,
-//! `status` (`ok` or the error kind; failed points are null, never NaN). SI units; each
+//! `status` (`ok` or the error kind; failed points are null, never NaN; `inflation_pa` is null
+//! for a user tire, which has no pressure of the built-in pair's). SI units; each
 //! column's unit is Arrow field metadata `unit` and is repeated in the file-level `units`
 //! entry. Rows are sorted by soil, case, load and slip; outputs are byte-identical whatever
 //! the number of threads.

@@ -13,7 +13,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use experiments::engine::Grid;
-use experiments::engine::slip::{Curve, HistoryRule, TireSize, slip_grid, solve_curves};
+use experiments::engine::slip::{Curve, CurveTire, HistoryRule, slip_grid, solve_curves};
 use experiments::engine::vehicle::{ContactCache, dynamic_row};
 use experiments::io::metadata::{TableInputs, table_metadata};
 use experiments::io::scenario::load_scenario_with;
@@ -41,8 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let curve = Curve {
         soil: &soil,
         case: "nominal".into(),
-        tire: pair,
-        size: TireSize::of(pair),
+        tire: CurveTire::pair(pair),
         load_n: 7000.0,
         history: HistoryRule::Virgin,
         slips: slip_grid(-80, 80, 5), // −0.80 … 0.80 in exact hundredths

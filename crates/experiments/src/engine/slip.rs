@@ -9,7 +9,7 @@ use tire::{
 };
 
 use super::Progress;
-use super::models::Soil;
+use super::models::{Soil, TireFile, TireSpec};
 
 /// Size and inflation of the tire of one curve (a case may change the file's values).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -133,6 +133,39 @@ impl HistoryRule {
     }
 }
 
+/// The tire of a curve: the built-in pair at a case's size and pressure (the soil's
+/// `tire_mode` picks the model), or a user tire as it is.
+#[derive(Debug, Clone, Copy)]
+pub enum CurveTire<'a> {
+    /// The built-in rigid/flexible pair.
+    Pair {
+        /// The tire file's parameters.
+        params: &'a TireParams,
+        /// The case's size and pressure.
+        size: TireSize,
+    },
+    /// A user tire model (it reports its own mode; the soil's `tire_mode` does not apply).
+    Model(&'a dyn TireModel),
+}
+
+impl<'a> CurveTire<'a> {
+    /// The built-in pair at the file's own size and pressure.
+    pub fn pair(params: &'a TireParams) -> Self {
+        Self::Pair {
+            params,
+            size: TireSize::of(params),
+        }
+    }
+
+    /// The tire of a file as it describes it: the pair at its own size, or the user model.
+    pub fn of(file: &'a TireFile) -> Self {
+        match &file.model {
+            TireSpec::Pair(params) => Self::pair(params),
+            TireSpec::Model(model) => Self::Model(&**model),
+        }
+    }
+}
+
 /// One curve of a figure: soil, case, tire, load, history rule and the slips, in sweep order.
 #[derive(Debug, Clone)]
 pub struct Curve<'a> {
@@ -140,10 +173,8 @@ pub struct Curve<'a> {
     pub soil: &'a Soil,
     /// The case name written to the `case` column.
     pub case: String,
-    /// The tire file's parameters.
-    pub tire: &'a TireParams,
-    /// The case's tire size.
-    pub size: TireSize,
+    /// The tire.
+    pub tire: CurveTire<'a>,
     /// Vertical load `F_z` \[N\].
     pub load_n: f64,
     /// Pass history of the points.
@@ -180,8 +211,13 @@ pub struct SweepRow {
     pub case: String,
     /// Tire behaviour.
     pub tire_mode: TireMode,
-    /// Tire size of the case.
-    pub size: TireSize,
+    /// Undeformed tire radius of the case \[m\].
+    pub radius_m: f64,
+    /// Tire width of the case \[m\].
+    pub width_m: f64,
+    /// Inflation pressure of the case \[Pa\]; `None` for a user tire (its file says what,
+    /// if anything, a pressure does).
+    pub inflation_pa: Option<f64>,
     /// Vertical load \[N\].
     pub load_n: f64,
     /// Slip \[-\].
@@ -226,26 +262,43 @@ impl SweepRow {
 /// changes the cost only, never the root: S-9).
 pub fn solve_curve(curve: &Curve<'_>) -> Vec<SweepRow> {
     let choice = curve.soil.tire_mode();
+    let (radius_m, width_m, inflation_pa, first_mode) = match curve.tire {
+        CurveTire::Pair { size, .. } => (
+            size.radius_m,
+            size.width_m,
+            Some(size.inflation_pa),
+            choice.first_mode(),
+        ),
+        CurveTire::Model(m) => (m.radius_m(), m.width_m(), None, m.mode()),
+    };
     let row = |slip: f64, tire_mode: TireMode, result| SweepRow {
         soil: curve.soil.name.clone(),
         case: curve.case.clone(),
         tire_mode,
-        size: curve.size,
+        radius_m,
+        width_m,
+        inflation_pa,
         load_n: curve.load_n,
         slip,
         result,
     };
-    let tire = match Tire::build(choice, curve.tire, curve.size) {
-        Ok(t) => t,
-        Err(e) => {
-            return curve
-                .slips
-                .iter()
-                .map(|&s| row(s, choice.first_mode(), Err(PointError::Tire(e.clone()))))
-                .collect();
-        }
+    let built;
+    let model: &dyn TireModel = match curve.tire {
+        CurveTire::Pair { params, size } => match Tire::build(choice, params, size) {
+            Ok(t) => {
+                built = t;
+                built.model()
+            }
+            Err(e) => {
+                return curve
+                    .slips
+                    .iter()
+                    .map(|&s| row(s, first_mode, Err(PointError::Tire(e.clone()))))
+                    .collect();
+            }
+        },
+        CurveTire::Model(m) => m,
     };
-    let model = tire.model();
     let mut warm = None;
     curve
         .slips
@@ -255,7 +308,7 @@ pub fn solve_curve(curve: &Curve<'_>) -> Vec<SweepRow> {
             let solved = model.solve(&curve.soil.model, &query, warm);
             warm = solved.as_ref().ok().map(|s| s.warm_start());
             // The mode the point was solved in (the pressure rule may switch per point).
-            let mode = solved.as_ref().map_or(choice.first_mode(), |s| s.mode);
+            let mode = solved.as_ref().map_or(first_mode, |s| s.mode);
             row(slip, mode, solved.map(point).map_err(PointError::Contact))
         })
         .collect()

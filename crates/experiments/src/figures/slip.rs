@@ -27,7 +27,9 @@ use super::{
     Check, Context, Figure, FigureError, FigureOutput, Grid, all_solved_check, check, curve_rows,
     fmax, fmin, fmt_opt, peak, sweep_table, xy,
 };
-use crate::engine::slip::{Curve, HistoryRule, PointSolution, SweepRow, TireSize, slip_grid};
+use crate::engine::slip::{
+    Curve, CurveTire, HistoryRule, PointSolution, SweepRow, TireSize, slip_grid,
+};
 use crate::io::params::Soil;
 use crate::io::plot::{Panel, PlotSpec, Series};
 
@@ -932,8 +934,7 @@ impl SlipFigure {
         case.loads(self.loads).iter().map(move |&load_n| Curve {
             soil,
             case: case.name.to_owned(),
-            tire,
-            size,
+            tire: CurveTire::Pair { params: tire, size },
             load_n,
             history: case.history,
             slips: self.slips.slips(grid),
@@ -1137,11 +1138,9 @@ mod tests {
             soil: "s".into(),
             case: case.into(),
             tire_mode: TireMode::Rigid,
-            size: TireSize {
-                radius_m: 0.4,
-                width_m: 0.265,
-                inflation_pa: 240e3,
-            },
+            radius_m: 0.4,
+            width_m: 0.265,
+            inflation_pa: Some(240e3),
             load_n: 1000.0,
             slip,
             result: fx_kn.map_or(Err(buried()), |fx| {

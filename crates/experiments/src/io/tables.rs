@@ -20,20 +20,12 @@ pub fn slip_table(rows: &[SweepRow]) -> Table {
                 .map(|r| r.tire_mode.as_str().to_owned())
                 .collect(),
         )
-        .f64_all(
-            "radius_m",
-            "m",
-            rows.iter().map(|r| r.size.radius_m).collect(),
-        )
-        .f64_all(
-            "width_m",
-            "m",
-            rows.iter().map(|r| r.size.width_m).collect(),
-        )
-        .f64_all(
+        .f64_all("radius_m", "m", rows.iter().map(|r| r.radius_m).collect())
+        .f64_all("width_m", "m", rows.iter().map(|r| r.width_m).collect())
+        .f64(
             "inflation_pa",
             "Pa",
-            rows.iter().map(|r| r.size.inflation_pa).collect(),
+            rows.iter().map(|r| r.inflation_pa).collect(),
         )
         .f64_all("load_n", "N", rows.iter().map(|r| r.load_n).collect())
         .f64_all("slip", "-", rows.iter().map(|r| r.slip).collect())

@@ -122,3 +122,39 @@ fn a_heavier_wheel_sinks_deeper_and_driving_slip_buys_pull() {
         .collect();
     assert!(fx[0] < fx[1] && fx[1] < fx[2], "{fx:?}");
 }
+
+#[test]
+fn the_engine_sweeps_the_user_tire_with_warm_starts_that_change_only_the_cost() {
+    use experiments::engine::slip::{Curve, CurveTire, HistoryRule, slip_grid, solve_curves};
+    let wheel = tire();
+    let s = soil("dry_sand_kphi_g");
+    let curve = Curve {
+        soil: &s,
+        case: "plate".into(),
+        tire: CurveTire::Model(&*wheel),
+        load_n: 7000.0,
+        history: HistoryRule::Virgin,
+        slips: slip_grid(-60, 80, 10),
+    };
+    let rows = solve_curves(&[curve], &());
+    assert_eq!(rows.len(), 15);
+    for r in &rows {
+        // The model's own mode and size; a user tire has no pressure of the pair's.
+        assert_eq!(r.tire_mode.as_str(), "plate_wheel");
+        assert_eq!(
+            (r.radius_m, r.width_m, r.inflation_pa),
+            (RADIUS_M, WIDTH_M, None)
+        );
+        let p = r.result.as_ref().expect("every slip solves on this sand");
+        let cold = wheel
+            .solve(&s.model, &ContactQuery::new(7000.0, r.slip), None)
+            .unwrap();
+        assert!(
+            (p.entry_angle_rad - cold.entry_angle_rad).abs() <= 1e-9,
+            "s {}: warm θe {} vs cold {}",
+            r.slip,
+            p.entry_angle_rad,
+            cold.entry_angle_rad
+        );
+    }
+}
