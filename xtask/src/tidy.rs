@@ -316,72 +316,48 @@ fn grouped_import_names(line: &str, higher: &str) -> Option<&'static str> {
 
 /// `experiments` without default features compiles neither polars nor plotters.
 fn engine_only_tree(root: &Path, problems: &mut Vec<String>) -> Result<()> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let out = Command::new(cargo)
-        .current_dir(root)
-        .args([
-            "tree",
-            "-p",
-            "experiments",
-            "--no-default-features",
-            "-e",
-            "normal,build",
-            "--prefix",
-            "none",
-        ])
-        .output()
-        .context("running cargo tree")?;
-    if !out.status.success() {
-        bail!(
-            "cargo tree -p experiments --no-default-features failed: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-    }
-    for line in String::from_utf8_lossy(&out.stdout).lines() {
-        let name = line.split_whitespace().next().unwrap_or("");
-        if ["polars", "parquet", "plotters", "arrow"]
-            .iter()
-            .any(|f| name.starts_with(f))
-        {
-            problems.push(format!(
-                "`experiments` without default features depends on `{name}` (invariant 5)"
-            ));
-        }
+    for name in heavy_deps(root, &["-p", "experiments", "--no-default-features"])? {
+        problems.push(format!(
+            "`experiments` without default features depends on `{name}` (invariant 5)"
+        ));
     }
     Ok(())
 }
 
 fn dependency_tree(root: &Path, krate: &str, problems: &mut Vec<String>) -> Result<()> {
+    for name in heavy_deps(root, &["-p", krate])? {
+        problems.push(format!("`{krate}` depends on `{name}` (invariant 4)"));
+    }
+    Ok(())
+}
+
+/// The table and plot crates (polars, Parquet, Arrow, plotters) in the normal and build
+/// dependencies of the `cargo tree` selection `selection`.
+fn heavy_deps(root: &Path, selection: &[&str]) -> Result<Vec<String>> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let out = Command::new(cargo)
         .current_dir(root)
-        .args([
-            "tree",
-            "-p",
-            krate,
-            "-e",
-            "normal,build",
-            "--prefix",
-            "none",
-        ])
+        .arg("tree")
+        .args(selection)
+        .args(["-e", "normal,build", "--prefix", "none"])
         .output()
         .context("running cargo tree")?;
     if !out.status.success() {
         bail!(
-            "cargo tree -p {krate} failed: {}",
+            "cargo tree {} failed: {}",
+            selection.join(" "),
             String::from_utf8_lossy(&out.stderr)
         );
     }
-    for line in String::from_utf8_lossy(&out.stdout).lines() {
-        let name = line.split_whitespace().next().unwrap_or("");
-        if ["polars", "parquet", "plotters", "arrow"]
-            .iter()
-            .any(|f| name.starts_with(f))
-        {
-            problems.push(format!("`{krate}` depends on `{name}` (invariant 4)"));
-        }
-    }
-    Ok(())
+    Ok(String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|line| line.split_whitespace().next().unwrap_or("").to_owned())
+        .filter(|name| {
+            ["polars", "parquet", "plotters", "arrow"]
+                .iter()
+                .any(|f| name.starts_with(f))
+        })
+        .collect())
 }
 
 fn manifest_deps(
