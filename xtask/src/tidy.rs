@@ -248,9 +248,22 @@ fn layers(root: &Path, problems: &mut Vec<String>) -> Result<()> {
             let name = f.file_stem().and_then(|n| n.to_str()).unwrap_or("");
             let io_input = *layer == "io"
                 && ["params", "registry", "scenario", "files", "mod"].contains(&name);
+            // Inside a multi-line `use crate::{ … };`, each line is read as if it followed
+            // `crate::{` (rustfmt puts one path a line).
+            let mut in_group = false;
             for (n, line) in code_lines(&text) {
+                let as_grouped = if in_group {
+                    format!("crate::{{{line}")
+                } else {
+                    line.to_owned()
+                };
+                if line.contains("crate::{") && !line.contains('}') {
+                    in_group = true;
+                } else if in_group && line.contains("};") {
+                    in_group = false;
+                }
                 for (higher, paths) in &LAYERS[i + 1..] {
-                    let grouped = grouped_import_names(line, higher);
+                    let grouped = grouped_import_names(&as_grouped, higher);
                     if let Some(p) = paths
                         .iter()
                         .find(|p| line.contains(*p))

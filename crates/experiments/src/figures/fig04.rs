@@ -22,6 +22,7 @@ pub static FIG04: SlipFigure = SlipFigure {
         to_pct: 80,
         step_pct: 5,
         quick_step_pct: 10,
+        quick_also_pct: &[],
     },
     panels: &[
         SlipPanel {

@@ -41,6 +41,7 @@ pub static FIG05: SlipFigure = SlipFigure {
         to_pct: 80,
         step_pct: 5,
         quick_step_pct: 20,
+        quick_also_pct: &[],
     },
     panels: &[
         SlipPanel {

@@ -9,12 +9,14 @@ use super::slip::{
 use super::{LOADS_N, NOMINAL_LOAD_N, SAND};
 use crate::engine::slip::HistoryRule;
 
-/// The slip grid of the efficiency figures: 0.02…0.90 step 0.02 (quick: 0.08).
+/// The slip grid of the efficiency figures: 0.02…0.90 step 0.02 (quick: step 0.08, plus
+/// s = 0.20, where Fig. 7's sinkage claims read).
 pub const SLIPS: SlipGrid = SlipGrid {
     from_pct: 2,
     to_pct: 90,
     step_pct: 2,
     quick_step_pct: 8,
+    quick_also_pct: &[20],
 };
 
 const SECOND_PASS: &str = "second_pass_after_driven";

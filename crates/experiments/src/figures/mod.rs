@@ -345,7 +345,7 @@ pub fn all_solved_check(rows: &[SweepRow], soil: &str) -> Check {
                 format!(" (failed: {})", kinds.join(", "))
             }
         }),
-        failed.is_empty(),
+        !mine.is_empty() && failed.is_empty(),
     )
 }
 

@@ -173,16 +173,30 @@ pub struct SlipGrid {
     pub step_pct: i32,
     /// Step of [`Grid::Quick`] \[%\], coarser for CI.
     pub quick_step_pct: i32,
+    /// Slips \[%\] added to the quick grid: those the claims read that its step misses, so
+    /// that a quick run checks the same statements as a full one.
+    pub quick_also_pct: &'static [i32],
 }
 
 impl SlipGrid {
     /// The slips \[-\] of resolution `grid` (empty for a step ≤ 0).
     pub fn slips(self, grid: Grid) -> Vec<f64> {
-        let step = match grid {
-            Grid::Full => self.step_pct,
-            Grid::Quick => self.quick_step_pct,
-        };
-        slip_grid(self.from_pct, self.to_pct, step)
+        match grid {
+            Grid::Full => slip_grid(self.from_pct, self.to_pct, self.step_pct),
+            Grid::Quick => {
+                let step = self.quick_step_pct;
+                if step <= 0 {
+                    return Vec::new();
+                }
+                let mut pct: Vec<i32> = (self.from_pct..=self.to_pct)
+                    .step_by(step.unsigned_abs() as usize)
+                    .chain(self.quick_also_pct.iter().copied())
+                    .collect();
+                pct.sort_unstable();
+                pct.dedup();
+                pct.into_iter().map(|h| f64::from(h) / 100.0).collect()
+            }
+        }
     }
 }
 
@@ -471,7 +485,8 @@ pub struct Trend {
     pub max_drop: Option<RelativeDrop>,
 }
 
-/// A bound on the fall of a [`Trend`]: `(first − last) / reference ≤ at_most`.
+/// A bound on the fall of a [`Trend`]: `(first − last) / reference ≤ at_most`, for a
+/// positive reference value (otherwise the claim fails: a fall relative to nothing).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RelativeDrop {
     /// The case whose value is the reference.
@@ -819,7 +834,10 @@ impl Trend {
             Some(bound) => {
                 let reference = r.pick([bound.relative_to]).first().and_then(value);
                 let drop = match (values.first(), values.last(), reference) {
-                    (Some(Some(first)), Some(Some(last)), Some(reference)) => {
+                    // A fraction of a positive, finite reference only.
+                    (Some(Some(first)), Some(Some(last)), Some(reference))
+                        if reference.is_finite() && reference > 0.0 =>
+                    {
                         Some((first - last) / reference)
                     }
                     _ => None,
@@ -836,13 +854,19 @@ impl Order {
     fn evaluate(&self, r: &Reading<'_>) -> Check {
         let q = self.of;
         let mut pairs = Vec::new();
+        let mut base_points = 0;
         for c in r.pick([self.base]) {
             let other = Picked {
                 case: self.other,
                 ..c
             };
-            pairs.extend(paired(&r.points(&c, q), &r.points(&other, q)));
+            let base = r.points(&c, q);
+            base_points += base.iter().filter(|p| p.0 > 1e-12).count();
+            pairs.extend(paired(&base, &r.points(&other, q)));
         }
+        // A point of the base case that the other case lacks (failed, or no such load) is
+        // not evidence either way: it fails the claim, which is about every point.
+        let unpaired = base_points - pairs.len();
         let holds = pairs
             .iter()
             .filter(|(base, other)| self.other_is.holds(*other, *base))
@@ -854,13 +878,18 @@ impl Order {
         r.check(
             &self.says,
             format!(
-                "holds at {holds} of {} points (s > 0, {loads}); difference {} … {}{}",
+                "holds at {holds} of {} points (s > 0, {loads}); difference {} … {}{}{}",
                 pairs.len(),
                 fmt_opt(fmin(diff.iter().copied()), 3),
                 fmt_opt(fmax(diff.iter().copied()), 3),
-                q.unit_suffix()
+                q.unit_suffix(),
+                if unpaired > 0 {
+                    format!("; {unpaired} unpaired")
+                } else {
+                    String::new()
+                }
             ),
-            !pairs.is_empty() && holds == pairs.len(),
+            !pairs.is_empty() && holds == pairs.len() && unpaired == 0,
         )
     }
 }
@@ -887,9 +916,10 @@ impl PeakSlipWithin {
                 .map(|(name, s)| format!("{name} {}", fmt_opt(*s, 2)))
                 .collect::<Vec<_>>()
                 .join(", "),
-            peaks
-                .iter()
-                .all(|(_, s)| s.is_some_and(|s| self.slip.contains_within(s, SLIP_TOL))),
+            !peaks.is_empty()
+                && peaks
+                    .iter()
+                    .all(|(_, s)| s.is_some_and(|s| self.slip.contains_within(s, SLIP_TOL))),
         )
     }
 }
@@ -976,6 +1006,37 @@ impl SlipFigure {
         named.sort_unstable();
         named.dedup();
         named
+    }
+
+    /// The slips \[-\] the vocabulary claims read a value at ([`Measure::AtSlip`]) that are not
+    /// on the figure's `grid` (empty for a consistent figure; custom hooks are not seen).
+    pub fn slips_off_grid(&self, grid: Grid) -> Vec<f64> {
+        fn of_claims(claims: &[Claim], read: &mut Vec<f64>) {
+            let at = |m: Measure| match m {
+                Measure::AtSlip(s) => Some(s),
+                Measure::Peak => None,
+            };
+            for claim in claims {
+                match claim {
+                    Claim::RangeWithin(RangeWithin {
+                        sample: Sample::Each(m),
+                        ..
+                    }) => read.extend(at(*m)),
+                    Claim::Trend(c) => read.extend(at(c.measure)),
+                    Claim::BeatsNominal(c) => read.extend(at(c.measure)),
+                    Claim::EachLoad(inner) => of_claims(inner, read),
+                    Claim::RangeWithin(_)
+                    | Claim::Order(_)
+                    | Claim::PeakSlipWithin(_)
+                    | Claim::Custom(_) => {}
+                }
+            }
+        }
+        let mut read = Vec::new();
+        of_claims(self.claims, &mut read);
+        let slips = self.slips.slips(grid);
+        read.retain(|s| !slips.iter().any(|g| (g - s).abs() < SLIP_TOL));
+        read
     }
 
     fn panel(&self, p: &SlipPanel, rows: &[SweepRow], soil: &str) -> Panel {
@@ -1078,7 +1139,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_paper_slip_figures_name_only_their_own_cases() {
+    fn the_paper_slip_figures_name_only_their_own_cases_and_read_only_grid_slips() {
         for fig in [
             &super::super::fig04::FIG04,
             &super::super::fig05::FIG05,
@@ -1091,6 +1152,17 @@ mod tests {
                 fig.id,
                 fig.unknown_cases()
             );
+            // A claim that reads a value at a slip finds it on both grids, so a quick run
+            // checks the same statements as a full one.
+            for grid in [Grid::Full, Grid::Quick] {
+                assert!(
+                    fig.slips_off_grid(grid).is_empty(),
+                    "{} {}: claims read at {:?}, not on the grid",
+                    fig.id,
+                    grid.as_str(),
+                    fig.slips_off_grid(grid)
+                );
+            }
         }
     }
 
@@ -1119,6 +1191,7 @@ mod tests {
             to_pct: 30,
             step_pct: 10,
             quick_step_pct: 10,
+            quick_also_pct: &[],
         },
         panels: &[],
         claims: &[],
@@ -1231,13 +1304,23 @@ mod tests {
             other: "b",
             other_is,
         };
+        // b is above a wherever both have a point, but has none at s = 0.3: the claim is
+        // about every point of a, so the gap fails it.
         let above = order(Direction::Higher).evaluate(&r);
         assert_eq!(
             above.computed,
-            "holds at 2 of 2 points (s > 0, all loads); difference 1.000 … 1.000 kN"
+            "holds at 2 of 2 points (s > 0, all loads); difference 1.000 … 1.000 kN; 1 unpaired"
         );
-        assert!(above.is_match());
+        assert!(!above.is_match());
         assert!(!order(Direction::Lower).evaluate(&r).is_match());
+        // Without the gap (a read where b is solved only), the order holds.
+        let solved_b: Vec<SweepRow> = rows
+            .iter()
+            .filter(|row| !(row.case == "a" && (row.slip - 0.3).abs() < 1e-9))
+            .cloned()
+            .collect();
+        let above = order(Direction::Higher).evaluate(&reading(&solved_b));
+        assert!(above.is_match(), "{}", above.computed);
         let trend = |each, at_most| Trend {
             says: SAYS,
             of: Quantity::DrawbarPull,
@@ -1299,6 +1382,7 @@ mod tests {
         assert_eq!(g.slips(Grid::Full).len(), 3);
         let bad = SlipGrid {
             quick_step_pct: 0,
+            quick_also_pct: &[],
             ..g
         };
         assert!(bad.slips(Grid::Quick).is_empty());

@@ -514,6 +514,9 @@ impl Registry {
             }
         };
         require_table_header(path, text, &kind)?;
+        if top.contains_key("multi_pass") {
+            require_table_header(path, text, "multi_pass")?;
+        }
         #[derive(serde::Deserialize)]
         #[serde(deny_unknown_fields)]
         struct Mode {
