@@ -82,6 +82,8 @@ pub struct VehicleTire {
 type TireKey = (String, String, u64);
 
 fn soil_key(soil: &Soil) -> String {
+    // A soil built in code records no parameters: its address tells it apart (a cached
+    // entry holds its `Arc`, so the address cannot be reused while the entry lives).
     let code_built = soil.params.is_null();
     format!(
         "{}|{}|{}|{}|{:?}",
@@ -94,11 +96,17 @@ fn soil_key(soil: &Soil) -> String {
 }
 
 fn tire_key(tire: &TireFile) -> String {
+    // The pair by its own parameters (whatever `params` records); a user model by its
+    // recorded parameters, or, built in code without them, by its address (a cached entry
+    // holds its `Arc`, so the address cannot be reused while the entry lives).
     let model = match &tire.model {
-        TireSpec::Model(m) if tire.params.is_null() => Some(Arc::as_ptr(m).cast::<()>() as usize),
-        _ => None,
+        TireSpec::Pair(p) => serde_json::to_string(p).unwrap_or_default(),
+        TireSpec::Model(m) if tire.params.is_null() => {
+            format!("{:?}", Arc::as_ptr(m).cast::<()>())
+        }
+        TireSpec::Model(_) => tire.params.to_string(),
     };
-    format!("{}|{}|{}|{model:?}", tire.name, tire.kind, tire.params)
+    format!("{}|{}|{model}", tire.name, tire.kind)
 }
 
 /// Tabulated contacts shared by the runs of one process, built once per soil, tire and (for
@@ -683,4 +691,44 @@ pub fn run_traces(
             .then_with(|| a.split_rear_pct.total_cmp(&b.split_rear_pct))
     });
     Ok(traces)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::default_data_dir;
+    use crate::io::params::{load_soil, load_tire};
+
+    /// The cache shares a table between equal inputs however they were obtained (the same
+    /// file loaded twice, a value clone), and never between different ones that share a name
+    /// (a soil built in code under a file's name).
+    #[test]
+    fn the_contact_cache_keys_on_what_the_table_depends_on() {
+        let data = default_data_dir();
+        let tire = load_tire(&data.join("tires/p265_70r17.toml")).unwrap();
+        let soil = load_soil(&data.join("soils/dry_sand.toml")).unwrap();
+        let again = load_soil(&data.join("soils/dry_sand.toml")).unwrap();
+        let cache = ContactCache::default();
+        let a = cache.get(&soil, &tire, 240e3).unwrap();
+        let b = cache.get(&again, &tire, 240e3).unwrap();
+        let c = cache.get(&soil.clone(), &tire.clone(), 240e3).unwrap();
+        assert!(
+            Arc::ptr_eq(&a, &b) && Arc::ptr_eq(&a, &c),
+            "equal inputs share one table"
+        );
+        // Another model under the same name is another table.
+        let other = load_soil(&data.join("soils/dry_sand_kphi_g.toml")).unwrap();
+        let impostor = Soil::new("dry_sand", Arc::clone(&other.model), soil.tire_mode());
+        let d = cache.get(&impostor, &tire, 240e3).unwrap();
+        assert!(!Arc::ptr_eq(&a, &d));
+        let q = tire::ContactQuery::new(7000.0, 0.2);
+        let (za, zd) = (
+            tire::Contact::solve(&a.table, &q, None).unwrap().sinkage_m,
+            tire::Contact::solve(&d.table, &q, None).unwrap().sinkage_m,
+        );
+        assert!(
+            (za - zd).abs() > 1e-4,
+            "the two sand readings sink differently: {za} vs {zd}"
+        );
+    }
 }
