@@ -19,11 +19,13 @@ pub const SLIPS: SlipGrid = SlipGrid {
     quick_also_pct: &[20],
 };
 
-const SECOND_PASS: &str = "second_pass_after_driven";
-const LARGER: &str = "radius_0.45";
+/// The case of a second pass after a driven first pass at the same slip (Figs 6 and 7).
+pub(super) const SECOND_PASS: &str = "second_pass_after_driven";
+/// The case of the larger tire, R = 0.45 m (Figs 6 and 7).
+pub(super) const LARGER: &str = "radius_0.45";
 const LARGER_WIDER: &str = "radius_0.45_width_0.325";
-/// The cases of panel (b): the nominal tire at 5, 7 and 9 kN.
-const LOAD_CASES: [&str; 3] = ["load_5000", "load_7000", "load_9000"];
+/// The cases of the load panel: the nominal tire at 5, 7 and 9 kN (Figs 6 and 7).
+pub(super) const LOAD_CASES: [&str; 3] = ["load_5000", "load_7000", "load_9000"];
 
 /// Fig. 6 of the paper.
 pub static FIG06: SlipFigure = SlipFigure {
@@ -116,7 +118,7 @@ pub static FIG06: SlipFigure = SlipFigure {
 };
 
 /// Claim: `case` has a higher peak η_t than the nominal case.
-const fn more_efficient(case: &'static str, paper: &'static str) -> Claim {
+pub(super) const fn more_efficient(case: &'static str, paper: &'static str) -> Claim {
     Claim::BeatsNominal(BeatsNominal {
         says: Statement {
             quantity: "peak η_t: {case} vs nominal",

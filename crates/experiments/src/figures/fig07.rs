@@ -3,6 +3,7 @@
 
 use terrain::{BekkerReece, MultiPass};
 
+use super::fig06::{LARGER, LOAD_CASES, SECOND_PASS, more_efficient};
 use super::slip::{
     BeatsNominal, CaseSet, Claim, ClaimContext, Direction, Interval, Measure, NOMINAL,
     PeakSlipWithin, Quantity, RangeWithin, Sample, SeriesOf, SlipCase, SlipFigure, SlipPanel,
@@ -18,11 +19,7 @@ pub const LOAM: &str = "moist_loam";
 /// The reduced inflation pressure of panel (a) \[Pa\].
 pub const REDUCED_INFLATION_PA: f64 = 168e3;
 
-const SECOND_PASS: &str = "second_pass_after_driven";
-const LARGER: &str = "radius_0.45";
 const SOFTER: &str = "inflation_168kpa";
-/// The cases of panel (b): the nominal tire at 5, 7 and 9 kN.
-const LOAD_CASES: [&str; 3] = ["load_5000", "load_7000", "load_9000"];
 
 /// The slip at which the load effect is read \[-\]: the loam's peaks sit at the first grid
 /// point, so the load effect is read at s = 0.1, as in S-10a, for the loam and for both sand
@@ -115,20 +112,6 @@ pub static FIG07: SlipFigure = SlipFigure {
         Claim::Custom(load_effect_vs_sand),
     ],
 };
-
-/// Claim: `case` has a higher peak η_t than the nominal case.
-const fn more_efficient(case: &'static str, paper: &'static str) -> Claim {
-    Claim::BeatsNominal(BeatsNominal {
-        says: Statement {
-            quantity: "peak η_t: {case} vs nominal",
-            paper,
-        },
-        case,
-        of: Quantity::TractiveEfficiency,
-        measure: Measure::Peak,
-        better: Direction::Higher,
-    })
-}
 
 /// Claim: `case` sinks less than the nominal case at s = 0.2.
 const fn less_sinkage(case: &'static str) -> Claim {
