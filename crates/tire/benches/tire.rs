@@ -1,5 +1,5 @@
-//! Criterion benchmarks of the contact solves (issue targets: rigid cold <= 20 us, warm
-//! <= 5 us; flexible cold <= 40 us, warm <= 10 us, on the 2-core CI machine).
+//! Criterion benchmarks of the contact solves. Targets (`cargo xtask bench` prints the medians
+//! against them): rigid cold <= 5 us, warm <= 1 us; flexible cold <= 15 us, warm <= 3 us.
 #![allow(missing_docs, clippy::unwrap_used)] // benchmark harness
 
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -52,17 +52,23 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+use std::sync::Arc;
+
 use terrain::{ParamError, SoilLoading, SoilModel};
 
 use crate::model::{
     ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart, validate_query,
 };
 use crate::params::{DeflectionMode, TireParams, check, check_theta_m_law};
-use crate::quadrature::GaussLegendre;
-use crate::rigid::{COARSE_NODES, DEFAULT_NODES, StressSample};
+use crate::quadrature::adaptive_gauss_kronrod;
+use crate::rigid::{
+    COARSE_NODES, DEFAULT_NODES, PieceEnd, PieceRules, REFERENCE_TOL, StressSample, piece_end,
+    shear_zeros, sorted_cuts,
+};
 use crate::roots::brent;
 use crate::solve::{
-    ContactIntegrals, Integrals, MAX_ENTRY_ANGLE_RAD, RootSearch, solve_entry_angle,
+    ContactIntegrals, Integrals, MAX_ENTRY_ANGLE_RAD, Reference, ReferenceIntegrals, RootSearch,
+    solve_entry_angle,
 };
 
 /// The deformed shape of eq (9) for one deflection: flat section and two spirals.
@@ -293,8 +299,8 @@ pub struct ChanSandu {
     carcass_pressure_pa: f64,
     c0: f64,
     c1: f64,
-    fine: GaussLegendre,
-    coarse: GaussLegendre,
+    fine: Arc<PieceRules>,
+    coarse: Arc<PieceRules>,
     search: RootSearch,
 }
 
@@ -352,8 +358,8 @@ impl ChanSandu {
             carcass_pressure_pa: f.carcass_pressure_kpa * 1e3,
             c0: f.theta_m_c0,
             c1: f.theta_m_c1,
-            fine: GaussLegendre::new(DEFAULT_NODES),
-            coarse: GaussLegendre::new(COARSE_NODES),
+            fine: Arc::new(PieceRules::new(DEFAULT_NODES)),
+            coarse: Arc::new(PieceRules::new(COARSE_NODES)),
             search: RootSearch::Fast,
         })
     }
@@ -389,10 +395,10 @@ impl ChanSandu {
         self
     }
 
-    /// The same tire with `n` Gauss–Legendre nodes per piece (default 48).
+    /// The same tire with `n` quadrature nodes per piece (default [`DEFAULT_NODES`]).
     #[must_use]
     pub fn with_nodes(mut self, n: usize) -> Self {
-        self.fine = GaussLegendre::new(n.max(2));
+        self.fine = Arc::new(PieceRules::new(n.max(2)));
         self
     }
 
@@ -580,53 +586,78 @@ impl<'a> FlexContact<'a> {
         (sigma, self.soil.shear_stress(sigma, j, &self.at))
     }
 
-    fn integrals(&self, rule: &GaussLegendre, theta_e: f64) -> Integrals {
+    /// The breakpoints of the contact for entry `e` into `cuts`; returns how many: `θ_b = θ_r`,
+    /// `θ_m`, `θ_e`, 0, `θ_f`, the rear angle where `θ* = θ_f` (the normal stress leaves the
+    /// flat-section law there) and, when braking, the zeros of `j`.
+    fn cuts(&self, e: &AtEntry, cuts: &mut [f64; 8]) -> usize {
+        let sh = &self.shape;
+        let tb = sh.theta_r_rad;
+        // θ*(θ) = θ_f on the rear piece when θ_m < θ_f (eq 6 solved for θ).
+        let star = if e.theta_m < sh.theta_f_rad {
+            tb + (e.theta_e - sh.theta_f_rad) / (e.theta_e - e.theta_m) * (e.theta_m - tb)
+        } else {
+            f64::NAN
+        };
+        let mut zeros = [f64::NAN; 2];
+        shear_zeros(
+            tb,
+            e.theta_e,
+            self.q,
+            |t| e.a_e - sh.shear_antiderivative(t, self.q, self.shift),
+            &mut zeros,
+        );
+        sorted_cuts(
+            tb,
+            e.theta_e,
+            &[e.theta_m, 0.0, sh.theta_f_rad, star, zeros[0], zeros[1]],
+            cuts,
+        )
+    }
+
+    fn integrals(&self, rules: &PieceRules, theta_e: f64) -> Integrals {
         let e = self.at_entry(theta_e);
         let sh = &self.shape;
         let tb = sh.theta_r_rad;
         let q = self.q;
-        // Breakpoints {θ_b, θ_m, θ_e} plus 0 and θ_f where inside (S-9).
-        let mut cuts = [tb, e.theta_m, theta_e, 0.0, 0.0];
-        let mut n_cuts = 3;
-        for extra in [0.0, sh.theta_f_rad] {
-            if extra > tb && extra < theta_e {
-                cuts[n_cuts] = extra;
-                n_cuts += 1;
-            }
-        }
-        let cuts = &mut cuts[..n_cuts];
-        cuts.sort_by(f64::total_cmp);
+        let mut cuts = [0.0; 8];
+        let n_cuts = self.cuts(&e, &mut cuts);
         let rd = sh.rolling_radius_m();
         let (mut iw, mut ifx, mut it) = (0.0, 0.0, 0.0);
-        for piece in cuts.windows(2) {
+        for piece in cuts[..n_cuts].windows(2) {
             let (a, b) = (piece[0], piece[1]);
-            let half = 0.5 * (b - a);
-            let mid = 0.5 * (a + b);
-            if half <= 0.0 {
-                continue;
-            }
+            let end = piece_end(a, b, tb, theta_e);
             if b <= sh.theta_f_rad {
                 // Flat section: R_eff = (R_u − δ)/cos θ, θ_eff = 0 (vertical normal).
-                for (&x, &wt) in rule.nodes().iter().zip(rule.weights()) {
-                    let theta = mid + half * x;
+                end.for_each_node(rules, a, b, |theta, wt| {
                     let (st, ct) = theta.sin_cos();
                     let r_eff = rd / ct;
                     let sigma = self.sigma(theta, &e);
                     let j = e.a_e - sh.flat_antiderivative(st, theta, q);
                     let tau = self.soil.shear_stress(sigma, j, &self.at);
-                    let w = wt * half * r_eff;
+                    let w = wt * r_eff;
                     iw += w * sigma;
                     ifx += w * tau;
                     it += w * r_eff * tau;
-                }
+                });
             } else {
                 // Front spiral: θ_eff = θ (normal approximated as radial). Nodes are placed
                 // by their offset u = θ − θ_f, so that the local sinkage z_0 − d(u) keeps its
                 // relative precision however short the spiral part of the contact is.
                 let (sf, cf) = (self.sin_f, self.cos_f);
+                let h = b - a;
                 let u_a = (a - sh.theta_f_rad).max(0.0);
-                for (&x, &wt) in rule.nodes().iter().zip(rule.weights()) {
-                    let u = u_a + half * (1.0 + x);
+                let u_b = b - sh.theta_f_rad;
+                let rule = if end == PieceEnd::Smooth {
+                    &rules.plain
+                } else {
+                    &rules.endpoint
+                };
+                for (&t, &wt) in rule.abscissae().iter().zip(rule.weights()) {
+                    let u = if end == PieceEnd::SingularAtEnd {
+                        u_b - h * t
+                    } else {
+                        u_a + h * t
+                    };
                     let theta = sh.theta_f_rad + u;
                     let (su, cu) = u.sin_cos();
                     let (st, ct) = (sf * cu + cf * su, cf * cu - sf * su);
@@ -642,7 +673,7 @@ impl<'a> FlexContact<'a> {
                     };
                     let j = e.a_e - (sh.front_antiderivative(st, ct, ex, theta, q) + self.shift);
                     let tau = self.soil.shear_stress(sigma, j, &self.at);
-                    let w = wt * half * r_eff;
+                    let w = wt * h * r_eff;
                     iw += w * (sigma * ct + tau * st);
                     ifx += w * (tau * ct - sigma * st);
                     it += w * r_eff * tau;
@@ -655,6 +686,49 @@ impl<'a> FlexContact<'a> {
             fx: b * ifx,
             t: b * it,
         }
+    }
+
+    /// The integrals by adaptive Gauss–Kronrod on every piece of [`Self::cuts`] to
+    /// [`REFERENCE_TOL`]: the converged reference.
+    fn reference(&self, theta_e: f64) -> Integrals {
+        let e = self.at_entry(theta_e);
+        let sh = &self.shape;
+        let mut cuts = [0.0; 8];
+        let n_cuts = self.cuts(&e, &mut cuts);
+        let mut acc = [0.0; 3];
+        for piece in cuts[..n_cuts].windows(2) {
+            let v = adaptive_gauss_kronrod(piece[0], piece[1], REFERENCE_TOL, |theta| {
+                let sigma = self.sigma(theta, &e);
+                let j = e.a_e - sh.shear_antiderivative(theta, self.q, self.shift);
+                let tau = self.soil.shear_stress(sigma, j, &self.at);
+                let r_eff = sh.effective_radius(theta);
+                if theta <= sh.theta_f_rad {
+                    [r_eff * sigma, r_eff * tau, r_eff * r_eff * tau]
+                } else {
+                    let (st, ct) = theta.sin_cos();
+                    [
+                        r_eff * (sigma * ct + tau * st),
+                        r_eff * (tau * ct - sigma * st),
+                        r_eff * r_eff * tau,
+                    ]
+                }
+            });
+            for k in 0..3 {
+                acc[k] += v[k];
+            }
+        }
+        let b = self.tire.width_m;
+        Integrals {
+            w: b * acc[0],
+            fx: b * acc[1],
+            t: b * acc[2],
+        }
+    }
+}
+
+impl ReferenceIntegrals for FlexContact<'_> {
+    fn integrals_reference(&self, theta_e: f64) -> Integrals {
+        self.reference(theta_e)
     }
 }
 
@@ -682,12 +756,13 @@ impl ContactIntegrals for FlexContact<'_> {
     }
 }
 
-impl TireModel for ChanSandu {
-    fn solve(
+impl ChanSandu {
+    fn solve_on(
         &self,
         soil: &dyn SoilModel,
         query: &ContactQuery,
         warm: Option<WarmStart>,
+        reference: bool,
     ) -> Result<ContactSolution, ContactError> {
         validate_query(query)?;
         let shape = self.shape(query.load_n)?;
@@ -700,7 +775,16 @@ impl TireModel for ChanSandu {
         }
         let at = soil.prepare(SoilLoading::new(self.width_m, query.slip, query.history))?;
         let contact = FlexContact::new(self, soil, at, shape);
-        let root = solve_entry_angle(&contact, query.load_n, self.search, warm)?;
+        let root = if reference {
+            solve_entry_angle(
+                &Reference(&contact),
+                query.load_n,
+                RootSearch::Literal,
+                None,
+            )?
+        } else {
+            solve_entry_angle(&contact, query.load_n, self.search, warm)?
+        };
         let e = contact.at_entry(root.theta_e);
         let sigma_max = contact.sigma(e.theta_m, &e);
         Ok(ContactSolution {
@@ -718,6 +802,25 @@ impl TireModel for ChanSandu {
             deflection_m: shape.deflection_m,
             slope_n_per_rad: root.slope,
         })
+    }
+}
+
+impl TireModel for ChanSandu {
+    fn solve(
+        &self,
+        soil: &dyn SoilModel,
+        query: &ContactQuery,
+        warm: Option<WarmStart>,
+    ) -> Result<ContactSolution, ContactError> {
+        self.solve_on(soil, query, warm, false)
+    }
+
+    fn solve_reference(
+        &self,
+        soil: &dyn SoilModel,
+        query: &ContactQuery,
+    ) -> Option<Result<ContactSolution, ContactError>> {
+        Some(self.solve_on(soil, query, None, true))
     }
 
     fn mode(&self) -> TireMode {

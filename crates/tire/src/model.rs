@@ -304,6 +304,19 @@ pub trait TireModel: Debug + Send + Sync {
         warm: Option<WarmStart>,
     ) -> Result<ContactSolution, ContactError>;
 
+    /// The same solve with the model's converged reference quadrature (adaptive
+    /// Gauss–Kronrod to 1e-12 relative, the literal entry-angle scan), for checking the fast
+    /// rule on a soil of one's own: [`crate::testing::check_against_reference`]. Milliseconds
+    /// per call. `None` (the default) when the model has no separate reference.
+    fn solve_reference(
+        &self,
+        soil: &dyn SoilModel,
+        query: &ContactQuery,
+    ) -> Option<Result<ContactSolution, ContactError>> {
+        let _ = (soil, query);
+        None
+    }
+
     /// Which behaviour this model represents.
     fn mode(&self) -> TireMode;
 
@@ -342,6 +355,13 @@ macro_rules! forward_tire_model {
                 warm: Option<WarmStart>,
             ) -> Result<ContactSolution, ContactError> {
                 (**self).solve(soil, query, warm)
+            }
+            fn solve_reference(
+                &self,
+                soil: &dyn SoilModel,
+                query: &ContactQuery,
+            ) -> Option<Result<ContactSolution, ContactError>> {
+                (**self).solve_reference(soil, query)
             }
             fn mode(&self) -> TireMode {
                 (**self).mode()

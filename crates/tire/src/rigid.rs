@@ -12,11 +12,23 @@
 //! * Shear displacement (eq 3): `j(θ) = R[(θ_e − θ) − (1 − s)(sin θ_e − sin θ)]`, shear
 //!   stress from the soil (eq 2).
 //! * `W = bR∫(σ cos θ + τ sin θ)`, `F_x = bR∫(τ cos θ − σ sin θ)`, `T = bR²∫τ` (eqs 13–15)
-//!   by composite Gauss–Legendre quadrature on `[θ_b, θ_m]` and `[θ_m, θ_e]`.
+//!   by quadrature on pieces cut wherever an integrand is not smooth (see "Quadrature").
 //! * `θ_e` from `W(θ_e) = F_z`, the first root from below (S-5); sinkage `z_0 = R(1 − cos θ_e)`.
 //!
-//! The rear nodes are the mirror images of the front nodes under the affine map `θ ↦ θ*`,
-//! so each normal stress is computed once and used twice.
+//! ## Quadrature
+//! The integrands are smooth except at known points, and the contact is cut there:
+//! * `θ_m`, where the normal stress changes law (eq 5 to eq 6);
+//! * `θ_e` and `θ_b`, where `σ ∝ z^n` vanishes like `(θ_e − θ)^n` and `(θ − θ_b)^n`: the
+//!   pieces ending there use an [`EndpointRule`] (Gauss–Legendre after `θ_e − θ ∝ u²`), which
+//!   turns the algebraic endpoint singularity into a smooth integrand;
+//! * when braking, the zeros of the shear displacement `j` inside the contact, where
+//!   `τ ∝ sign(j)(1 − e^{−|j|/k})` has a jump in its second derivative.
+//!
+//! On each piece a rule of [`DEFAULT_NODES`] nodes then converges geometrically; the tests
+//! hold it to an adaptive Gauss–Kronrod reference ([`crate::testing::reference_solve`]) to
+//! 1e-6 relative. When `j` keeps its sign (always when driving), the rear nodes are the
+//! images of the front nodes under the affine map `θ ↦ θ*`, so each normal stress is
+//! computed once and used twice.
 //!
 //! ## Parameters
 //! Radius and width of the tire file, and its `[rigid]` table ([`crate::RigidParams`]):
@@ -46,19 +58,156 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+use std::sync::Arc;
+
 use terrain::{ParamError, SoilLoading, SoilModel};
 
 use crate::model::{
     ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart, validate_query,
 };
 use crate::params::{TireParams, check, check_theta_m_law};
-use crate::quadrature::GaussLegendre;
-use crate::solve::{ContactIntegrals, Integrals, RootSearch, solve_entry_angle};
+use crate::quadrature::{EndpointRule, adaptive_gauss_kronrod};
+use crate::roots::brent;
+use crate::solve::{
+    ContactIntegrals, Integrals, Reference, ReferenceIntegrals, RootSearch, solve_entry_angle,
+};
 
-/// Default number of Gauss–Legendre nodes per piece (S-9).
-pub const DEFAULT_NODES: usize = 48;
+/// Default number of nodes per piece of the contact quadrature.
+pub const DEFAULT_NODES: usize = 12;
 /// Nodes per piece of the coarse screening rule.
-pub const COARSE_NODES: usize = 6;
+pub const COARSE_NODES: usize = 4;
+/// Power `p` of the endpoint map `t = u^p` of the pieces that end where `σ` vanishes.
+pub(crate) const ENDPOINT_POWER: i32 = 2;
+/// Relative tolerance of the reference quadrature.
+pub(crate) const REFERENCE_TOL: f64 = 1e-12;
+
+/// The two rules of a contact quadrature with `n` nodes per piece: mapped for the pieces
+/// that end where the normal stress vanishes, plain for the others.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PieceRules {
+    pub(crate) endpoint: EndpointRule,
+    pub(crate) plain: EndpointRule,
+}
+
+impl PieceRules {
+    pub(crate) fn new(n: usize) -> Self {
+        Self {
+            endpoint: EndpointRule::new(n, ENDPOINT_POWER),
+            plain: EndpointRule::new(n, 1),
+        }
+    }
+}
+
+/// How a piece `[a, b]` of the contact is integrated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum PieceEnd {
+    /// The integrand vanishes like a power of `b − θ` (the piece ends at `θ_e`).
+    SingularAtEnd,
+    /// The integrand vanishes like a power of `θ − a` (the piece starts at `θ_b`).
+    SingularAtStart,
+    /// Smooth on the closed piece.
+    Smooth,
+}
+
+impl PieceEnd {
+    /// The angles and `dθ` weights of `rules` on `[a, b]`, visited in rule order.
+    #[inline]
+    pub(crate) fn for_each_node(
+        self,
+        rules: &PieceRules,
+        a: f64,
+        b: f64,
+        mut f: impl FnMut(f64, f64),
+    ) {
+        let h = b - a;
+        let rule = match self {
+            Self::Smooth => &rules.plain,
+            _ => &rules.endpoint,
+        };
+        for (&t, &w) in rule.abscissae().iter().zip(rule.weights()) {
+            let theta = match self {
+                Self::SingularAtEnd => b - h * t,
+                Self::SingularAtStart | Self::Smooth => a + h * t,
+            };
+            f(theta, w * h);
+        }
+    }
+}
+
+/// The breakpoints of a contact `[tb, te]` sorted, with duplicates and points outside
+/// `(tb, te)` dropped, into `out`; returns how many.
+pub(crate) fn sorted_cuts(tb: f64, te: f64, inner: &[f64], out: &mut [f64; 8]) -> usize {
+    out[0] = tb;
+    let mut n = 1;
+    for &c in inner {
+        if c > tb && c < te && n < 7 {
+            out[n] = c;
+            n += 1;
+        }
+    }
+    out[n] = te;
+    n += 1;
+    out[..n].sort_by(f64::total_cmp);
+    let mut m = 1;
+    for k in 1..n {
+        if out[k] > out[m - 1] {
+            out[m] = out[k];
+            m += 1;
+        }
+    }
+    m
+}
+
+/// The zeros of a shear displacement `j` strictly inside the contact `(tb, te)` into `out`;
+/// returns how many (≤ 2).
+///
+/// For both tires `dj/dθ = −R(θ)(1 − q cos θ)` with `R > 0` and `q = 1 − s`: for `q ≤ 1`
+/// (driving) `j` decreases to `j(θ_e) = 0` and has no interior zero. For `q > 1` it is
+/// monotone between the critical angles `±acos(1/q)`, so each monotone stretch that does not
+/// end at `θ_e` holds at most one zero, found by Brent's method where its ends differ in sign.
+pub(crate) fn shear_zeros(
+    tb: f64,
+    te: f64,
+    q: f64,
+    j: impl Fn(f64) -> f64,
+    out: &mut [f64; 2],
+) -> usize {
+    if q <= 1.0 {
+        return 0;
+    }
+    let tc = (1.0 / q).acos();
+    let mut ends = [0.0; 8];
+    let n = sorted_cuts(tb, te, &[-tc, tc], &mut ends);
+    let mut found = 0;
+    for w in ends[..n].windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if b >= te {
+            continue;
+        }
+        let (ja, jb) = (j(a), j(b));
+        if ja * jb < 0.0
+            && let Ok(x) = brent(&j, a, b, ja, jb, 1e-15, 200)
+        {
+            out[found] = x;
+            found += 1;
+        }
+    }
+    found
+}
+
+/// How the piece `[a, b]` of a contact `[tb, te]` is integrated.
+// The ends are compared exactly on purpose: the pieces come from `sorted_cuts`, which copies
+// `tb` and `te` unchanged.
+#[allow(clippy::float_cmp)]
+pub(crate) fn piece_end(a: f64, b: f64, tb: f64, te: f64) -> PieceEnd {
+    if b == te {
+        PieceEnd::SingularAtEnd
+    } else if a == tb {
+        PieceEnd::SingularAtStart
+    } else {
+        PieceEnd::Smooth
+    }
+}
 
 /// One point of a stress distribution along the contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,8 +252,8 @@ pub struct RigidWheel {
     c0: f64,
     c1: f64,
     exit_angle_rad: f64,
-    fine: GaussLegendre,
-    coarse: GaussLegendre,
+    fine: Arc<PieceRules>,
+    coarse: Arc<PieceRules>,
     search: RootSearch,
 }
 
@@ -133,8 +282,8 @@ impl RigidWheel {
             c0,
             c1,
             exit_angle_rad,
-            fine: GaussLegendre::new(DEFAULT_NODES),
-            coarse: GaussLegendre::new(COARSE_NODES),
+            fine: Arc::new(PieceRules::new(DEFAULT_NODES)),
+            coarse: Arc::new(PieceRules::new(COARSE_NODES)),
             search: RootSearch::Fast,
         })
     }
@@ -163,10 +312,10 @@ impl RigidWheel {
         })
     }
 
-    /// The same wheel with `n` Gauss–Legendre nodes per piece (default 48).
+    /// The same wheel with `n` quadrature nodes per piece (default [`DEFAULT_NODES`]).
     #[must_use]
     pub fn with_nodes(mut self, n: usize) -> Self {
-        self.fine = GaussLegendre::new(n.max(2));
+        self.fine = Arc::new(PieceRules::new(n.max(2)));
         self
     }
 
@@ -278,21 +427,46 @@ impl RigidContact<'_> {
         (sigma, self.soil.shear_stress(sigma, j, &self.at))
     }
 
-    /// The integrals (13)–(15) with a given rule.
-    fn integrals(&self, rule: &GaussLegendre, theta_e: f64) -> Integrals {
+    /// Shear displacement `j(θ)` for entry angle `θ_e` (eq 3, closed form) \[m\].
+    fn shear_displacement(&self, theta: f64, theta_e: f64) -> f64 {
+        let r = self.wheel.radius_m;
+        r * ((theta_e - theta) - (1.0 - self.at.slip) * (theta_e.sin() - theta.sin()))
+    }
+
+    /// The zeros of `j` strictly inside `(θ_b, θ_e)` into `out` ([`shear_zeros`]).
+    fn shear_zeros(&self, theta_e: f64, out: &mut [f64; 2]) -> usize {
+        shear_zeros(
+            self.wheel.exit_angle_rad,
+            theta_e,
+            1.0 - self.at.slip,
+            |t| self.shear_displacement(t, theta_e),
+            out,
+        )
+    }
+
+    /// The integrals (13)–(15) with the rules `rules`.
+    fn integrals(&self, rules: &PieceRules, theta_e: f64) -> Integrals {
+        let mut zeros = [0.0; 2];
+        if self.shear_zeros(theta_e, &mut zeros) == 0 {
+            self.integrals_shared(rules, theta_e)
+        } else {
+            self.integrals_cut(rules, theta_e, &zeros)
+        }
+    }
+
+    /// The integrals when `j` keeps its sign: two pieces, `[θ_b, θ_m]` and `[θ_m, θ_e]`, whose
+    /// nodes share their normal stress through eq (6).
+    fn integrals_shared(&self, rules: &PieceRules, theta_e: f64) -> Integrals {
         let w = self.wheel;
         let (r, b, s) = (w.radius_m, w.width_m, self.at.slip);
         let tb = w.exit_angle_rad;
         let tm = w.max_stress_angle(theta_e, s);
         let (sin_e, cos_e) = theta_e.sin_cos();
+        let (sin_b, cos_b) = tb.sin_cos();
         let q = 1.0 - s;
-        let hf = 0.5 * (theta_e - tm);
-        let hr = 0.5 * (tm - tb);
-        let (cf, cr) = (tm + hf, tb + hr);
-        let (sin_cf, cos_cf) = cf.sin_cos();
-        let (sin_cr, cos_cr) = cr.sin_cos();
+        let hf = theta_e - tm;
+        let hr = tm - tb;
         let mut acc = [0.0f64; 3];
-        // One node of the front piece at angle θ with stress σ, weight wt (already scaled).
         let mut node = |theta: f64, sin_t: f64, cos_t: f64, sigma: f64, wt: f64| {
             // Paper eq (3), closed form for the rigid wheel, then eq (2).
             let j = r * ((theta_e - theta) - q * (sin_e - sin_t));
@@ -301,38 +475,82 @@ impl RigidContact<'_> {
             acc[1] += wt * (tau * cos_t - sigma * sin_t);
             acc[2] += wt * tau;
         };
-        // Local sinkage R(cos θ − cos θ_e) as R(vers θ_e − vers θ), vers x = sin²x/(1 + cos x):
-        // two small numbers each to full relative precision, so a shallow contact (θ_e of a
-        // few µrad) keeps its sinkage to rounding instead of losing it to 1 − cos cancellation.
-        let vers_e = sin_e * sin_e / (1.0 + cos_e);
-        let sigma_at = |sin_t: f64, cos_t: f64| {
-            let vers_t = sin_t * sin_t / (1.0 + cos_t);
-            self.soil
-                .normal_stress((r * (vers_e - vers_t)).max(0.0), &self.at)
-        };
-        // Nodes come in symmetric pairs ±x about each piece's centre, so one sin_cos of the
-        // offset serves both (angle addition). Under eq (6) the rear node θ_b + hr(1 − x) maps
-        // onto the front node θ_m + hf(1 + x): the two share σ (eq 5 = eq 6 there).
-        let nodes = rule.nodes();
-        let weights = rule.weights();
-        let n = nodes.len();
-        for k in n / 2..n {
-            let (x, wt) = (nodes[k], weights[k]);
-            let (sf, cfo) = (hf * x).sin_cos();
-            let (sr, cro) = (hr * x).sin_cos();
-            let paired = x > 0.0;
-            // Front nodes cf ± hf x and rear nodes cr ± hr x.
-            let (sin_fp, cos_fp) = (sin_cf * cfo + cos_cf * sf, cos_cf * cfo - sin_cf * sf);
-            let (sin_rm, cos_rm) = (sin_cr * cro - cos_cr * sr, cos_cr * cro + sin_cr * sr);
-            let sigma_p = sigma_at(sin_fp, cos_fp);
-            node(cf + hf * x, sin_fp, cos_fp, sigma_p, wt * hf);
-            node(cr - hr * x, sin_rm, cos_rm, sigma_p, wt * hr);
-            if paired {
-                let (sin_fm, cos_fm) = (sin_cf * cfo - cos_cf * sf, cos_cf * cfo + sin_cf * sf);
-                let (sin_rp, cos_rp) = (sin_cr * cro + cos_cr * sr, cos_cr * cro - sin_cr * sr);
-                let sigma_m = sigma_at(sin_fm, cos_fm);
-                node(cf - hf * x, sin_fm, cos_fm, sigma_m, wt * hf);
-                node(cr + hr * x, sin_rp, cos_rp, sigma_m, wt * hr);
+        let rule = &rules.endpoint;
+        for (&t, &wt) in rule.abscissae().iter().zip(rule.weights()) {
+            // Front node θ = θ_e − d: local sinkage R(cos θ − cos θ_e) as
+            // R(sin θ_e sin d − cos θ_e vers d), vers d = sin²d/(1 + cos d), two terms each
+            // to full relative precision however small θ_e and d are.
+            let d = hf * t;
+            let (sd, cd) = d.sin_cos();
+            let vers_d = sd * sd / (1.0 + cd);
+            let z = r * (sin_e * sd - cos_e * vers_d);
+            let sigma = self.soil.normal_stress(z.max(0.0), &self.at);
+            let (sin_f, cos_f) = (sin_e * cd - cos_e * sd, cos_e * cd + sin_e * sd);
+            node(theta_e - d, sin_f, cos_f, sigma, wt * hf);
+            // Rear node θ = θ_b + hr t, whose θ* (eq 6) is the front node θ_e − hf t.
+            let e = hr * t;
+            let (se, ce) = e.sin_cos();
+            let (sin_r, cos_r) = (sin_b * ce + cos_b * se, cos_b * ce - sin_b * se);
+            node(tb + e, sin_r, cos_r, sigma, wt * hr);
+        }
+        Integrals {
+            w: b * r * acc[0],
+            fx: b * r * acc[1],
+            t: b * r * r * acc[2],
+        }
+    }
+
+    /// The integrals when braking puts zeros of `j` inside the contact: the pieces are cut
+    /// at them as well, and each node computes its own normal stress.
+    fn integrals_cut(&self, rules: &PieceRules, theta_e: f64, zeros: &[f64; 2]) -> Integrals {
+        let w = self.wheel;
+        let (r, b) = (w.radius_m, w.width_m);
+        let tb = w.exit_angle_rad;
+        let tm = w.max_stress_angle(theta_e, self.at.slip);
+        let mut cuts = [0.0; 8];
+        let n = sorted_cuts(tb, theta_e, &[tm, zeros[0], zeros[1]], &mut cuts);
+        let mut acc = [0.0f64; 3];
+        for piece in cuts[..n].windows(2) {
+            let (a, c) = (piece[0], piece[1]);
+            piece_end(a, c, tb, theta_e).for_each_node(rules, a, c, |theta, wt| {
+                let (sigma, tau) = self.stresses(theta, theta_e);
+                let (sin_t, cos_t) = theta.sin_cos();
+                acc[0] += wt * (sigma * cos_t + tau * sin_t);
+                acc[1] += wt * (tau * cos_t - sigma * sin_t);
+                acc[2] += wt * tau;
+            });
+        }
+        Integrals {
+            w: b * r * acc[0],
+            fx: b * r * acc[1],
+            t: b * r * r * acc[2],
+        }
+    }
+
+    /// The integrals by adaptive Gauss–Kronrod on every piece (cut at `θ_b`, `θ_m`, `θ_e`,
+    /// 0 and the zeros of `j`) to [`REFERENCE_TOL`]: the converged reference.
+    fn reference(&self, theta_e: f64) -> Integrals {
+        let w = self.wheel;
+        let (r, b) = (w.radius_m, w.width_m);
+        let tb = w.exit_angle_rad;
+        let tm = w.max_stress_angle(theta_e, self.at.slip);
+        let mut zeros = [f64::NAN; 2];
+        self.shear_zeros(theta_e, &mut zeros);
+        let mut cuts = [0.0; 8];
+        let n = sorted_cuts(tb, theta_e, &[tm, 0.0, zeros[0], zeros[1]], &mut cuts);
+        let mut acc = [0.0f64; 3];
+        for piece in cuts[..n].windows(2) {
+            let v = adaptive_gauss_kronrod(piece[0], piece[1], REFERENCE_TOL, |theta| {
+                let (sigma, tau) = self.stresses(theta, theta_e);
+                let (sin_t, cos_t) = theta.sin_cos();
+                [
+                    sigma * cos_t + tau * sin_t,
+                    tau * cos_t - sigma * sin_t,
+                    tau,
+                ]
+            });
+            for k in 0..3 {
+                acc[k] += v[k];
             }
         }
         Integrals {
@@ -340,6 +558,12 @@ impl RigidContact<'_> {
             fx: b * r * acc[1],
             t: b * r * r * acc[2],
         }
+    }
+}
+
+impl ReferenceIntegrals for RigidContact<'_> {
+    fn integrals_reference(&self, theta_e: f64) -> Integrals {
+        self.reference(theta_e)
     }
 }
 
@@ -367,17 +591,27 @@ impl ContactIntegrals for RigidContact<'_> {
     }
 }
 
-impl TireModel for RigidWheel {
-    fn solve(
+impl RigidWheel {
+    fn solve_on(
         &self,
         soil: &dyn SoilModel,
         query: &ContactQuery,
         warm: Option<WarmStart>,
+        reference: bool,
     ) -> Result<ContactSolution, ContactError> {
         validate_query(query)?;
         let at = soil.prepare(SoilLoading::new(self.width_m, query.slip, query.history))?;
         let contact = self.contact(soil, at);
-        let root = solve_entry_angle(&contact, query.load_n, self.search, warm)?;
+        let root = if reference {
+            solve_entry_angle(
+                &Reference(&contact),
+                query.load_n,
+                RootSearch::Literal,
+                None,
+            )?
+        } else {
+            solve_entry_angle(&contact, query.load_n, self.search, warm)?
+        };
         let theta_e = root.theta_e;
         let tm = self.max_stress_angle(theta_e, query.slip);
         let r = self.radius_m;
@@ -397,6 +631,25 @@ impl TireModel for RigidWheel {
             deflection_m: 0.0,
             slope_n_per_rad: root.slope,
         })
+    }
+}
+
+impl TireModel for RigidWheel {
+    fn solve(
+        &self,
+        soil: &dyn SoilModel,
+        query: &ContactQuery,
+        warm: Option<WarmStart>,
+    ) -> Result<ContactSolution, ContactError> {
+        self.solve_on(soil, query, warm, false)
+    }
+
+    fn solve_reference(
+        &self,
+        soil: &dyn SoilModel,
+        query: &ContactQuery,
+    ) -> Option<Result<ContactSolution, ContactError>> {
+        Some(self.solve_on(soil, query, None, true))
     }
 
     fn mode(&self) -> TireMode {

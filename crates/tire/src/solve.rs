@@ -100,6 +100,31 @@ pub trait ContactIntegrals {
     fn soil_name(&self) -> String;
 }
 
+/// A contact geometry that also has a converged reference quadrature of its integrals.
+pub(crate) trait ReferenceIntegrals: ContactIntegrals {
+    /// All integrals at `θ_e` \[rad\] by the converged reference rule.
+    fn integrals_reference(&self, theta_e: f64) -> Integrals;
+}
+
+/// A contact seen through its reference integrals: the entry-angle search on it solves the
+/// converged model.
+pub(crate) struct Reference<'c, C>(pub(crate) &'c C);
+
+impl<C: ReferenceIntegrals> ContactIntegrals for Reference<'_, C> {
+    fn lower_bound(&self) -> f64 {
+        self.0.lower_bound()
+    }
+    fn monotone(&self) -> bool {
+        self.0.monotone()
+    }
+    fn integrals_at(&self, theta_e: f64) -> Integrals {
+        self.0.integrals_reference(theta_e)
+    }
+    fn soil_name(&self) -> String {
+        self.0.soil_name()
+    }
+}
+
 /// A converged entry angle with the accurate integrals there.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Root {

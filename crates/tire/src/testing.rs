@@ -219,3 +219,91 @@ fn check_slip_sweep(
     }
     Ok(())
 }
+
+/// Tolerance of the fast quadrature against the reference: relative in `θ_e`, `z_0`, `F_x`
+/// and `T`, with floors `1e-6 F_z` for `F_x` and `1e-6 R_u F_z` for `T`.
+pub const REFERENCE_TOLERANCE: f64 = 1e-6;
+
+/// How far a solution is from the reference solution of the same query, each as a fraction
+/// of [`REFERENCE_TOLERANCE`]'s scale: `|Δ| / max(|reference|, floor)`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReferenceGap {
+    /// Entry angle.
+    pub entry_angle: f64,
+    /// Sinkage.
+    pub sinkage: f64,
+    /// Drawbar pull (floor `F_z`).
+    pub drawbar_pull: f64,
+    /// Torque (floor `R_u F_z`).
+    pub torque: f64,
+}
+
+impl ReferenceGap {
+    /// The largest of the four.
+    pub fn max(&self) -> f64 {
+        self.entry_angle
+            .max(self.sinkage)
+            .max(self.drawbar_pull)
+            .max(self.torque)
+    }
+}
+
+/// Solves `query` with [`TireModel::solve`] and with [`TireModel::solve_reference`] and
+/// checks that they agree to [`REFERENCE_TOLERANCE`] (see [`ReferenceGap`]): the fast rule's
+/// accuracy on the caller's soil. Returns the gaps; `Ok(None)` when the model has no
+/// reference. An error when either solve fails while the other succeeds, or a gap is over.
+pub fn check_against_reference(
+    tire: &dyn TireModel,
+    soil: &dyn SoilModel,
+    query: &ContactQuery,
+) -> Result<Option<ReferenceGap>, ConformanceError> {
+    reference_gap(tire, soil, query, REFERENCE_TOLERANCE)
+}
+
+/// [`check_against_reference`] with the tolerance `tolerance` (`f64::INFINITY` to measure
+/// the gap without checking it).
+pub fn reference_gap(
+    tire: &dyn TireModel,
+    soil: &dyn SoilModel,
+    query: &ContactQuery,
+    tolerance: f64,
+) -> Result<Option<ReferenceGap>, ConformanceError> {
+    let fail = |detail: String| ConformanceError {
+        model: tire.name(),
+        check: "fast quadrature matches the reference",
+        detail,
+    };
+    let Some(reference) = tire.solve_reference(soil, query) else {
+        return Ok(None);
+    };
+    let fast = tire.solve(soil, query, None);
+    let (fast, reference) = match (fast, reference) {
+        (Ok(f), Ok(r)) => (f, r),
+        (Err(_), Err(_)) => return Ok(Some(ReferenceGap::default())),
+        (f, r) => return Err(fail(format!("{query:?}: fast {f:?}, reference {r:?}"))),
+    };
+    let rel = |a: f64, b: f64, floor: f64| (a - b).abs() / b.abs().max(floor);
+    let fz = query.load_n;
+    let gap = ReferenceGap {
+        entry_angle: rel(fast.entry_angle_rad, reference.entry_angle_rad, 0.0),
+        sinkage: rel(fast.sinkage_m, reference.sinkage_m, 0.0),
+        drawbar_pull: rel(fast.drawbar_pull_n, reference.drawbar_pull_n, fz),
+        torque: rel(fast.torque_nm, reference.torque_nm, tire.radius_m() * fz),
+    };
+    if gap.max() <= tolerance {
+        Ok(Some(gap))
+    } else {
+        Err(fail(format!(
+            "{query:?}: gaps {gap:?} over {tolerance}; fast theta_e {} z0 {} Fx {} T {}, \
+             reference theta_e {} z0 {} Fx {} T {}",
+            fast.entry_angle_rad,
+            fast.sinkage_m,
+            fast.drawbar_pull_n,
+            fast.torque_nm,
+            reference.entry_angle_rad,
+            reference.sinkage_m,
+            reference.drawbar_pull_n,
+            reference.torque_nm
+        )))
+    }
+}

@@ -83,7 +83,7 @@ fn bench_step(c: &mut Criterion) {
 }
 
 /// One direct steady-state solve (V-11) of the Fig. 10 case at a 50 % split on the k'φ × g
-/// sand with the 48-node rigid wheel (issue target: ≤ 5 ms).
+/// sand with the rigid wheel (target: ≤ 0.3 ms).
 fn bench_steady(c: &mut Criterion) {
     let soil = sand(9.81);
     let tire = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();

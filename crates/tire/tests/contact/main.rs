@@ -7,6 +7,7 @@ mod common;
 mod flexible;
 mod properties;
 mod proptests;
+mod reference;
 mod regressions;
 mod s11_vectors;
 mod table;
