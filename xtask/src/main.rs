@@ -24,6 +24,7 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 
+mod bench;
 mod tidy;
 
 const USAGE: &str = "\
@@ -32,6 +33,9 @@ usage: cargo xtask <task>
 tasks:
   figures [--only ID ...] [--out DIR] [--quick] [--jobs N]
       build in release and compute the paper's figures (default output: target/figures)
+  bench [--smoke]
+      run the Criterion benchmarks and time the figure runs; print one table of medians
+      against the speed targets (--smoke: only check that every benchmark runs)
   fuzz --cases N [--seed S] [--tables M]
       run every property test afresh: N cases each (M tables for the tabulated tire,
       default 100) from base seed S (default: from the clock; printed first)
@@ -44,6 +48,7 @@ fn main() -> Result<()> {
     let mut args = std::env::args().skip(1);
     match args.next().as_deref() {
         Some("figures") => figures(args.collect()),
+        Some("bench") => bench::run(args.collect()),
         Some("fuzz") => fuzz(args.collect()),
         Some("tidy") => tidy::run(&workspace_root()),
         Some("help" | "--help" | "-h") | None => {
@@ -85,17 +90,24 @@ fn check_figure_args(args: &[String]) -> Result<()> {
     Ok(())
 }
 
-fn figures(args: Vec<String>) -> Result<()> {
-    check_figure_args(&args)?;
-    let root = workspace_root();
+/// The release build of every target, the selection the tests compile (so a figure run
+/// after the tests compiles nothing).
+fn release_build(root: &Path) -> Result<()> {
     let status = cargo()
-        .current_dir(&root)
+        .current_dir(root)
         .args(["build", "--release", "--workspace", "--all-targets"])
         .status()
         .context("running cargo build")?;
     if !status.success() {
         bail!("cargo build --release --workspace --all-targets failed ({status})");
     }
+    Ok(())
+}
+
+fn figures(args: Vec<String>) -> Result<()> {
+    check_figure_args(&args)?;
+    let root = workspace_root();
+    release_build(&root)?;
     let target =
         std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
     let exe = target
