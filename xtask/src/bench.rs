@@ -92,7 +92,7 @@ pub(crate) fn run(args: Vec<String>) -> Result<()> {
     let mut bench = cargo();
     bench
         .current_dir(&root)
-        .args(["bench", "--workspace", "--benches", "--"]);
+        .args(["bench", "--workspace", "--bench", "*", "--"]);
     if smoke {
         bench.arg("--test");
     }
