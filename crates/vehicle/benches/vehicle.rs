@@ -1,4 +1,4 @@
-//! Vehicle benchmarks: one RK4 step of the full vehicle (four rigid wheels, 48 nodes per
+//! Vehicle benchmarks: one RK4 step of the full vehicle (four rigid wheels, default nodes per
 //! piece) on dry sand at 25 km/h, AWD 50 %, with direct contact solves and with the tabulated
 //! contact of V-10.4; and one direct steady-state solve (V-11).
 #![allow(missing_docs, clippy::unwrap_used)] // benchmark harness; setup may unwrap

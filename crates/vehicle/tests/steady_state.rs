@@ -649,12 +649,12 @@ fn t9_fig11_60_pct_dynamic_agrees_with_steady_state() {
 #[test]
 fn steady_solve_timing() {
     // Timing only (the criterion bench belongs to the crate's bench file): one solve of the
-    // fig10 50 % case with the 16-node and the default 48-node rigid wheel, and one search.
+    // fig10 50 % case with the 16-node and the default 12-node rigid wheel, and one search.
     let c = common::chassis();
     let soil = soil_file("dry_sand_kphi_g.toml");
     let cfg = run(50.0, 25.0, 0.0, 240.0);
     let fine = RigidWheel::from_params(&tire_file()).unwrap();
-    for (name, wheel) in [("16 nodes", common::rigid_wheel()), ("48 nodes", fine)] {
+    for (name, wheel) in [("16 nodes", common::rigid_wheel()), ("12 nodes", fine)] {
         let s = steady_state(&c, &cfg, &DirectContact::new(&wheel, &soil)).unwrap();
         let n = 20;
         let t0 = Instant::now();
@@ -694,7 +694,7 @@ struct Scenario {
     inflation_kpa: f64,
 }
 
-/// The optimal split of every V-13 scenario on both sand readings (rigid wheel, 48 nodes) and
+/// The optimal split of every V-13 scenario on both sand readings (rigid wheel, default nodes) and
 /// on loam (flexible tire), printed as a table; asserts the bookkeeping of every feasible
 /// split and the trends that V-14.2 reports for the reference implementation and that follow
 /// from the load transfer: the incline and the forward CG move the optimum, under-inflation

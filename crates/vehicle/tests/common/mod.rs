@@ -139,7 +139,8 @@ pub fn sand_kphi_g_params() -> BekkerReeceParams {
     }
 }
 
-/// The rigid wheel of Table 2/3 with a coarser rule (16 nodes per piece) to keep tests fast.
+/// The rigid wheel of Table 2/3 with 16 nodes per piece (finer than the default 12; the
+/// vehicle tests were written with this rule and keep it).
 pub fn rigid_wheel() -> RigidWheel {
     RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0)
         .unwrap()
