@@ -423,7 +423,7 @@ impl RigidContact<'_> {
         let sigma = self
             .soil
             .normal_stress((r * cos_difference(theta_star, theta_e)).max(0.0), &self.at);
-        let j = r * ((theta_e - theta) - (1.0 - self.at.slip) * (theta_e.sin() - theta.sin()));
+        let j = self.shear_displacement(theta, theta_e);
         (sigma, self.soil.shear_stress(sigma, j, &self.at))
     }
 
