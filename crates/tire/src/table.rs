@@ -168,6 +168,36 @@ pub struct TabulatedContact {
     s0: Option<Axis>,
     /// `values[((layer * 2 + side) * load_knots + i_load) * slip_knots + i_slip]`.
     values: Vec<[f64; NV]>,
+    /// Per 4 × 4 (load, slip) block, indexed like `values` by the block's first knot: the
+    /// mode code's bits shared by all its knots, or [`UNUSABLE`] when a knot failed or the
+    /// mode changes inside it. The lookup checks one entry per layer instead of every knot.
+    blocks: Vec<u64>,
+}
+
+/// [`TabulatedContact::blocks`] entry of a block the table cannot interpolate in (never the
+/// bits of a mode code, which are those of 0, 1 or 2).
+const UNUSABLE: u64 = u64::MAX;
+
+/// The block entries of `values` (see [`TabulatedContact::blocks`]).
+fn block_modes(values: &[[f64; NV]], lines: usize, load_knots: usize, ns: usize) -> Vec<u64> {
+    let mut blocks = vec![UNUSABLE; values.len()];
+    for line in 0..lines {
+        for li in 0..=load_knots - 4 {
+            for si in 0..=ns - 4 {
+                let first = (line * load_knots + li) * ns + si;
+                let mode = values[first][NV - 1].to_bits();
+                let usable = (0..4).all(|a| {
+                    values[first + a * ns..first + a * ns + 4]
+                        .iter()
+                        .all(|v| !v[0].is_nan() && v[NV - 1].to_bits() == mode)
+                });
+                if usable {
+                    blocks[first] = mode;
+                }
+            }
+        }
+    }
+    blocks
 }
 
 impl TabulatedContact {
@@ -244,7 +274,8 @@ impl TabulatedContact {
                 });
             }
         });
-        let values = results.into_iter().flatten().collect();
+        let values: Vec<[f64; NV]> = results.into_iter().flatten().collect();
+        let blocks = block_modes(&values, layers * 2, load.n, ns);
         Self {
             direct,
             grid,
@@ -252,6 +283,7 @@ impl TabulatedContact {
             slip,
             s0,
             values,
+            blocks,
         }
     }
 
@@ -271,9 +303,9 @@ impl TabulatedContact {
         self.lookup(query).is_some()
     }
 
-    fn at(&self, layer: usize, side: usize, i_load: usize, i_slip: usize) -> &[f64; NV] {
-        let ns = self.slip[0].n;
-        &self.values[((layer * 2 + side) * self.load.n + i_load) * ns + i_slip]
+    /// Index in `values` (and `blocks`) of a knot.
+    fn index(&self, layer: usize, side: usize, i_load: usize, i_slip: usize) -> usize {
+        ((layer * 2 + side) * self.load.n + i_load) * self.slip[0].n + i_slip
     }
 
     /// Interpolated solution, or `None` where the table does not answer.
@@ -298,21 +330,25 @@ impl TabulatedContact {
             }
             _ => return None,
         };
+        // A failed knot, or a change of mode inside the stencil: no interpolation.
+        let first = layers.map(|layer| self.index(layer, side, li, si));
+        let mode = self.blocks[first[0]];
+        if mode == UNUSABLE || first[1..n_layers].iter().any(|&i| self.blocks[i] != mode) {
+            return None;
+        }
+        let ns = self.slip[0].n;
         let mut acc = [0.0; NV];
-        let mut mode_bits = None;
-        for (&layer, &wl) in layers.iter().zip(&layer_w).take(n_layers) {
+        for (&start, &wl) in first.iter().zip(&layer_w).take(n_layers) {
             for (a, &wa) in lw.iter().enumerate() {
-                for (b, &wb) in sw.iter().enumerate() {
-                    let v = self.at(layer, side, li + a, si + b);
-                    // A failed knot, or a change of mode inside the stencil: no interpolation.
-                    if v[0].is_nan()
-                        || *mode_bits.get_or_insert(v[NV - 1].to_bits()) != v[NV - 1].to_bits()
-                    {
-                        return None;
-                    }
-                    let w = wl * wa * wb;
-                    for (acc_k, v_k) in acc.iter_mut().zip(v) {
-                        *acc_k += w * v_k;
+                let row: &[[f64; NV]; 4] = self.values[start + a * ns..start + a * ns + 4]
+                    .try_into()
+                    .expect("a block row has four knots");
+                let wla = wl * wa;
+                for b in 0..4 {
+                    let w = wla * sw[b];
+                    let v = &row[b];
+                    for k in 0..NV {
+                        acc[k] += w * v[k];
                     }
                 }
             }
