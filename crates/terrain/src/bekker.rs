@@ -178,6 +178,10 @@ impl SoilModel for Bekker {
             .stress(normal_stress_pa, shear_displacement_m, &at.condition)
     }
 
+    fn shear_strength_pa(&self, normal_stress_pa: f64, at: &SoilLoading) -> Option<f64> {
+        Some(self.shear.strength(normal_stress_pa, &at.condition))
+    }
+
     fn name(&self) -> String {
         self.params.name.clone()
     }

@@ -138,6 +138,10 @@ impl<S: SoilModel> SoilModel for MultiPass<S> {
             .shear_stress(normal_stress_pa, shear_displacement_m, at)
     }
 
+    fn shear_strength_pa(&self, normal_stress_pa: f64, at: &SoilLoading) -> Option<f64> {
+        self.inner.shear_strength_pa(normal_stress_pa, at)
+    }
+
     fn prepare(&self, loading: SoilLoading) -> Result<SoilLoading, ParamError> {
         self.inner.prepare(self.resolve(loading)?)
     }

@@ -76,6 +76,12 @@ pub struct JanosiShear {
 }
 
 impl JanosiShear {
+    /// Mohr–Coulomb strength `c + σ tan φ` \[Pa\] at normal stress `normal_stress_pa` \[Pa\] on
+    /// soil in `condition`: the magnitude the shear stress tends to at large displacement.
+    pub fn strength(&self, normal_stress_pa: f64, condition: &SoilCondition) -> f64 {
+        self.cohesion_pa * condition.cohesion + normal_stress_pa * self.tan_phi
+    }
+
     /// Shear stress \[Pa\] for normal stress `normal_stress_pa` \[Pa\] after shear
     /// displacement `shear_displacement_m` \[m\] on soil in `condition`.
     pub fn stress(
@@ -84,7 +90,7 @@ impl JanosiShear {
         shear_displacement_m: f64,
         condition: &SoilCondition,
     ) -> f64 {
-        let strength = self.cohesion_pa * condition.cohesion + normal_stress_pa * self.tan_phi;
+        let strength = self.strength(normal_stress_pa, condition);
         let kx = self.shear_modulus_m * condition.shear_modulus;
         // -expm1(-x) = 1 - exp(-x) without cancellation for small x.
         let mobilised = -(-shear_displacement_m.abs() / kx).exp_m1();
@@ -143,6 +149,17 @@ pub trait SoilModel: Debug + Send + Sync {
         at: &SoilLoading,
     ) -> f64;
 
+    /// An upper bound \[Pa\] on the magnitude of the shear stress that normal stress
+    /// `normal_stress_pa` \[Pa\] mobilises at any shear displacement, non-decreasing in the
+    /// normal stress: for a Mohr–Coulomb soil its strength `c + σ tan φ`. `None` (the
+    /// default) states no bound. A wheel uses it to show, without scanning every smaller
+    /// entry angle, that none of them carries the load, so that a braking solve can start
+    /// from a warm start; without it those solves scan, which costs time, never accuracy.
+    fn shear_strength_pa(&self, normal_stress_pa: f64, at: &SoilLoading) -> Option<f64> {
+        let _ = (normal_stress_pa, at);
+        None
+    }
+
     /// Resolves whatever of `loading.history` this model handles into `loading.condition`
     /// and returns the loading that the stress calls must be given. A wheel calls it once
     /// per contact solve; the stress methods read only `condition`, never `history`, which
@@ -172,6 +189,9 @@ macro_rules! forward_soil_model {
                 at: &SoilLoading,
             ) -> f64 {
                 (**self).shear_stress(normal_stress_pa, shear_displacement_m, at)
+            }
+            fn shear_strength_pa(&self, normal_stress_pa: f64, at: &SoilLoading) -> Option<f64> {
+                (**self).shear_strength_pa(normal_stress_pa, at)
             }
             fn prepare(&self, loading: SoilLoading) -> Result<SoilLoading, ParamError> {
                 (**self).prepare(loading)

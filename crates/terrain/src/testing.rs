@@ -43,6 +43,8 @@ const NORMAL_STRESSES_PA: [f64; 7] = [0.0, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7];
 /// * `τ(σ, 0) = 0`; `τ` finite, odd in `j`, non-decreasing in `j`;
 /// * for every `j > 0` of a grid from `1e-7 m` (far below any shear modulus) to 1 m, `τ` is
 ///   non-decreasing in `σ` (Mohr–Coulomb: more normal stress never shears more easily);
+/// * where the model states a shear strength ([`SoilModel::shear_strength_pa`]), it is
+///   finite, non-decreasing in `σ` and at least `|τ(σ, j)|` for every `j` checked;
 /// * every call is deterministic (bit-identical on repetition).
 pub fn check_soil_model(model: &dyn SoilModel) -> Result<(), ConformanceError> {
     let fail = |check: &'static str, detail: String| ConformanceError {
@@ -145,6 +147,7 @@ fn check_shear_stress(
             prev_tau = tau;
         }
     }
+    check_shear_strength(model, at, case)?;
     for &j in &SHEAR_DISPLACEMENTS_M {
         let mut prev_tau = f64::NEG_INFINITY;
         for &sigma in &NORMAL_STRESSES_PA {
@@ -157,6 +160,37 @@ fn check_shear_stress(
             }
             prev_tau = tau;
         }
+    }
+    Ok(())
+}
+
+fn check_shear_strength(
+    model: &dyn SoilModel,
+    at: &SoilLoading,
+    case: &str,
+) -> Result<(), Violation> {
+    let mut prev = f64::NEG_INFINITY;
+    for &sigma in &NORMAL_STRESSES_PA {
+        let Some(strength) = model.shear_strength_pa(sigma, at) else {
+            return Ok(());
+        };
+        if !strength.is_finite() || strength < prev {
+            return Err((
+                "shear strength finite and non-decreasing in sigma",
+                format!("{case}, sigma = {sigma} Pa: {strength} after {prev}"),
+            ));
+        }
+        let displacements = SHEAR_DISPLACEMENTS_M.iter().chain(&[10.0, 1e3]);
+        for &j in displacements {
+            let tau = model.shear_stress(sigma, j, at).abs();
+            if tau > strength {
+                return Err((
+                    "shear strength bounds |tau|",
+                    format!("{case}, sigma = {sigma} Pa, j = {j} m: |tau| = {tau} > {strength}"),
+                ));
+            }
+        }
+        prev = strength;
     }
     Ok(())
 }

@@ -84,6 +84,37 @@ fn the_kit_catches_shear_that_falls_with_normal_stress_at_small_displacement() {
     assert!(err.detail.contains("j = "), "{err}");
 }
 
+/// A soil that states its shear strength without the cohesion: below `|τ|` at large
+/// displacement, so it bounds nothing, and the kit must say so.
+#[derive(Debug)]
+struct StrengthWithoutCohesion(BekkerReece);
+
+impl SoilModel for StrengthWithoutCohesion {
+    fn normal_stress(&self, sinkage_m: f64, at: &SoilLoading) -> f64 {
+        self.0.normal_stress(sinkage_m, at)
+    }
+    fn shear_stress(&self, sigma: f64, j: f64, at: &SoilLoading) -> f64 {
+        self.0.shear_stress(sigma, j, at)
+    }
+    fn shear_strength_pa(&self, sigma: f64, at: &SoilLoading) -> Option<f64> {
+        let full = self.0.shear_strength_pa(sigma, at)?;
+        Some(full - self.0.shear_strength_pa(0.0, at)?)
+    }
+}
+
+#[test]
+fn the_kit_catches_a_shear_strength_below_the_shear_stress() {
+    let (p, _) = read_soil("dry_sand");
+    let sound = BekkerReece::try_from(p.clone()).unwrap();
+    let at = SoilLoading::new(0.265, 0.2, PassHistory::VIRGIN);
+    // Mohr–Coulomb: c + σ tan φ, which |τ| reaches at large displacement.
+    let strength = sound.shear_strength_pa(1e4, &at).unwrap();
+    assert!((strength - (1150.0 + 1e4 * 31.1f64.to_radians().tan())).abs() < 1e-9);
+    assert_eq!(sound.shear_stress(1e4, 1e3, &at).to_bits(), strength.to_bits());
+    let err = check_soil_model(&StrengthWithoutCohesion(sound)).unwrap_err();
+    assert_eq!(err.check, "shear strength bounds |tau|", "{err}");
+}
+
 #[test]
 fn data_files_hold_table_1_as_printed_and_the_kphi_g_reading() {
     let (sand, m) = read_soil("dry_sand");
