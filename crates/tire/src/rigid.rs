@@ -500,6 +500,43 @@ impl RigidContact<'_> {
         }
     }
 
+    /// [`ContactIntegrals::w_envelope`] by the rules `rules`: `W` with `τ sin θ` replaced by
+    /// `S(σ) |sin θ|`, `S` the soil's shear strength. It bounds `W(θ_e)` because `|τ| ≤ S`
+    /// and `cos θ ≥ 0` on the contact, and it does not decrease with `θ_e`: its integrand
+    /// is non-negative on a domain `[θ_b, θ_e]` that grows with `θ_e`, and the normal stress
+    /// at each `θ` does not decrease with `θ_e` (the local sinkage `R(cos θ* − cos θ_e)`
+    /// grows with `θ_e` at fixed `θ* ≥ 0`, and eq (6)'s `θ_e − θ* = (θ − θ_b)(θ_e − θ_m)/(θ_m −
+    /// θ_b)` does not shrink when `θ_b ≤ 0`), nor does `S` with the normal stress.
+    fn envelope(&self, rules: &PieceRules, theta_e: f64) -> Option<f64> {
+        let w = self.wheel;
+        let (r, b, s) = (w.radius_m, w.width_m, self.at.slip);
+        let tb = w.exit_angle_rad;
+        if tb > 0.0 {
+            return None;
+        }
+        self.soil.shear_strength_pa(0.0, &self.at)?;
+        let tm = w.max_stress_angle(theta_e, s);
+        let (sin_e, cos_e) = theta_e.sin_cos();
+        let (sin_b, cos_b) = tb.sin_cos();
+        let (hf, hr) = (theta_e - tm, tm - tb);
+        let mut acc = 0.0f64;
+        let rule = &rules.endpoint;
+        for (&t, &wt) in rule.abscissae().iter().zip(rule.weights()) {
+            // The nodes of `integrals_shared`, which share their normal stress.
+            let d = hf * t;
+            let (sd, cd) = d.sin_cos();
+            let z = r * (sin_e * sd - cos_e * sd * sd / (1.0 + cd));
+            let sigma = self.soil.normal_stress(z.max(0.0), &self.at);
+            let strength = self.soil.shear_strength_pa(sigma, &self.at)?;
+            let (sin_f, cos_f) = (sin_e * cd - cos_e * sd, cos_e * cd + sin_e * sd);
+            let (se, ce) = (hr * t).sin_cos();
+            let (sin_r, cos_r) = (sin_b * ce + cos_b * se, cos_b * ce - sin_b * se);
+            acc += wt * hf * (sigma * cos_f + strength * sin_f.abs());
+            acc += wt * hr * (sigma * cos_r + strength * sin_r.abs());
+        }
+        Some(b * r * acc)
+    }
+
     /// The integrals when braking puts zeros of `j` inside the contact: the pieces are cut
     /// at them as well, and each node computes its own normal stress.
     fn integrals_cut(&self, rules: &PieceRules, theta_e: f64, zeros: &[f64; 2]) -> Integrals {
@@ -586,6 +623,10 @@ impl ContactIntegrals for RigidContact<'_> {
         self.integrals(&self.wheel.fine, theta_e)
     }
 
+    fn w_envelope(&self, theta_e: f64) -> Option<f64> {
+        self.envelope(&self.wheel.coarse, theta_e)
+    }
+
     fn soil_name(&self) -> String {
         self.soil.name()
     }
@@ -669,5 +710,95 @@ impl TireModel for RigidWheel {
             "rigid wheel R = {} m, b = {} m",
             self.radius_m, self.width_m
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use terrain::{
+        BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams, PassHistory,
+    };
+
+    fn soil(kphi: f64, cohesion_pa: f64, n: f64) -> MultiPass<BekkerReece> {
+        let p = BekkerReeceParams {
+            name: "test soil".into(),
+            cohesive_modulus: 34.0,
+            frictional_modulus: kphi,
+            sinkage_exponent: n,
+            cohesion_pa,
+            friction_angle_deg: 31.1,
+            shear_modulus_m: 0.015,
+            unit_weight_n_per_m3: 15696.0,
+            slip_sinkage_n0: 0.8,
+            slip_sinkage_n1: 0.6,
+            exponent_reading: ExponentReading::SlipSinkage,
+        };
+        let holm = MultiPassParams {
+            k1: 0.1178,
+            k2: 0.1672,
+            k3: 0.0348,
+        };
+        MultiPass::new(BekkerReece::try_from(p).unwrap(), holm).unwrap()
+    }
+
+    /// The envelope bounds `W` from above at every entry angle (up to its coarse rule's
+    /// error: it is tight where the shear is fully mobilised, at large driving slip), and
+    /// does not decrease with the entry angle: the two facts the braking warm start relies
+    /// on.
+    #[test]
+    fn the_envelope_bounds_w_and_grows_with_the_entry_angle() {
+        let soils = [
+            soil(49.68, 1150.0, 0.7),
+            soil(487.4, 1150.0, 0.7),
+            soil(96.3, 5000.0, 1.2),
+        ];
+        for soil in &soils {
+            for tb in [0.0, -0.08, -0.2] {
+                let wheel = RigidWheel::new(0.4, 0.265, 0.4, 0.2, tb).unwrap();
+                for s in [-0.8, -0.4, -0.1, -0.01, 0.0, 0.3, 0.9] {
+                    for history in [PassHistory::VIRGIN, PassHistory::new(1, 0.5)] {
+                        let at = soil
+                            .prepare(SoilLoading::new(wheel.width_m, s, history))
+                            .unwrap();
+                        let c = wheel.contact(soil, at);
+                        let lo = c.lower_bound();
+                        let mut prev = 0.0;
+                        for k in 1..=400 {
+                            let te = lo + (1.55 - lo) * f64::from(k) / 400.0;
+                            let u = c.w_envelope(te).unwrap();
+                            let w = c.integrals_at(te).w;
+                            assert!(
+                                u >= w * (1.0 - 1e-3),
+                                "θ_b {tb}, s {s}, θ_e {te}: envelope {u} < W {w}"
+                            );
+                            assert!(u >= prev, "θ_b {tb}, s {s}, θ_e {te}: {u} < {prev}");
+                            prev = u;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// A soil that states no shear strength gives no envelope, and the wheel none for a
+    /// positive exit angle.
+    #[test]
+    fn no_strength_no_envelope() {
+        #[derive(Debug)]
+        struct Plain(MultiPass<BekkerReece>);
+        impl SoilModel for Plain {
+            fn normal_stress(&self, z: f64, at: &SoilLoading) -> f64 {
+                self.0.normal_stress(z, at)
+            }
+            fn shear_stress(&self, sigma: f64, j: f64, at: &SoilLoading) -> f64 {
+                self.0.shear_stress(sigma, j, at)
+            }
+        }
+        let plain = Plain(soil(49.68, 1150.0, 0.7));
+        let wheel = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
+        let at = SoilLoading::new(wheel.width_m, -0.2, PassHistory::VIRGIN);
+        assert!(wheel.contact(&plain, at).w_envelope(0.5).is_none());
     }
 }

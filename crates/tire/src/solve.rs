@@ -96,6 +96,16 @@ pub trait ContactIntegrals {
         None
     }
 
+    /// A bound \[N\] on `W(θ)` for every admissible `θ ≤ θ_e`, so non-decreasing in `θ_e`,
+    /// evaluated by a rule accurate to well within [`COARSE_MARGIN`]; `None` when the
+    /// geometry or the soil gives none (then for every `θ_e`). Where `W` may not be monotone
+    /// (braking), it lets a warm-started solve prove that no grid point below its root
+    /// carries the load without scanning them all. `None` (the default): such solves scan.
+    fn w_envelope(&self, theta_e: f64) -> Option<f64> {
+        let _ = theta_e;
+        None
+    }
+
     /// Name of the soil model, for errors.
     fn soil_name(&self) -> String;
 }
@@ -168,12 +178,14 @@ pub fn solve_entry_angle<C: ContactIntegrals + ?Sized>(
     let root = match search {
         RootSearch::Literal => literal(c, load),
         RootSearch::Fast => {
-            if let Some(w) = warm.filter(|_| c.monotone())
-                && let Some(root) = warm_secant(c, load, w)?
-            {
-                Ok(root)
-            } else {
-                fast(c, load)
+            let warm_root = match warm {
+                Some(w) if c.monotone() => warm_secant(c, load, w)?,
+                Some(w) => warm_first_root(c, load, w)?,
+                None => None,
+            };
+            match warm_root {
+                Some(root) => Ok(root),
+                None => fast(c, load),
             }
         }
     }?;
@@ -275,15 +287,64 @@ fn decided_sign<C: ContactIntegrals + ?Sized>(
     Ok((gf, gf >= 0.0))
 }
 
+/// Grid point `k` of the scan that starts at `lo` with spacing `step`.
+fn grid_point(lo: f64, step: f64, k: usize) -> f64 {
+    if k == SCAN_POINTS - 1 {
+        MAX_ENTRY_ANGLE_RAD
+    } else {
+        lo + step * k as f64
+    }
+}
+
+/// Most grid points below a warm root that [`warm_first_root`] decides one by one before it
+/// gives up and scans.
+const MAX_WARM_WALK: usize = 8;
+
+/// A warm start where `W` may not be monotone. The secant's root `θ*` is the answer of the
+/// scan when it lies in the scan's first sign change: the grid point `t_k` at or above `θ*`
+/// decides positive and every grid point below decides negative. Those well below are
+/// settled together by the envelope ([`ContactIntegrals::w_envelope`] below
+/// `(1 − COARSE_MARGIN) F_z` at `t_j` rules out every `t_i ≤ t_j`), the few near `θ*` one
+/// by one as the scan decides them. `None` sends the caller to the scan.
+fn warm_first_root<C: ContactIntegrals + ?Sized>(
+    c: &C,
+    load: f64,
+    warm: crate::WarmStart,
+) -> Result<Option<Root>, ContactError> {
+    let (lo, step) = grid(c);
+    if c.w_envelope(lo).is_none() {
+        return Ok(None);
+    }
+    let Some(root) = warm_secant(c, load, warm)? else {
+        return Ok(None);
+    };
+    let t = |k: usize| grid_point(lo, step, k);
+    let mut k = (((root.theta_e - lo) / step).ceil().max(1.0) as usize).min(SCAN_POINTS - 1);
+    while k > 1 && t(k - 1) >= root.theta_e {
+        k -= 1;
+    }
+    while k < SCAN_POINTS - 1 && t(k) < root.theta_e {
+        k += 1;
+    }
+    if t(k) < root.theta_e || !decided_sign(c, load, t(k))?.1 {
+        return Ok(None);
+    }
+    for j in (0..k).rev() {
+        match c.w_envelope(t(j)) {
+            Some(u) if u < (1.0 - COARSE_MARGIN) * load => return Ok(Some(root)),
+            Some(_) => {}
+            None => return Ok(None),
+        }
+        if k - j > MAX_WARM_WALK || decided_sign(c, load, t(j))?.1 {
+            return Ok(None);
+        }
+    }
+    Ok(Some(root))
+}
+
 fn fast<C: ContactIntegrals + ?Sized>(c: &C, load: f64) -> Result<Root, ContactError> {
     let (lo, step) = grid(c);
-    let t = |k: usize| {
-        if k == SCAN_POINTS - 1 {
-            MAX_ENTRY_ANGLE_RAD
-        } else {
-            lo + step * k as f64
-        }
-    };
+    let t = |k: usize| grid_point(lo, step, k);
     let (g0, pos0) = decided_sign(c, load, t(0))?;
     if pos0 && g0 > 0.0 {
         let w = checked(c, t(0))?.w;

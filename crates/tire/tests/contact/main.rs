@@ -11,3 +11,4 @@ mod reference;
 mod regressions;
 mod s11_vectors;
 mod table;
+mod warm;
