@@ -110,7 +110,10 @@ fn the_kit_catches_a_shear_strength_below_the_shear_stress() {
     // Mohr–Coulomb: c + σ tan φ, which |τ| reaches at large displacement.
     let strength = sound.shear_strength_pa(1e4, &at).unwrap();
     assert!((strength - (1150.0 + 1e4 * 31.1f64.to_radians().tan())).abs() < 1e-9);
-    assert_eq!(sound.shear_stress(1e4, 1e3, &at).to_bits(), strength.to_bits());
+    assert_eq!(
+        sound.shear_stress(1e4, 1e3, &at).to_bits(),
+        strength.to_bits()
+    );
     let err = check_soil_model(&StrengthWithoutCohesion(sound)).unwrap_err();
     assert_eq!(err.check, "shear strength bounds |tau|", "{err}");
 }

@@ -292,6 +292,12 @@ impl SoilModel for LayeredSoil {
             .shear_stress(normal_stress_pa, shear_displacement_m, at)
     }
 
+    fn shear_strength_pa(&self, normal_stress_pa: f64, at: &SoilLoading) -> Option<f64> {
+        // The soft layer's Mohr–Coulomb strength bounds the shear above: braking solves
+        // may then start from their warm starts.
+        self.soft.shear_strength_pa(normal_stress_pa, at)
+    }
+
     fn prepare(&self, loading: SoilLoading) -> Result<SoilLoading, ParamError> {
         self.soft.prepare(loading)
     }
