@@ -435,11 +435,13 @@ impl RigidContact<'_> {
 
     /// The zeros of `j` strictly inside `(θ_b, θ_e)` into `out` ([`shear_zeros`]).
     fn shear_zeros(&self, theta_e: f64, out: &mut [f64; 2]) -> usize {
+        // `shear_displacement` with `sin θ_e` evaluated once.
+        let (r, q, sin_e) = (self.wheel.radius_m, 1.0 - self.at.slip, theta_e.sin());
         shear_zeros(
             self.wheel.exit_angle_rad,
             theta_e,
-            1.0 - self.at.slip,
-            |t| self.shear_displacement(t, theta_e),
+            q,
+            |t| r * ((theta_e - t) - q * (sin_e - t.sin())),
             out,
         )
     }
@@ -546,12 +548,27 @@ impl RigidContact<'_> {
         let tm = w.max_stress_angle(theta_e, self.at.slip);
         let mut cuts = [0.0; 8];
         let n = sorted_cuts(tb, theta_e, &[tm, zeros[0], zeros[1]], &mut cuts);
+        let (sin_e, cos_e) = theta_e.sin_cos();
+        let q = 1.0 - self.at.slip;
+        // Eq (6) behind θ_m as the gap θ_e − θ* = (θ − θ_b)(θ_e − θ_m)/(θ_m − θ_b).
+        let rear_gap = (theta_e - tm) / (tm - tb);
         let mut acc = [0.0f64; 3];
         for piece in cuts[..n].windows(2) {
             let (a, c) = (piece[0], piece[1]);
             piece_end(a, c, tb, theta_e).for_each_node(rules, a, c, |theta, wt| {
-                let (sigma, tau) = self.stresses(theta, theta_e);
+                // The stresses of `stresses`, with the local sinkage R(cos θ* − cos θ_e)
+                // written through the gap d = θ_e − θ* as in `integrals_shared`.
+                let d = if theta >= tm {
+                    theta_e - theta
+                } else {
+                    (theta - tb) * rear_gap
+                };
+                let (sd, cd) = d.sin_cos();
+                let z = r * (sin_e * sd - cos_e * sd * sd / (1.0 + cd));
+                let sigma = self.soil.normal_stress(z.max(0.0), &self.at);
                 let (sin_t, cos_t) = theta.sin_cos();
+                let j = r * ((theta_e - theta) - q * (sin_e - sin_t));
+                let tau = self.soil.shear_stress(sigma, j, &self.at);
                 acc[0] += wt * (sigma * cos_t + tau * sin_t);
                 acc[1] += wt * (tau * cos_t - sigma * sin_t);
                 acc[2] += wt * tau;
