@@ -140,7 +140,9 @@ impl Axis {
         if !(u >= -1e-12 && u <= top + 1e-12) {
             return None;
         }
-        let start = (u.floor() as isize - 1).clamp(0, self.n as isize - 4) as usize;
+        // `u as isize` truncates, which is `floor` here: for u ≥ 0 they agree, and for the
+        // u ∈ [−1e-12, 0) admitted above both lead to start 0 (no libm call on the hot path).
+        let start = (u as isize - 1).clamp(0, self.n as isize - 4) as usize;
         let t = u - start as f64;
         Some((start, lagrange4(t)))
     }

@@ -63,7 +63,11 @@ impl RutMap {
     }
 
     fn at(&self, k: usize) -> RutSample {
-        self.buf[(self.head + k) % self.buf.len()]
+        // `(head + k) % capacity` for `k < capacity` without a division: this sits in the
+        // binary search of every rear-wheel lookup.
+        let i = self.head + k;
+        let cap = self.buf.len();
+        self.buf[if i >= cap { i - cap } else { i }]
     }
 
     /// The oldest and newest sample positions `(X_min, X_max)` \[m\], if any.
