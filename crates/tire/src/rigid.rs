@@ -502,21 +502,32 @@ impl RigidContact<'_> {
         }
     }
 
+    /// Whether [`Self::envelope`] gives a bound: for `θ_b ≤ 0`, on a soil that states its
+    /// shear strength.
+    fn has_envelope(&self) -> bool {
+        self.wheel.exit_angle_rad <= 0.0 && self.soil.shear_strength_pa(0.0, &self.at).is_some()
+    }
+
     /// [`ContactIntegrals::w_envelope`] by the rules `rules`: `W` with `τ sin θ` replaced by
     /// `S(σ) |sin θ|`, `S` the soil's shear strength. It bounds `W(θ_e)` because `|τ| ≤ S`
-    /// and `cos θ ≥ 0` on the contact, and it does not decrease with `θ_e`: its integrand
-    /// is non-negative on a domain `[θ_b, θ_e]` that grows with `θ_e`, and the normal stress
-    /// at each `θ` does not decrease with `θ_e` (the local sinkage `R(cos θ* − cos θ_e)`
-    /// grows with `θ_e` at fixed `θ* ≥ 0`, and eq (6)'s `θ_e − θ* = (θ − θ_b)(θ_e − θ_m)/(θ_m −
-    /// θ_b)` does not shrink when `θ_b ≤ 0`), nor does `S` with the normal stress.
+    /// and `cos θ ≥ 0` on the contact. It does not decrease with `θ_e` when `θ_b ≤ 0`:
+    /// * its integrand is non-negative on a domain `[θ_b, θ_e]` that grows with `θ_e`, and `S`
+    ///   does not decrease with the normal stress;
+    /// * the normal stress at each `θ` does not decrease with `θ_e`. With the gap
+    ///   `d = θ_e − θ*`, the local sinkage is `z = R(cos(θ_e − d) − cos θ_e)`, so
+    ///   `∂z/∂θ_e = R(sin θ_e − sin θ*) ≥ 0` at fixed `d` and `∂z/∂d = R sin θ* ≥ 0` (as
+    ///   `0 < θ_m ≤ θ* ≤ θ_e < π/2`). In front of `θ_m`, `d = θ_e − θ` grows with `θ_e`; behind
+    ///   it, eq (6) gives `d = (θ − θ_b)(1 − a)θ_e/(aθ_e − θ_b)` with `a = c0 + c1|s| < 1`,
+    ///   whose derivative `(θ − θ_b)(1 − a)(−θ_b)/(aθ_e − θ_b)²` is non-negative for
+    ///   `θ_b ≤ 0`; and `z` is continuous where a node passes from one side of `θ_m` to the
+    ///   other.
     fn envelope(&self, rules: &PieceRules, theta_e: f64) -> Option<f64> {
+        if !self.has_envelope() {
+            return None;
+        }
         let w = self.wheel;
         let (r, b, s) = (w.radius_m, w.width_m, self.at.slip);
         let tb = w.exit_angle_rad;
-        if tb > 0.0 {
-            return None;
-        }
-        self.soil.shear_strength_pa(0.0, &self.at)?;
         let tm = w.max_stress_angle(theta_e, s);
         let (sin_e, cos_e) = theta_e.sin_cos();
         let (sin_b, cos_b) = tb.sin_cos();
@@ -640,8 +651,12 @@ impl ContactIntegrals for RigidContact<'_> {
         self.integrals(&self.wheel.fine, theta_e)
     }
 
+    fn has_w_envelope(&self) -> bool {
+        self.has_envelope()
+    }
+
     fn w_envelope(&self, theta_e: f64) -> Option<f64> {
-        self.envelope(&self.wheel.coarse, theta_e)
+        self.envelope(&self.wheel.fine, theta_e)
     }
 
     fn soil_name(&self) -> String {

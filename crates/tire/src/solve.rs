@@ -96,11 +96,17 @@ pub trait ContactIntegrals {
         None
     }
 
+    /// Whether [`Self::w_envelope`] gives a bound (then at every `θ_e`). Default: no.
+    fn has_w_envelope(&self) -> bool {
+        false
+    }
+
     /// A bound \[N\] on `W(θ)` for every admissible `θ ≤ θ_e`, so non-decreasing in `θ_e`,
-    /// evaluated by a rule accurate to well within [`COARSE_MARGIN`]; `None` when the
-    /// geometry or the soil gives none (then for every `θ_e`). Where `W` may not be monotone
-    /// (braking), it lets a warm-started solve prove that no grid point below its root
-    /// carries the load without scanning them all. `None` (the default): such solves scan.
+    /// evaluated by the accurate rule (whose error must lie well within [`COARSE_MARGIN`]);
+    /// `None` when the geometry or the soil gives none, for every `θ_e` alike, as
+    /// [`Self::has_w_envelope`] says. Where `W` may not be monotone (braking), it lets a
+    /// warm-started solve show that no grid point below its root carries the load without
+    /// scanning them all. `None` (the default): such solves scan.
     fn w_envelope(&self, theta_e: f64) -> Option<f64> {
         let _ = theta_e;
         None
@@ -300,21 +306,23 @@ fn grid_point(lo: f64, step: f64, k: usize) -> f64 {
 /// gives up and scans.
 const MAX_WARM_WALK: usize = 8;
 
-/// A warm start where `W` may not be monotone. The secant's root `θ*` is the answer of the
-/// scan when it lies in the scan's first sign change: the grid point `t_k` at or above `θ*`
-/// decides positive and every grid point below decides negative. Those well below are
-/// settled together by the envelope ([`ContactIntegrals::w_envelope`] below
-/// `(1 − COARSE_MARGIN) F_z` at `t_j` rules out every `t_i ≤ t_j`), the few near `θ*` one
-/// by one as the scan decides them. `None` sends the caller to the scan.
+/// A warm start where `W` may not be monotone. The secant's root `θ*` lies in the bracket
+/// the screened scan of [`fast`] refines, and is accepted, when the grid point `t_k` at or
+/// above `θ*` decides positive and every grid point below decides negative. Those well
+/// below are settled together by the envelope: [`ContactIntegrals::w_envelope`] below
+/// `(1 − COARSE_MARGIN) F_z` at `t_j` puts the exact `W` below that at every `t_i ≤ t_j`,
+/// so far below the load that both rules decide negative there. The few grid points near
+/// `θ*` are decided one by one, as the scan decides them. `None` sends the caller to the
+/// scan.
 fn warm_first_root<C: ContactIntegrals + ?Sized>(
     c: &C,
     load: f64,
     warm: crate::WarmStart,
 ) -> Result<Option<Root>, ContactError> {
-    let (lo, step) = grid(c);
-    if c.w_envelope(lo).is_none() {
+    if !c.has_w_envelope() {
         return Ok(None);
     }
+    let (lo, step) = grid(c);
     let Some(root) = warm_secant(c, load, warm)? else {
         return Ok(None);
     };
