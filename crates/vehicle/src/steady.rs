@@ -602,11 +602,13 @@ struct Saturation {
 }
 
 /// Per-wheel warm starts carried from one evaluation of `R` to the next (data, not state of
-/// the models): the tire model's entry angle and the last slip.
+/// the models): the tire model's entry angle, the last slip, and the secant slope `dT/ds` of
+/// the last inversion's bracket (0 before the first).
 #[derive(Debug, Clone, Copy)]
 struct Warm {
     tire: Option<WarmStart>,
     slip: f64,
+    slope: f64,
 }
 
 impl Default for Warm {
@@ -614,9 +616,21 @@ impl Default for Warm {
         Self {
             tire: None,
             slip: 0.0,
+            slope: 0.0,
         }
     }
 }
+
+/// Secant steps of a torque inversion or of the force balance before the fallback to
+/// bracketing and Brent.
+const MAX_SECANT_STEPS: usize = 8;
+
+/// First bracketing step of a torque inversion with no slope known yet [-].
+const FIRST_SLIP_STEP: f64 = 0.02;
+
+/// Overshoot of a slope-predicted bracketing step: the step is this multiple of the Newton
+/// step plus [`SLIP_TOL`], so that a good prediction brackets the root at once.
+const PREDICTED_OVERSHOOT: f64 = 1.1;
 
 // Short-lived stack values; boxing would allocate on every slip inversion.
 #[allow(clippy::large_enum_variant)]
@@ -748,7 +762,8 @@ impl<'a> Problem<'a> {
     }
 
     /// Inverts `T(load, s; history) = target` for `s` in `[SLIP_MIN, s_max]` (V-11.2):
-    /// brackets from the wheel's last slip with doubling steps, then Brent.
+    /// secant steps from the wheel's last slip and slope; failing those, brackets from the
+    /// last iterate with doubling steps, then Brent.
     fn invert(
         &self,
         axle: Axle,
@@ -759,7 +774,7 @@ impl<'a> Problem<'a> {
     ) -> Result<Inversion, SteadyError> {
         let (s_lo, s_hi) = (SLIP_MIN, self.s_max);
         let mut s0 = warm.slip.clamp(s_lo, s_hi);
-        let sol0 = self.contact(axle, load, s0, history, warm)?;
+        let mut sol0 = self.contact(axle, load, s0, history, warm)?;
         let mut f0 = sol0.torque_nm - target;
         let wheel = |sol: ContactSolution| Wheel {
             load,
@@ -771,10 +786,51 @@ impl<'a> Problem<'a> {
             warm.slip = s0;
             return Ok(Inversion::Root(wheel(sol0)));
         }
-        // T increases with s: step up when T(s0) < target, down otherwise.
+        // Secant steps from the last inversion's slope (the first inversion takes one step of
+        // the cold size to get a slope). `T` increases with `s`, so the root is unique and a
+        // converging secant finds it; a slip is accepted as converged when the next correction
+        // `|f/slope|` is below half the tolerance. A step that would leave the slip range, a
+        // slope that is not positive, or no convergence within `MAX_SECANT_STEPS` hands over
+        // to the bracketing below, from the last iterate.
+        let mut slope = warm.slope;
+        for step_index in 0..MAX_SECANT_STEPS {
+            let step = if slope > 0.0 && slope.is_finite() {
+                let correction = f0 / slope;
+                if correction.abs() <= 0.5 * SLIP_TOL {
+                    warm.slip = s0;
+                    return Ok(Inversion::Root(wheel(sol0)));
+                }
+                -correction
+            } else if step_index == 0 {
+                -FIRST_SLIP_STEP.copysign(f0)
+            } else {
+                break;
+            };
+            let s1 = s0 + step;
+            if !(s_lo..=s_hi).contains(&s1) {
+                break;
+            }
+            let sol1 = self.contact(axle, load, s1, history, warm)?;
+            let f1 = sol1.torque_nm - target;
+            slope = (f1 - f0) / (s1 - s0);
+            (s0, f0, sol0) = (s1, f1, sol1);
+            if f0 == 0.0 {
+                warm.slip = s0;
+                return Ok(Inversion::Root(wheel(sol0)));
+            }
+            if slope > 0.0 && slope.is_finite() {
+                warm.slope = slope;
+            }
+        }
+        // T increases with s: step up when T(s0) < target, down otherwise. The first step is
+        // the last inversion's Newton step with a small overshoot (at most the cold step).
         let dir = if f0 < 0.0 { 1.0 } else { -1.0 };
-        let mut h = 0.02;
-        let (a, b, fa, fb) = loop {
+        let mut h = if warm.slope > 0.0 {
+            (PREDICTED_OVERSHOOT * f0.abs() / warm.slope + SLIP_TOL).min(FIRST_SLIP_STEP)
+        } else {
+            FIRST_SLIP_STEP
+        };
+        let (a, b, fa, fb, sol_a, sol_b) = loop {
             let s1 = (s0 + dir * h).clamp(s_lo, s_hi);
             let sol1 = self.contact(axle, load, s1, history, warm)?;
             let f1 = sol1.torque_nm - target;
@@ -784,9 +840,9 @@ impl<'a> Problem<'a> {
             }
             if (f1 > 0.0) != (f0 > 0.0) {
                 break if dir > 0.0 {
-                    (s0, s1, f0, f1)
+                    (s0, s1, f0, f1, sol0, sol1)
                 } else {
-                    (s1, s0, f1, f0)
+                    (s1, s0, f1, f0, sol1, sol0)
                 };
             }
             // Exact comparison: `s1` was clamped to this very bound.
@@ -808,14 +864,22 @@ impl<'a> Problem<'a> {
             }
             s0 = s1;
             f0 = f1;
+            sol0 = sol1;
             h *= 2.0;
         };
+        if b > a {
+            warm.slope = (fb - fa) / (b - a);
+        }
+        // Brent returns one of the abscissae it evaluated (or a bracket end): the solves at
+        // the ends and at the last three iterates are kept, so the root is not solved again.
         let mut failure = None;
-        let mut last: Option<ContactSolution> = None;
+        let mut recent = [Some(sol_a), Some(sol_b), None, None, None];
+        let mut next = 2;
         let root = brent(
             |s| match self.contact(axle, load, s, history, warm) {
                 Ok(sol) => {
-                    last = Some(sol);
+                    recent[next] = Some(sol);
+                    next = if next == 4 { 2 } else { next + 1 };
                     sol.torque_nm - target
                 }
                 Err(e) => {
@@ -834,11 +898,11 @@ impl<'a> Problem<'a> {
             return Err(e);
         }
         let s = root?;
-        // Exact comparison: reuse the last solve only if it was at the returned slip.
+        // Exact comparison: reuse a solve only if it was at the returned slip.
         #[allow(clippy::float_cmp)]
-        let sol = match last {
-            Some(sol) if sol.query.slip == s => sol,
-            _ => self.contact(axle, load, s, history, warm)?,
+        let sol = match recent.into_iter().flatten().find(|sol| sol.query.slip == s) {
+            Some(sol) => sol,
+            None => self.contact(axle, load, s, history, warm)?,
         };
         warm.slip = s;
         Ok(Inversion::Root(wheel(sol)))
@@ -989,7 +1053,8 @@ impl<'a> Problem<'a> {
         Err(self.failed_traction(lo.t, lo.residual, sat))
     }
 
-    /// Brent on `R` over `[lo.t, hi.t]` (`R(lo) < 0 ≤ R(hi)`), tolerance [`TORQUE_TOL_NM`].
+    /// The root of `R` in `[lo.t, hi.t]` (`R(lo) < 0 ≤ R(hi)`) to [`TORQUE_TOL_NM`]: secant
+    /// steps inside the bracket, then Brent on what is left of it.
     fn refine(
         &self,
         lo: Point,
@@ -998,6 +1063,38 @@ impl<'a> Problem<'a> {
     ) -> Result<SteadyState, SteadyError> {
         if hi.residual == 0.0 {
             return Ok(self.state(&hi));
+        }
+        // Secant steps from the two latest points, kept strictly inside the bracket; a point
+        // is accepted as converged when the next correction `|R/slope|` is below half the
+        // tolerance. Otherwise Brent finishes on the bracket left.
+        let (mut lo, mut hi) = (lo, hi);
+        let (mut prev, mut cur) = (lo, hi);
+        for _ in 0..MAX_SECANT_STEPS {
+            let slope = (cur.residual - prev.residual) / (cur.t - prev.t);
+            if !(slope > 0.0 && slope.is_finite()) {
+                break;
+            }
+            let t = cur.t - cur.residual / slope;
+            if !(t > lo.t && t < hi.t) {
+                break;
+            }
+            let p = match self.eval(t, warm)? {
+                Eval::Feasible(p) => p,
+                Eval::Saturated(s) => return Err(self.failed_traction(t, f64::NAN, s)),
+            };
+            if p.residual == 0.0 {
+                return Ok(self.state(&p));
+            }
+            let slope = (p.residual - cur.residual) / (p.t - cur.t);
+            (prev, cur) = (cur, p);
+            if p.residual < 0.0 {
+                lo = p;
+            } else {
+                hi = p;
+            }
+            if slope > 0.0 && (p.residual / slope).abs() <= 0.5 * TORQUE_TOL_NM {
+                return Ok(self.state(&p));
+            }
         }
         let mut failure = None;
         let mut last: Option<Point> = None;

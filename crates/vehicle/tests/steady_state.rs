@@ -836,3 +836,52 @@ fn scenario_optima_follow_the_reference_trends() {
     // Under-inflation (168 kPa) reduces the power on loam (V-14.1: ≈ 10 % less than S13).
     assert!(power("fig14b", "moist_loam.toml") < power("fig13", "moist_loam.toml"));
 }
+
+/// The roots meet their stated tolerances: each wheel's slip is within [`vehicle::SLIP_TOL`]
+/// of the root of `T(s) = T_wheel`, and the total torque within [`vehicle::TORQUE_TOL_NM`] of
+/// the root of `R(T_tot)`, with the errors estimated from local slopes. The slip error is
+/// `|T_s − T_d| / (dT/ds)`, `dT/ds` by a central difference of the contact at the returned
+/// slip. The torque error is `|R| / (dR/dT)`, bounded with a lower bound of `dR/dT`: each
+/// N·m of wheel torque adds at least `1/(2 R_u)` N of pull on these soils (the slips are far
+/// below the peak of `F_x(s)`), and `R` counts two wheels per axle. Splits 0–100 % on both
+/// sand readings, flat and at 10 %; infeasible splits are skipped.
+#[test]
+fn slips_and_torque_meet_their_tolerances() {
+    let c = common::chassis();
+    let wheel = common::rigid_wheel();
+    let r_u = wheel.radius_m();
+    let mut checked = 0;
+    for soil_name in ["dry_sand_kphi_g.toml", "dry_sand.toml"] {
+        let soil = soil_file(soil_name);
+        let contact = DirectContact::new(&wheel, &soil);
+        for grade in [0.0, 0.1] {
+            for split in (0..=10).map(|k| 10.0 * f64::from(k)) {
+                let Ok(s) = steady_state(&c, &run(split, 25.0, grade, 240.0), &contact) else {
+                    continue;
+                };
+                for w in [&s.front, &s.rear] {
+                    let h = 1e-6;
+                    let torque = |slip: f64| {
+                        let q = tire::ContactQuery::new(w.load_n, slip).with_history(w.history);
+                        tire::Contact::solve(&contact, &q, None).unwrap().torque_nm
+                    };
+                    let slope = (torque(w.slip + h) - torque(w.slip - h)) / (2.0 * h);
+                    assert!(slope > 0.0, "{soil_name} {split}% {grade}: dT/ds {slope}");
+                    let slip_error = (w.soil_torque_nm - w.drive_torque_nm).abs() / slope;
+                    assert!(
+                        slip_error <= vehicle::SLIP_TOL,
+                        "{soil_name} {split}% grade {grade}: slip error {slip_error:e}"
+                    );
+                }
+                let min_slope = 2.0 / (2.0 * r_u);
+                let torque_error = s.residual_n.abs() / min_slope;
+                assert!(
+                    torque_error <= vehicle::TORQUE_TOL_NM,
+                    "{soil_name} {split}% grade {grade}: torque error {torque_error:e}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 20, "only {checked} feasible cases");
+}
