@@ -10,5 +10,6 @@ mod params_errors;
 mod params_fuzz;
 mod report;
 mod scenario_errors;
+mod step_convergence;
 mod sweeps;
 mod vehicle_figures;

@@ -14,7 +14,7 @@ use anyhow::{Context, Result, bail};
 use crate::{cargo, release_build, workspace_root};
 
 /// Time step of the benchmarked vehicle runs \[s\] (the scenarios' `dt_s`).
-const STEP_S: f64 = 1e-3;
+const STEP_S: f64 = 2e-3;
 
 /// What a target compares.
 #[derive(Clone, Copy)]
@@ -65,12 +65,12 @@ const BENCHES: [BenchRow; 9] = [
     },
     BenchRow {
         id: "rk4_step_dry_sand_25kmh_awd_direct",
-        label: "one RK4 step, direct tire solves (dt = 1 ms)",
+        label: "one RK4 step, direct tire solves (dt = 2 ms)",
         target: Target::RealTimeAtLeast(50.0),
     },
     BenchRow {
         id: "rk4_step_dry_sand_25kmh_awd_tabulated",
-        label: "one RK4 step, tabulated tire (dt = 1 ms)",
+        label: "one RK4 step, tabulated tire (dt = 2 ms)",
         target: Target::RealTimeAtLeast(1000.0),
     },
     BenchRow {

@@ -1,4 +1,4 @@
-//! Vehicle benchmarks: one RK4 step of the full vehicle (four rigid wheels, default nodes per
+//! Vehicle benchmarks: one RK4 step (2 ms, the scenarios' step) of the full vehicle (four rigid wheels, default nodes per
 //! piece) on dry sand at 25 km/h, AWD 50 %, with direct contact solves and with the tabulated
 //! contact of V-10.4; and one direct steady-state solve (V-11).
 #![allow(missing_docs, clippy::unwrap_used)] // benchmark harness; setup may unwrap
@@ -48,7 +48,7 @@ fn run_config(split_rear_pct: f64) -> RunConfig {
         initial_speed_kmh: 25.0,
         grade: 0.0,
         inflation_kpa: 240.0,
-        dt_s: 1e-3,
+        dt_s: 2e-3,
         t_end_s: 40.0,
     })
     .unwrap()

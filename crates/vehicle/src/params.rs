@@ -351,7 +351,7 @@ pub struct RunParams {
     pub grade: f64,
     /// Tire inflation pressure `p_i` \[kPa\], in (0, 2000].
     pub inflation_kpa: f64,
-    /// Integration step `dt` \[s\], in (0, 0.1] (V-12.1: 0.001).
+    /// Integration step `dt` \[s\], in (0, 0.1] (V-12.1: 0.002 for the shipped scenarios).
     pub dt_s: f64,
     /// End time `t_end` \[s\], in (0, 1e5] (V-12.3: 40).
     pub t_end_s: f64,

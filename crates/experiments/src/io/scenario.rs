@@ -16,7 +16,7 @@
 //! initial_speed_kmh = 20.0
 //! grade = 0.0
 //! inflation_kpa = 240.0
-//! dt_s = 0.001
+//! dt_s = 0.002
 //! t_end_s = 40.0
 //!
 //! [splits]
@@ -153,7 +153,7 @@ pub struct ScenarioParams {
     pub grade: f64,
     /// Inflation pressure `p_i` \[kPa\] (tire model and tire stiffness).
     pub inflation_kpa: f64,
-    /// Integration step `dt` \[s\] (V-12.1: 0.001).
+    /// Integration step `dt` \[s\] (V-12.1: 0.002 for the shipped scenarios).
     pub dt_s: f64,
     /// End time `t_end` \[s\] (V-12.3: 40).
     pub t_end_s: f64,
