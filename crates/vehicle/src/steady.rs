@@ -602,12 +602,14 @@ struct Saturation {
 }
 
 /// Per-wheel warm starts carried from one evaluation of `R` to the next (data, not state of
-/// the models): the tire model's entry angle, the last slip, and the secant slope `dT/ds` of
-/// the last inversion's bracket (0 before the first).
+/// the models): the tire model's entry angle, the last two roots as (torque target, slip)
+/// pairs (NaN before there are any), and the last secant slope `dT/ds` (0 before the first).
 #[derive(Debug, Clone, Copy)]
 struct Warm {
     tire: Option<WarmStart>,
     slip: f64,
+    target: f64,
+    previous: (f64, f64),
     slope: f64,
 }
 
@@ -616,8 +618,40 @@ impl Default for Warm {
         Self {
             tire: None,
             slip: 0.0,
+            target: f64::NAN,
+            previous: (f64::NAN, f64::NAN),
             slope: 0.0,
         }
+    }
+}
+
+impl Warm {
+    /// The first slip to try for torque target `target`, within `[lo, hi]`.
+    ///
+    /// The loads and the wheel torques are both linear in `T_tot`, so along the force-balance
+    /// search the root slip is a smooth function of the target alone: the secant through
+    /// the last two roots predicts it, load change included. With one root the last slope
+    /// moves it by the change of target; with none it is the last slip.
+    fn start(&self, target: f64, lo: f64, hi: f64) -> f64 {
+        let (t0, s0) = self.previous;
+        let through_roots =
+            self.slip + (self.slip - s0) / (self.target - t0) * (target - self.target);
+        let along_slope = self.slip + (target - self.target) / self.slope;
+        let predicted = if through_roots.is_finite() {
+            through_roots
+        } else if self.slope > 0.0 && along_slope.is_finite() {
+            along_slope
+        } else {
+            self.slip
+        };
+        predicted.clamp(lo, hi)
+    }
+
+    /// Records the root `slip` of torque target `target`.
+    fn accept(&mut self, slip: f64, target: f64) {
+        self.previous = (self.target, self.slip);
+        self.slip = slip;
+        self.target = target;
     }
 }
 
@@ -773,7 +807,7 @@ impl<'a> Problem<'a> {
         warm: &mut Warm,
     ) -> Result<Inversion, SteadyError> {
         let (s_lo, s_hi) = (SLIP_MIN, self.s_max);
-        let mut s0 = warm.slip.clamp(s_lo, s_hi);
+        let mut s0 = warm.start(target, s_lo, s_hi);
         let mut sol0 = self.contact(axle, load, s0, history, warm)?;
         let mut f0 = sol0.torque_nm - target;
         let wheel = |sol: ContactSolution| Wheel {
@@ -783,7 +817,7 @@ impl<'a> Problem<'a> {
             sol,
         };
         if f0 == 0.0 {
-            warm.slip = s0;
+            warm.accept(s0, target);
             return Ok(Inversion::Root(wheel(sol0)));
         }
         // Secant steps from the last inversion's slope (the first inversion takes one step of
@@ -797,7 +831,7 @@ impl<'a> Problem<'a> {
             let step = if slope > 0.0 && slope.is_finite() {
                 let correction = f0 / slope;
                 if correction.abs() <= 0.5 * SLIP_TOL {
-                    warm.slip = s0;
+                    warm.accept(s0, target);
                     return Ok(Inversion::Root(wheel(sol0)));
                 }
                 -correction
@@ -815,7 +849,7 @@ impl<'a> Problem<'a> {
             slope = (f1 - f0) / (s1 - s0);
             (s0, f0, sol0) = (s1, f1, sol1);
             if f0 == 0.0 {
-                warm.slip = s0;
+                warm.accept(s0, target);
                 return Ok(Inversion::Root(wheel(sol0)));
             }
             if slope > 0.0 && slope.is_finite() {
@@ -835,7 +869,7 @@ impl<'a> Problem<'a> {
             let sol1 = self.contact(axle, load, s1, history, warm)?;
             let f1 = sol1.torque_nm - target;
             if f1 == 0.0 {
-                warm.slip = s1;
+                warm.accept(s1, target);
                 return Ok(Inversion::Root(wheel(sol1)));
             }
             if (f1 > 0.0) != (f0 > 0.0) {
@@ -904,7 +938,7 @@ impl<'a> Problem<'a> {
             Some(sol) => sol,
             None => self.contact(axle, load, s, history, warm)?,
         };
-        warm.slip = s;
+        warm.accept(s, target);
         Ok(Inversion::Root(wheel(sol)))
     }
 
