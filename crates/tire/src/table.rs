@@ -18,6 +18,10 @@
 //! * soil history: virgin soil (`n_p = 0`) and one earlier pass (`n_p = 1`) at previous slips
 //!   uniform in `asinh(s0 / s0_scale)` on `[0, 1]`.
 //!
+//! [`TabulatedContact::build`] solves the whole grid at once on all cores;
+//! [`TabulatedContact::on_demand`] solves each slip line (one load, history and side) the
+//! first time a lookup needs it. Both give the same answers, bit for bit.
+//!
 //! ## Lookup
 //! Cubic Lagrange interpolation on four neighbouring knots per dimension (2-D for virgin
 //! soil, 3-D after a pass). A query outside the grid, with another pass count, a negative
@@ -36,7 +40,7 @@
 //!
 //! ## Example
 //! ```
-//! use std::sync::Arc;
+//! use std::sync::{Arc, OnceLock};
 //! use terrain::{BekkerReece, BekkerReeceParams, ExponentReading, SoilModel};
 //! use tire::{Contact, ContactQuery, RigidWheel, SharedContact, TableGrid, TabulatedContact};
 //! let sand: Arc<dyn SoilModel> = Arc::new(BekkerReece::try_from(BekkerReeceParams {
@@ -56,7 +60,7 @@
 //! ```
 
 use std::fmt::Debug;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use terrain::{PassHistory, SoilModel};
 
@@ -168,44 +172,71 @@ pub struct TabulatedContact {
     /// Mapped slip axes, negative side (`u ≤ 0`) and positive side.
     slip: [Axis; 2],
     s0: Option<Axis>,
-    /// `values[((layer * 2 + side) * load_knots + i_load) * slip_knots + i_slip]`.
-    values: Vec<[f64; NV]>,
-    /// Per 4 × 4 (load, slip) block, indexed like `values` by the block's first knot: the
-    /// mode code's bits shared by all its knots, or [`UNUSABLE`] when a knot failed or the
-    /// mode changes inside it. The lookup checks one entry per layer instead of every knot.
-    blocks: Vec<u64>,
+    /// One slip line of knots per (layer, side, load knot), at
+    /// `lines[(layer * 2 + side) * load_knots + i_load]`, each solved once: all at once by
+    /// [`TabulatedContact::build`], on first use by [`TabulatedContact::on_demand`].
+    lines: Vec<OnceLock<Box<[[f64; NV]]>>>,
+    /// Per 4 × 4 (load, slip) block, indexed like `lines` by the block's first load knot and
+    /// then by its first slip knot: the mode code's bits shared by all its knots, or
+    /// [`UNUSABLE`] when a knot failed or the mode changes inside it. The lookup checks one
+    /// entry per layer instead of every knot.
+    blocks: Vec<OnceLock<Box<[u64]>>>,
 }
 
 /// [`TabulatedContact::blocks`] entry of a block the table cannot interpolate in (never the
 /// bits of a mode code, which are those of 0, 1 or 2).
 const UNUSABLE: u64 = u64::MAX;
 
-/// The block entries of `values` (see [`TabulatedContact::blocks`]).
-fn block_modes(values: &[[f64; NV]], lines: usize, load_knots: usize, ns: usize) -> Vec<u64> {
-    let mut blocks = vec![UNUSABLE; values.len()];
-    for line in 0..lines {
-        for li in 0..=load_knots - 4 {
-            for si in 0..=ns - 4 {
-                let first = (line * load_knots + li) * ns + si;
-                let mode = values[first][NV - 1].to_bits();
-                let usable = (0..4).all(|a| {
-                    values[first + a * ns..first + a * ns + 4]
-                        .iter()
-                        .all(|v| !v[0].is_nan() && v[NV - 1].to_bits() == mode)
-                });
-                if usable {
-                    blocks[first] = mode;
-                }
+/// The block entries along the slip axis of the four load lines `lines` (see
+/// [`TabulatedContact::blocks`]).
+fn block_modes(lines: [&[[f64; NV]]; 4]) -> Box<[u64]> {
+    let ns = lines[0].len();
+    (0..ns)
+        .map(|si| {
+            if si + 4 > ns {
+                return UNUSABLE;
             }
-        }
-    }
-    blocks
+            let mode = lines[0][si][NV - 1].to_bits();
+            let usable = lines.iter().all(|line| {
+                line[si..si + 4]
+                    .iter()
+                    .all(|v| !v[0].is_nan() && v[NV - 1].to_bits() == mode)
+            });
+            if usable { mode } else { UNUSABLE }
+        })
+        .collect()
 }
 
 impl TabulatedContact {
     /// Builds the table of the contact `direct` over `grid`, solving on all available cores.
-    /// Deterministic: the same table whatever the number of threads.
+    /// Deterministic: the same table whatever the number of threads, and the same answers as
+    /// [`TabulatedContact::on_demand`].
     pub fn build(direct: Arc<dyn Contact>, grid: TableGrid) -> Self {
+        let table = Self::on_demand(direct, grid);
+        let units = table.lines.len();
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(units.max(1));
+        let per = units.div_ceil(threads);
+        std::thread::scope(|scope| {
+            for first in (0..units).step_by(per.max(1)) {
+                let table = &table;
+                scope.spawn(move || {
+                    for unit in first..(first + per).min(units) {
+                        table.line(unit);
+                    }
+                });
+            }
+        });
+        table
+    }
+
+    /// The table of the contact `direct` over `grid`, without solving anything yet: each
+    /// slip line (56 direct solves on the default grid) is solved the first time a lookup
+    /// needs it, on the thread that asks. A vehicle run touches only the loads and previous
+    /// slips near its operating point, so this costs a fraction of [`TabulatedContact::build`]
+    /// for a few runs; its answers are the same, bit for bit, in any order of lookups.
+    pub fn on_demand(direct: Arc<dyn Contact>, grid: TableGrid) -> Self {
         let g = grid;
         let load = Axis::new(g.load_min_n, g.load_max_n, g.load_knots.max(4));
         let ns = g.slip_knots_per_side.max(4);
@@ -221,29 +252,43 @@ impl TabulatedContact {
             )
         });
         let layers = 1 + s0.map_or(0, |a| a.n);
-        // One unit of work = one (layer, side, load) slip line, solved outward from s = 0
-        // with warm starts: identical whatever thread runs it.
-        let units: Vec<(usize, usize, usize)> = (0..layers)
-            .flat_map(|l| (0..2).flat_map(move |side| (0..load.n).map(move |i| (l, side, i))))
-            .collect();
-        let solve_unit = |&(layer, side, i): &(usize, usize, usize)| -> Vec<[f64; NV]> {
-            let history = match (layer, s0) {
+        let units = layers * 2 * load.n;
+        Self {
+            direct,
+            grid,
+            load,
+            slip,
+            s0,
+            lines: (0..units).map(|_| OnceLock::new()).collect(),
+            blocks: (0..units).map(|_| OnceLock::new()).collect(),
+        }
+    }
+
+    /// The slip line `unit` (see [`TabulatedContact::lines`]), solved on first use outward
+    /// from `s = 0` with warm starts: identical whatever thread solves it.
+    fn line(&self, unit: usize) -> &[[f64; NV]] {
+        self.lines[unit].get_or_init(|| {
+            let (layer, side, i) = (
+                unit / (2 * self.load.n),
+                unit / self.load.n % 2,
+                unit % self.load.n,
+            );
+            let history = match (layer, self.s0) {
                 (0, _) | (_, None) => PassHistory::VIRGIN,
-                (l, Some(ax)) => PassHistory::new(1, g.previous_slip_scale * ax.knot(l - 1).sinh()),
+                (l, Some(ax)) => {
+                    PassHistory::new(1, self.grid.previous_slip_scale * ax.knot(l - 1).sinh())
+                }
             };
-            let f = load.knot(i);
-            let ax = slip[side];
-            let order: Vec<usize> = if side == 0 {
-                (0..ns).rev().collect()
-            } else {
-                (0..ns).collect()
-            };
-            let mut out = vec![[f64::NAN; NV]; ns];
+            let f = self.load.knot(i);
+            let ax = self.slip[side];
+            let ns = ax.n;
+            let mut out = vec![[f64::NAN; NV]; ns].into_boxed_slice();
             let mut warm = None;
-            for k in order {
-                let s = (g.slip_scale * ax.knot(k).sinh()).clamp(SLIP_MIN, SLIP_MAX);
+            for j in 0..ns {
+                let k = if side == 0 { ns - 1 - j } else { j };
+                let s = (self.grid.slip_scale * ax.knot(k).sinh()).clamp(SLIP_MIN, SLIP_MAX);
                 let q = ContactQuery::new(f, s).with_history(history);
-                match direct.solve(&q, warm) {
+                match self.direct.solve(&q, warm) {
                     Ok(sol) => {
                         warm = Some(sol.warm_start());
                         out[k] = pack(&sol);
@@ -252,41 +297,20 @@ impl TabulatedContact {
                 }
             }
             out
-        };
-        let threads = std::thread::available_parallelism()
-            .map_or(1, |n| n.get())
-            .min(units.len().max(1));
-        let mut results: Vec<Vec<[f64; NV]>> = vec![Vec::new(); units.len()];
-        std::thread::scope(|scope| {
-            let chunks: Vec<(usize, &mut [Vec<[f64; NV]>])> = {
-                let per = units.len().div_ceil(threads);
-                results
-                    .chunks_mut(per)
-                    .enumerate()
-                    .map(|(c, r)| (c * per, r))
-                    .collect()
-            };
-            for (first, slot) in chunks {
-                let units = &units;
-                let solve_unit = &solve_unit;
-                scope.spawn(move || {
-                    for (k, out) in slot.iter_mut().enumerate() {
-                        *out = solve_unit(&units[first + k]);
-                    }
-                });
-            }
-        });
-        let values: Vec<[f64; NV]> = results.into_iter().flatten().collect();
-        let blocks = block_modes(&values, layers * 2, load.n, ns);
-        Self {
-            direct,
-            grid,
-            load,
-            slip,
-            s0,
-            values,
-            blocks,
-        }
+        })
+    }
+
+    /// The block entries of the 4 × 4 blocks whose first load line is `unit` (see
+    /// [`TabulatedContact::blocks`]); solves the four lines if needed.
+    fn block_row(&self, unit: usize) -> &[u64] {
+        self.blocks[unit].get_or_init(|| {
+            block_modes([
+                self.line(unit),
+                self.line(unit + 1),
+                self.line(unit + 2),
+                self.line(unit + 3),
+            ])
+        })
     }
 
     /// The grid.
@@ -303,11 +327,6 @@ impl TabulatedContact {
     /// contact).
     pub fn answers(&self, query: &ContactQuery) -> bool {
         self.lookup(query).is_some()
-    }
-
-    /// Index in `values` (and `blocks`) of a knot.
-    fn index(&self, layer: usize, side: usize, i_load: usize, i_slip: usize) -> usize {
-        ((layer * 2 + side) * self.load.n + i_load) * self.slip[0].n + i_slip
     }
 
     /// Interpolated solution, or `None` where the table does not answer.
@@ -333,16 +352,19 @@ impl TabulatedContact {
             _ => return None,
         };
         // A failed knot, or a change of mode inside the stencil: no interpolation.
-        let first = layers.map(|layer| self.index(layer, side, li, si));
-        let mode = self.blocks[first[0]];
-        if mode == UNUSABLE || first[1..n_layers].iter().any(|&i| self.blocks[i] != mode) {
+        let first = layers.map(|layer| (layer * 2 + side) * self.load.n + li);
+        let mode = self.block_row(first[0])[si];
+        if mode == UNUSABLE
+            || first[1..n_layers]
+                .iter()
+                .any(|&unit| self.block_row(unit)[si] != mode)
+        {
             return None;
         }
-        let ns = self.slip[0].n;
         let mut acc = [0.0; NV];
-        for (&start, &wl) in first.iter().zip(&layer_w).take(n_layers) {
+        for (&unit, &wl) in first.iter().zip(&layer_w).take(n_layers) {
             for (a, &wa) in lw.iter().enumerate() {
-                let row: &[[f64; NV]; 4] = self.values[start + a * ns..start + a * ns + 4]
+                let row: &[[f64; NV]; 4] = self.line(unit + a)[si..si + 4]
                     .try_into()
                     .expect("a block row has four knots");
                 let wla = wl * wa;

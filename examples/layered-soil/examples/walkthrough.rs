@@ -67,18 +67,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         data,
         &registry,
     )?;
-    let contacts = ContactCache::default(); // tabulated contacts, built once per soil and tire
-    let started = Instant::now();
+    // Tabulated contacts, one per soil and tire, each slip line solved when a run first needs it.
+    let contacts = ContactCache::default();
     let case = scenario.case(&soil, &contacts, Grid::Quick)?;
-    println!(
-        "tabulating the contact took {:.1} s",
-        started.elapsed().as_secs_f64()
-    );
+    let started = Instant::now();
     match case.optimal_split()? {
         Ok(o) => println!(
-            "optimum {:.1} % rear, {:.2} kW",
+            "optimum {:.1} % rear, {:.2} kW ({:.1} s, tabulation included)",
             o.split_rear_pct,
-            o.optimum.power_w / 1e3
+            o.optimum.power_w / 1e3,
+            started.elapsed().as_secs_f64()
         ),
         Err(e) => println!("no feasible split: {e}"),
     }

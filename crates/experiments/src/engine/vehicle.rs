@@ -109,9 +109,12 @@ fn tire_key(tire: &TireFile) -> String {
     format!("{}|{}|{model}", tire.name, tire.kind)
 }
 
-/// Tabulated contacts shared by the runs of one process, built once per soil, tire and (for
-/// the built-in pair) inflation pressure: tabulating costs 1–5 s of direct solves per soil
-/// and tire on two cores, and makes every later solve a table lookup.
+/// Tabulated contacts shared by the runs of one process, one per soil, tire and (for the
+/// built-in pair) inflation pressure. Each is solved on demand
+/// ([`TabulatedContact::on_demand`]): a slip line of the table is solved the first time a
+/// run needs it, so a few runs near one operating point pay for the lines they use, not for
+/// the whole table (1–5 s of direct solves on two cores), and every later solve is a lookup.
+/// The answers are those of the whole table, whichever run solved a line first.
 #[derive(Debug, Default)]
 pub struct ContactCache {
     entries: Mutex<BTreeMap<TireKey, Arc<OnceLock<Arc<VehicleTire>>>>>,
@@ -162,7 +165,7 @@ impl ContactCache {
         let soil = Arc::clone(&soil.model);
         Ok(Arc::clone(cell.get_or_init(move || {
             let direct = Arc::new(SharedContact::new(inner, soil));
-            let table = TabulatedContact::build(direct, TableGrid::vehicle_default());
+            let table = TabulatedContact::on_demand(direct, TableGrid::vehicle_default());
             Arc::new(VehicleTire { table })
         })))
     }

@@ -18,11 +18,26 @@ fn lcg(state: &mut u64) -> f64 {
 fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
     let t0 = std::time::Instant::now();
     let direct: Arc<dyn Contact> = Arc::new(SharedContact::new(tire.clone(), soil.clone()));
-    let table = TabulatedContact::build(direct, TableGrid::vehicle_default());
+    let table = TabulatedContact::build(direct.clone(), TableGrid::vehicle_default());
     eprintln!(
         "{label}: table built in {:.2} s",
         t0.elapsed().as_secs_f64()
     );
+    // The same table solved line by line as the queries below reach it, in their random
+    // order: every answer is the built table's, bit for bit.
+    let lazy = TabulatedContact::on_demand(direct, TableGrid::vehicle_default());
+    let bits = |s: &tire::ContactSolution| {
+        [
+            s.entry_angle_rad,
+            s.exit_angle_rad,
+            s.sinkage_m,
+            s.drawbar_pull_n,
+            s.torque_nm,
+            s.max_normal_stress_pa,
+            s.slope_n_per_rad,
+        ]
+        .map(f64::to_bits)
+    };
     let mut seed = 42u64;
     let (mut worst_fx, mut worst_t, mut worst_z) = (0.0f64, 0.0f64, 0.0f64);
     let mut compared = 0usize;
@@ -45,6 +60,15 @@ fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
         );
         compared += 1;
         let tab = table.solve(&q, None).unwrap();
+        assert!(
+            lazy.answers(&q),
+            "{label}: the on-demand table does not answer {q:?}"
+        );
+        assert_eq!(
+            bits(&lazy.solve(&q, None).unwrap()),
+            bits(&tab),
+            "{label}: {q:?}"
+        );
         // Relative to the value, with floors of 1 % of the load and of R Fz where the value
         // passes through zero.
         let e = rel(tab.drawbar_pull_n, direct.drawbar_pull_n, 0.01 * load);
