@@ -75,3 +75,53 @@ pub fn tire_params() -> tire::TireParams {
 pub fn flexible() -> tire::ChanSandu {
     tire::ChanSandu::from_params(&tire_params()).unwrap()
 }
+
+/// A soft Bekker–Reece layer over a stiff hardpan at 20 mm (the `examples/layered-soil` user
+/// crate's model): a pressure law with a kink, where a quadrature rule can be off by more than
+/// elsewhere. It states the soft layer's shear strength only when `states_strength` is set.
+#[derive(Debug)]
+pub struct Hardpan {
+    pub soft: MultiPass<BekkerReece>,
+    pub depth_m: f64,
+    pub stiffness_pa: f64,
+    pub states_strength: bool,
+}
+
+impl Hardpan {
+    /// `soft` over a hardpan of 100 MPa per unit width at 20 mm.
+    pub fn over(soft: MultiPass<BekkerReece>, states_strength: bool) -> Self {
+        Self {
+            soft,
+            depth_m: 0.02,
+            stiffness_pa: 100e6,
+            states_strength,
+        }
+    }
+}
+
+impl terrain::SoilModel for Hardpan {
+    fn normal_stress(&self, z: f64, at: &terrain::SoilLoading) -> f64 {
+        if z <= self.depth_m {
+            self.soft.normal_stress(z, at)
+        } else {
+            self.soft.normal_stress(self.depth_m, at)
+                + self.stiffness_pa * (z - self.depth_m) / at.width_m
+        }
+    }
+    fn shear_stress(&self, sigma: f64, j: f64, at: &terrain::SoilLoading) -> f64 {
+        self.soft.shear_stress(sigma, j, at)
+    }
+    fn shear_strength_pa(&self, sigma: f64, at: &terrain::SoilLoading) -> Option<f64> {
+        if self.states_strength {
+            self.soft.shear_strength_pa(sigma, at)
+        } else {
+            None
+        }
+    }
+    fn prepare(
+        &self,
+        l: terrain::SoilLoading,
+    ) -> Result<terrain::SoilLoading, terrain::ParamError> {
+        self.soft.prepare(l)
+    }
+}

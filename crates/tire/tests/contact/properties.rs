@@ -307,35 +307,6 @@ fn a_load_too_large_reports_the_largest_load_carried() {
     assert_eq!(err.kind(), "buried");
 }
 
-/// A soft Bekker–Reece layer over a stiff hardpan at 20 mm (the `examples/layered-soil` user
-/// crate's model): a pressure law with a kink.
-#[derive(Debug)]
-struct Hardpan {
-    soft: terrain::MultiPass<terrain::BekkerReece>,
-    depth_m: f64,
-    stiffness_pa: f64,
-}
-
-impl SoilModel for Hardpan {
-    fn normal_stress(&self, z: f64, at: &terrain::SoilLoading) -> f64 {
-        if z <= self.depth_m {
-            self.soft.normal_stress(z, at)
-        } else {
-            self.soft.normal_stress(self.depth_m, at)
-                + self.stiffness_pa * (z - self.depth_m) / at.width_m
-        }
-    }
-    fn shear_stress(&self, sigma: f64, j: f64, at: &terrain::SoilLoading) -> f64 {
-        self.soft.shear_stress(sigma, j, at)
-    }
-    fn prepare(
-        &self,
-        l: terrain::SoilLoading,
-    ) -> Result<terrain::SoilLoading, terrain::ParamError> {
-        self.soft.prepare(l)
-    }
-}
-
 /// On a pressure law with a kink the coarse screening can misjudge a grid sign by more than
 /// its margin; the fast search must still return the literal scan's root (it falls back to
 /// the scan when the fine rule contradicts the screening). The regression that found this is
@@ -343,11 +314,7 @@ impl SoilModel for Hardpan {
 /// at 7 kN, s = −0.4 before the fallback.
 #[test]
 fn fast_search_equals_literal_on_a_kinked_pressure_law() {
-    let soil = Hardpan {
-        soft: sand_kphi_g(),
-        depth_m: 0.02,
-        stiffness_pa: 100e6,
-    };
+    let soil = Hardpan::over(sand_kphi_g(), false);
     let (fast, lit) = (rigid(), rigid().with_search(RootSearch::Literal));
     for load in LOADS {
         for s in slips() {

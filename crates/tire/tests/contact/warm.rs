@@ -108,42 +108,11 @@ fn warm_starts_keep_the_cold_root_on_random_soils() {
     }
 }
 
-/// A soft layer over a stiff hardpan at 20 mm (a pressure law with a kink, where a quadrature
-/// rule can be off by more than elsewhere) that states its shear strength, so braking warm
-/// starts take the envelope's shortcut on it: they must still return the literal scan's root.
-#[derive(Debug)]
-struct HardpanWithStrength {
-    soft: MultiPass<BekkerReece>,
-}
-
-impl SoilModel for HardpanWithStrength {
-    fn normal_stress(&self, z: f64, at: &terrain::SoilLoading) -> f64 {
-        let depth = 0.02;
-        if z <= depth {
-            self.soft.normal_stress(z, at)
-        } else {
-            self.soft.normal_stress(depth, at) + 100e6 * (z - depth) / at.width_m
-        }
-    }
-    fn shear_stress(&self, sigma: f64, j: f64, at: &terrain::SoilLoading) -> f64 {
-        self.soft.shear_stress(sigma, j, at)
-    }
-    fn shear_strength_pa(&self, sigma: f64, at: &terrain::SoilLoading) -> Option<f64> {
-        self.soft.shear_strength_pa(sigma, at)
-    }
-    fn prepare(
-        &self,
-        l: terrain::SoilLoading,
-    ) -> Result<terrain::SoilLoading, terrain::ParamError> {
-        self.soft.prepare(l)
-    }
-}
-
 #[test]
 fn warm_braking_solves_keep_the_literal_root_on_a_kinked_pressure_law() {
-    let soil = HardpanWithStrength {
-        soft: sand_kphi_g(),
-    };
+    // It states its shear strength, so braking warm starts take the envelope's shortcut on
+    // it: they must still return the literal scan's root.
+    let soil = Hardpan::over(sand_kphi_g(), true);
     let literal = rigid().with_search(tire::RootSearch::Literal);
     let fast = rigid();
     for load in [2000.0, 4500.0, 7000.0, 10000.0] {
