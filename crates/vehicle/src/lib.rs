@@ -22,7 +22,8 @@
 //! [`VehicleParams`] → [`Chassis`] and [`RunParams`] → [`RunConfig`] (validated with
 //! `TryFrom`), [`Vehicle`] (the right-hand side), [`Simulation`] (RK4 at fixed step with rut
 //! maps and warm starts), [`run_to_outcome`] (steady-state detection and failure statuses).
-//! [`steady_state`] (the direct steady state of V-11, no integration) and [`optimal_split`].
+//! [`steady_state`] (the direct steady state of V-11, no integration) and [`optimal_split`];
+//! [`mobility`] (whether a split goes, and its traction reserve, for mobility maps).
 //!
 //! This crate does no I/O (architecture invariant 4).
 
@@ -51,6 +52,7 @@ pub use rut::{RutMap, RutSample};
 pub use sim::{RUT_MARGIN_M, RUT_SPACING_M, Simulation};
 pub use state::{Dof, N_STATES, State};
 pub use steady::{
-    Axle, OptimalSplit, SLIP_MIN, SLIP_TOL, SplitPoint, SplitSearch, SteadyError, SteadyState,
-    TORQUE_TOL_NM, WheelSteady, optimal_split, steady_state,
+    Axle, HITCH_TOL_N, Mobility, OptimalSplit, SLIP_MIN, SLIP_TOL, SplitPoint, SplitSearch,
+    SteadyError, SteadyState, TORQUE_TOL_NM, TractionLimit, TractionReserve, WheelSteady, mobility,
+    optimal_split, steady_state,
 };

@@ -84,6 +84,12 @@ pub struct VehicleParams {
     pub cruise_control: CruiseControlParams,
     /// Lateral stabiliser (V-6.5).
     pub lateral: LateralParams,
+    /// Height above the ground of the hitch at which a drawbar load acts `h_h` \[m\], in
+    /// (0, 5]; absent = the axle height `R_u` of the tire the vehicle runs on. Only the
+    /// traction reserve uses it (docs/model.md, "Mobility maps"): a load pulling back at
+    /// `h_h` moves `(h_h − R_u) F_h / L` of the load from the front axle to the rear one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hitch_height_m: Option<f64>,
 }
 
 /// The validated vehicle, SI units throughout (see [`VehicleParams`] for the meaning of
@@ -133,6 +139,8 @@ pub struct Chassis {
     pub(crate) c_alpha: f64,
     /// `V_α` \[m/s\].
     pub(crate) v_alpha: f64,
+    /// `h_h` \[m\], `None` = the axle height.
+    pub(crate) hitch_height: Option<f64>,
 }
 
 impl Chassis {
@@ -182,6 +190,12 @@ impl Chassis {
     /// Wheel spin inertia `I_w` [kg m²].
     pub fn wheel_inertia(&self) -> f64 {
         self.i_w
+    }
+
+    /// Hitch height `h_h` \[m\] above the ground, `None` when the file leaves it to the axle
+    /// height of the tire.
+    pub fn hitch_height_m(&self) -> Option<f64> {
+        self.hitch_height
     }
 }
 
@@ -310,6 +324,10 @@ impl TryFrom<VehicleParams> for Chassis {
             "(0, 100] m/s",
             100.0,
         )?;
+        let hitch_height = p
+            .hitch_height_m
+            .map(|h| pos("hitch_height_m", h, "(0, 5] m", 5.0))
+            .transpose()?;
         Ok(Self {
             m_s,
             m_u,
@@ -332,6 +350,7 @@ impl TryFrom<VehicleParams> for Chassis {
             t_max,
             c_alpha,
             v_alpha,
+            hitch_height,
             params: p,
         })
     }

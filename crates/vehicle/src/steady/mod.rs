@@ -41,6 +41,10 @@ use crate::load::MIN_LOAD_N;
 use crate::outcome::Status;
 use crate::params::{Chassis, RunConfig};
 
+mod reserve;
+
+pub use reserve::{HITCH_TOL_N, Mobility, TractionLimit, TractionReserve, mobility};
+
 /// Lower end of the slip bracket `[−0.8, s_max]` of the torque inversion [-] (V-11.2).
 pub const SLIP_MIN: f64 = crate::load::SLIP_RANGE.0;
 
@@ -566,6 +570,12 @@ struct Problem<'a> {
     /// Upper end of the `T_tot` search \[N m\] and whether it is `T_max` (else front lift).
     t_cap: f64,
     cap_is_t_max: bool,
+    /// The controller's limit `T_max` \[N m\].
+    t_max: f64,
+    /// Extra drawbar load `F_h` \[N\] pulling back at the hitch (0 but for the traction
+    /// reserve) and its arm above the axle line `h_h − R_u` \[m\].
+    hitch_force: f64,
+    hitch_arm: f64,
 }
 
 /// One wheel after its torque inversion.
@@ -718,16 +728,8 @@ impl<'a> Problem<'a> {
         let g = chassis.gravity();
         let l = chassis.wheelbase_m();
         let drag = chassis.drag_n(v);
-        // V-11.1 front load reaches MIN_LOAD_N at this torque: beyond it the front lifts off.
-        let t_lift =
-            b * m_s * g * ca - e * (m_s * g * sa + drag) + 2.0 * l * (m_u * g * ca - MIN_LOAD_N);
         let t_max = p.cruise_control.max_torque_nm;
-        let (t_cap, cap_is_t_max) = if t_max <= t_lift {
-            (t_max, true)
-        } else {
-            (t_lift, false)
-        };
-        Ok(Self {
+        let mut problem = Self {
             contact,
             lambda,
             v,
@@ -743,24 +745,55 @@ impl<'a> Problem<'a> {
             g,
             drag,
             s_max: chassis.failure_slip(),
-            t_cap,
-            cap_is_t_max,
-        })
+            t_cap: t_max,
+            cap_is_t_max: true,
+            t_max,
+            hitch_force: 0.0,
+            hitch_arm: 0.0,
+        };
+        problem.set_cap();
+        Ok(problem)
+    }
+
+    /// Sets the upper end of the `T_tot` search: `T_max`, or the torque at which the V-11.1
+    /// front load reaches [`MIN_LOAD_N`] (beyond it the front lifts off), whichever is lower.
+    fn set_cap(&mut self) {
+        let t_lift = self.b * self.m_s * self.g * self.ca - self.hub_moment()
+            + 2.0 * self.l * (self.m_u * self.g * self.ca - MIN_LOAD_N);
+        (self.t_cap, self.cap_is_t_max) = if self.t_max <= t_lift {
+            (self.t_max, true)
+        } else {
+            (t_lift, false)
+        };
+    }
+
+    /// Applies the drawbar load `force` \[N\] at `arm` \[m\] above the axle line.
+    fn set_hitch(&mut self, force: f64, arm: f64) {
+        self.hitch_force = force;
+        self.hitch_arm = arm;
+        self.set_cap();
+    }
+
+    /// Pitch moment about the axle line of the forces on the sprung body that are not loads
+    /// or drive-torque reactions: grade, drag and the hitch load
+    /// `e (m_s g sin α + D) + (h_h − R_u) F_h` \[N m\].
+    fn hub_moment(&self) -> f64 {
+        self.e * (self.m_s * self.g * self.sa + self.drag) + self.hitch_arm * self.hitch_force
     }
 
     fn pct(&self) -> f64 {
         self.lambda * 100.0
     }
 
-    /// Resistance to overcome `D + m_t g sin α` \[N\].
+    /// Resistance to overcome `D + m_t g sin α + F_h` \[N\].
     fn resistance(&self) -> f64 {
-        self.drag + self.m_t * self.g * self.sa
+        self.drag + self.m_t * self.g * self.sa + self.hitch_force
     }
 
     /// V-11.1: per-wheel loads `(Fz_f, Fz_r)` \[N\] at total torque `t` \[N m\].
     fn loads(&self, t: f64) -> (f64, f64) {
-        let (g, e, l2) = (self.g, self.e, 2.0 * self.l);
-        let hub = e * (self.m_s * g * self.sa + self.drag);
+        let (g, l2) = (self.g, 2.0 * self.l);
+        let hub = self.hub_moment();
         let unsprung = self.m_u * g * self.ca;
         let fs_f = (self.b * self.m_s * g * self.ca - hub - t) / l2;
         let fs_r = (self.a * self.m_s * g * self.ca + hub + t) / l2;
