@@ -67,8 +67,11 @@ fn is_invalid_input(e: &(dyn std::error::Error + 'static)) -> bool {
     if e.is::<InvalidInput>() || e.is::<ParamsError>() {
         return true;
     }
-    if e.is::<ScenarioError>() {
+    if e.is::<ScenarioError>() || e.is::<crate::io::mapfile::MapError>() {
         return true;
+    }
+    if let Some(e) = e.downcast_ref::<crate::io::mapout::MapDirError>() {
+        return e.is_invalid_input();
     }
     if let Some(e) = e.downcast_ref::<EngineError>() {
         return engine_invalid(e);
@@ -726,6 +729,8 @@ enum Kind {
     Vehicle,
     /// `data/scenarios/*.toml`: [`load_scenario_with`].
     Scenario,
+    /// `data/maps/*.toml`: [`crate::io::mapfile::load_map`].
+    Map,
 }
 
 impl Kind {
@@ -735,6 +740,7 @@ impl Kind {
             Self::Tire => "tire",
             Self::Vehicle => "vehicle",
             Self::Scenario => "scenario",
+            Self::Map => "map",
         }
     }
 
@@ -749,6 +755,7 @@ impl Kind {
             "tires" => Some(Self::Tire),
             "vehicles" => Some(Self::Vehicle),
             "scenarios" => Some(Self::Scenario),
+            "maps" => Some(Self::Map),
             _ => None,
         }
     }
@@ -758,6 +765,8 @@ impl Kind {
         let has = |k: &str| keys.contains_key(k);
         if registry.looks_like_soil(text) {
             Some(Self::Soil)
+        } else if has("grade_pct") || has("vehicles") {
+            Some(Self::Map)
         } else if has("splits") || has("soils") || has("outputs") {
             Some(Self::Scenario)
         } else if has("sprung_mass_kg") || has("cruise_control") {
@@ -783,8 +792,9 @@ fn validate_one(registry: &Registry, path: &Path, data: Option<&Path>) -> anyhow
         parse_params::<toml::Table>(path, &text)?;
         return Err(InvalidInput(format!(
             "{}: cannot tell the kind of file: no table of a soil model ({}), no key of a \
-             tire (`kind`, `radius_m`), vehicle (`sprung_mass_kg`) or scenario (`splits`) file; \
-             put it in a soils/, tires/, vehicles/ or scenarios/ folder",
+             tire (`kind`, `radius_m`), vehicle (`sprung_mass_kg`), scenario (`splits`) or map \
+             (`grade_pct`) file; put it in a soils/, tires/, vehicles/, scenarios/ or maps/ \
+             folder",
             path.display(),
             registry
                 .soil_kinds()
@@ -804,6 +814,13 @@ fn validate_one(registry: &Registry, path: &Path, data: Option<&Path>) -> anyhow
             &data_dir_for(path, data),
             registry,
         )?),
+        Kind::Map => {
+            let data_dir = data.map_or_else(
+                || crate::io::mapfile::map_data_dir(path, &default_data_dir()),
+                Path::to_path_buf,
+            );
+            drop(crate::io::mapfile::load_map(path, &data_dir, registry)?);
+        }
     }
     Ok(kind)
 }

@@ -18,6 +18,9 @@
 //! tractive sweep SCENARIO.toml [--split START:STOP:STEP] [--out DIR] [--format F] [--jobs N] [--data DIR]
 //! tractive optimize-split SCENARIO.toml [--soil STEM] [--data DIR]
 //! tractive validate FILE... [--data DIR]
+//! tractive map MAP.toml [--out DIR] [--shard I/N] [--jobs N] [--data DIR]
+//! tractive map-check DIR
+//! tractive map-plot DIR
 //! ```
 //!
 //! Exit codes: 0 success, 1 run failure (a physical outcome such as a buried wheel or no
@@ -25,6 +28,7 @@
 //! scenario files; clap's usage errors also exit 2).
 
 mod commands;
+mod map;
 
 pub use commands::{InvalidInput, exit_code, message, parse_split_grid};
 
@@ -192,6 +196,38 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         data: Option<PathBuf>,
     },
+    /// Compute shard I of N of a mobility map (go/no-go, power, traction reserve,
+    /// gradeability) into a hive-partitioned Parquet dataset.
+    Map {
+        /// The map file (`data/maps/*.toml` format).
+        map: PathBuf,
+        /// Output folder, shared by all shards [default: target/maps/<map stem>].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// This process's shard: I of N, 0 <= I < N. A shard whose output is complete is
+        /// skipped.
+        #[arg(long, value_name = "I/N", default_value = "0/1")]
+        shard: map::Shard,
+        /// Worker threads [default: one per core]. Outputs do not depend on it.
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Data directory with `soils/`, `tires/`, `vehicles/` [default: the parent of the
+        /// map's `maps/` folder, else the workspace's data/].
+        #[arg(long, value_name = "DIR")]
+        data: Option<PathBuf>,
+    },
+    /// Check a map's output folder against its manifest: exit 1 on a missing or duplicate
+    /// point.
+    MapCheck {
+        /// The map's output folder.
+        dir: PathBuf,
+    },
+    /// Plot a map's output folder: go/no-go and power heat maps over grade x speed, and the
+    /// gradeability against speed, into DIR/plots/.
+    MapPlot {
+        /// The map's output folder.
+        dir: PathBuf,
+    },
     /// Parse and validate soil, tire, vehicle and scenario files; print every file's error.
     Validate {
         /// The files (kind from the folder name `soils/`, `tires/`, `vehicles/`,
@@ -292,6 +328,24 @@ fn dispatch(command: Command, registry: &Registry) -> anyhow::Result<ExitCode> {
             data,
         } => commands::optimize_split(registry, &scenario, soil.as_deref(), data.as_deref()),
         Command::Validate { files, data } => commands::validate(registry, &files, data.as_deref()),
+        Command::Map {
+            map,
+            out,
+            shard,
+            jobs,
+            data,
+        } => map::map(
+            registry,
+            &map::MapArgs {
+                map,
+                out,
+                shard,
+                jobs,
+                data,
+            },
+        ),
+        Command::MapCheck { dir } => map::map_check(&dir),
+        Command::MapPlot { dir } => map::map_plot(&dir),
     }
 }
 

@@ -3,6 +3,8 @@
 //! * [`models`]: a soil and a tire as the engine uses them (read from files by `crate::io`, or
 //!   built in code);
 //! * [`slip`]: single-wheel slip sweeps, warm-started point by point, solved in parallel;
+//! * [`map`]: mobility maps (go/no-go, power, traction reserve, gradeability) over soil ×
+//!   grade × speed × inflation, in groups that shards compute whole;
 //! * [`vehicle`]: the tabulated contact of a tire on a soil ([`vehicle::ContactCache`]),
 //!   torque-split sweeps run dynamically and by the steady-state solver, the optimum split,
 //!   time histories; typed row statuses;
@@ -12,6 +14,7 @@
 //! `default-features = false` gets the engine and the parameter files (`crate::io`'s
 //! `params`, `registry` and `scenario`) without them.
 
+pub mod map;
 pub mod models;
 pub mod slip;
 pub mod vehicle;

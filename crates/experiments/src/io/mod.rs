@@ -5,21 +5,26 @@
 //! * [`params`]: soil and tire files, errors naming file, line, field and range;
 //! * [`registry`]: which soil and tire kinds a file may name (built-in or a user crate's);
 //! * [`scenario`]: vehicle scenario and vehicle files into [`crate::engine::vehicle::VehicleCase`]s;
+//! * [`mapfile`]: mobility-map files into a [`crate::engine::map::MapSpec`];
 //! * [`files`]: atomic writes and the removal of temporary files a killed run left.
 //!
 //! Outputs (the default feature `outputs`, which brings polars and plotters):
 //! * [`table`]: the table builder, the only module that knows polars and Parquet;
 //! * [`tables`]: the engine's results as tables (the output contract of every table);
+//! * [`mapout`]: a mobility map's hive-partitioned dataset, manifest and shard markers;
 //! * [`metadata`]: the file-level metadata of a table (inputs and their parameter hash);
 //! * [`plot`]: plotters panels with the embedded DejaVu Sans font.
 
 use std::path::{Path, PathBuf};
 
 pub mod files;
+pub mod mapfile;
 pub mod params;
 pub mod registry;
 pub mod scenario;
 
+#[cfg(feature = "outputs")]
+pub mod mapout;
 #[cfg(feature = "outputs")]
 pub mod metadata;
 #[cfg(feature = "outputs")]

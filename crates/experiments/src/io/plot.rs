@@ -223,3 +223,250 @@ pub fn render(spec: &PlotSpec, png: &Path, svg: &Path) -> Result<(), PlotError> 
     }
     Ok(())
 }
+
+/// How the cells of a heat map are coloured.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Fill {
+    /// A continuous value from `min` to `max` (light yellow to dark blue), with the colour
+    /// bar's label.
+    Scale {
+        /// Value of the lightest colour.
+        min: f64,
+        /// Value of the darkest colour.
+        max: f64,
+        /// Colour-bar label with unit.
+        label: String,
+    },
+    /// Categories: a cell's value is the index into this list of labels.
+    Categories(Vec<String>),
+}
+
+/// One heat-map panel: cells on the grid `x × y`, `values[j * x.len() + i]` at
+/// `(x[i], y[j])`, `None` for a cell with no value (drawn grey).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeatPanel {
+    /// Panel caption.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Cell centres along x, increasing.
+    pub x: Vec<f64>,
+    /// Cell centres along y, increasing.
+    pub y: Vec<f64>,
+    /// The values, row by row (`y` outer).
+    pub values: Vec<Option<f64>>,
+}
+
+/// A figure of heat maps sharing one [`Fill`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeatSpec {
+    /// Figure caption.
+    pub title: String,
+    /// Number of panel columns (rows follow).
+    pub cols: usize,
+    /// The panels.
+    pub panels: Vec<HeatPanel>,
+    /// The colouring.
+    pub fill: Fill,
+}
+
+/// Categorical colours of heat maps (the first is `go`).
+const CATEGORY_COLORS: [RGBColor; 8] = [
+    RGBColor(26, 150, 65),
+    RGBColor(253, 174, 97),
+    RGBColor(215, 25, 28),
+    RGBColor(120, 80, 170),
+    RGBColor(140, 90, 40),
+    RGBColor(40, 40, 40),
+    RGBColor(150, 150, 150),
+    RGBColor(0, 170, 190),
+];
+
+/// The scale's colour at `t ∈ [0, 1]`: light yellow to dark blue.
+fn scale_color(t: f64) -> RGBColor {
+    let stops = [
+        (255.0, 255.0, 204.0),
+        (161.0, 218.0, 180.0),
+        (65.0, 182.0, 196.0),
+        (44.0, 127.0, 184.0),
+        (37.0, 52.0, 148.0),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * (stops.len() - 1) as f64;
+    let k = (x.floor() as usize).min(stops.len() - 2);
+    let f = x - k as f64;
+    let (a, b) = (stops[k], stops[k + 1]);
+    let mix = |p: f64, q: f64| (p + (q - p) * f).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+fn cell_color(fill: &Fill, v: Option<f64>) -> RGBColor {
+    match (fill, v) {
+        (_, None) => RGBColor(225, 225, 225),
+        (Fill::Scale { min, max, .. }, Some(v)) => {
+            let span = if max > min { max - min } else { 1.0 };
+            scale_color((v - min) / span)
+        }
+        (Fill::Categories(_), Some(v)) => {
+            CATEGORY_COLORS[(v.max(0.0) as usize) % CATEGORY_COLORS.len()]
+        }
+    }
+}
+
+/// Cell edges: midpoints between centres, half a step beyond the ends.
+fn edges(c: &[f64]) -> Vec<f64> {
+    match c {
+        [] => vec![0.0, 1.0],
+        [one] => vec![one - 0.5, one + 0.5],
+        _ => {
+            let mut e = Vec::with_capacity(c.len() + 1);
+            e.push(c[0] - 0.5 * (c[1] - c[0]));
+            for w in c.windows(2) {
+                e.push(0.5 * (w[0] + w[1]));
+            }
+            let n = c.len();
+            e.push(c[n - 1] + 0.5 * (c[n - 1] - c[n - 2]));
+            e
+        }
+    }
+}
+
+fn draw_heat_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &HeatPanel,
+    fill: &Fill,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (ex, ey) = (edges(&panel.x), edges(&panel.y));
+    let (x0, x1) = (ex[0], ex[ex.len() - 1]);
+    let (y0, y1) = (ey[0], ey[ey.len() - 1]);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, (FONT, 18))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 14))
+        .draw()?;
+    let nx = panel.x.len();
+    chart.draw_series(panel.values.iter().enumerate().map(|(k, v)| {
+        let (i, j) = (k % nx.max(1), k / nx.max(1));
+        let (xa, xb) = (ex[i], ex[(i + 1).min(ex.len() - 1)]);
+        let (ya, yb) = (ey[j.min(ey.len() - 2)], ey[(j + 1).min(ey.len() - 1)]);
+        Rectangle::new([(xa, ya), (xb, yb)], cell_color(fill, *v).filled())
+    }))?;
+    Ok(())
+}
+
+/// The legend or colour bar of a heat map, in its own area.
+fn draw_key<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    fill: &Fill,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (w, h) = area.dim_in_pixel();
+    let (w, h) = (i32::try_from(w).unwrap_or(0), i32::try_from(h).unwrap_or(0));
+    let text = TextStyle::from((FONT, 14).into_font());
+    match fill {
+        Fill::Categories(labels) => {
+            for (k, label) in labels.iter().enumerate() {
+                let y = 60 + 26 * i32::try_from(k).unwrap_or(0);
+                let color = CATEGORY_COLORS[k % CATEGORY_COLORS.len()];
+                area.draw(&Rectangle::new([(10, y), (28, y + 18)], color.filled()))?;
+                area.draw(&Text::new(label.clone(), (34, y + 2), text.clone()))?;
+            }
+            let y = 60 + 26 * i32::try_from(labels.len()).unwrap_or(0);
+            area.draw(&Rectangle::new(
+                [(10, y), (28, y + 18)],
+                RGBColor(225, 225, 225).filled(),
+            ))?;
+            area.draw(&Text::new("no point", (34, y + 2), text))?;
+        }
+        Fill::Scale { min, max, label } => {
+            let (top, bottom) = (60, (h - 60).max(80));
+            let steps = 100;
+            for s in 0..steps {
+                let t0 = top + (bottom - top) * s / steps;
+                let t1 = top + (bottom - top) * (s + 1) / steps;
+                let v = 1.0 - f64::from(s) / f64::from(steps);
+                area.draw(&Rectangle::new(
+                    [(10, t0), (34, t1)],
+                    scale_color(v).filled(),
+                ))?;
+            }
+            area.draw(&Text::new(format!("{max:.0}"), (40, top - 6), text.clone()))?;
+            area.draw(&Text::new(
+                format!("{min:.0}"),
+                (40, bottom - 8),
+                text.clone(),
+            ))?;
+            area.draw(&Text::new(label.clone(), (6, 20), text.clone()))?;
+            area.draw(&Text::new(
+                "grey: no go",
+                (6, (bottom + 20).min(h - 20)),
+                text,
+            ))?;
+            let _ = w;
+        }
+    }
+    Ok(())
+}
+
+fn draw_heat<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    spec: &HeatSpec,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let root = root.titled(&spec.title, (FONT, 20))?;
+    let (w, _) = root.dim_in_pixel();
+    let (maps, key) = root.split_horizontally(w.saturating_sub(170));
+    let cols = spec.cols.max(1);
+    let rows = spec.panels.len().div_ceil(cols).max(1);
+    for (area, panel) in maps.split_evenly((rows, cols)).iter().zip(&spec.panels) {
+        draw_heat_panel(area, panel, &spec.fill)?;
+    }
+    draw_key(&key, &spec.fill)?;
+    root.present()?;
+    Ok(())
+}
+
+/// Draws the heat maps of `spec` to `png` and `svg`, each written atomically: 520 × 420
+/// pixels per panel, and a key on the right.
+pub fn render_heat(spec: &HeatSpec, png: &Path, svg: &Path) -> Result<(), PlotError> {
+    font()?;
+    let err = |path: &Path, e: &dyn std::fmt::Display| PlotError::Draw {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let cols = spec.cols.max(1);
+    let rows = spec.panels.len().div_ceil(cols).max(1);
+    let dims = (
+        520 * u32::try_from(cols).unwrap_or(1) + 170,
+        420 * u32::try_from(rows).unwrap_or(1) + 40,
+    );
+    for (path, is_png) in [(png, true), (svg, false)] {
+        let tmp = temp_path(path);
+        let drawn = if is_png {
+            draw_heat(BitMapBackend::new(&tmp, dims).into_drawing_area(), spec)
+                .map_err(|e| err(path, &e))
+        } else {
+            draw_heat(SVGBackend::new(&tmp, dims).into_drawing_area(), spec)
+                .map_err(|e| err(path, &e))
+        };
+        if let Err(e) = drawn.and_then(|()| commit_temp(&tmp, path).map_err(|e| err(path, &e))) {
+            let _ = std::fs::remove_file(&tmp);
+            return Err(e);
+        }
+    }
+    Ok(())
+}

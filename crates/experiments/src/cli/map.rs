@@ -1,0 +1,415 @@
+//! `tractive map`, `map-check` and `map-plot`: mobility maps, sharded so that any scheduler
+//! (a Slurm job array, a Kubernetes Indexed Job, a shell loop) can drive them.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::Context as _;
+
+use crate::engine::map::{run_groups, shard_groups};
+use crate::engine::vehicle::ContactCache;
+use crate::io::default_data_dir;
+use crate::io::mapfile::{load_map, map_data_dir};
+use crate::io::mapout::{
+    FolderState, Manifest, check_folder, check_map, publish_manifest, write_shard,
+};
+use crate::io::registry::Registry;
+
+use super::commands::InvalidInput;
+
+/// A shard `I/N` of `--shard`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// `I`, below `n`.
+    pub index: usize,
+    /// `N ≥ 1`.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let (i, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("`{s}` is not I/N (for example 0/4)"))?;
+        let index: usize = i
+            .trim()
+            .parse()
+            .map_err(|_| format!("shard index `{i}` is not a whole number"))?;
+        let count: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("shard count `{n}` is not a whole number"))?;
+        if count == 0 {
+            return Err("the shard count N must be at least 1".into());
+        }
+        if index >= count {
+            return Err(format!(
+                "shard index {index} is not below the shard count {count} (shards are 0..N-1)"
+            ));
+        }
+        Ok(Self { index, count })
+    }
+}
+
+/// Arguments of `map`.
+#[derive(Debug)]
+pub struct MapArgs {
+    /// The map file.
+    pub map: PathBuf,
+    /// `--out` [default: `target/maps/<stem>`].
+    pub out: Option<PathBuf>,
+    /// `--shard`.
+    pub shard: Shard,
+    /// `--jobs`.
+    pub jobs: Option<usize>,
+    /// `--data`.
+    pub data: Option<PathBuf>,
+}
+
+/// `tractive map`: computes shard `I/N` of the map and writes its parts.
+pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
+    let data_dir = a
+        .data
+        .clone()
+        .unwrap_or_else(|| map_data_dir(&a.map, &default_data_dir()));
+    let map = load_map(&a.map, &data_dir, registry)?;
+    let out = a.out.clone().unwrap_or_else(|| {
+        default_data_dir()
+            .parent()
+            .map_or_else(|| PathBuf::from("target"), |r| r.join("target"))
+            .join("maps")
+            .join(&map.spec.name)
+    });
+    let Shard { index, count } = a.shard;
+    let manifest = Manifest::new(&map, count);
+    // Before anything is written: a folder of another map is refused, a complete shard is
+    // skipped.
+    if let FolderState::Complete(marker) = check_folder(&out, &manifest, index)? {
+        println!(
+            "map {}: shard {index}/{count} is complete ({} points in {}), skipped",
+            map.spec.name,
+            marker.points,
+            out.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    publish_manifest(&out, &manifest, index)?;
+    let groups = shard_groups(manifest.groups, index, count);
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(j) = a.jobs {
+            b = b.num_threads(j.max(1));
+        }
+        b.build().context("building the thread pool")?
+    };
+    let threads = pool.current_num_threads();
+    let cache = ContactCache::default();
+    let t0 = Instant::now();
+    let results = pool.install(|| run_groups(&map.spec, &groups, &cache))?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let marker = write_shard(&out, &map, &manifest, index, &results)?;
+    let n_go = results
+        .iter()
+        .flat_map(|g| &g.points)
+        .filter(|p| p.assessment.goes())
+        .count();
+    println!(
+        "map {}: shard {index}/{count}: {} points ({n_go} go) in {} groups, {seconds:.1} s on \
+         {threads} threads ({:.1} points/s per thread)",
+        map.spec.name,
+        marker.points,
+        groups.len(),
+        marker.points as f64 / seconds.max(1e-9) / threads as f64,
+    );
+    for f in &marker.files {
+        println!("  wrote {}", out.join(f).display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `tractive map-check DIR`: exit 0 when every point of the manifest is there once, 1 when
+/// a point is missing or duplicated (or a part file of another N is there).
+pub fn map_check(dir: &Path) -> anyhow::Result<ExitCode> {
+    if !dir.is_dir() {
+        return Err(InvalidInput(format!("{}: no such folder", dir.display())).into());
+    }
+    let r = check_map(dir)?;
+    let list = |ids: &[u32]| {
+        let head: Vec<String> = ids.iter().take(10).map(u32::to_string).collect();
+        let more = if ids.len() > 10 { ", …" } else { "" };
+        format!("{} ({}{more})", ids.len(), head.join(", "))
+    };
+    println!(
+        "{}: {} of {} points, {}/{} shards complete",
+        dir.display(),
+        r.found_points,
+        r.expected_points,
+        r.complete_shards,
+        r.shards
+    );
+    if r.ok() {
+        println!("  every point exactly once");
+        return Ok(ExitCode::SUCCESS);
+    }
+    if !r.missing_points.is_empty() {
+        println!("  missing points: {}", list(&r.missing_points));
+    }
+    if !r.duplicate_points.is_empty() {
+        println!("  duplicate points: {}", list(&r.duplicate_points));
+    }
+    if !r.unknown_points.is_empty() {
+        println!("  points not in the manifest: {}", list(&r.unknown_points));
+    }
+    if !r.bad_groups.is_empty() {
+        println!(
+            "  groups without exactly one gradeability row: {}",
+            list(&r.bad_groups)
+        );
+    }
+    for f in &r.foreign_files {
+        println!("  part file of another shard count: {}", f.display());
+    }
+    Ok(ExitCode::from(1))
+}
+
+/// The statuses of a map point, in the order of the go/no-go plots' colours.
+const STATUSES: [&str; 7] = [
+    "go",
+    "slip_limit",
+    "no_equilibrium",
+    "torque_cap",
+    "wheel_lift",
+    "tire_failure",
+    "needs_braking",
+];
+
+/// Text and numbers of a polars column, with the column named in the error.
+fn strs(df: &polars::prelude::DataFrame, c: &str) -> anyhow::Result<Vec<String>> {
+    Ok(df
+        .column(c)
+        .and_then(|c| c.str().cloned())
+        .with_context(|| format!("column `{c}`"))?
+        .iter()
+        .map(|v| v.unwrap_or_default().to_owned())
+        .collect())
+}
+
+fn nums(df: &polars::prelude::DataFrame, c: &str) -> anyhow::Result<Vec<Option<f64>>> {
+    Ok(df
+        .column(c)
+        .and_then(|c| c.f64().cloned())
+        .with_context(|| format!("column `{c}`"))?
+        .iter()
+        .collect())
+}
+
+/// `policy` and `fixed_split_pct` as one label: `optimal` or `split50`.
+fn policy_label(policy: &str, split: Option<f64>) -> String {
+    match split {
+        Some(s) => format!("split{s}"),
+        None => policy.to_owned(),
+    }
+}
+
+fn sorted_unique(v: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut v: Vec<f64> = v.collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    v
+}
+
+/// `tractive map-plot DIR`: go/no-go and power heat maps over grade × speed, one figure per
+/// vehicle, soil and policy with a panel per inflation, and the gradeability against speed
+/// per vehicle and policy with a panel per soil, into `DIR/plots/`.
+pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
+    use crate::io::mapout::read_union;
+    use crate::io::plot::{
+        Fill, HeatPanel, HeatSpec, Panel, PlotSpec, Series, render, render_heat,
+    };
+    use std::collections::BTreeMap;
+
+    if !dir.is_dir() {
+        return Err(InvalidInput(format!("{}: no such folder", dir.display())).into());
+    }
+    let points = read_union(dir, "points")?;
+    let grades = read_union(dir, "gradeability")?;
+    let out = dir.join("plots");
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+
+    // (vehicle, soil, policy) → inflation → ((speed, grade) → (status, power)).
+    type Cells = BTreeMap<(u64, u64), (usize, Option<f64>)>;
+    let mut figures: BTreeMap<(String, String, String), BTreeMap<u64, Cells>> = BTreeMap::new();
+    let (veh, soil, pol) = (
+        strs(&points, "vehicle")?,
+        strs(&points, "soil")?,
+        strs(&points, "policy")?,
+    );
+    let (split, infl, speed, grade) = (
+        nums(&points, "fixed_split_pct")?,
+        nums(&points, "inflation_kpa")?,
+        nums(&points, "speed_kmh")?,
+        nums(&points, "grade_pct")?,
+    );
+    let (status, power) = (strs(&points, "status")?, nums(&points, "power_w")?);
+    for k in 0..points.height() {
+        let key = (
+            veh[k].clone(),
+            soil[k].clone(),
+            policy_label(&pol[k], split[k]),
+        );
+        let cat = STATUSES
+            .iter()
+            .position(|s| *s == status[k])
+            .unwrap_or(STATUSES.len() - 1);
+        let bits = |v: Option<f64>| v.unwrap_or(0.0).to_bits();
+        figures
+            .entry(key)
+            .or_default()
+            .entry(bits(infl[k]))
+            .or_default()
+            .insert((bits(speed[k]), bits(grade[k])), (cat, power[k]));
+    }
+    let mut written = Vec::new();
+    for ((vehicle, soil, policy), by_inflation) in &figures {
+        let mut status_panels = Vec::new();
+        let mut power_panels = Vec::new();
+        let mut p_range = (f64::INFINITY, f64::NEG_INFINITY);
+        for (inflation, cells) in by_inflation {
+            let xs = sorted_unique(cells.keys().map(|k| f64::from_bits(k.0)));
+            let ys = sorted_unique(cells.keys().map(|k| f64::from_bits(k.1)));
+            let lookup = |x: f64, y: f64| cells.get(&(x.to_bits(), y.to_bits()));
+            let mut sv = Vec::new();
+            let mut pv = Vec::new();
+            for &y in &ys {
+                for &x in &xs {
+                    let c = lookup(x, y);
+                    sv.push(c.map(|c| c.0 as f64));
+                    let p = c.and_then(|c| c.1).map(|w| w / 1e3);
+                    if let Some(p) = p {
+                        p_range = (p_range.0.min(p), p_range.1.max(p));
+                    }
+                    pv.push(p);
+                }
+            }
+            let title = format!("{soil}, {:.0} kPa", f64::from_bits(*inflation));
+            let panel = |values| HeatPanel {
+                title: title.clone(),
+                x_label: "target speed [km/h]".into(),
+                y_label: "grade [%]".into(),
+                x: xs.clone(),
+                y: ys.clone(),
+                values,
+            };
+            status_panels.push(panel(sv));
+            power_panels.push(panel(pv));
+        }
+        let cols = status_panels.len().min(2);
+        let stem = format!("{vehicle}_{soil}_{policy}").replace('/', "_");
+        let status = HeatSpec {
+            title: format!("{vehicle} on {soil} ({policy}): go / no-go and the binding limit"),
+            cols,
+            panels: status_panels,
+            fill: Fill::Categories(STATUSES.iter().map(|s| (*s).to_owned()).collect()),
+        };
+        let (png, svg) = (
+            out.join(format!("{stem}_status.png")),
+            out.join(format!("{stem}_status.svg")),
+        );
+        render_heat(&status, &png, &svg)?;
+        written.extend([png, svg]);
+        let power = HeatSpec {
+            title: format!("{vehicle} on {soil} ({policy}): steady power"),
+            cols,
+            panels: power_panels,
+            fill: Fill::Scale {
+                min: if p_range.0.is_finite() {
+                    p_range.0
+                } else {
+                    0.0
+                },
+                max: if p_range.1.is_finite() {
+                    p_range.1
+                } else {
+                    1.0
+                },
+                label: "power [kW]".into(),
+            },
+        };
+        let (png, svg) = (
+            out.join(format!("{stem}_power.png")),
+            out.join(format!("{stem}_power.svg")),
+        );
+        render_heat(&power, &png, &svg)?;
+        written.extend([png, svg]);
+    }
+
+    // Gradeability: (vehicle, policy) → soil → inflation → (speed, grade).
+    type Lines = BTreeMap<u64, Vec<(f64, f64)>>;
+    let mut g_figs: BTreeMap<(String, String), BTreeMap<String, Lines>> = BTreeMap::new();
+    let (veh, soil, pol) = (
+        strs(&grades, "vehicle")?,
+        strs(&grades, "soil")?,
+        strs(&grades, "policy")?,
+    );
+    let (split, infl, speed, value) = (
+        nums(&grades, "fixed_split_pct")?,
+        nums(&grades, "inflation_kpa")?,
+        nums(&grades, "speed_kmh")?,
+        nums(&grades, "gradeability_pct")?,
+    );
+    for k in 0..grades.height() {
+        let (Some(v), Some(s)) = (value[k], speed[k]) else {
+            continue;
+        };
+        g_figs
+            .entry((veh[k].clone(), policy_label(&pol[k], split[k])))
+            .or_default()
+            .entry(soil[k].clone())
+            .or_default()
+            .entry(infl[k].unwrap_or(0.0).to_bits())
+            .or_default()
+            .push((s, v));
+    }
+    for ((vehicle, policy), by_soil) in &g_figs {
+        let panels: Vec<Panel> = by_soil
+            .iter()
+            .map(|(soil, lines)| Panel {
+                title: soil.clone(),
+                x_label: "target speed [km/h]".into(),
+                y_label: "gradeability [%]".into(),
+                series: lines
+                    .iter()
+                    .map(|(p, pts)| {
+                        let mut pts = pts.clone();
+                        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                        Series {
+                            label: format!("{:.0} kPa", f64::from_bits(*p)),
+                            points: pts,
+                            markers: true,
+                        }
+                    })
+                    .collect(),
+            })
+            .collect();
+        let spec = PlotSpec {
+            title: format!("{vehicle} ({policy}): gradeability"),
+            rows: panels.len().div_ceil(2),
+            cols: panels.len().min(2),
+            panels,
+        };
+        let stem = format!("{vehicle}_{policy}_gradeability");
+        let (png, svg) = (
+            out.join(format!("{stem}.png")),
+            out.join(format!("{stem}.svg")),
+        );
+        render(&spec, &png, &svg)?;
+        written.extend([png, svg]);
+    }
+    for p in &written {
+        println!("wrote {}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

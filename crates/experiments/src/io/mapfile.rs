@@ -1,0 +1,449 @@
+//! Mobility-map files (`data/maps/*.toml`): loading and validation into a
+//! [`MapSpec`], every error naming the file, the field and, where it can be found, the line.
+//!
+//! A map file names its vehicles, tire and soils by file stem (soils of any registered
+//! kind), the grids and the split policy:
+//!
+//! ```toml
+//! description = "the SUV on both dry-sand readings"
+//! vehicles = ["suv_table4"]
+//! tire = "p265_70r17"
+//! soils = ["dry_sand", "dry_sand_kphi_g"]
+//! grade_pct = { start = 0.0, stop = 40.0, step = 2.0 }   # or a list: [0.0, 5.0, 10.0]
+//! speed_kmh = [10.0, 25.0, 40.0]
+//! inflation_kpa = [160.0, 240.0]
+//! method = "steady_state"                                # the only method of a map
+//!
+//! [splits]
+//! policy = "optimal"    # or "fixed", with fixed_pct = [50.0, 70.0]
+//! step_pct = 10.0       # optimal: the grid of the search
+//! tol_pct = 0.5         # optimal: the golden-section tolerance
+//! ```
+//!
+//! Grades are `100 tan α` in `[0, 100]` %: a downhill point would need braking, which the
+//! vehicle's controller does not do. Every grid must hold at least one value, without
+//! duplicates.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::engine::map::{MAX_GRADE_PCT, MapSpec, MapVehicle, SplitPolicy};
+use crate::io::params::{ParamsError, file_stem, line_of_key, parse_params, read_params_file};
+use crate::io::registry::Registry;
+use crate::io::scenario::{ScenarioError, VehicleFile, load_vehicle};
+
+/// Why a map file could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum MapError {
+    /// Unreadable file, unknown or missing key, invalid value (file, line, key).
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    /// A vehicle file's error, or a file the map names that does not exist.
+    #[error(transparent)]
+    File(#[from] ScenarioError),
+    /// A map value outside its valid range or set.
+    #[error("{}{}: field `{field}`: {problem}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Field {
+        /// The map file.
+        path: PathBuf,
+        /// 1-based line of the field, when found.
+        line: Option<usize>,
+        /// The field (`grade_pct`, `splits.step_pct`).
+        field: String,
+        /// What is wrong, with the value and the valid range.
+        problem: String,
+    },
+}
+
+/// A grid as written: a list, or `{ start, stop, step }`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum AxisParams {
+    /// The values.
+    List(Vec<f64>),
+    /// `start, start + step, …, stop`.
+    Range(RangeParams),
+}
+
+impl<'de> Deserialize<'de> for AxisParams {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = AxisParams;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a list of numbers, or a table { start, stop, step }")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                seq: A,
+            ) -> Result<AxisParams, A::Error> {
+                Vec::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))
+                    .map(AxisParams::List)
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<AxisParams, A::Error> {
+                RangeParams::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(AxisParams::Range)
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// A grid range `start..=stop` by `step`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RangeParams {
+    /// First value.
+    pub start: f64,
+    /// Last value (`≥ start`, a whole number of steps from it).
+    pub stop: f64,
+    /// Step (`> 0`).
+    pub step: f64,
+}
+
+/// The split policy as written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PolicyKind {
+    /// The minimum-power split for power, the maximum over splits for reserve and
+    /// gradeability.
+    Optimal,
+    /// Each split of `fixed_pct` on its own.
+    Fixed,
+}
+
+/// `[splits]` of a map file.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapSplitsParams {
+    /// `optimal` or `fixed`.
+    pub policy: PolicyKind,
+    /// Optimal: grid step of the search \[%\], in (0, 50] dividing 100 (default 10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step_pct: Option<f64>,
+    /// Optimal: golden-section tolerance \[%\], in (0, step] (default 0.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tol_pct: Option<f64>,
+    /// Fixed: the splits \[%\], each in [0, 100], at least one, no duplicates.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed_pct: Option<Vec<f64>>,
+}
+
+/// How a map's points are solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MapMethod {
+    /// The direct steady state ([`vehicle::mobility`]).
+    #[default]
+    SteadyState,
+    /// Time integration: not offered by maps (module docs of `engine::map`); named so that
+    /// the error says so.
+    Dynamic,
+}
+
+/// A map file as written.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapParams {
+    /// One line on what the map is.
+    pub description: String,
+    /// Vehicle file stems (`data/vehicles/<stem>.toml`).
+    pub vehicles: Vec<String>,
+    /// Tire file stem (`data/tires/<stem>.toml`).
+    pub tire: String,
+    /// Soil file stems (`data/soils/<stem>.toml`, any registered kind).
+    pub soils: Vec<String>,
+    /// Grades `100 tan α` \[%\], in [0, 100].
+    pub grade_pct: AxisParams,
+    /// Target speeds \[km/h\], in (0, 200].
+    pub speed_kmh: AxisParams,
+    /// Inflation pressures \[kPa\], in (0, 2000].
+    pub inflation_kpa: AxisParams,
+    /// `steady_state` (default).
+    #[serde(default)]
+    pub method: MapMethod,
+    /// The split policy.
+    pub splits: MapSplitsParams,
+}
+
+/// A loaded map: the spec and what it was read from.
+#[derive(Debug, Clone)]
+pub struct MapFile {
+    /// The file.
+    pub path: PathBuf,
+    /// The parameters as read.
+    pub params: MapParams,
+    /// The vehicle files.
+    pub vehicle_files: Vec<VehicleFile>,
+    /// What to evaluate.
+    pub spec: MapSpec,
+    /// SHA-256 of the resolved parameters (map, vehicles, tire, soils) and of the crate
+    /// version, hex: two runs with the same hash compute the same rows.
+    pub parameters_sha256: String,
+}
+
+/// The data directory of a map file: the parent of its `maps/` folder when that holds a
+/// `soils/` folder, else `fallback`.
+pub fn map_data_dir(path: &Path, fallback: &Path) -> PathBuf {
+    let folder = path.parent();
+    match (
+        folder.and_then(Path::file_name).and_then(|n| n.to_str()),
+        folder.and_then(Path::parent),
+    ) {
+        (Some("maps"), Some(root)) if root.join("soils").is_dir() => root.to_owned(),
+        _ => fallback.to_owned(),
+    }
+}
+
+struct Fields<'a> {
+    path: &'a Path,
+    text: &'a str,
+}
+
+impl Fields<'_> {
+    fn bad(&self, table: Option<&str>, key: &str, problem: String) -> MapError {
+        MapError::Field {
+            path: self.path.to_owned(),
+            line: line_of_key(self.text, table, key),
+            field: table.map_or_else(|| key.to_owned(), |t| format!("{t}.{key}")),
+            problem,
+        }
+    }
+
+    /// The values of a grid, validated: each finite and in `range` (`ok`), increasing
+    /// without duplicates, at least one, at most 10 000.
+    fn axis(
+        &self,
+        key: &str,
+        axis: &AxisParams,
+        range: &str,
+        ok: impl Fn(f64) -> bool,
+    ) -> Result<Vec<f64>, MapError> {
+        let mut values = match axis {
+            AxisParams::List(v) => v.clone(),
+            AxisParams::Range(r) => {
+                let steps = (r.stop - r.start) / r.step;
+                let n = steps.round();
+                if !(r.start.is_finite() && r.stop.is_finite() && r.step.is_finite())
+                    || r.step <= 0.0
+                    || r.stop < r.start
+                    || (steps - n).abs() > 1e-9 * n.max(1.0)
+                    || n > 10_000.0
+                {
+                    return Err(self.bad(
+                        None,
+                        key,
+                        format!(
+                            "range {{ start = {}, stop = {}, step = {} }} needs step > 0, \
+                             stop >= start and a whole number of steps (at most 10000)",
+                            r.start, r.stop, r.step
+                        ),
+                    ));
+                }
+                (0..=n as usize)
+                    .map(|k| r.start + k as f64 * r.step)
+                    .collect()
+            }
+        };
+        if values.is_empty() {
+            return Err(self.bad(
+                None,
+                key,
+                "the grid is empty: give at least one value".into(),
+            ));
+        }
+        if values.len() > 10_000 {
+            return Err(self.bad(None, key, format!("{} values: at most 10000", values.len())));
+        }
+        if let Some(v) = values.iter().find(|v| !(v.is_finite() && ok(**v))) {
+            return Err(self.bad(
+                None,
+                key,
+                format!("value {v} is outside the valid range {range}"),
+            ));
+        }
+        values.sort_by(f64::total_cmp);
+        if let Some(w) = values.windows(2).find(|w| (w[1] - w[0]).abs() < 1e-9) {
+            return Err(self.bad(None, key, format!("value {} appears twice", w[0])));
+        }
+        Ok(values)
+    }
+}
+
+/// Loads and validates the map file `path`, with the vehicle, tire and soil files it names
+/// from `data_dir` (`vehicles/`, `tires/`, `soils/`) through `registry`.
+pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<MapFile, MapError> {
+    let text = read_params_file(path)?;
+    let name = file_stem(path)?;
+    let params: MapParams = parse_params(path, &text)?;
+    let f = Fields { path, text: &text };
+    if params.method == MapMethod::Dynamic {
+        return Err(f.bad(
+            None,
+            "method",
+            "`dynamic` is not a map method: maps use `steady_state` (run a scenario file \
+             for time histories)"
+                .into(),
+        ));
+    }
+    let grades_pct = f.axis(
+        "grade_pct",
+        &params.grade_pct,
+        "[0, 100] % (100 tan of the slope angle; downhill needs braking)",
+        |g| (0.0..=MAX_GRADE_PCT).contains(&g),
+    )?;
+    let speeds_kmh = f.axis("speed_kmh", &params.speed_kmh, "(0, 200] km/h", |v| {
+        v > 0.0 && v <= 200.0
+    })?;
+    let inflations_kpa = f.axis(
+        "inflation_kpa",
+        &params.inflation_kpa,
+        "(0, 2000] kPa",
+        |p| p > 0.0 && p <= 2000.0,
+    )?;
+    let s = &params.splits;
+    let sp = Some("splits");
+    let policy = match s.policy {
+        PolicyKind::Optimal => {
+            if s.fixed_pct.is_some() {
+                return Err(f.bad(sp, "fixed_pct", "only for policy = \"fixed\"".into()));
+            }
+            let step = s.step_pct.unwrap_or(10.0);
+            let n = 100.0 / step;
+            if !(step.is_finite() && step > 0.0 && step <= 50.0 && (n - n.round()).abs() < 1e-9) {
+                return Err(f.bad(
+                    sp,
+                    "step_pct",
+                    format!("value {step} is outside the valid range (0, 50] % dividing 100"),
+                ));
+            }
+            let tol = s.tol_pct.unwrap_or(0.5);
+            if !(tol.is_finite() && tol > 0.0 && tol <= step) {
+                return Err(f.bad(
+                    sp,
+                    "tol_pct",
+                    format!("value {tol} is outside the valid range (0, step_pct] %"),
+                ));
+            }
+            SplitPolicy::Optimal {
+                step_pct: step,
+                tol_pct: tol,
+            }
+        }
+        PolicyKind::Fixed => {
+            for key in ["step_pct", "tol_pct"] {
+                let given = if key == "step_pct" {
+                    s.step_pct
+                } else {
+                    s.tol_pct
+                };
+                if given.is_some() {
+                    return Err(f.bad(sp, key, "only for policy = \"optimal\"".into()));
+                }
+            }
+            let list = s.fixed_pct.clone().unwrap_or_default();
+            let bad = |problem| f.bad(sp, "fixed_pct", problem);
+            if list.is_empty() {
+                return Err(bad("policy = \"fixed\" needs at least one split".into()));
+            }
+            if let Some(v) = list
+                .iter()
+                .find(|v| !(v.is_finite() && (0.0..=100.0).contains(*v)))
+            {
+                return Err(bad(format!(
+                    "value {v} is outside the valid range [0, 100] %"
+                )));
+            }
+            let mut sorted = list.clone();
+            sorted.sort_by(f64::total_cmp);
+            if let Some(w) = sorted.windows(2).find(|w| (w[1] - w[0]).abs() < 1e-9) {
+                return Err(bad(format!("value {} appears twice", w[0])));
+            }
+            SplitPolicy::Fixed(sorted)
+        }
+    };
+    for (key, list) in [("vehicles", &params.vehicles), ("soils", &params.soils)] {
+        if list.is_empty() {
+            return Err(f.bad(None, key, "give at least one".into()));
+        }
+        let mut sorted = list.clone();
+        sorted.sort();
+        if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+            return Err(f.bad(None, key, format!("`{}` appears twice", w[0])));
+        }
+    }
+    let file = |key: &str, folder: &str, stem: &str| -> Result<PathBuf, MapError> {
+        let p = data_dir.join(folder).join(format!("{stem}.toml"));
+        if p.is_file() {
+            Ok(p)
+        } else {
+            Err(f.bad(None, key, format!("no file {}", p.display())))
+        }
+    };
+    let mut vehicles = Vec::new();
+    let mut vehicle_files = Vec::new();
+    for v in &params.vehicles {
+        let (vf, chassis) = load_vehicle(&file("vehicles", "vehicles", v)?)?;
+        vehicles.push(MapVehicle {
+            name: vf.name.clone(),
+            chassis,
+        });
+        vehicle_files.push(vf);
+    }
+    let tire = registry.load_tire(&file("tire", "tires", &params.tire)?)?;
+    let soils = params
+        .soils
+        .iter()
+        .map(|s| Ok(registry.load_soil(&file("soils", "soils", s)?)?))
+        .collect::<Result<Vec<_>, MapError>>()?;
+    let n_groups = vehicles.len()
+        * soils.len()
+        * inflations_kpa.len()
+        * speeds_kmh.len()
+        * match &policy {
+            SplitPolicy::Fixed(v) => v.len(),
+            SplitPolicy::Optimal { .. } => 1,
+        };
+    let n_points = n_groups.saturating_mul(grades_pct.len());
+    if n_points > 10_000_000 {
+        return Err(f.bad(
+            None,
+            "grade_pct",
+            format!("the map has {n_points} points: at most 10 000 000"),
+        ));
+    }
+    let resolved = serde_json::json!({
+        "tractive_version": env!("CARGO_PKG_VERSION"),
+        "map": &params,
+        "vehicles": vehicle_files.iter()
+            .map(|v| serde_json::json!({"name": v.name, "params": v.params}))
+            .collect::<Vec<_>>(),
+        "tire": {"name": tire.name, "kind": tire.kind, "params": tire.params},
+        "soils": soils.iter()
+            .map(|s| serde_json::json!({"name": s.name, "kind": s.kind, "params": s.params}))
+            .collect::<Vec<_>>(),
+    });
+    let hash = Sha256::digest(resolved.to_string().as_bytes());
+    let parameters_sha256 = hash.iter().map(|b| format!("{b:02x}")).collect();
+    Ok(MapFile {
+        path: path.to_owned(),
+        params,
+        vehicle_files,
+        spec: MapSpec {
+            name,
+            vehicles,
+            tire,
+            soils,
+            grades_pct,
+            speeds_kmh,
+            inflations_kpa,
+            policy,
+        },
+        parameters_sha256,
+    })
+}

@@ -1,0 +1,459 @@
+//! Mobility maps: the definitions (go/no-go, traction reserve, gradeability) on the shipped
+//! vehicle, tire and soils, and the dataset: shards whose union is bit-identical to one
+//! process, resumption, `map-check`, and the errors that must exit 2 and leave nothing.
+#![allow(missing_docs, clippy::unwrap_used)] // test code
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::SystemTime;
+
+use experiments::engine::map::{Group, GroupPolicy, MapSpec, SplitPolicy, assess, evaluate_group};
+use experiments::engine::vehicle::ContactCache;
+use experiments::io::mapfile::load_map;
+use experiments::registry::Registry;
+use polars::prelude::*;
+
+const EXE: &str = env!("CARGO_BIN_EXE_tractive");
+
+fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data")
+}
+
+fn temp_dir(label: &str) -> PathBuf {
+    let nanos = SystemTime::now()
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    let dir = std::env::temp_dir().join(format!(
+        "tractive-map-{label}-{}-{nanos}",
+        std::process::id()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn exe(args: &[&str]) -> Output {
+    Command::new(EXE).args(args).output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+const SMALL: &str = r#"# Source: test map of crates/experiments/tests/map.rs.
+description = "small: SUV on sand and loam"
+vehicles = ["suv_table4"]
+tire = "p265_70r17"
+soils = ["dry_sand_kphi_g", "moist_loam"]
+grade_pct = { start = 0.0, stop = 40.0, step = 8.0 }
+speed_kmh = [10.0, 30.0]
+inflation_kpa = [240.0]
+
+[splits]
+policy = "optimal"
+step_pct = 20.0
+tol_pct = 1.0
+"#;
+
+/// Writes a map file `<dir>/<name>.toml` with `text`.
+fn map_file(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(format!("{name}.toml"));
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Every file under `dir`, relative, with its bytes' length and modification time.
+fn listing(dir: &Path) -> BTreeMap<String, (u64, SystemTime)> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_owned()];
+    while let Some(d) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries {
+            let e = e.unwrap();
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let m = e.metadata().unwrap();
+                let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
+                out.insert(rel, (m.len(), m.modified().unwrap()));
+            }
+        }
+    }
+    out
+}
+
+/// All rows of `<dir>/<table>/soil=*/part-*.parquet`, with the soil from the folder name,
+/// sorted by `key`.
+fn union(dir: &Path, table: &str, key: &str) -> DataFrame {
+    let mut frames = Vec::new();
+    let root = dir.join(table);
+    let mut soils: Vec<_> = std::fs::read_dir(&root)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    soils.sort();
+    for soil_dir in soils {
+        let soil = soil_dir
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .strip_prefix("soil=")
+            .unwrap()
+            .to_owned();
+        let mut parts: Vec<_> = std::fs::read_dir(&soil_dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        parts.sort();
+        for part in parts {
+            let mut df = ParquetReader::new(File::open(&part).unwrap())
+                .finish()
+                .unwrap();
+            let n = df.height();
+            df.with_column(Column::new("soil".into(), vec![soil.clone(); n]))
+                .unwrap();
+            frames.push(df);
+        }
+    }
+    let mut all = frames.remove(0);
+    for f in frames {
+        all.vstack_mut(&f).unwrap();
+    }
+    all.sort([key], SortMultipleOptions::default()).unwrap()
+}
+
+/// One process and three shards (one thread and two) give the same rows, bit for bit; a
+/// re-run shard is skipped; `map-check` finds missing and duplicate points.
+#[test]
+fn shards_are_bit_identical_to_one_process_and_resume() {
+    let dir = temp_dir("shards");
+    let map = map_file(&dir, "small", SMALL);
+    let data = data_dir();
+    let one = dir.join("one");
+    let o = exe(&[
+        "map",
+        s(&map),
+        "--data",
+        s(&data),
+        "--out",
+        s(&one),
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let three = dir.join("three");
+    for i in 0..3 {
+        let shard = format!("{i}/3");
+        let o = exe(&[
+            "map",
+            s(&map),
+            "--data",
+            s(&data),
+            "--out",
+            s(&three),
+            "--shard",
+            &shard,
+            "--jobs",
+            "1",
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    }
+    for (table, key) in [("points", "point_id"), ("gradeability", "group_id")] {
+        let a = union(&one, table, key);
+        let b = union(&three, table, key);
+        assert!(a.height() > 0);
+        assert!(
+            a.equals_missing(&b),
+            "{table}: shards differ from one process"
+        );
+    }
+    assert_eq!(union(&one, "points", "point_id").height(), 2 * 6 * 2);
+
+    let o = exe(&["map-check", s(&three)]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
+    // A re-submitted shard is skipped: nothing is rewritten.
+    let before = listing(&three);
+    let o = exe(&[
+        "map",
+        s(&map),
+        "--data",
+        s(&data),
+        "--out",
+        s(&three),
+        "--shard",
+        "1/3",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(text(&o.stdout).contains("skipped"), "{}", text(&o.stdout));
+    assert_eq!(before, listing(&three));
+
+    // A duplicated part and a missing part are both found.
+    // Shard 1 of 3 holds group 1 only (the sand at 30 km/h).
+    let part = three.join("points/soil=dry_sand_kphi_g/part-1-of-3.parquet");
+    let copy = three.join("points/soil=moist_loam/part-9-of-3.parquet");
+    std::fs::copy(&part, &copy).unwrap();
+    let o = exe(&["map-check", s(&three)]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        text(&o.stdout).contains("duplicate points"),
+        "{}",
+        text(&o.stdout)
+    );
+    std::fs::remove_file(&copy).unwrap();
+    std::fs::remove_file(&part).unwrap();
+    let o = exe(&["map-check", s(&three)]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        text(&o.stdout).contains("missing points"),
+        "{}",
+        text(&o.stdout)
+    );
+    // The shard whose part is gone is no longer complete: it runs again and the check
+    // passes.
+    let o = exe(&[
+        "map",
+        s(&map),
+        "--data",
+        s(&data),
+        "--out",
+        s(&three),
+        "--shard",
+        "1/3",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(!text(&o.stdout).contains("skipped"));
+    let o = exe(&["map-check", s(&three)]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An empty grid, a shard index not below N, an unknown soil kind and a folder holding
+/// another map's shards: each a clear error, exit 2, and nothing written.
+#[test]
+fn bad_maps_exit_2_and_leave_nothing() {
+    let dir = temp_dir("bad");
+    let data = data_dir();
+    let run = |map: &Path, out: &Path, extra: &[&str]| {
+        let mut args = vec!["map", s(map), "--data", s(&data), "--out", s(out)];
+        args.extend_from_slice(extra);
+        exe(&args)
+    };
+
+    let empty = map_file(
+        &dir,
+        "empty",
+        &SMALL.replace("speed_kmh = [10.0, 30.0]", "speed_kmh = []"),
+    );
+    let out = dir.join("out-empty");
+    let o = run(&empty, &out, &[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o.stderr);
+    assert!(
+        err.contains("empty.toml:7") && err.contains("speed_kmh") && err.contains("empty"),
+        "{err}"
+    );
+    assert!(!out.exists());
+
+    let small = map_file(&dir, "small", SMALL);
+    let out = dir.join("out-shard");
+    let o = run(&small, &out, &["--shard", "3/3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("not below the shard count 3"),
+        "{}",
+        text(&o.stderr)
+    );
+    assert!(!out.exists());
+
+    // A data folder with the shipped tire and vehicle, and a soil of a kind nobody
+    // registered.
+    let own = dir.join("data");
+    for sub in ["soils", "tires", "vehicles"] {
+        std::fs::create_dir_all(own.join(sub)).unwrap();
+    }
+    std::fs::copy(
+        data.join("tires/p265_70r17.toml"),
+        own.join("tires/p265_70r17.toml"),
+    )
+    .unwrap();
+    std::fs::copy(
+        data.join("vehicles/suv_table4.toml"),
+        own.join("vehicles/suv_table4.toml"),
+    )
+    .unwrap();
+    std::fs::write(
+        own.join("soils/mystery.toml"),
+        "tire_mode = \"rigid\"\n\n[mystery_kind]\nk = 1.0\n",
+    )
+    .unwrap();
+    let mystery = map_file(
+        &dir,
+        "mystery",
+        &SMALL.replace(
+            r#"soils = ["dry_sand_kphi_g", "moist_loam"]"#,
+            r#"soils = ["mystery"]"#,
+        ),
+    );
+    let out = dir.join("out-kind");
+    let o = exe(&["map", s(&mystery), "--data", s(&own), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o.stderr);
+    assert!(
+        err.contains("mystery.toml") && err.contains("mystery_kind"),
+        "{err}"
+    );
+    assert!(!out.exists());
+
+    // A folder with another map's shards: another grid (another hash), then another N.
+    let out = dir.join("out-foreign");
+    let o = run(&small, &out, &["--shard", "0/2"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let before = listing(&out);
+    let other = map_file(&dir, "small2", &SMALL.replace("step = 8.0", "step = 10.0"));
+    let o = run(&other, &out, &["--shard", "1/2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("another map's output"),
+        "{}",
+        text(&o.stderr)
+    );
+    let o = run(&small, &out, &["--shard", "1/3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("3 shards"), "{}", text(&o.stderr));
+    assert_eq!(before, listing(&out), "a refused run changed the folder");
+    // map-check on a folder that is not a map.
+    let o = exe(&["map-check", s(&dir.join("data"))]);
+    assert_eq!(o.status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn small_spec(dir: &Path) -> MapSpec {
+    let map = map_file(dir, "small", SMALL);
+    load_map(&map, &data_dir(), &Registry::builtin())
+        .unwrap()
+        .spec
+}
+
+/// The definitions on every group of the small map: a point goes exactly when its reserve
+/// is `≥ 0`; a go point balances with its slips within `s_max` and its torque within the
+/// cap; the gradeability `g` has `g − 0.1` going and `g + 0.1` not, and the reserve falls
+/// to zero as the grade approaches it.
+#[test]
+fn gradeability_and_reserve_follow_their_definitions() {
+    let dir = temp_dir("defs");
+    let spec = small_spec(&dir);
+    let cache = ContactCache::default();
+    let s_max = spec.vehicles[0].chassis.failure_slip();
+    let t_cap = spec.vehicles[0]
+        .chassis
+        .params()
+        .cruise_control
+        .max_torque_nm;
+    let mut bracketed = 0;
+    for group in spec.groups() {
+        let r = evaluate_group(&spec, &group, &cache).unwrap();
+        for p in &r.points {
+            let a = &p.assessment;
+            let reserve = a.reserve.map(|x| x.reserve_n);
+            assert_eq!(a.goes(), a.status == "go");
+            if let Some(res) = reserve {
+                assert_eq!(a.goes(), res >= 0.0, "grade {}: {a:?}", p.grade_pct);
+            }
+            if let Some((_, st)) = a.steady {
+                assert!(st.residual_n.abs() < 1e-2, "{}", st.residual_n);
+                assert!(st.front.slip <= s_max && st.rear.slip <= s_max);
+                assert!(st.torque_total_nm <= t_cap);
+            }
+        }
+        // The reserve falls with the grade.
+        let reserves: Vec<f64> = r
+            .points
+            .iter()
+            .filter_map(|p| p.assessment.reserve.map(|x| x.reserve_n))
+            .collect();
+        assert!(reserves.windows(2).all(|w| w[1] < w[0]), "{reserves:?}");
+
+        let g = &r.gradeability;
+        if g.status != "bracketed" {
+            continue;
+        }
+        bracketed += 1;
+        let grade = g.gradeability_pct.unwrap();
+        let (lo, hi) = g.bracket_pct;
+        assert!(hi.unwrap() - lo.unwrap() <= 0.05 + 1e-12);
+        assert!(assess(&spec, &group, grade - 0.1, &cache).unwrap().goes());
+        assert!(!assess(&spec, &group, grade + 0.1, &cache).unwrap().goes());
+        // Reserve → 0: it falls towards the gradeability and is within the slope of the
+        // map's reserve times the bracket width of zero there.
+        let at = |x: f64| {
+            assess(&spec, &group, x, &cache)
+                .unwrap()
+                .reserve
+                .unwrap()
+                .reserve_n
+        };
+        let (r2, r1, r0) = (at(grade - 2.0), at(grade - 1.0), at(grade));
+        assert!(r2 > r1 && r1 > r0 && r0 >= 0.0, "{r2} {r1} {r0}");
+        let slope = r2 - r1; // N per percentage point
+        assert!(
+            r0 <= 0.05 * slope * 1.5,
+            "reserve {r0} N at the gradeability, slope {slope} N/%"
+        );
+    }
+    assert!(bracketed >= 2, "only {bracketed} groups bracketed");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The optimal policy's power is at most that of any fixed split, and its reserve at least
+/// theirs (the minimum and the maximum over splits).
+#[test]
+fn optimal_policy_bounds_the_fixed_splits() {
+    let dir = temp_dir("optimal");
+    let optimal = small_spec(&dir);
+    let fixed = MapSpec {
+        policy: SplitPolicy::Fixed(vec![30.0, 50.0, 70.0]),
+        ..optimal.clone()
+    };
+    let cache = ContactCache::default();
+    let mut compared = 0;
+    for group in optimal.groups() {
+        for grade in [0.0, 12.0, 24.0] {
+            let o = assess(&optimal, &group, grade, &cache).unwrap();
+            for split in [30.0, 50.0, 70.0] {
+                let g = Group {
+                    policy: GroupPolicy::Fixed(split),
+                    ..group
+                };
+                let f = assess(&fixed, &g, grade, &cache).unwrap();
+                if let (Some(fr), Some(or)) = (f.reserve, o.reserve) {
+                    assert!(
+                        or.reserve_n >= fr.reserve_n - 1e-4 * fr.reserve_n.abs(),
+                        "{or:?} vs {fr:?}"
+                    );
+                }
+                if let Some((_, fs)) = f.steady {
+                    let (_, os) = o.steady.expect("a fixed split goes, so the optimum does");
+                    // The golden section stops within `tol_pct` of the optimum, where the power is
+                    // flat to far below 1e-4.
+                    assert!(
+                        os.power_w <= fs.power_w * (1.0 + 1e-4),
+                        "{} vs {}",
+                        os.power_w,
+                        fs.power_w
+                    );
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(compared > 10);
+    let _ = std::fs::remove_dir_all(&dir);
+}
