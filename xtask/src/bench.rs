@@ -32,7 +32,7 @@ struct BenchRow {
     target: Target,
 }
 
-const BENCHES: [BenchRow; 9] = [
+const BENCHES: [BenchRow; 10] = [
     BenchRow {
         id: "contact_solve/rigid_dry_sand_7kN_s0.2_cold",
         label: "rigid wheel, dry sand, 7 kN, s = 0.2, cold",
@@ -77,6 +77,11 @@ const BENCHES: [BenchRow; 9] = [
         id: "steady_state_fig10_sand_kphi_g_split50",
         label: "one steady-state solve (Fig. 10 case)",
         target: Target::AtMostNs(300_000.0),
+    },
+    BenchRow {
+        id: "mobility_fig10_sand_kphi_g_split50",
+        label: "one mobility solve: go, steady state, reserve (Fig. 10 case)",
+        target: Target::AtMostNs(f64::INFINITY),
     },
 ];
 

@@ -1,6 +1,7 @@
 //! Vehicle benchmarks: one RK4 step (2 ms, the scenarios' step) of the full vehicle (four rigid wheels, default nodes per
 //! piece) on dry sand at 25 km/h, AWD 50 %, with direct contact solves and with the tabulated
-//! contact of V-10.4; and one direct steady-state solve (V-11).
+//! contact of V-10.4; one direct steady-state solve (V-11); and one mobility solve (go/no-go,
+//! steady state and traction reserve).
 #![allow(missing_docs, clippy::unwrap_used)] // benchmark harness; setup may unwrap
 
 use std::sync::Arc;
@@ -94,5 +95,17 @@ fn bench_steady(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_step, bench_steady);
+/// One mobility solve (go/no-go, steady state and traction reserve) of the same case, on
+/// the same direct contact: the unit of a fixed-split mobility map.
+fn bench_mobility(c: &mut Criterion) {
+    let soil = sand(9.81);
+    let tire = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
+    let (chassis, run) = (chassis(), run_config(50.0));
+    c.bench_function("mobility_fig10_sand_kphi_g_split50", |b| {
+        let contact = DirectContact::new(&tire, &soil);
+        b.iter(|| vehicle::mobility(&chassis, &run, &contact).unwrap())
+    });
+}
+
+criterion_group!(benches, bench_step, bench_steady, bench_mobility);
 criterion_main!(benches);

@@ -515,10 +515,15 @@ pub fn write_shard(
         ] {
             let rel = format!("{table_dir}/{key}/{part}");
             let path = dir.join(&rel);
-            if let Some(parent) = path.parent() {
-                create_dir(parent)?;
-            }
-            table.write_parquet(&path, &meta)?;
+            let folder = dir.join(table_dir).join(&key);
+            create_dir(&folder)?;
+            // Hive readers take every `*.parquet` file of the folder, hidden ones included
+            // (polars' glob does): the table is written, atomically, under a hidden name
+            // without that suffix and then renamed into place, so a crash leaves nothing a
+            // reader would pick up.
+            let staged = folder.join(format!(".partial-{}-{part}.tmp", std::process::id()));
+            table.write_parquet(&staged, &meta)?;
+            files::commit_temp(&staged, &path).map_err(io_err(&path))?;
             files.push(rel);
         }
     }
