@@ -457,3 +457,162 @@ fn optimal_policy_bounds_the_fixed_splits() {
     assert!(compared > 10);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// `tractive map --help`'s long flags.
+fn map_flags() -> Vec<String> {
+    let help = text(&exe(&["map", "--help"]).stdout);
+    help.split_whitespace()
+        .filter(|w| w.starts_with("--"))
+        .map(|w| w.trim_end_matches(',').to_owned())
+        .collect()
+}
+
+/// The `tractive` arguments of a container's command (`[tractive, ...]` or
+/// `[sh, -c, "exec tractive ..."]`), split on whitespace with quotes removed.
+fn tractive_args(command: &[String]) -> Vec<String> {
+    let script = match command {
+        [sh, c, script] if sh == "sh" && c == "-c" => script.clone(),
+        other => other.join(" "),
+    };
+    let words: Vec<String> = script
+        .split_whitespace()
+        .map(|w| w.trim_matches('"').to_owned())
+        .collect();
+    let start = words.iter().position(|w| w == "tractive").unwrap() + 1;
+    words[start..].to_vec()
+}
+
+fn arg_after<'a>(args: &'a [String], flag: &str) -> &'a str {
+    let k = args
+        .iter()
+        .position(|a| a == flag)
+        .unwrap_or_else(|| panic!("no {flag} in {args:?}"));
+    &args[k + 1]
+}
+
+/// The Kubernetes manifest, parsed: an Indexed Job whose `--shard I/N` takes I from
+/// `JOB_COMPLETION_INDEX` and N from `completions`, a map file the image holds, flags the
+/// binary has, an output folder on a ReadWriteMany volume of the same file, and a check Job
+/// on the same folder.
+#[test]
+fn kubernetes_manifest_drives_the_binary_it_ships() {
+    use yaml_rust2::{Yaml, YamlLoader};
+    let text_of = |p: &str| std::fs::read_to_string(repo().join(p)).unwrap();
+    let docs = YamlLoader::load_from_str(&text_of("deploy/k8s/map-job.yaml")).unwrap();
+    let kind = |d: &Yaml| d["kind"].as_str().unwrap_or("").to_owned();
+    let strings = |y: &Yaml| -> Vec<String> {
+        y.as_vec()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap().to_owned())
+            .collect()
+    };
+    let pvcs: Vec<&Yaml> = docs
+        .iter()
+        .filter(|d| kind(d) == "PersistentVolumeClaim")
+        .collect();
+    let jobs: Vec<&Yaml> = docs.iter().filter(|d| kind(d) == "Job").collect();
+    let map_job = jobs
+        .iter()
+        .find(|j| j["spec"]["completionMode"].as_str() == Some("Indexed"))
+        .expect("an Indexed Job");
+    assert_eq!(map_job["apiVersion"].as_str(), Some("batch/v1"));
+    let spec = &map_job["spec"];
+    let completions = spec["completions"].as_i64().unwrap();
+    assert!(spec["parallelism"].as_i64().unwrap() >= 1);
+    let pod = &spec["template"]["spec"];
+    assert!(matches!(
+        pod["restartPolicy"].as_str(),
+        Some("Never" | "OnFailure")
+    ));
+    let container = &pod["containers"][0];
+    let args = tractive_args(&strings(&container["command"]));
+    assert_eq!(args[0], "map");
+    // The shard: I from the completion index, N = completions.
+    let shard = arg_after(&args, "--shard");
+    let (i, n) = shard.split_once('/').unwrap();
+    assert!(i.contains("JOB_COMPLETION_INDEX"), "{shard}");
+    assert_eq!(n.parse::<i64>().unwrap(), completions);
+    // Every flag is one the binary has.
+    let flags = map_flags();
+    for a in args.iter().filter(|a| a.starts_with("--")) {
+        assert!(
+            flags.contains(a),
+            "{a} is not a flag of `tractive map`: {flags:?}"
+        );
+    }
+    // The map file and the data folder are the repository's, as the Dockerfile copies them.
+    let docker = text_of("deploy/docker/Dockerfile");
+    let copy = docker
+        .lines()
+        .find(|l| l.starts_with("COPY data/"))
+        .expect("the Dockerfile copies data/");
+    let image_data = copy
+        .split_whitespace()
+        .nth(2)
+        .unwrap()
+        .trim_end_matches('/')
+        .to_owned();
+    assert!(docker.contains("--bin tractive"));
+    let map_path = &args[1];
+    let rel = map_path
+        .strip_prefix(&format!("{image_data}/"))
+        .expect("the map is in the image's data");
+    assert!(repo().join("data").join(rel).is_file(), "{rel}");
+    assert_eq!(arg_after(&args, "--data"), image_data);
+    // The output folder is on a mounted ReadWriteMany claim of this file.
+    let out = arg_after(&args, "--out");
+    let mount = container["volumeMounts"]
+        .as_vec()
+        .unwrap()
+        .iter()
+        .find(|m| out.starts_with(m["mountPath"].as_str().unwrap()))
+        .expect("--out is on a mounted volume");
+    let volume = pod["volumes"]
+        .as_vec()
+        .unwrap()
+        .iter()
+        .find(|v| v["name"] == mount["name"])
+        .unwrap();
+    let claim = volume["persistentVolumeClaim"]["claimName"]
+        .as_str()
+        .unwrap();
+    let pvc = pvcs
+        .iter()
+        .find(|p| p["metadata"]["name"].as_str() == Some(claim))
+        .expect("the claim is defined in the manifest");
+    assert!(strings(&pvc["spec"]["accessModes"]).contains(&"ReadWriteMany".to_owned()));
+    // A check Job runs map-check on the same folder.
+    let checks = jobs
+        .iter()
+        .filter(|j| !std::ptr::eq(**j, *map_job))
+        .map(|j| {
+            tractive_args(&strings(
+                &j["spec"]["template"]["spec"]["containers"][0]["command"],
+            ))
+        })
+        .find(|a| a[0] == "map-check")
+        .expect("a map-check Job");
+    assert_eq!(checks[1], out);
+}
+
+/// The Slurm script computes I and N from the array variables and passes flags the binary
+/// has.
+#[test]
+fn slurm_script_numbers_shards_from_the_array() {
+    let script = std::fs::read_to_string(repo().join("deploy/slurm/map.sbatch")).unwrap();
+    assert!(script.contains("SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN"));
+    assert!(script.contains("SLURM_ARRAY_TASK_COUNT"));
+    let line = script
+        .lines()
+        .find(|l| l.contains("\" map \"$MAP\""))
+        .expect("the tractive map line");
+    let flags = map_flags();
+    for f in line.split_whitespace().filter(|w| w.starts_with("--")) {
+        assert!(flags.contains(&f.to_owned()), "{f}: {flags:?}");
+    }
+}
