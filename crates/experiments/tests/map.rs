@@ -616,3 +616,96 @@ fn slurm_script_numbers_shards_from_the_array() {
         assert!(flags.contains(&f.to_owned()), "{f}: {flags:?}");
     }
 }
+
+/// A hitch 2.5 m up moves the drawbar load's moment onto the rear axle: reserves change,
+/// but whether a point goes, its limit and (to the search's width) the gradeability do not,
+/// and a point goes exactly when its reserve is `≥ 0`.
+#[test]
+fn a_high_hitch_changes_the_reserve_not_go() {
+    let dir = temp_dir("hitch");
+    let data = data_dir();
+    let own = dir.join("data");
+    for sub in ["soils", "tires", "vehicles"] {
+        std::fs::create_dir_all(own.join(sub)).unwrap();
+    }
+    for f in [
+        "soils/dry_sand_kphi_g.toml",
+        "soils/moist_loam.toml",
+        "tires/p265_70r17.toml",
+    ] {
+        std::fs::copy(data.join(f), own.join(f)).unwrap();
+    }
+    let vehicle = std::fs::read_to_string(data.join("vehicles/suv_table4.toml")).unwrap();
+    let vehicle = vehicle.replacen(
+        "\n[cruise_control]",
+        "\nhitch_height_m = 2.5\n\n[cruise_control]",
+        1,
+    );
+    std::fs::write(own.join("vehicles/suv_table4.toml"), vehicle).unwrap();
+    let map = map_file(&dir, "small", SMALL);
+    let low = load_map(&map, &data, &Registry::builtin()).unwrap().spec;
+    let high = load_map(&map, &own, &Registry::builtin()).unwrap().spec;
+    let cache = ContactCache::default();
+    let mut changed = 0;
+    for group in low.groups() {
+        let a = evaluate_group(&low, &group, &cache).unwrap();
+        let b = evaluate_group(&high, &group, &cache).unwrap();
+        for (p, q) in a.points.iter().zip(&b.points) {
+            assert_eq!(
+                p.assessment.status, q.assessment.status,
+                "grade {}",
+                p.grade_pct
+            );
+            if let Some(r) = q.assessment.reserve {
+                assert_eq!(q.assessment.goes(), r.reserve_n >= 0.0);
+                let r0 = p.assessment.reserve.unwrap().reserve_n;
+                if (r.reserve_n - r0).abs() > 1.0 {
+                    changed += 1;
+                }
+            }
+        }
+        let (ga, gb) = (
+            a.gradeability.gradeability_pct,
+            b.gradeability.gradeability_pct,
+        );
+        if let (Some(x), Some(y)) = (ga, gb) {
+            assert!((x - y).abs() <= 0.1, "{x} vs {y}");
+        }
+        assert_eq!(ga.is_some(), gb.is_some());
+    }
+    assert!(changed > 5, "the hitch changed only {changed} reserves");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A grid whose steepest grade still goes is extended by doubling steps: a grid of 0 and
+/// 0.1 % on the loam (gradeability about 50 %) brackets it in a few evaluations.
+#[test]
+fn a_grid_below_the_gradeability_is_extended_by_doubling() {
+    let dir = temp_dir("extend");
+    let text = SMALL
+        .replace(
+            "grade_pct = { start = 0.0, stop = 40.0, step = 8.0 }",
+            "grade_pct = [0.0, 0.1]",
+        )
+        .replace(
+            r#"soils = ["dry_sand_kphi_g", "moist_loam"]"#,
+            r#"soils = ["moist_loam"]"#,
+        )
+        .replace(
+            "policy = \"optimal\"\nstep_pct = 20.0\ntol_pct = 1.0",
+            "policy = \"fixed\"\nfixed_pct = [60.0]",
+        );
+    let map = map_file(&dir, "extend", &text);
+    let spec = load_map(&map, &data_dir(), &Registry::builtin())
+        .unwrap()
+        .spec;
+    let cache = ContactCache::default();
+    let group = spec.groups()[0];
+    let g = evaluate_group(&spec, &group, &cache).unwrap().gradeability;
+    assert_eq!(g.status, "bracketed");
+    let grade = g.gradeability_pct.unwrap();
+    assert!(grade > 30.0 && grade < 80.0, "{grade}");
+    assert!(assess(&spec, &group, grade - 0.1, &cache).unwrap().goes());
+    assert!(!assess(&spec, &group, grade + 0.1, &cache).unwrap().goes());
+    let _ = std::fs::remove_dir_all(&dir);
+}

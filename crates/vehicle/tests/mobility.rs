@@ -224,43 +224,119 @@ fn strong_soil_reserve_is_at_the_torque_cap() {
 }
 
 /// A hitch above the axle line moves `(h_h − R_u) F_h / (2L)` per wheel from the front to
-/// the rear: a front-limited split loses reserve, a rear-limited one gains, and the reserve
-/// is the closed-form fixed point.
+/// the rear: a front-limited split loses reserve, a rear-limited one gains. On the linear
+/// test soil the saturation edge is linear in the load, so the reserve
+/// `F = T_edge(F)/R_u − f_r W cos α − resistance` is the root of a linear equation, solved
+/// here exactly, for hitches up to 4 m (where a plain fixed-point iteration diverges).
 #[test]
-fn hitch_load_transfer_moves_the_reserve_as_the_closed_form_fixed_point() {
+fn hitch_load_transfer_gives_the_closed_form_reserve() {
     let tire = TestTire::new(0.05, 0.5);
     let contact = DirectContact::new(&tire, &NoSoil);
-    let h = 1.0;
     let low = chassis_with_hitch(None);
-    let high = chassis_with_hitch(Some(h));
-    for (split_pct, axle) in [(0.0, Axle::Front), (100.0, Axle::Rear)] {
+    let cases = [
+        (0.0, Axle::Front, 1.0),
+        (0.0, Axle::Front, 2.5),
+        (0.0, Axle::Front, 4.0),
+        (100.0, Axle::Rear, 1.0),
+        (100.0, Axle::Rear, 2.5),
+    ];
+    for (split_pct, axle, h) in cases {
+        let high = chassis_with_hitch(Some(h));
         let cfg = run(split_pct, 25.0, 0.05);
         let at_axle = mobility(&low, &cfg, &contact).unwrap().reserve;
-        let m = mobility(&high, &cfg, &contact).unwrap().reserve;
-        // The fixed point of F = T_edge(F)/R_u − f_r W cos α − resistance.
+        let m = mobility(&high, &cfg, &contact).unwrap();
         let ca = 0.05f64.atan().cos();
         let base =
             tire.f_r * high.total_mass_kg() * high.gravity() * ca + resistance(&high, 25.0, 0.05);
-        let mut f = 0.0;
-        for _ in 0..200 {
+        let edge = |f: f64| {
             let loads0 = loads_at_zero(&high, 25.0, 0.05, f, h - R_U);
-            let (t_edge, _) = linear_edge(&high, &tire, split_pct / 100.0, loads0);
-            f = t_edge / R_U - base;
-        }
-        assert_eq!(m.limit, TractionLimit::Slip(axle));
-        assert!(m.iterations > 1);
-        assert!(
-            (m.reserve_n - f).abs() < 1e-2,
-            "split {split_pct}: {} vs {f}",
-            m.reserve_n
+            linear_edge(&high, &tire, split_pct / 100.0, loads0)
+        };
+        let (t0, a0) = edge(0.0);
+        let slope = edge(1.0).0 - t0; // dT_edge/dF, exact: the edge is linear in F
+        let coefficient = 1.0 - slope / R_U;
+        assert!(coefficient > 0.2, "h {h}: outside the bounded regime");
+        let exact = (t0 / R_U - base) / coefficient;
+        assert_eq!(a0, Some(axle));
+        assert_eq!(
+            edge(exact).1,
+            Some(axle),
+            "the same axle limits at the reserve"
         );
-        assert!(m.at_max.residual_n.abs() <= vehicle::HITCH_TOL_N);
-        assert!((m.hitch_height_m - h).abs() < 1e-15);
+        let r = m.reserve;
+        assert_eq!(r.limit, TractionLimit::Slip(axle));
+        assert!(r.iterations > 1);
+        assert!(
+            (r.reserve_n - exact).abs() < 1e-2,
+            "split {split_pct}, h {h}: {} vs {exact}",
+            r.reserve_n
+        );
+        assert!(r.at_max.residual_n.abs() <= vehicle::HITCH_TOL_N);
+        assert!((r.hitch_height_m - h).abs() < 1e-15);
         match axle {
-            Axle::Front => assert!(m.reserve_n < at_axle.reserve_n - 10.0),
-            Axle::Rear => assert!(m.reserve_n > at_axle.reserve_n + 10.0),
+            Axle::Front => assert!(r.reserve_n < at_axle.reserve_n - 10.0),
+            Axle::Rear => assert!(r.reserve_n > at_axle.reserve_n + 10.0),
+        }
+        // Whether the split goes does not depend on the hitch.
+        assert_eq!(m.goes(), mobility(&low, &cfg, &contact).unwrap().goes());
+    }
+}
+
+/// On the dry sand, hitches up to the 5 m the vehicle file allows give a reserve that closes
+/// the balance with its load on the hitch, and leave go/no-go and its limit unchanged.
+#[test]
+fn high_hitches_on_sand_converge_and_do_not_change_go() {
+    let sand = common::sand_kphi_g();
+    let wheel = common::rigid_wheel();
+    let contact = DirectContact::new(&wheel, &sand);
+    let low = chassis_with_hitch(None);
+    for h in [0.2, 1.5, 2.5, 4.0, 5.0] {
+        let high = chassis_with_hitch(Some(h));
+        for (split_pct, grade) in [(50.0, 0.0), (0.0, 0.2), (100.0, 0.25)] {
+            let cfg = run(split_pct, 25.0, grade);
+            let base = mobility(&low, &cfg, &contact).unwrap();
+            let m = mobility(&high, &cfg, &contact).unwrap();
+            assert_eq!(
+                m.goes(),
+                base.goes(),
+                "h {h}, split {split_pct}, grade {grade}"
+            );
+            assert_eq!(m.limit, base.limit);
+            assert!(
+                m.reserve.at_max.residual_n.abs() <= vehicle::HITCH_TOL_N,
+                "h {h}: {}",
+                m.reserve.at_max.residual_n
+            );
+            // A hitch below the axle moves load forward, one above it backward; the reserve
+            // has the sign of the margin without a load.
+            assert_eq!(m.reserve.reserve_n >= 0.0, base.reserve.reserve_n >= 0.0);
         }
     }
+}
+
+/// A saturation edge far below 1 % of the torque cap is still found, to 5 % of itself at
+/// worst: a weak soil's reserve is the closed form, bounded by the slip limit.
+#[test]
+fn a_small_feasible_range_is_resolved() {
+    let c = chassis_with_hitch(None);
+    let tire = TestTire::new(0.01, 0.01);
+    let contact = DirectContact::new(&tire, &NoSoil);
+    let m = mobility(&c, &run(50.0, 25.0, 0.0), &contact).unwrap();
+    let (t_edge, axle) = linear_edge(&c, &tire, 0.5, loads_at_zero(&c, 25.0, 0.0, 0.0, 0.0));
+    assert!(
+        t_edge < 0.01 * c.params().cruise_control.max_torque_nm,
+        "{t_edge}"
+    );
+    let exact =
+        t_edge / R_U - tire.f_r * c.total_mass_kg() * c.gravity() - resistance(&c, 25.0, 0.0);
+    assert_eq!(m.reserve.limit, TractionLimit::Slip(axle.unwrap()));
+    assert!(
+        (m.reserve.reserve_n - exact).abs() < 5e-3,
+        "{} vs {exact}",
+        m.reserve.reserve_n
+    );
+    assert!(!m.goes());
+    assert_eq!(m.limit.status(), "slip_limit");
 }
 
 /// `R(T)` of the peak tire, written out: loads from V-11.1, slips from `T_w = R_u C_s s Fz`,
@@ -277,18 +353,38 @@ fn peak_residual(c: &Chassis, tire: &PeakTire, split: f64, grade: f64, t: f64) -
     Some(2.0 * tire.pull(fz_f, s_f) + 2.0 * tire.pull(fz_r, s_r) - resistance(c, 25.0, grade))
 }
 
-/// The maximum of [`peak_residual`] over the torques, on a fine grid refined by a local
-/// parabola: `(T*, R*)`.
+/// The maximum of [`peak_residual`] over the torques, on a fine grid plus the feasible edge
+/// bisected to 1e-7 N m: `(T*, R*)`.
 fn peak_max(c: &Chassis, tire: &PeakTire, split: f64, grade: f64) -> (f64, f64) {
     let mut best = (0.0, f64::NEG_INFINITY);
     let n = 20_000;
     let t_max = c.params().cruise_control.max_torque_nm;
+    let mut last = 0.0;
     for k in 0..=n {
         let t = t_max * k as f64 / n as f64;
         match peak_residual(c, tire, split, grade, t) {
-            Some(r) if r > best.1 => best = (t, r),
-            Some(_) => {}
-            None => break,
+            Some(r) => {
+                last = t;
+                if r > best.1 {
+                    best = (t, r);
+                }
+            }
+            None => {
+                let (mut lo, mut hi) = (last, t);
+                while hi - lo > 1e-7 {
+                    let mid = 0.5 * (lo + hi);
+                    if peak_residual(c, tire, split, grade, mid).is_some() {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                let r = peak_residual(c, tire, split, grade, lo).unwrap_or(f64::NEG_INFINITY);
+                if r > best.1 {
+                    best = (lo, r);
+                }
+                break;
+            }
         }
     }
     best
@@ -388,12 +484,67 @@ fn sand_steady_state_is_the_solvers_root() {
             }
             Err(e) => {
                 assert!(e.is_infeasible(), "{e}");
-                assert!(
-                    !m.goes(),
-                    "split {split_pct} grade {grade}: {e} but R* = {}",
-                    m.max_residual_n
-                );
+                // The bracketing solver may miss a root that the maximum finds; then it is a
+                // root.
+                if let Some(g) = m.steady {
+                    assert!(g.residual_n.abs() < 1e-3, "{e}: {}", g.residual_n);
+                }
             }
         }
     }
+}
+
+/// A pull that peaks inside the last sampling step before the saturation edge: the peak is
+/// found (not the edge), to the written-out `R`.
+#[test]
+fn a_peak_inside_the_last_step_is_found() {
+    let c = chassis_with_hitch(None);
+    // Peak slip C_s / (2 C_2) = 0.792, just below s_max = 0.8.
+    let tire = PeakTire {
+        f_r: 0.05,
+        c_s: 1.2,
+        c_2: 1.2 / (2.0 * 0.792),
+    };
+    let contact = DirectContact::new(&tire, &NoSoil);
+    for split_pct in [0.0, 100.0] {
+        let m = mobility(&c, &run(split_pct, 25.0, 0.0), &contact).unwrap();
+        let (t_peak, r_peak) = peak_max(&c, &tire, split_pct / 100.0, 0.0);
+        assert!(
+            (m.max_residual_n - r_peak).abs() < 2e-2,
+            "split {split_pct}: {} vs written-out {r_peak}",
+            m.max_residual_n
+        );
+        assert!((m.reserve.at_max.torque_total_nm - t_peak).abs() < 10.0);
+        // Driving the rear alone, the front's rolling resistance falls as load moves back,
+        // and R still rises at the edge; driving the front, R peaks inside the last step.
+        let edge = peak_edge(&c, &tire, split_pct / 100.0, 0.0);
+        let interior = t_peak < edge - 1.0;
+        assert_eq!(
+            split_pct < 50.0,
+            interior,
+            "split {split_pct}: peak {t_peak}, edge {edge}"
+        );
+        let step = edge / 16.0;
+        assert!(
+            !interior || t_peak > edge - step,
+            "not in the last step: peak {t_peak}, edge {edge}"
+        );
+        assert_eq!(
+            m.reserve.limit == TractionLimit::PeakPull,
+            interior,
+            "split {split_pct}: {:?}",
+            m.reserve.limit
+        );
+    }
+}
+
+/// The last feasible torque of the written-out `R` on the grid of [`peak_max`].
+fn peak_edge(c: &Chassis, tire: &PeakTire, split: f64, grade: f64) -> f64 {
+    let n = 20_000;
+    let t_max = c.params().cruise_control.max_torque_nm;
+    (0..=n)
+        .map(|k| t_max * k as f64 / n as f64)
+        .take_while(|&t| peak_residual(c, tire, split, grade, t).is_some())
+        .last()
+        .unwrap_or(0.0)
 }

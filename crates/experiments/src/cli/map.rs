@@ -96,7 +96,6 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
         );
         return Ok(ExitCode::SUCCESS);
     }
-    publish_manifest(&out, &manifest, index)?;
     let groups = shard_groups(manifest.groups, index, count);
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
@@ -110,6 +109,8 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
     let t0 = Instant::now();
     let results = pool.install(|| run_groups(&map.spec, &groups, &cache))?;
     let seconds = t0.elapsed().as_secs_f64();
+    // Only a computed shard publishes the manifest: a run that fails leaves nothing.
+    publish_manifest(&out, &manifest, index)?;
     let marker = write_shard(&out, &map, &manifest, index, &results)?;
     let n_go = results
         .iter()

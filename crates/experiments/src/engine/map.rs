@@ -181,7 +181,7 @@ impl MapSpec {
 }
 
 /// The groups shard `shard` of `n_shards` owns: every `n_shards`-th group from `shard` on,
-/// so that the shards differ by at most one group and each holds every soil and speed.
+/// so that the shards differ by at most one group.
 pub fn shard_groups(n_groups: usize, shard: usize, n_shards: usize) -> Vec<u32> {
     (shard..n_groups)
         .step_by(n_shards.max(1))
@@ -193,7 +193,8 @@ pub fn shard_groups(n_groups: usize, shard: usize, n_shards: usize) -> Vec<u32> 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assessment {
     /// `go`, or why not: `slip_limit`, `torque_cap`, `wheel_lift`, `tire_failure`,
-    /// `no_equilibrium`, `needs_braking`.
+    /// `no_equilibrium`, `needs_braking`, or `no_convergence` (a numerical failure of the
+    /// solver, recorded at its point).
     pub status: &'static str,
     /// The split used for power \[%\] and its steady state (when the point goes).
     pub steady: Option<(f64, SteadyState)>,
@@ -358,6 +359,8 @@ impl<'a> Evaluator<'a> {
         match mobility(self.chassis, &cfg, &self.contact.table) {
             Ok(m) => Ok(Ok(m)),
             Err(e) if e.is_infeasible() => Ok(Err(outcome_status(&e))),
+            // A numerical failure is recorded at its point, not fatal to the map.
+            Err(SteadyError::Root(_)) => Ok(Err("no_convergence")),
             Err(e) => Err(self.run_error(split_pct, grade_pct, &e)),
         }
     }
@@ -450,6 +453,7 @@ impl<'a> Evaluator<'a> {
                             s.power_w
                         }
                         Err(e) if e.is_infeasible() => f64::INFINITY,
+                        Err(SteadyError::Root(_)) => f64::INFINITY,
                         Err(e) => return Err(self.run_error(pct, grade_pct, &e)),
                     },
                 )
@@ -465,7 +469,7 @@ impl<'a> Evaluator<'a> {
             "go"
         } else {
             match &best_res.1 {
-                Ok(m) => m.reserve.limit.status(),
+                Ok(m) => m.limit.status(),
                 Err(s) => s,
             }
         };
@@ -500,12 +504,14 @@ impl<'a> Evaluator<'a> {
                 (grades[k + 1], points[k + 1].assessment.clone()),
             ),
             Some(k) => {
-                // It goes on the steepest grid grade: step on by the grid's last step.
-                let step = if k > 0 {
+                // It goes on the steepest grid grade: step on, from the grid's last step (at
+                // least 1 pp) doubling, up to the steepest grade of a map.
+                let mut step = if k > 0 {
                     grades[k] - grades[k - 1]
                 } else {
                     5.0
-                };
+                }
+                .max(1.0);
                 let mut lo = (grades[k], points[k].assessment.clone());
                 loop {
                     if lo.0 >= MAX_GRADE_PCT {
@@ -515,6 +521,7 @@ impl<'a> Evaluator<'a> {
                     let a = self.assess(g, false)?;
                     if a.goes() {
                         lo = (g, a);
+                        step *= 2.0;
                     } else {
                         break (lo, (g, a));
                     }
@@ -599,11 +606,7 @@ fn reserve_of(split_pct: f64, r: &Result<Mobility, &'static str>) -> Option<Rese
 fn single(split_pct: f64, r: &Result<Mobility, &'static str>) -> Assessment {
     match r {
         Ok(m) => Assessment {
-            status: if m.goes() {
-                "go"
-            } else {
-                m.reserve.limit.status()
-            },
+            status: if m.goes() { "go" } else { m.limit.status() },
             steady: m.steady.map(|s| (split_pct, s)),
             reserve: reserve_of(split_pct, r),
         },

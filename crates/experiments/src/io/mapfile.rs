@@ -410,11 +410,12 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
             SplitPolicy::Optimal { .. } => 1,
         };
     let n_points = n_groups.saturating_mul(grades_pct.len());
-    if n_points > 10_000_000 {
+    // The manifest lists every point id: 2 million keep it near 20 MB.
+    if n_points > 2_000_000 {
         return Err(f.bad(
             None,
             "grade_pct",
-            format!("the map has {n_points} points: at most 10 000 000"),
+            format!("the map has {n_points} points: at most 2 000 000 (split it into maps)"),
         ));
     }
     let resolved = serde_json::json!({

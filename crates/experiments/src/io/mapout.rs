@@ -13,11 +13,14 @@
 //! files, so `pl.scan_parquet(DIR/points, hive_partitioning=True)` and
 //! `pyarrow.dataset.dataset(DIR/points, partitioning="hive")` add it.
 //!
-//! Every file is written atomically. A shard writes its parts first and its marker last, so
-//! a shard with a marker is complete and is skipped when it runs again (a re-submitted job
-//! resumes). The manifest is published once, by whichever shard comes first (a hard link of
-//! a finished temporary file, which fails if one exists): a folder whose manifest has
-//! another hash or another N is refused before anything is written.
+//! Every file is written atomically, through a hidden staging name without the `.parquet`
+//! suffix (hive readers take every `*.parquet` file, hidden ones too) that is unique to the
+//! process and the moment. A shard computes first, then publishes the manifest (once, by
+//! whichever shard comes first: a hard link of a finished staging file, which fails if one
+//! exists, after which the one in place must be equal), then writes its parts and its marker
+//! last, so a shard with a marker is complete and is skipped when it runs again (a
+//! re-submitted job resumes), and a shard that fails leaves nothing. A folder whose manifest
+//! has another hash or another N is refused before anything is computed or written.
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -248,6 +251,38 @@ pub fn check_folder(
     Ok(FolderState::Open)
 }
 
+/// A staging name for `name` in `folder`: hidden, without a `.parquet` suffix, and unique
+/// to this process and moment (two pods of one Kubernetes index both run as process 1).
+fn stage(folder: &Path, name: &str) -> PathBuf {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    folder.join(format!(
+        ".partial-{}-{nanos}-{name}.tmp",
+        std::process::id()
+    ))
+}
+
+/// Writes `text` to `path` through a unique staging file (see [`stage`]).
+fn write_text(path: &Path, text: &str) -> Result<(), FileError> {
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let staged = stage(folder, &name);
+    let written = files::write_atomically(
+        &staged,
+        |f| std::io::Write::write_all(f, text.as_bytes()).map_err(io_err(&staged)),
+        io_err(&staged),
+    )
+    .and_then(|()| files::commit_temp(&staged, path).map_err(io_err(path)));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&staged);
+    }
+    written
+}
+
 fn marker_path(dir: &Path, shard: usize, n: usize) -> PathBuf {
     dir.join("shards").join(format!("{shard}-of-{n}.json"))
 }
@@ -261,11 +296,9 @@ fn create_dir(p: &Path) -> Result<(), FileError> {
 pub fn publish_manifest(dir: &Path, manifest: &Manifest, shard: usize) -> Result<(), MapDirError> {
     create_dir(dir)?;
     let path = dir.join("manifest.json");
-    // The shard index keeps temporary names apart across nodes whose process ids coincide.
-    let tmp = dir.join(format!(
-        ".tmp-{}-shard{shard}-manifest.json",
-        std::process::id()
-    ));
+    // The shard index keeps staging names apart across nodes whose clocks and process ids
+    // coincide.
+    let tmp = stage(dir, &format!("shard{shard}-manifest.json"));
     let text = serde_json::to_string_pretty(manifest).map_err(|e| MapDirError::Unreadable {
         path: path.clone(),
         problem: e.to_string(),
@@ -521,9 +554,18 @@ pub fn write_shard(
             // (polars' glob does): the table is written, atomically, under a hidden name
             // without that suffix and then renamed into place, so a crash leaves nothing a
             // reader would pick up.
-            let staged = folder.join(format!(".partial-{}-{part}.tmp", std::process::id()));
-            table.write_parquet(&staged, &meta)?;
-            files::commit_temp(&staged, &path).map_err(io_err(&path))?;
+            let staged = stage(&folder, &part);
+            let written = table
+                .write_parquet(&staged, &meta)
+                .map_err(MapDirError::from)
+                .and_then(|()| {
+                    files::commit_temp(&staged, &path)
+                        .map_err(|e| MapDirError::from(io_err(&path)(e)))
+                });
+            if written.is_err() {
+                let _ = std::fs::remove_file(&staged);
+            }
+            written?;
             files.push(rel);
         }
     }
@@ -540,11 +582,7 @@ pub fn write_shard(
         path: path.clone(),
         problem: e.to_string(),
     })?;
-    files::write_atomically(
-        &path,
-        |f| std::io::Write::write_all(f, text.as_bytes()).map_err(io_err(&path)),
-        io_err(&path),
-    )?;
+    write_text(&path, &text)?;
     Ok(marker)
 }
 

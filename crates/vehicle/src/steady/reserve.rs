@@ -22,11 +22,14 @@
 //! The **traction reserve** is the largest extra drawbar load `F_h` \[N\] the split sustains
 //! at that speed and grade: `F_h` pulls back at the hitch height `h_h` and joins the
 //! resistance, and its moment `(h_h − R_u) F_h` about the axle line moves load from the
-//! front wheels to the rear ones. It is the fixed point `F_h = max_T R(T; F_h) + F_h`,
-//! reached by iterating `F ← F + max_T R(T; F)` until the correction is below
-//! [`HITCH_TOL_N`] (the load transfer changes the pulls by a small fraction of `F_h`, so
-//! the iteration contracts). With the hitch at the axle height the loads do not depend on
-//! `F_h` and `F_h = R*` at once.
+//! front wheels to the rear ones. It is the root `F* > 0` of `g(F) = max_T R(T; F)`: secant
+//! steps from `F = 0` and `F = R*` until `g ≤ 0` (a load under which the wheels have no
+//! feasible torque counts as `g = −∞`), then regula falsi (Illinois) on the bracket, to
+//! [`HITCH_TOL_N`]. The load transfer changes the pull by up to a third of `F_h` per metre
+//! of arm, so a plain fixed-point iteration `F ← F + g(F)` would diverge for high hitches.
+//! With the hitch at the axle height the loads do not depend on `F_h` and `F* = R*` at once.
+//! A split that does not go has the reserve `R* < 0`, the deficit of the unloaded vehicle
+//! (a deficit is not a load on the hitch).
 
 use super::{Axle, Eval, Point, Problem, SteadyError, SteadyState, TORQUE_TOL_NM, Warm};
 use crate::params::{Chassis, RunConfig};
@@ -39,11 +42,11 @@ pub const SAMPLES: usize = 16;
 /// `T_edge` [-].
 pub const MAX_WIDTH_REL: f64 = 1e-3;
 
-/// Accepted change of the hitch load between fixed-point iterations \[N\].
+/// Accepted balance `|max_T R(T; F_h)|` at the reserve \[N\].
 pub const HITCH_TOL_N: f64 = 1e-3;
 
-/// Fixed-point iterations of the hitch load before giving up.
-const MAX_HITCH_ITER: u32 = 50;
+/// Evaluations of `max_T R(T; F_h)` in the search for the reserve before giving up.
+const MAX_HITCH_ITER: u32 = 60;
 
 /// Width to which the edge of the feasible torques is bisected when the maximum lies at it
 /// \[N m\].
@@ -122,7 +125,8 @@ pub struct TractionReserve {
     /// `useful_power_w` includes the drawbar power and its `residual_n` is the balance with
     /// that load (zero to [`HITCH_TOL_N`]).
     pub at_max: SteadyState,
-    /// Fixed-point iterations of the hitch load (1 with the hitch at the axle height).
+    /// Evaluations of `max_T R(T; F_h)` (1 with the hitch at the axle height, or when the
+    /// split does not go).
     pub iterations: u32,
 }
 
@@ -133,6 +137,8 @@ pub struct Mobility {
     pub steady: Option<SteadyState>,
     /// The maximum of `R` with no extra load `max_T R(T)` \[N\] (its sign decides `go`).
     pub max_residual_n: f64,
+    /// What bounds that maximum (for a split that does not go, its binding limit).
+    pub limit: TractionLimit,
     /// The traction reserve.
     pub reserve: TractionReserve,
 }
@@ -211,43 +217,27 @@ pub fn mobility(
         None
     };
 
-    // The reserve: the fixed point of the hitch load (module docs).
-    let mut force = max_residual_n;
-    let mut iterations = 1;
-    let mut at = m0.best;
-    let mut limit = m0.limit;
+    // The reserve: the root of g(F) = max_T R(T; F) (module docs).
     // Exact comparison: an arm of exactly zero (the default) moves no load.
     #[allow(clippy::float_cmp)]
-    let moves_load = arm != 0.0;
-    if moves_load {
-        loop {
-            problem.set_hitch(force, arm);
-            let m = problem.maximum(&mut warm)?;
-            let correction = m.best.residual;
-            force += correction;
-            at = m.best;
-            limit = m.limit;
-            if correction.abs() <= HITCH_TOL_N {
-                break;
-            }
-            iterations += 1;
-            if iterations > MAX_HITCH_ITER {
-                return Err(SteadyError::Root(tire::roots::RootError::NoConvergence {
-                    iterations: MAX_HITCH_ITER,
-                    width: correction.abs(),
-                }));
-            }
-        }
-    }
+    let (force, at, limit, iterations) = if arm == 0.0 || max_residual_n <= 0.0 {
+        // No load moves, or the split does not go: its reserve is the deficit max R < 0 of
+        // the unloaded vehicle (a deficit is not a load on the hitch).
+        (max_residual_n, m0.best, m0.limit, 1)
+    } else {
+        problem.hitch_root(arm, &m0, &mut warm)?
+    };
     // The operating point carries the load it was solved with; its residual is the balance
     // with the final load.
     let solved_with = problem.hitch_force;
     problem.set_hitch(force, arm);
+    let mut at = at;
     at.residual -= force - solved_with;
     let at_max = problem.state(&at);
     Ok(Mobility {
         steady,
         max_residual_n,
+        limit: m0.limit,
         reserve: TractionReserve {
             reserve_n: force,
             limit,
@@ -256,6 +246,133 @@ pub fn mobility(
             iterations,
         },
     })
+}
+
+/// One evaluation of `g(F) = max_T R(T; F)`: the load, `g` (`−∞` when the wheels have no
+/// feasible torque under that load), and the maximum's point and limit.
+#[derive(Clone, Copy)]
+struct HitchPoint {
+    force: f64,
+    g: f64,
+    at: Option<(Point, TractionLimit)>,
+}
+
+impl Problem<'_> {
+    fn hitch_point(
+        &mut self,
+        force: f64,
+        arm: f64,
+        warm: &mut [Warm; 2],
+    ) -> Result<HitchPoint, SteadyError> {
+        self.set_hitch(force, arm);
+        match self.maximum(warm) {
+            Ok(m) => Ok(HitchPoint {
+                force,
+                g: m.best.residual,
+                at: Some((m.best, m.limit)),
+            }),
+            Err(e) if e.is_infeasible() => Ok(HitchPoint {
+                force,
+                g: f64::NEG_INFINITY,
+                at: None,
+            }),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The traction reserve of a split that goes (`g(0) = R* > 0`, `m0`) with the hitch `arm`
+    /// \[m\] above the axle line: the root `F* > 0` of `g(F) = max_T R(T; F)` (the load
+    /// itself, less or more pull from the load it moves to the rear). From `F = 0` and
+    /// `F = R*` (the answer without transfer), secant steps forward until `g ≤ 0` (a load the
+    /// wheels cannot take at all counts as `g = −∞`), then regula falsi (Illinois) on the
+    /// bracket, to [`HITCH_TOL_N`]. Returns the load, the point at the maximum it was solved
+    /// with, what bounds that maximum, and the evaluations of `g`.
+    fn hitch_root(
+        &mut self,
+        arm: f64,
+        m0: &Maximum,
+        warm: &mut [Warm; 2],
+    ) -> Result<(f64, Point, TractionLimit, u32), SteadyError> {
+        debug_assert!(m0.best.residual > 0.0);
+        let done = |p: HitchPoint, n: u32| p.at.map(|(point, limit)| (p.force, point, limit, n));
+        let mut a = HitchPoint {
+            force: 0.0,
+            g: m0.best.residual,
+            at: Some((m0.best, m0.limit)),
+        };
+        let mut b = self.hitch_point(m0.best.residual, arm, warm)?;
+        let mut n = 2;
+        let fail = |width: f64| {
+            SteadyError::Root(tire::roots::RootError::NoConvergence {
+                iterations: MAX_HITCH_ITER,
+                width,
+            })
+        };
+        // Secant steps (at most four times the last step, at least doubling the load when
+        // the secant does not point forward) until g falls to zero or below.
+        while b.g > 0.0 {
+            if b.g <= HITCH_TOL_N {
+                return done(b, n).ok_or_else(|| fail(b.g));
+            }
+            let last = b.force - a.force;
+            let secant = -b.g * last / (b.g - a.g);
+            let step = if secant.is_finite() && secant > 0.0 {
+                secant.min(4.0 * last.abs() + 1.0)
+            } else {
+                b.force.abs().max(1.0)
+            };
+            let c = self.hitch_point(b.force + step, arm, warm)?;
+            n += 1;
+            if n > MAX_HITCH_ITER {
+                return Err(fail(c.g.abs()));
+            }
+            (a, b) = (b, c);
+        }
+        // Illinois on the bracket: g(lo) > 0 ≥ g(hi); an end kept twice has its value halved.
+        let (mut lo, mut hi) = (a, b);
+        let (mut g_lo, mut g_hi) = (lo.g, hi.g);
+        let mut kept_hi_last = None;
+        loop {
+            if lo.g.abs() <= HITCH_TOL_N {
+                return done(lo, n).ok_or_else(|| fail(lo.g));
+            }
+            if hi.g.abs() <= HITCH_TOL_N
+                && let Some(r) = done(hi, n)
+            {
+                return Ok(r);
+            }
+            let width = (hi.force - lo.force).abs();
+            if width <= 1e-9 * (1.0 + lo.force.abs()) {
+                // The root is pinned to rounding: the end that goes.
+                return done(lo, n).ok_or_else(|| fail(width));
+            }
+            let x = if g_hi.is_finite() {
+                lo.force + (hi.force - lo.force) * g_lo / (g_lo - g_hi)
+            } else {
+                0.5 * (lo.force + hi.force)
+            };
+            let c = self.hitch_point(x, arm, warm)?;
+            n += 1;
+            if n > MAX_HITCH_ITER {
+                return Err(fail(width));
+            }
+            if c.g > 0.0 {
+                lo = c;
+                g_lo = c.g;
+                if kept_hi_last == Some(true) {
+                    g_hi *= 0.5;
+                }
+                kept_hi_last = Some(true);
+            } else {
+                hi = c;
+                g_hi = c.g;
+                if kept_hi_last == Some(false) {
+                    g_lo *= 0.5;
+                }
+                kept_hi_last = Some(false);
+            }
+        }
+    }
 }
 
 /// A probe of `R` at one torque: a feasible point, or the limit that makes it infeasible.
@@ -292,7 +409,8 @@ impl Problem<'_> {
     }
 
     /// The last feasible point below the infeasible torque `t_hi` (bounded by `limit`),
-    /// from the feasible `lo`, by bisection to `tol` \[N m\]: the point, the smallest
+    /// from the feasible `lo`, by bisection to `tol` \[N m\] (or to 5 % of the edge's torque
+    /// when that is finer, but never below [`EDGE_TOL_NM`]): the point, the smallest
     /// infeasible torque found and its limit.
     fn feasible_edge(
         &self,
@@ -302,7 +420,8 @@ impl Problem<'_> {
         tol: f64,
         warm: &mut [Warm; 2],
     ) -> Result<(Point, f64, TractionLimit), SteadyError> {
-        while t_hi - lo.t > tol {
+        // A small feasible range is resolved to 5 % of itself, whatever `tol` asks.
+        while t_hi - lo.t > EDGE_TOL_NM.max(tol.min(0.05 * lo.t)) {
             let mid = 0.5 * (lo.t + t_hi);
             match self.probe(mid, warm)? {
                 Probe::Feasible(p) => lo = p,
@@ -323,7 +442,11 @@ impl Problem<'_> {
             Eval::Feasible(p) => p,
             Eval::Saturated(s) => return Err(self.failed_traction(0.0, f64::NAN, s)),
         };
-        if first.residual > 0.0 {
+        // With a pushing hitch load (a deficit), `R(0) > 0` is only a value of `g`.
+        // Exact comparison: no load is exactly zero.
+        #[allow(clippy::float_cmp)]
+        let unloaded = self.hitch_force == 0.0;
+        if first.residual > 0.0 && unloaded {
             return Err(SteadyError::NeedsBraking {
                 split_rear_pct: self.pct(),
                 residual_n: first.residual,
@@ -369,33 +492,39 @@ impl Problem<'_> {
             }
         }
         if k == n - 1 {
-            let Some(t_above) = above else {
-                // At the torque cap.
-                return Ok(Maximum {
-                    best: edge,
-                    limit: edge_limit,
-                    samples,
-                    n,
-                });
+            // The largest sample is the edge. Refine the edge (unless it is the cap), then
+            // look for a peak inside the last step: `R` may rise from the sample below,
+            // peak and fall to the edge.
+            let (exact, limit) = match above {
+                Some(t_above) => {
+                    let (p, _, l) =
+                        self.feasible_edge(edge, t_above, edge_limit, EDGE_TOL_NM, warm)?;
+                    (p, l)
+                }
+                None => (edge, edge_limit),
             };
-            // At the coarse edge: refine it. Rising to it, `R` may still peak before the
-            // exact edge; then the peak is searched between the sample below and the edge.
-            let (exact, _, limit) =
-                self.feasible_edge(edge, t_above, edge_limit, EDGE_TOL_NM, warm)?;
-            if exact.residual >= edge.residual {
-                samples[n - 1] = exact;
-                return Ok(Maximum {
-                    best: exact,
-                    limit,
-                    samples,
-                    n,
-                });
-            }
-            let lo = if n >= 2 { samples[n - 2].t } else { 0.0 };
-            let best = self.golden_max(lo, exact.t, edge, t_edge, warm)?;
+            let start = if exact.residual >= edge.residual {
+                exact
+            } else {
+                edge
+            };
+            samples[n - 1] = exact;
+            let below = if n >= 2 { samples[n - 2].t } else { 0.0 };
+            let best = if exact.t > below {
+                self.golden_max(below, exact.t, start, t_edge, warm)?
+            } else {
+                start
+            };
+            // Exact comparison: the golden search returns `start` when nothing beat it.
+            #[allow(clippy::float_cmp)]
+            let at_edge = best.t == exact.t;
             return Ok(Maximum {
                 best,
-                limit: TractionLimit::PeakPull,
+                limit: if at_edge {
+                    limit
+                } else {
+                    TractionLimit::PeakPull
+                },
                 samples,
                 n,
             });
