@@ -4,50 +4,19 @@
 //! removed.
 #![allow(missing_docs, clippy::unwrap_used)] // test code
 
+mod common;
+
+use common::{EXE, code, data_dir, exe, s, text};
+
 use std::fs::File;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::time::SystemTime;
+use std::process::Command;
 
 use experiments::engine::vehicle::ContactCache;
 use experiments::params::{load_soil, load_tire};
 use experiments::scenario::load_scenario;
 use polars::prelude::*;
 use tire::{ContactQuery, RigidWheel, TireModel};
-
-const EXE: &str = env!("CARGO_BIN_EXE_tractive");
-
-fn data_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data")
-}
-
-fn temp_dir(label: &str) -> PathBuf {
-    let nanos = SystemTime::now()
-        .duration_since(SystemTime::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    let dir = std::env::temp_dir().join(format!(
-        "tractive-cli-{label}-{}-{nanos}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn exe(args: &[&str]) -> Output {
-    Command::new(EXE).args(args).output().unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().unwrap()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// 1-based line of the first line of `text` that starts with `key`.
 fn line_of(text: &str, key: &str) -> usize {
@@ -688,4 +657,8 @@ fn a_bekker_soil_runs_through_wheel_and_a_scenario() {
     assert!(strs(&df, "soil").iter().all(|v| v == "bekker/lete_sand"));
     assert!(strs(&df, "status").iter().all(|v| v == "steady"), "{df}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn temp_dir(label: &str) -> PathBuf {
+    common::temp_dir("cli", label)
 }

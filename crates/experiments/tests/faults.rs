@@ -3,33 +3,20 @@
 //! completes; a write failure gives an error that names the path.
 #![allow(missing_docs, clippy::unwrap_used)] // test code
 
+mod common;
+
+use common::{EXE, data_dir};
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant, SystemTime};
+use std::time::{Duration, Instant};
 
 use polars::prelude::*;
 
-const EXE: &str = env!("CARGO_BIN_EXE_tractive");
 const SINGLE_WHEEL: [&str; 7] = [
     "fig01", "fig02", "fig03", "fig04", "fig05", "fig06", "fig07",
 ];
-
-fn data_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data")
-}
-
-fn temp_dir(label: &str) -> PathBuf {
-    let nanos = SystemTime::now()
-        .duration_since(SystemTime::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    let dir = std::env::temp_dir().join(format!(
-        "tractive-faults-{label}-{}-{nanos}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn figures(out: &Path, quick: bool) -> Command {
     let mut c = Command::new(EXE);
@@ -167,4 +154,8 @@ fn write_failures_name_the_path() {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn temp_dir(label: &str) -> PathBuf {
+    common::temp_dir("faults", label)
 }

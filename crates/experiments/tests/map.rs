@@ -3,10 +3,13 @@
 //! process, resumption, `map-check`, and the errors that must exit 2 and leave nothing.
 #![allow(missing_docs, clippy::unwrap_used)] // test code
 
+mod common;
+
+use common::{data_dir, exe, s, text};
+
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use std::time::SystemTime;
 
 use experiments::engine::map::{Group, GroupPolicy, MapSpec, SplitPolicy, assess, evaluate_group};
@@ -14,36 +17,6 @@ use experiments::engine::vehicle::ContactCache;
 use experiments::io::mapfile::load_map;
 use experiments::registry::Registry;
 use polars::prelude::*;
-
-const EXE: &str = env!("CARGO_BIN_EXE_tractive");
-
-fn data_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data")
-}
-
-fn temp_dir(label: &str) -> PathBuf {
-    let nanos = SystemTime::now()
-        .duration_since(SystemTime::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    let dir = std::env::temp_dir().join(format!(
-        "tractive-map-{label}-{}-{nanos}",
-        std::process::id()
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn exe(args: &[&str]) -> Output {
-    Command::new(EXE).args(args).output().unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 const SMALL: &str = r#"# Source: test map of crates/experiments/tests/map.rs.
 description = "small: SUV on sand and loam"
@@ -59,6 +32,19 @@ policy = "optimal"
 step_pct = 20.0
 tol_pct = 1.0
 "#;
+
+/// A data folder `<dir>/data` with `soils/`, `tires/`, `vehicles/` and the shipped `files`
+/// (paths relative to `data/`) copied into it.
+fn own_data(dir: &Path, files: &[&str]) -> PathBuf {
+    let own = dir.join("data");
+    for sub in ["soils", "tires", "vehicles"] {
+        std::fs::create_dir_all(own.join(sub)).unwrap();
+    }
+    for f in files {
+        std::fs::copy(data_dir().join(f), own.join(f)).unwrap();
+    }
+    own
+}
 
 /// Writes a map file `<dir>/<name>.toml` with `text`.
 fn map_file(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -275,20 +261,7 @@ fn bad_maps_exit_2_and_leave_nothing() {
 
     // A data folder with the shipped tire and vehicle, and a soil of a kind nobody
     // registered.
-    let own = dir.join("data");
-    for sub in ["soils", "tires", "vehicles"] {
-        std::fs::create_dir_all(own.join(sub)).unwrap();
-    }
-    std::fs::copy(
-        data.join("tires/p265_70r17.toml"),
-        own.join("tires/p265_70r17.toml"),
-    )
-    .unwrap();
-    std::fs::copy(
-        data.join("vehicles/suv_table4.toml"),
-        own.join("vehicles/suv_table4.toml"),
-    )
-    .unwrap();
+    let own = own_data(&dir, &["tires/p265_70r17.toml", "vehicles/suv_table4.toml"]);
     std::fs::write(
         own.join("soils/mystery.toml"),
         "tire_mode = \"rigid\"\n\n[mystery_kind]\nk = 1.0\n",
@@ -624,17 +597,14 @@ fn slurm_script_numbers_shards_from_the_array() {
 fn a_high_hitch_changes_the_reserve_not_go() {
     let dir = temp_dir("hitch");
     let data = data_dir();
-    let own = dir.join("data");
-    for sub in ["soils", "tires", "vehicles"] {
-        std::fs::create_dir_all(own.join(sub)).unwrap();
-    }
-    for f in [
-        "soils/dry_sand_kphi_g.toml",
-        "soils/moist_loam.toml",
-        "tires/p265_70r17.toml",
-    ] {
-        std::fs::copy(data.join(f), own.join(f)).unwrap();
-    }
+    let own = own_data(
+        &dir,
+        &[
+            "soils/dry_sand_kphi_g.toml",
+            "soils/moist_loam.toml",
+            "tires/p265_70r17.toml",
+        ],
+    );
     let vehicle = std::fs::read_to_string(data.join("vehicles/suv_table4.toml")).unwrap();
     let vehicle = vehicle.replacen(
         "\n[cruise_control]",
@@ -708,4 +678,8 @@ fn a_grid_below_the_gradeability_is_extended_by_doubling() {
     assert!(assess(&spec, &group, grade - 0.1, &cache).unwrap().goes());
     assert!(!assess(&spec, &group, grade + 0.1, &cache).unwrap().goes());
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn temp_dir(label: &str) -> PathBuf {
+    common::temp_dir("map", label)
 }
