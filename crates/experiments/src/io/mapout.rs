@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 use polars::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::engine::map::{GradeabilityRow, GroupResult, MapSpec, PointRow, shard_groups};
+use crate::engine::map::{GradeabilityRow, Group, GroupResult, MapSpec, PointRow, shard_groups};
 use crate::io::files::{self, FileError};
 use crate::io::mapfile::MapFile;
 use crate::io::table::{Table, TableError};
@@ -333,50 +333,70 @@ fn opt(v: Option<f64>) -> Option<f64> {
     v.filter(|x| x.is_finite())
 }
 
-/// The points table (without the `soil` partition key).
-pub fn points_table(spec: &MapSpec, rows: &[&PointRow]) -> Table {
-    let col = |f: &dyn Fn(&PointRow) -> Option<f64>| rows.iter().map(|r| opt(f(r))).collect();
-    let s = |r: &PointRow| r.assessment.steady.as_ref().map(|x| x.1);
-    let res = |r: &PointRow| r.assessment.reserve;
-    Table::new()
-        .u32("point_id", "-", rows.iter().map(|r| r.point_id).collect())
-        .u32("group_id", "-", rows.iter().map(|r| r.group.id).collect())
+/// The columns naming a row's vehicle and tire.
+fn with_names(table: Table, spec: &MapSpec, groups: &[&Group]) -> Table {
+    table
         .str(
             "vehicle",
-            rows.iter()
-                .map(|r| spec.vehicles[r.group.vehicle].name.clone())
+            groups
+                .iter()
+                .map(|g| spec.vehicles[g.vehicle].name.clone())
                 .collect(),
         )
         .str(
             "tire",
-            rows.iter().map(|_| spec.tire.name.clone()).collect(),
+            groups.iter().map(|_| spec.tire.name.clone()).collect(),
         )
-        .f64_all("grade_pct", "%", rows.iter().map(|r| r.grade_pct).collect())
+}
+
+/// The columns of a row's group settings: speed, inflation and split policy.
+fn with_settings(table: Table, spec: &MapSpec, groups: &[&Group]) -> Table {
+    table
         .f64_all(
             "speed_kmh",
             "km/h",
-            rows.iter()
-                .map(|r| spec.speeds_kmh[r.group.speed])
-                .collect(),
+            groups.iter().map(|g| spec.speeds_kmh[g.speed]).collect(),
         )
         .f64_all(
             "inflation_kpa",
             "kPa",
-            rows.iter()
-                .map(|r| spec.inflations_kpa[r.group.inflation])
+            groups
+                .iter()
+                .map(|g| spec.inflations_kpa[g.inflation])
                 .collect(),
         )
         .str(
             "policy",
-            rows.iter()
-                .map(|r| r.group.policy.as_str().to_owned())
+            groups
+                .iter()
+                .map(|g| g.policy.as_str().to_owned())
                 .collect(),
         )
         .f64(
             "fixed_split_pct",
             "%",
-            col(&|r| r.group.policy.fixed_split_pct()),
+            groups
+                .iter()
+                .map(|g| opt(g.policy.fixed_split_pct()))
+                .collect(),
         )
+}
+
+/// The points table (without the `soil` partition key).
+pub fn points_table(spec: &MapSpec, rows: &[&PointRow]) -> Table {
+    let col = |f: &dyn Fn(&PointRow) -> Option<f64>| rows.iter().map(|r| opt(f(r))).collect();
+    let s = |r: &PointRow| r.assessment.steady.as_ref().map(|x| x.1);
+    let res = |r: &PointRow| r.assessment.reserve;
+    let groups: Vec<&Group> = rows.iter().map(|r| &r.group).collect();
+    let ids = Table::new()
+        .u32("point_id", "-", rows.iter().map(|r| r.point_id).collect())
+        .u32("group_id", "-", rows.iter().map(|r| r.group.id).collect());
+    let named = with_names(ids, spec, &groups).f64_all(
+        "grade_pct",
+        "%",
+        rows.iter().map(|r| r.grade_pct).collect(),
+    );
+    with_settings(named, spec, &groups)
         .str(
             "status",
             rows.iter()
@@ -441,43 +461,9 @@ pub fn points_table(spec: &MapSpec, rows: &[&PointRow]) -> Table {
 pub fn gradeability_table(spec: &MapSpec, rows: &[&GradeabilityRow]) -> Table {
     let col =
         |f: &dyn Fn(&GradeabilityRow) -> Option<f64>| rows.iter().map(|r| opt(f(r))).collect();
-    Table::new()
-        .u32("group_id", "-", rows.iter().map(|r| r.group.id).collect())
-        .str(
-            "vehicle",
-            rows.iter()
-                .map(|r| spec.vehicles[r.group.vehicle].name.clone())
-                .collect(),
-        )
-        .str(
-            "tire",
-            rows.iter().map(|_| spec.tire.name.clone()).collect(),
-        )
-        .f64_all(
-            "speed_kmh",
-            "km/h",
-            rows.iter()
-                .map(|r| spec.speeds_kmh[r.group.speed])
-                .collect(),
-        )
-        .f64_all(
-            "inflation_kpa",
-            "kPa",
-            rows.iter()
-                .map(|r| spec.inflations_kpa[r.group.inflation])
-                .collect(),
-        )
-        .str(
-            "policy",
-            rows.iter()
-                .map(|r| r.group.policy.as_str().to_owned())
-                .collect(),
-        )
-        .f64(
-            "fixed_split_pct",
-            "%",
-            col(&|r| r.group.policy.fixed_split_pct()),
-        )
+    let groups: Vec<&Group> = rows.iter().map(|r| &r.group).collect();
+    let ids = Table::new().u32("group_id", "-", rows.iter().map(|r| r.group.id).collect());
+    with_settings(with_names(ids, spec, &groups), spec, &groups)
         .str("status", rows.iter().map(|r| r.status.to_owned()).collect())
         .f64("gradeability_pct", "%", col(&|r| r.gradeability_pct))
         .f64("bracket_low_pct", "%", col(&|r| r.bracket_pct.0))

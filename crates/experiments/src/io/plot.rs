@@ -200,21 +200,45 @@ fn size(spec: &PlotSpec) -> (u32, u32) {
     (640 * cols, 420 * rows + 40)
 }
 
-/// Draws `spec` to `png` and `svg`, each written atomically.
-pub fn render(spec: &PlotSpec, png: &Path, svg: &Path) -> Result<(), PlotError> {
+/// A figure that any plotters backend can draw.
+trait Figure {
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
+}
+
+impl Figure for PlotSpec {
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        draw(root, self)
+    }
+}
+
+/// Draws `figure` at `dims` pixels to `png` and `svg`, each written atomically.
+fn write_figure(
+    figure: &impl Figure,
+    dims: (u32, u32),
+    png: &Path,
+    svg: &Path,
+) -> Result<(), PlotError> {
     font()?;
     let err = |path: &Path, e: &dyn std::fmt::Display| PlotError::Draw {
         path: path.display().to_string(),
         message: e.to_string(),
     };
-    let dims = size(spec);
     for (path, is_png) in [(png, true), (svg, false)] {
         let tmp = temp_path(path);
         let drawn = if is_png {
-            draw(BitMapBackend::new(&tmp, dims).into_drawing_area(), spec)
+            figure
+                .draw_on(BitMapBackend::new(&tmp, dims).into_drawing_area())
                 .map_err(|e| err(path, &e))
         } else {
-            draw(SVGBackend::new(&tmp, dims).into_drawing_area(), spec).map_err(|e| err(path, &e))
+            figure
+                .draw_on(SVGBackend::new(&tmp, dims).into_drawing_area())
+                .map_err(|e| err(path, &e))
         };
         if let Err(e) = drawn.and_then(|()| commit_temp(&tmp, path).map_err(|e| err(path, &e))) {
             let _ = std::fs::remove_file(&tmp);
@@ -222,6 +246,11 @@ pub fn render(spec: &PlotSpec, png: &Path, svg: &Path) -> Result<(), PlotError> 
         }
     }
     Ok(())
+}
+
+/// Draws `spec` to `png` and `svg`, each written atomically.
+pub fn render(spec: &PlotSpec, png: &Path, svg: &Path) -> Result<(), PlotError> {
+    write_figure(spec, size(spec), png, svg)
 }
 
 /// How the cells of a heat map are coloured.
@@ -440,33 +469,23 @@ fn draw_heat<DB: DrawingBackend>(
     Ok(())
 }
 
+impl Figure for HeatSpec {
+    fn draw_on<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        draw_heat(root, self)
+    }
+}
+
 /// Draws the heat maps of `spec` to `png` and `svg`, each written atomically: 520 × 420
 /// pixels per panel, and a key on the right.
 pub fn render_heat(spec: &HeatSpec, png: &Path, svg: &Path) -> Result<(), PlotError> {
-    font()?;
-    let err = |path: &Path, e: &dyn std::fmt::Display| PlotError::Draw {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    };
     let cols = spec.cols.max(1);
     let rows = spec.panels.len().div_ceil(cols).max(1);
     let dims = (
         520 * u32::try_from(cols).unwrap_or(1) + 170,
         420 * u32::try_from(rows).unwrap_or(1) + 40,
     );
-    for (path, is_png) in [(png, true), (svg, false)] {
-        let tmp = temp_path(path);
-        let drawn = if is_png {
-            draw_heat(BitMapBackend::new(&tmp, dims).into_drawing_area(), spec)
-                .map_err(|e| err(path, &e))
-        } else {
-            draw_heat(SVGBackend::new(&tmp, dims).into_drawing_area(), spec)
-                .map_err(|e| err(path, &e))
-        };
-        if let Err(e) = drawn.and_then(|()| commit_temp(&tmp, path).map_err(|e| err(path, &e))) {
-            let _ = std::fs::remove_file(&tmp);
-            return Err(e);
-        }
-    }
-    Ok(())
+    write_figure(spec, dims, png, svg)
 }
