@@ -1,0 +1,1062 @@
+//! The joint fit: residuals of every test, start values, the robust covariance and the
+//! identifiability verdicts.
+
+use faer::Mat;
+use tire::ContactQuery;
+
+use crate::CalibrationError;
+use crate::data::{Branch, PlateTest, ShearTest, WheelTest};
+use crate::lm::{LmOptions, Residuals, levenberg_marquardt};
+use crate::param::{Coord, Parametrisation};
+use crate::soil::{NaturalSoil, PlateLaw, SoilParam};
+use crate::stats::t_975;
+
+/// Relative standard errors above this mark a parameter as not identifiable (100 %).
+pub const MAX_RELATIVE_ERROR: f64 = 1.0;
+
+/// A shear curve "levels off" when the mean stress over the last fifth of its displacement
+/// range is less than this fraction above the mean over the fifth before (3 %). A
+/// Janosi–Hanamoto curve has risen within 2 % of that when the record reaches 5 K.
+pub const PLATEAU_RISE: f64 = 0.03;
+
+/// The relative rise of a curve's mean stress over the last fifth of its displacement range
+/// against the fifth before ([`PLATEAU_RISE`]); `None` when a window is empty.
+pub fn final_rise(j: &[f64], tau: &[f64]) -> Option<f64> {
+    let top = j.iter().copied().fold(0.0, f64::max);
+    let mean = |lo: f64, hi: f64| {
+        let v: Vec<f64> = j
+            .iter()
+            .zip(tau)
+            .filter(|(x, _)| **x > lo * top && **x <= hi * top)
+            .map(|(_, t)| *t)
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    Some(mean(0.8, 1.0)? / mean(0.6, 0.8)? - 1.0)
+}
+
+/// Everything a calibration fits: the tests, the law, and what is held.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// The plate law (and so the soil file written).
+    pub law: PlateLaw,
+    /// Plate-sinkage tests.
+    pub plates: Vec<PlateTest>,
+    /// Shear tests.
+    pub shears: Vec<ShearTest>,
+    /// Single-wheel tests.
+    pub wheels: Vec<WheelTest>,
+    /// Parameters held at given values (SI).
+    pub fixed: Vec<(SoilParam, f64)>,
+    /// A base soil: start values, and the value of every parameter not free.
+    pub base: Option<NaturalSoil>,
+    /// The free parameters; `None`: every parameter the tests inform, less the fixed ones.
+    pub free: Option<Vec<SoilParam>>,
+    /// Bulk unit weight `γ` [N/m³] (Reece's law and the wheel model need it).
+    pub unit_weight_n_per_m3: f64,
+}
+
+/// What a reported quantity is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// A fit coordinate (the covariance's parametrisation).
+    Coordinate,
+    /// A soil parameter the fit estimated.
+    Fitted,
+    /// A combination the data determine (moduli at the plate widths, strengths at the normal
+    /// stresses, the initial shear slope).
+    Derived,
+    /// Held at a given value (or the base soil's).
+    Fixed,
+}
+
+impl Role {
+    /// The name in tables.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Coordinate => "coordinate",
+            Self::Fitted => "fitted",
+            Self::Derived => "derived",
+            Self::Fixed => "fixed",
+        }
+    }
+}
+
+/// One reported value with its uncertainty.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// Name.
+    pub parameter: String,
+    /// Value (SI, or the coordinate's unit).
+    pub value: f64,
+    /// Robust standard error; `None` for fixed values.
+    pub std_error: Option<f64>,
+    /// Unit.
+    pub unit: String,
+    /// Whether the data identify it (see [`Calibration`]).
+    pub identifiable: bool,
+    /// What it is.
+    pub role: Role,
+    /// The 95 % interval (`None` for fixed values): in the log for log coordinates and for
+    /// `n` and `K`, symmetric otherwise.
+    pub interval: Option<(f64, f64)>,
+}
+
+/// The fit of one measured curve (one test, one channel).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveFit {
+    /// The test's name.
+    pub test: String,
+    /// `plate`, `shear`, or `wheel` with its channel.
+    pub kind: String,
+    /// The abscissa's name (`sinkage_m`, `displacement_m`, `slip`).
+    pub x_name: &'static str,
+    /// The ordinate's name.
+    pub y_name: &'static str,
+    /// The abscissa.
+    pub x: Vec<f64>,
+    /// Measured values.
+    pub measured: Vec<f64>,
+    /// Model values at the fitted soil.
+    pub model: Vec<f64>,
+    /// RMS of measured − model (ordinate units).
+    pub rms: f64,
+    /// The block length of the robust covariance (rows).
+    pub block_rows: usize,
+    /// The loading branch (plates and shears).
+    pub branch: Option<Branch>,
+}
+
+/// A finished calibration.
+#[derive(Debug, Clone)]
+pub struct Calibration {
+    /// The coordinates and their map to the soil.
+    pub parametrisation: Parametrisation,
+    /// The fitted scaled coordinates.
+    pub u: Vec<f64>,
+    /// The robust covariance of the scaled coordinates.
+    pub covariance_scaled: Vec<Vec<f64>>,
+    /// The robust covariance in the coordinates' own units (`parametrisation.coords`
+    /// order): what `covariance.parquet` holds.
+    pub covariance: Vec<Vec<f64>>,
+    /// Degrees of freedom of the intervals (blocks − 1).
+    pub dof: f64,
+    /// The fitted soil (NaN in the parameters listed in `missing`).
+    pub soil: NaturalSoil,
+    /// Parameters neither fitted, fixed nor given by a base soil: no soil file can be
+    /// written without them.
+    pub missing: Vec<SoilParam>,
+    /// Coordinates, soil parameters, derived combinations and fixed values.
+    pub estimates: Vec<Estimate>,
+    /// Data against model, curve by curve.
+    pub curves: Vec<CurveFit>,
+    /// The combinations held at their start values, described.
+    pub held: Vec<String>,
+    /// Singular values of the scaled Jacobian at the solution, largest first.
+    pub singular_values: Vec<f64>,
+    /// LM iterations and whether it converged.
+    pub iterations: usize,
+    /// Whether the convergence test was met.
+    pub converged: bool,
+    /// Warnings for the report (extrapolation, assumptions, unidentifiable parameters).
+    pub warnings: Vec<String>,
+}
+
+/// One residual group: a curve with its weight and block rows.
+struct Group {
+    rows: std::ops::Range<usize>,
+    scale: f64,
+}
+
+struct Model<'a> {
+    problem: &'a Problem,
+    par: &'a Parametrisation,
+    groups: Vec<Group>,
+    measured: Vec<f64>,
+}
+
+impl Model<'_> {
+    /// Model values of every row at soil `s`.
+    fn predict(&self, s: &NaturalSoil, out: &mut [f64]) -> Result<(), String> {
+        let mut i = 0;
+        for t in &self.problem.plates {
+            for &z in &t.sinkage_m {
+                out[i] = s.plate_pressure(z, t.width_m);
+                i += 1;
+            }
+        }
+        for t in &self.problem.shears {
+            for &j in &t.displacement_m {
+                out[i] = s.shear_stress(t.normal_stress_pa, j);
+                i += 1;
+            }
+        }
+        if !self.problem.wheels.is_empty() {
+            let soil = s.build().map_err(|e| e.to_string())?;
+            for t in &self.problem.wheels {
+                let sols: Vec<_> = t
+                    .slip
+                    .iter()
+                    .map(|&slip| {
+                        t.tire
+                            .solve(soil.as_ref(), &ContactQuery::new(t.load_n, slip), None)
+                            .map_err(|e| format!("{}: slip {slip}: {e}", t.name))
+                    })
+                    .collect::<Result<_, _>>()?;
+                for (ch, _) in &t.channels {
+                    for sol in &sols {
+                        out[i] = ch.of(sol);
+                        i += 1;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Residuals for Model<'_> {
+    fn len(&self) -> usize {
+        self.measured.len()
+    }
+
+    fn eval(&self, u: &[f64], out: &mut [f64]) -> Result<(), String> {
+        let s = self.par.natural(u);
+        self.predict(&s, out)?;
+        for g in &self.groups {
+            let w = 1.0 / (g.scale * (g.rows.len() as f64).sqrt());
+            for i in g.rows.clone() {
+                out[i] = (self.measured[i] - out[i]) * w;
+                if !out[i].is_finite() {
+                    return Err(format!("non-finite model value in row {i}"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn rms(v: &[f64]) -> f64 {
+    (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Straight-line least squares `y = a + b x`.
+fn line(x: &[f64], y: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxx: f64 = x.iter().map(|v| (v - mx).powi(2)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let b = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+    (my - b * mx, b)
+}
+
+fn distinct(values: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut v: Vec<f64> = values.collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup_by(|a, b| (*a - *b).abs() <= 1e-3 * b.abs().max(1e-12));
+    v
+}
+
+/// Start values from the data (log–log lines for plates, the peak and its 63 % point for
+/// shear), for every parameter the base soil does not give.
+fn data_start(
+    p: &Problem,
+    law: PlateLaw,
+    b_ref: f64,
+    mut s: NaturalSoil,
+    from_base: bool,
+) -> NaturalSoil {
+    let fixed = |q: SoilParam| p.fixed.iter().any(|(f, _)| *f == q);
+    if !p.shears.is_empty() && !from_base {
+        let ks: Vec<f64> = p
+            .shears
+            .iter()
+            .map(|t| {
+                let peak = t.shear_stress_pa.iter().copied().fold(0.0, f64::max);
+                let at = t
+                    .shear_stress_pa
+                    .iter()
+                    .position(|&v| v >= (1.0 - (-1.0_f64).exp()) * peak)
+                    .unwrap_or(0);
+                t.displacement_m[at].max(1e-6)
+            })
+            .collect();
+        if !fixed(SoilParam::ShearModulus) {
+            s.k = median(ks);
+        }
+        let sig: Vec<f64> = p.shears.iter().map(|t| t.normal_stress_pa).collect();
+        let tau: Vec<f64> = p
+            .shears
+            .iter()
+            .map(|t| t.shear_stress_pa.iter().copied().fold(0.0, f64::max))
+            .collect();
+        let (c_fixed, phi_fixed) = (fixed(SoilParam::Cohesion), fixed(SoilParam::FrictionAngle));
+        if distinct(sig.iter().copied()).len() >= 2 && !c_fixed && !phi_fixed {
+            let (a, b) = line(&sig, &tau);
+            s.c = a.max(0.0);
+            s.phi = b.max(0.01).atan();
+        } else {
+            let (sm, tm) = (
+                sig.iter().sum::<f64>() / sig.len() as f64,
+                tau.iter().sum::<f64>() / tau.len() as f64,
+            );
+            if phi_fixed {
+                s.c = (tm - sm * s.phi.tan()).max(0.0);
+            } else {
+                if !c_fixed {
+                    // The assumption a single normal stress cannot check: no cohesion.
+                    s.c = if sm > 0.0 { 0.0 } else { tm };
+                }
+                s.phi = if sm > 0.0 {
+                    ((tm - s.c) / sm).max(0.01).atan()
+                } else {
+                    s.phi.max(0.5)
+                };
+            }
+        }
+    }
+    if !p.plates.is_empty() && !from_base {
+        let z_of = |t: &PlateTest, z: f64| match law {
+            PlateLaw::Bekker => z,
+            PlateLaw::Reece => z / t.width_m,
+        };
+        if !fixed(SoilParam::SinkageExponent) {
+            let ns: Vec<f64> = p
+                .plates
+                .iter()
+                .map(|t| {
+                    let lz: Vec<f64> = t.sinkage_m.iter().map(|&z| z.ln()).collect();
+                    let lp: Vec<f64> = t.pressure_pa.iter().map(|&v| v.ln()).collect();
+                    line(&lz, &lp).1
+                })
+                .collect();
+            s.n = median(ns).clamp(0.05, 1.95);
+        }
+        let ms: Vec<f64> = p
+            .plates
+            .iter()
+            .map(|t| {
+                let l: f64 = t
+                    .sinkage_m
+                    .iter()
+                    .zip(&t.pressure_pa)
+                    .map(|(&z, &v)| v.ln() - s.n * z_of(t, z).ln())
+                    .sum::<f64>()
+                    / t.sinkage_m.len() as f64;
+                l.exp()
+            })
+            .collect();
+        let bs: Vec<f64> = p.plates.iter().map(|t| t.width_m).collect();
+        let m_ref = {
+            // The modulus at b_ref from the per-plate moduli (a line in 1/b or b).
+            let xs: Vec<f64> = bs
+                .iter()
+                .map(|&b| if law == PlateLaw::Bekker { 1.0 / b } else { b })
+                .collect();
+            let (a, slope) = if distinct(bs.iter().copied()).len() >= 2 {
+                line(&xs, &ms)
+            } else {
+                (ms.iter().sum::<f64>() / ms.len() as f64, 0.0)
+            };
+            let x_ref = if law == PlateLaw::Bekker {
+                1.0 / b_ref
+            } else {
+                b_ref
+            };
+            let m = a + slope * x_ref;
+            let m = if m > 0.0 { m } else { median(ms.clone()) };
+            // Split: with one width, the cohesive modulus starts at 0 (held there).
+            let kc = if distinct(bs.iter().copied()).len() >= 2 {
+                match law {
+                    PlateLaw::Bekker => slope,
+                    PlateLaw::Reece if s.c > 0.0 => a / s.c,
+                    PlateLaw::Reece => 0.0,
+                }
+            } else {
+                0.0
+            };
+            if !fixed(SoilParam::CohesiveModulus) {
+                s.kc = kc;
+            }
+            m
+        };
+        if !fixed(SoilParam::FrictionalModulus) {
+            s.kphi = match law {
+                PlateLaw::Bekker => m_ref - s.kc / b_ref,
+                PlateLaw::Reece => (m_ref - s.c * s.kc) / (s.gamma * b_ref),
+            };
+        }
+    }
+    s
+}
+
+/// Fits the problem. See the crate documentation for the method.
+pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, CalibrationError> {
+    let law = p.law;
+    if p.plates.is_empty() && p.shears.is_empty() && p.wheels.is_empty() {
+        return Err(CalibrationError::NothingToFit("no tests".into()));
+    }
+    if !(p.unit_weight_n_per_m3 > 0.0 && p.unit_weight_n_per_m3.is_finite()) {
+        return Err(CalibrationError::NothingToFit(format!(
+            "unit weight {} N/m^3 is not positive",
+            p.unit_weight_n_per_m3
+        )));
+    }
+    // Which parameters are free.
+    let fixed = |q: SoilParam| p.fixed.iter().find(|(f, _)| *f == q).map(|(_, v)| *v);
+    let informed = |q: SoilParam| {
+        !p.wheels.is_empty()
+            || (q.is_plate() && !p.plates.is_empty())
+            || (!q.is_plate() && !p.shears.is_empty())
+    };
+    let free: Vec<SoilParam> = SoilParam::ALL
+        .into_iter()
+        .filter(|&q| fixed(q).is_none())
+        .filter(|&q| match &p.free {
+            Some(list) => list.contains(&q),
+            None => informed(q),
+        })
+        .collect();
+    if free.is_empty() {
+        return Err(CalibrationError::NothingToFit(
+            "every parameter the tests inform is fixed".into(),
+        ));
+    }
+    let mut base = p.base.unwrap_or(NaturalSoil {
+        law,
+        n: f64::NAN,
+        kc: f64::NAN,
+        kphi: f64::NAN,
+        c: f64::NAN,
+        phi: f64::NAN,
+        k: f64::NAN,
+        gamma: p.unit_weight_n_per_m3,
+        n1: 0.0,
+    });
+    base.law = law;
+    base.gamma = p.unit_weight_n_per_m3;
+    for &(q, v) in &p.fixed {
+        base.set(q, v);
+    }
+    let missing: Vec<SoilParam> = SoilParam::ALL
+        .into_iter()
+        .filter(|q| !free.contains(q) && !base.get(*q).is_finite())
+        .collect();
+    if !p.wheels.is_empty() && !missing.is_empty() {
+        return Err(CalibrationError::NothingToFit(format!(
+            "a wheel test needs every soil parameter: {} neither free, fixed nor in a base soil",
+            missing
+                .iter()
+                .map(|q| q.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )));
+    }
+    if law == PlateLaw::Reece && !p.plates.is_empty() && missing.contains(&SoilParam::Cohesion) {
+        return Err(CalibrationError::NothingToFit(
+            "Reece's law needs the cohesion: add shear tests, fix cohesion_pa or give a base soil"
+                .into(),
+        ));
+    }
+    // Reference width and normal stress.
+    let b_ref = if !p.plates.is_empty() {
+        let ws = distinct(p.plates.iter().map(|t| t.width_m));
+        if ws.len() == 1 {
+            // Exactly the plate's width, so that the split has exactly no effect.
+            ws[0]
+        } else {
+            (ws.iter().map(|w| w.ln()).sum::<f64>() / ws.len() as f64).exp()
+        }
+    } else if let Some(w) = p.wheels.first() {
+        w.tire.width_m()
+    } else {
+        1.0
+    };
+    let sigma_ref = if p.shears.is_empty() {
+        0.0
+    } else {
+        p.shears.iter().map(|t| t.normal_stress_pa).sum::<f64>() / p.shears.len() as f64
+    };
+    let has = |q: SoilParam| free.contains(&q);
+    let mut coords = Vec::new();
+    if has(SoilParam::CohesiveModulus) || has(SoilParam::FrictionalModulus) {
+        coords.push(Coord::LnModulus);
+    }
+    if has(SoilParam::CohesiveModulus) && has(SoilParam::FrictionalModulus) {
+        coords.push(Coord::CohesiveModulus);
+    }
+    if has(SoilParam::SinkageExponent) {
+        coords.push(Coord::LnExponent);
+    }
+    match (has(SoilParam::Cohesion), has(SoilParam::FrictionAngle)) {
+        (true, true) if sigma_ref > 0.0 => coords.extend([Coord::LnStrength, Coord::Cohesion]),
+        (true, true) => coords.extend([Coord::Cohesion, Coord::TanPhi]),
+        (true, false) => coords.push(Coord::Cohesion),
+        (false, true) => coords.push(Coord::TanPhi),
+        (false, false) => {}
+    }
+    if has(SoilParam::ShearModulus) {
+        coords.push(Coord::LnShearModulus);
+    }
+    if law == PlateLaw::Reece
+        && coords.contains(&Coord::LnModulus)
+        && !has(SoilParam::FrictionalModulus)
+        && base.c == 0.0
+    {
+        return Err(CalibrationError::NothingToFit(
+            "with zero cohesion Reece's cohesive modulus has no effect: free frictional_modulus"
+                .into(),
+        ));
+    }
+    // Start values.
+    let start = data_start(p, law, b_ref, base, p.base.is_some());
+    let mut par = Parametrisation {
+        law,
+        coords: coords.clone(),
+        scales: vec![1.0; coords.len()],
+        b_ref,
+        sigma_ref,
+        free: free.clone(),
+        base,
+    };
+    let m_start = start.modulus(b_ref).abs();
+    for (i, c) in coords.iter().enumerate() {
+        par.scales[i] = match c {
+            Coord::CohesiveModulus => match law {
+                PlateLaw::Bekker => (m_start * b_ref).max(1e-12),
+                PlateLaw::Reece => (m_start / start.c.max(1.0)).max(1e-12),
+            },
+            Coord::Cohesion => start.strength(sigma_ref).abs().max(1e3),
+            _ => 1.0,
+        };
+    }
+    let u0 = par.coordinates(&start);
+    if let Some(i) = u0.iter().position(|v| !v.is_finite()) {
+        return Err(CalibrationError::Start(format!(
+            "start value of {} is not finite (soil {start:?})",
+            coords[i].name()
+        )));
+    }
+    // Residual groups.
+    let mut measured = Vec::new();
+    let mut groups = Vec::new();
+    let mut push = |y: &[f64]| {
+        let at = measured.len();
+        measured.extend_from_slice(y);
+        groups.push(Group {
+            rows: at..measured.len(),
+            scale: rms(y).max(f64::MIN_POSITIVE),
+        });
+    };
+    for t in &p.plates {
+        push(&t.pressure_pa);
+    }
+    for t in &p.shears {
+        push(&t.shear_stress_pa);
+    }
+    for t in &p.wheels {
+        for (_, y) in &t.channels {
+            push(y);
+        }
+    }
+    let model = Model {
+        problem: p,
+        par: &par,
+        groups,
+        measured,
+    };
+    let mut lm_opts = *opts;
+    if !p.wheels.is_empty() {
+        // The wheel solve converges to about 1e-10; central differences need a wider step.
+        lm_opts.fd_step = lm_opts.fd_step.max(1e-4);
+    }
+    let mut out = levenberg_marquardt(&model, &u0, &lm_opts)?;
+    let np = coords.len();
+    // A coordinate that lies wholly in the held directions is exactly its start value: undo
+    // the round-off of the steps' tiny components along it.
+    for (i, start) in u0.iter().enumerate() {
+        let seen: f64 = (0..out.rank)
+            .map(|k| out.right_vectors[(i, k)].powi(2))
+            .sum();
+        if seen < 1e-12 {
+            out.u[i] = *start;
+        }
+    }
+    let rank = out.rank;
+    let v = &out.right_vectors;
+    let s = &out.singular_values;
+
+    // Robust (sandwich) covariance with blocks of autocorrelated rows.
+    let mut block_of = vec![0usize; model.len()];
+    let mut block_rows = Vec::new();
+    let mut nblocks = 0;
+    for g in &model.groups {
+        let r = &out.residuals[g.rows.clone()];
+        let len = block_length(r);
+        block_rows.push(len);
+        for (k, i) in g.rows.clone().enumerate() {
+            block_of[i] = nblocks + k / len;
+        }
+        nblocks += r.len().div_ceil(len);
+    }
+    // A⁺ = V_id S⁻² V_idᵀ (identifiable directions only).
+    let a_pinv = Mat::<f64>::from_fn(np, np, |i, j| {
+        (0..rank)
+            .map(|k| v[(i, k)] * v[(j, k)] / (s[k] * s[k]))
+            .sum()
+    });
+    let mut scores = Mat::<f64>::zeros(nblocks, np);
+    for i in 0..model.len() {
+        for j in 0..np {
+            scores[(block_of[i], j)] += out.jacobian[(i, j)] * out.residuals[i];
+        }
+    }
+    let meat = scores.transpose() * &scores;
+    let g = nblocks as f64;
+    let correction = if g > 1.0 {
+        g / (g - 1.0)
+    } else {
+        f64::INFINITY
+    };
+    let cov_m = &a_pinv * &meat * &a_pinv;
+    let cov: Vec<Vec<f64>> = (0..np)
+        .map(|i| (0..np).map(|j| cov_m[(i, j)] * correction).collect())
+        .collect();
+    let wholly_held: Vec<bool> = (0..np)
+        .map(|i| (0..rank).map(|k| v[(i, k)].powi(2)).sum::<f64>() < 1e-12)
+        .collect();
+    let cov: Vec<Vec<f64>> = cov
+        .into_iter()
+        .enumerate()
+        .map(|(i, row)| {
+            row.into_iter()
+                .enumerate()
+                .map(|(j, x)| {
+                    if wholly_held[i] || wholly_held[j] {
+                        0.0
+                    } else {
+                        x
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let dof = (g - 1.0).max(1.0);
+    // Shear curves that never level off: K and the strength are set by the record's length.
+    let hardening: Vec<(String, f64)> = p
+        .shears
+        .iter()
+        .filter_map(|t| {
+            final_rise(&t.displacement_m, &t.shear_stress_pa)
+                .filter(|r| *r > PLATEAU_RISE)
+                .map(|r| (t.name.clone(), r))
+        })
+        .collect();
+    let no_plateau = !p.shears.is_empty() && hardening.len() == p.shears.len();
+    let t = t_975(dof);
+
+    let soil = par.natural(&out.u);
+    let null_component = |grad: &[f64]| -> f64 {
+        let norm = grad.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm == 0.0 {
+            return 0.0;
+        }
+        (rank..np)
+            .map(|k| (0..np).map(|i| v[(i, k)] * grad[i]).sum::<f64>().powi(2))
+            .sum::<f64>()
+            .sqrt()
+            / norm
+    };
+    let variance = |grad: &[f64]| -> f64 {
+        (0..np)
+            .map(|i| (0..np).map(|j| grad[i] * cov[i][j] * grad[j]).sum::<f64>())
+            .sum()
+    };
+    let gradient = |f: &dyn Fn(&NaturalSoil) -> f64| -> Vec<f64> {
+        (0..np)
+            .map(|i| {
+                let h = 1e-6 * (1.0 + out.u[i].abs());
+                let mut up = out.u.clone();
+                up[i] += h;
+                let mut dn = out.u.clone();
+                dn[i] -= h;
+                (f(&par.natural(&up)) - f(&par.natural(&dn))) / (2.0 * h)
+            })
+            .collect()
+    };
+    let mut estimates = Vec::new();
+    // Coordinates, in their own units.
+    let cov_units: Vec<Vec<f64>> = cov
+        .iter()
+        .zip(&par.scales)
+        .map(|(row, si)| row.iter().zip(&par.scales).map(|(x, sj)| x * si * sj).collect())
+        .collect();
+    for (i, c) in coords.iter().enumerate() {
+        let value = out.u[i] * par.scales[i];
+        let se = cov_units[i][i].max(0.0).sqrt();
+        let mut unit_grad = vec![0.0; np];
+        unit_grad[i] = 1.0;
+        let rel = if c.is_log() { se } else { se / value.abs() };
+        let shear_scale = matches!(c, Coord::LnShearModulus | Coord::LnStrength);
+        estimates.push(Estimate {
+            parameter: c.name().into(),
+            value,
+            std_error: (!wholly_held[i]).then_some(se),
+            unit: c.unit(law).into(),
+            identifiable: null_component(&unit_grad) < 1e-6
+                && rel <= MAX_RELATIVE_ERROR
+                && !(no_plateau && shear_scale),
+            role: Role::Coordinate,
+            interval: (!wholly_held[i]).then_some((value - t * se, value + t * se)),
+        });
+    }
+    // Soil parameters.
+    let mut verdict = |name: String,
+                       unit: String,
+                       role: Role,
+                       f: &dyn Fn(&NaturalSoil) -> f64,
+                       log_coord: Option<Coord>| {
+        let value = f(&soil);
+        let grad = gradient(f);
+        let se = variance(&grad).max(0.0).sqrt();
+        let interval = match log_coord.and_then(|c| coords.iter().position(|&k| k == c)) {
+            Some(i) => {
+                let (u, su) = (out.u[i], cov[i][i].max(0.0).sqrt());
+                Some(((u - t * su).exp(), (u + t * su).exp()))
+            }
+            None => Some((value - t * se, value + t * se)),
+        };
+        // Without a plateau, the shear modulus and every strength are not determined; the
+        // initial slope (strength / K) is.
+        let plateau_bound = no_plateau
+            && (name == SoilParam::ShearModulus.name()
+                || name == SoilParam::Cohesion.name()
+                || name == SoilParam::FrictionAngle.name()
+                || name.starts_with("strength_at_sigma"));
+        let identifiable = null_component(&grad) < 1e-6
+            && se / value.abs() <= MAX_RELATIVE_ERROR
+            && !plateau_bound;
+        estimates.push(Estimate {
+            parameter: name,
+            value,
+            std_error: Some(se),
+            unit,
+            identifiable,
+            role,
+            interval,
+        });
+    };
+    for q in SoilParam::ALL {
+        if free.contains(&q) {
+            let log = match q {
+                SoilParam::SinkageExponent => Some(Coord::LnExponent),
+                SoilParam::ShearModulus => Some(Coord::LnShearModulus),
+                _ => None,
+            };
+            verdict(
+                q.name().into(),
+                q.unit(law).into(),
+                Role::Fitted,
+                &|s: &NaturalSoil| s.get(q),
+                log,
+            );
+        }
+    }
+    // Derived combinations.
+    for b in distinct(p.plates.iter().map(|t| t.width_m)) {
+        let unit = if law == PlateLaw::Bekker {
+            "N/m^(n+2)"
+        } else {
+            "Pa"
+        };
+        verdict(
+            format!("modulus_at_b={b:.4}m"),
+            unit.into(),
+            Role::Derived,
+            &|s: &NaturalSoil| s.modulus(b),
+            None,
+        );
+    }
+    for sig in distinct(p.shears.iter().map(|t| t.normal_stress_pa)) {
+        verdict(
+            format!("strength_at_sigma={sig:.0}Pa"),
+            "Pa".into(),
+            Role::Derived,
+            &|s: &NaturalSoil| s.strength(sig),
+            None,
+        );
+    }
+    if !p.shears.is_empty() && has(SoilParam::ShearModulus) {
+        verdict(
+            format!("initial_slope_at_sigma={sigma_ref:.0}Pa"),
+            "Pa/m".into(),
+            Role::Derived,
+            &|s: &NaturalSoil| s.strength(sigma_ref) / s.k,
+            None,
+        );
+    }
+    for q in SoilParam::ALL {
+        if !free.contains(&q) && base.get(q).is_finite() {
+            estimates.push(Estimate {
+                parameter: q.name().into(),
+                value: base.get(q),
+                std_error: None,
+                unit: q.unit(law).into(),
+                identifiable: false,
+                role: Role::Fixed,
+                interval: None,
+            });
+        }
+    }
+    // Held combinations.
+    let held: Vec<String> = (rank..np)
+        .map(|k| {
+            let terms: Vec<String> = (0..np)
+                .filter(|&i| v[(i, k)].abs() > 1e-3)
+                .map(|i| format!("{:+.3}·{}", v[(i, k)], coords[i].name()))
+                .collect();
+            format!(
+                "{} (singular value {:.2e} of the largest)",
+                terms.join(" "),
+                s.get(k).copied().unwrap_or(0.0) / s[0].max(f64::MIN_POSITIVE)
+            )
+        })
+        .collect();
+    // Curves: data against model.
+    let mut pred = vec![0.0; model.len()];
+    model
+        .predict(&soil, &mut pred)
+        .map_err(CalibrationError::Start)?;
+    let mut curves = Vec::new();
+    let mut gi = 0;
+    let mut curve = |test: &str,
+                     kind: String,
+                     xn: &'static str,
+                     yn: &'static str,
+                     x: &[f64],
+                     branch: Option<Branch>| {
+        let rows = model.groups[gi].rows.clone();
+        let measured = model.measured[rows.clone()].to_vec();
+        let m = pred[rows].to_vec();
+        let res: Vec<f64> = measured.iter().zip(&m).map(|(a, b)| a - b).collect();
+        curves.push(CurveFit {
+            test: test.into(),
+            kind,
+            x_name: xn,
+            y_name: yn,
+            x: x.to_vec(),
+            measured,
+            model: m,
+            rms: rms(&res),
+            block_rows: block_rows[gi],
+            branch,
+        });
+        gi += 1;
+    };
+    for t in &p.plates {
+        curve(
+            &t.name,
+            "plate".into(),
+            "sinkage_m",
+            "pressure_pa",
+            &t.sinkage_m,
+            Some(t.branch.clone()),
+        );
+    }
+    for t in &p.shears {
+        curve(
+            &t.name,
+            "shear".into(),
+            "displacement_m",
+            "shear_stress_pa",
+            &t.displacement_m,
+            Some(t.branch.clone()),
+        );
+    }
+    for t in &p.wheels {
+        for (ch, _) in &t.channels {
+            curve(
+                &t.name,
+                format!("wheel {}", ch.name()),
+                "slip",
+                ch.name(),
+                &t.slip,
+                None,
+            );
+        }
+    }
+    // Warnings.
+    let mut warnings = Vec::new();
+    let widths = distinct(p.plates.iter().map(|t| t.width_m));
+    if widths.len() == 1 && has(SoilParam::CohesiveModulus) && has(SoilParam::FrictionalModulus) {
+        warnings.push(format!(
+            "one plate width (b = {:.4} m) determines only the modulus at that width and n: the \
+             cohesive modulus is held at its start {} and the frictional modulus carries the whole \
+             modulus; the soil is valid near b = {:.4} m and extrapolates at other widths (a tire)",
+            widths[0], start.kc, widths[0]
+        ));
+    }
+    let stresses = distinct(p.shears.iter().map(|t| t.normal_stress_pa));
+    if stresses.len() == 1 && has(SoilParam::Cohesion) && has(SoilParam::FrictionAngle) {
+        warnings.push(format!(
+            "one normal stress ({:.0} Pa) determines only the strength there: the cohesion is held \
+             at its start c = {:.0} Pa and the friction angle carries the strength; other normal \
+             stresses extrapolate",
+            stresses[0], start.c
+        ));
+    }
+    for (name, rise) in &hardening {
+        warnings.push(format!(
+            "shear test {name} keeps hardening to the end of its record (the last fifth of its \
+             displacement range is {:.1} % above the fifth before, limit {:.0} %): Janosi–Hanamoto's \
+             K and strength are set by the record's length; only the initial slope strength/K is \
+             determined",
+            100.0 * rise,
+            100.0 * PLATEAU_RISE
+        ));
+    }
+    for e in &estimates {
+        if matches!(e.role, Role::Fitted | Role::Derived) && !e.identifiable {
+            warnings.push(format!(
+                "{} is not identifiable from these data",
+                e.parameter
+            ));
+        }
+    }
+    if !out.converged {
+        warnings.push(format!(
+            "the fit stopped at the iteration limit ({})",
+            out.iterations
+        ));
+    }
+    Ok(Calibration {
+        parametrisation: par.clone(),
+        u: out.u.clone(),
+        covariance_scaled: cov,
+        covariance: cov_units,
+        dof,
+        soil,
+        missing,
+        estimates,
+        curves,
+        held,
+        singular_values: out.singular_values.clone(),
+        iterations: out.iterations,
+        converged: out.converged,
+        warnings,
+    })
+}
+
+/// Block length for a curve's residuals: the first lag whose sample autocorrelation is
+/// below the 2/√n significance level (1 for uncorrelated rows), at most a fifth of the rows
+/// so that every curve gives at least five blocks.
+pub fn block_length(r: &[f64]) -> usize {
+    let n = r.len();
+    let cap = (n / 5).max(1);
+    let mean = r.iter().sum::<f64>() / n as f64;
+    let var: f64 = r.iter().map(|x| (x - mean).powi(2)).sum();
+    if var == 0.0 {
+        return 1;
+    }
+    let level = 2.0 / (n as f64).sqrt();
+    for lag in 1..=cap {
+        let acf: f64 = (lag..n)
+            .map(|i| (r[i] - mean) * (r[i - lag] - mean))
+            .sum::<f64>()
+            / var;
+        if acf < level {
+            return lag;
+        }
+    }
+    cap
+}
+
+impl Calibration {
+    /// The correlation matrix of the coordinates.
+    pub fn correlation(&self) -> Vec<Vec<f64>> {
+        let c = &self.covariance;
+        (0..c.len())
+            .map(|i| {
+                (0..c.len())
+                    .map(|j| c[i][j] / (c[i][i] * c[j][j]).sqrt().max(f64::MIN_POSITIVE))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The estimate of a soil parameter or derived quantity by name.
+    pub fn estimate(&self, name: &str) -> Option<&Estimate> {
+        self.estimates
+            .iter()
+            .find(|e| e.parameter == name && e.role != Role::Coordinate)
+    }
+
+    /// `n` soils drawn from the fitted covariance ([`sample`]).
+    pub fn sample(&self, n: usize, seed: u64) -> Result<Vec<NaturalSoil>, CalibrationError> {
+        sample(
+            &self.parametrisation,
+            &self.u,
+            &self.covariance_scaled,
+            n,
+            seed,
+        )
+    }
+
+    /// The identifiability verdict in one line.
+    pub fn verdict(&self) -> String {
+        let bad: Vec<&str> = self
+            .estimates
+            .iter()
+            .filter(|e| e.role == Role::Fitted && !e.identifiable)
+            .map(|e| e.parameter.as_str())
+            .collect();
+        if bad.is_empty() && self.held.is_empty() {
+            "every fitted parameter is identifiable".into()
+        } else if bad.is_empty() {
+            format!("identifiable, with {} combination(s) held", self.held.len())
+        } else {
+            format!("not identifiable: {}", bad.join(", "))
+        }
+    }
+}
+
+/// `n` soils drawn from a fit's covariance `cov` (of the scaled coordinates) around `u`, in
+/// the fit's coordinates, so that logs stay logs: `n`, `K` and the moduli at `b_ref` stay
+/// positive. Deterministic for a given `seed`. Held directions have no variance and stay put.
+pub fn sample(
+    par: &Parametrisation,
+    u: &[f64],
+    cov: &[Vec<f64>],
+    n: usize,
+    seed: u64,
+) -> Result<Vec<NaturalSoil>, CalibrationError> {
+    let np = u.len();
+    if cov.len() != np || cov.iter().any(|r| r.len() != np) {
+        return Err(CalibrationError::Linalg(format!(
+            "covariance is not {np} × {np}"
+        )));
+    }
+    let m = Mat::<f64>::from_fn(np, np, |i, j| cov[i][j]);
+    let eig = m
+        .self_adjoint_eigen(faer::Side::Lower)
+        .map_err(|e| CalibrationError::Linalg(format!("eigen decomposition: {e:?}")))?;
+    let vals = eig.S().column_vector();
+    let vecs = eig.U();
+    let mut rng = crate::stats::Rng::new(seed);
+    let mut out = Vec::with_capacity(n);
+    for _ in 0..n {
+        let xi: Vec<f64> = (0..np)
+            .map(|k| vals[k].max(0.0).sqrt() * rng.normal())
+            .collect();
+        let x: Vec<f64> = (0..np)
+            .map(|i| u[i] + (0..np).map(|k| vecs[(i, k)] * xi[k]).sum::<f64>())
+            .collect();
+        out.push(par.natural(&x));
+    }
+    Ok(out)
+}

@@ -1,0 +1,45 @@
+//! # calibration: soil parameters from measured plate, shear and wheel tests
+//!
+//! Fits a Bekker or Reece pressure–sinkage law and the Mohr–Coulomb/Janosi–Hanamoto shear
+//! law to Bevameter plate-sinkage and shear tests, and any soil parameters to single-wheel
+//! rig tests through the project's own wheel model, with honest identifiability and robust
+//! standard errors.
+//!
+//! ## Method
+//! * **Coordinates** ([`param`]): positive quantities in logs, the plate moduli as the
+//!   modulus at a reference width plus the cohesive modulus, the cohesion and friction angle
+//!   as the strength at a reference normal stress plus the cohesion. What one plate size or one
+//!   normal stress cannot separate is then a single coordinate.
+//! * **Weights:** each curve's residuals are divided by its RMS value and by the square root
+//!   of its row count, so that every curve weighs the same whether it has 30 rows or 2000.
+//! * **Levenberg–Marquardt** ([`lm`]) on `faer`'s thin SVD of the scaled Jacobian; a
+//!   direction whose singular value is below 1e-6 of the largest is left out of every step,
+//!   so it stays at its start value, and is reported as held.
+//! * **Covariance:** the sandwich `A⁺ B A⁺` with `A = JᵀJ` over the identifiable directions
+//!   and `B` the outer products of the score sums of blocks of consecutive rows. Each curve's
+//!   block length is the first lag at which its residuals' autocorrelation falls below
+//!   `2/√n` (at most a fifth of the curve), so autocorrelated residuals of long curves do not
+//!   shrink the errors, and balancing weights need not be inverse variances. The factor
+//!   `G/(G−1)` (G blocks) corrects the small-sample bias; intervals use Student's t with
+//!   G − 1 degrees of freedom.
+//! * **Identifiable:** a quantity is, when its gradient has no component (below 1e-6) along
+//!   a held direction and its relative standard error is at most 100 %.
+//!
+//! The crate is pure: the caller reads files and writes outputs.
+
+mod data;
+mod error;
+pub mod fit;
+pub mod lm;
+pub mod param;
+mod soil;
+pub mod stats;
+
+pub use data::{
+    Branch, BranchTolerance, DropReason, MIN_ROWS, PlateTest, ShearTest, WheelChannel, WheelTest,
+    loading_branch,
+};
+pub use error::CalibrationError;
+pub use fit::{Calibration, CurveFit, Estimate, Problem, Role, block_length, calibrate, sample};
+pub use lm::LmOptions;
+pub use soil::{NaturalSoil, PlateLaw, SoilTable, SoilParam};
