@@ -9,8 +9,9 @@
 //!   printing in the library code of `terrain`, `tire`, `vehicle`, and none of them depends
 //!   on polars or plotters (`cargo tree`).
 //! * Invariant 5: the layers of `experiments` (engine, io, figures, cli) import only from the
-//!   layers before them; `io`'s file inputs (`params`, `registry`, `scenario`, `mapfile`,
-//!   `files`) never import its outputs (`table`, `tables`, `metadata`, `plot`, `mapout`); the
+//!   layers before them; `io`'s file inputs (`params`, `registry`, `scenario`, `mapfile`, `calibfile`,
+//!   `files`) never import its outputs (`table`, `tables`, `metadata`, `plot`, `mapout`,
+//!   `calibout`); the
 //!   engine does no I/O and
 //!   names neither polars nor plotters; and `experiments` without its default features
 //!   depends on neither (`cargo tree`).
@@ -53,6 +54,7 @@ pub fn run(root: &Path) -> Result<()> {
                 "polars",
             ][..],
         ),
+        ("calibration", &["polars", "plotters"][..]),
     ] {
         names_in_code(root, krate, forbidden, &mut problems)?;
         no_io(root, krate, &mut problems)?;
@@ -66,6 +68,12 @@ pub fn run(root: &Path) -> Result<()> {
     )?;
     manifest_deps(root, "tire", &["vehicle", "experiments"], &mut problems)?;
     manifest_deps(root, "vehicle", &["experiments"], &mut problems)?;
+    manifest_deps(
+        root,
+        "calibration",
+        &["vehicle", "experiments"],
+        &mut problems,
+    )?;
     layers(root, &mut problems)?;
     engine_only_tree(root, &mut problems)?;
     provenance(&root.join("data"), &mut problems)?;
@@ -231,12 +239,13 @@ const LAYERS: [(&str, &[&str]); 4] = [
 ];
 
 /// `io`'s output modules, which its input modules must not import.
-const IO_OUTPUTS: [&str; 5] = [
+const IO_OUTPUTS: [&str; 6] = [
     "crate::io::table",
     "crate::io::tables",
     "crate::io::metadata",
     "crate::io::plot",
     "crate::io::mapout",
+    "crate::io::calibout",
 ];
 
 /// Invariant 5 on the code lines of `crates/experiments/src/<layer>/`.
@@ -249,7 +258,16 @@ fn layers(root: &Path, problems: &mut Vec<String>) -> Result<()> {
             let text = std::fs::read_to_string(&f)?;
             let name = f.file_stem().and_then(|n| n.to_str()).unwrap_or("");
             let io_input = *layer == "io"
-                && ["params", "registry", "scenario", "mapfile", "files", "mod"].contains(&name);
+                && [
+                    "params",
+                    "registry",
+                    "scenario",
+                    "mapfile",
+                    "calibfile",
+                    "files",
+                    "mod",
+                ]
+                .contains(&name);
             // Inside a multi-line `use crate::{ … };`, each line is read as if it followed
             // `crate::{` (rustfmt puts one path a line).
             let mut in_group = false;

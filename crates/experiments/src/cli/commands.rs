@@ -98,7 +98,8 @@ fn figure_invalid(e: &FigureError) -> bool {
     match e {
         FigureError::MissingSoil { .. }
         | FigureError::NotThePair { .. }
-        | FigureError::Scenario(_) => true,
+        | FigureError::Scenario(_)
+        | FigureError::Calibration { .. } => true,
         FigureError::Engine(e) => engine_invalid(e),
         FigureError::Table(_) | FigureError::Plot(_) => false,
     }
@@ -627,6 +628,10 @@ pub struct WheelArgs {
     pub previous_slip: Option<f64>,
     /// `--mode`; `None`: the soil file's `tire_mode`.
     pub mode: Option<TireChoice>,
+    /// `--soil-samples`: draws of the soil from its calibration's covariance.
+    pub soil_samples: Option<usize>,
+    /// `--seed` of the draws.
+    pub seed: u64,
 }
 
 /// `wheel`: one contact solve with the model the figures use (the built-in pair in the soil's
@@ -714,8 +719,74 @@ pub fn wheel(registry: &Registry, a: &WheelArgs) -> anyhow::Result<ExitCode> {
     );
     row("R_l", "rolling_radius_m", num(sol.rolling_radius_m), "m");
     row("δ", "deflection_m", num(sol.deflection_m), "m");
+    if let Some(n) = a.soil_samples {
+        let dir = a.soil.parent().unwrap_or(Path::new("."));
+        let _ = writeln!(
+            text,
+            "\n{}",
+            soil_sample_band(dir, model.as_ref(), &query, n, a.seed)?
+        );
+    }
     print!("{text}");
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--soil-samples N`: the wheel on `n` soils drawn from the calibration beside the soil file
+/// (its `calibration.json`), as mean and 95 % band of pull, torque and sinkage.
+fn soil_sample_band(
+    dir: &Path,
+    model: &dyn TireModel,
+    query: &ContactQuery,
+    n: usize,
+    seed: u64,
+) -> anyhow::Result<String> {
+    if n < 2 {
+        return Err(InvalidInput("--soil-samples needs at least 2 draws".into()).into());
+    }
+    let (par, u, cov) =
+        crate::io::calibout::read_state(dir).map_err(|e| InvalidInput(e.to_string()))?;
+    let soils = calibration::sample(&par, &u, &cov, n, seed)?;
+    let (mut pull, mut torque, mut sink, mut failed) = (vec![], vec![], vec![], 0usize);
+    for s in &soils {
+        let Ok(soil) = s.build() else {
+            failed += 1;
+            continue;
+        };
+        match model.solve(soil.as_ref(), query, None) {
+            Ok(sol) => {
+                pull.push(sol.drawbar_pull_n);
+                torque.push(sol.torque_nm);
+                sink.push(sol.sinkage_m);
+            }
+            Err(_) => failed += 1,
+        }
+    }
+    let mut t = format!(
+        "soil samples: {n} draws from {} (seed {seed}); {} solved, {failed} failed (outside the \
+         model's range or no contact solution)\n",
+        dir.join(crate::io::calibout::STATE_FILE).display(),
+        pull.len()
+    );
+    let _ = writeln!(
+        t,
+        "{:<22} {:<16} {:<16} {:<16} unit",
+        "quantity", "mean", "2.5 %", "97.5 %"
+    );
+    for (name, v, unit) in [
+        ("drawbar_pull_n", &pull, "N"),
+        ("torque_nm", &torque, "N*m"),
+        ("sinkage_m", &sink, "m"),
+    ] {
+        let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let q = |p| calibration::stats::quantile(v, p).unwrap_or(f64::NAN);
+        let _ = writeln!(
+            t,
+            "{name:<22} {mean:<16.6} {:<16.6} {:<16.6} {unit}",
+            q(0.025),
+            q(0.975)
+        );
+    }
+    Ok(t)
 }
 
 /// The kinds of file `validate` knows.
@@ -731,6 +802,9 @@ enum Kind {
     Scenario,
     /// `data/maps/*.toml`: [`crate::io::mapfile::load_map`].
     Map,
+    /// `data/calibrations/*.toml`: [`crate::io::calibfile::load_calibration`] (reads and
+    /// checks its data files too).
+    Calibration,
 }
 
 impl Kind {
@@ -741,6 +815,7 @@ impl Kind {
             Self::Vehicle => "vehicle",
             Self::Scenario => "scenario",
             Self::Map => "map",
+            Self::Calibration => "calibration",
         }
     }
 
@@ -756,6 +831,7 @@ impl Kind {
             "vehicles" => Some(Self::Vehicle),
             "scenarios" => Some(Self::Scenario),
             "maps" => Some(Self::Map),
+            "calibrations" => Some(Self::Calibration),
             _ => None,
         }
     }
@@ -765,6 +841,8 @@ impl Kind {
         let has = |k: &str| keys.contains_key(k);
         if registry.looks_like_soil(text) {
             Some(Self::Soil)
+        } else if has("law") && (has("plate") || has("shear") || has("wheel")) {
+            Some(Self::Calibration)
         } else if has("grade_pct") || has("vehicles") {
             Some(Self::Map)
         } else if has("splits") || has("soils") || has("outputs") {
@@ -820,6 +898,12 @@ fn validate_one(registry: &Registry, path: &Path, data: Option<&Path>) -> anyhow
                 Path::to_path_buf,
             );
             drop(crate::io::mapfile::load_map(path, &data_dir, registry)?);
+        }
+        Kind::Calibration => {
+            drop(
+                crate::io::calibfile::load_calibration(registry, path)
+                    .map_err(|e| InvalidInput(e.to_string()))?,
+            );
         }
     }
     Ok(kind)

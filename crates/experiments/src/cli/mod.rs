@@ -27,6 +27,7 @@
 //! feasible split, or an I/O error), 2 invalid input (bad arguments, invalid parameter or
 //! scenario files; clap's usage errors also exit 2).
 
+mod calibrate;
 mod commands;
 mod map;
 
@@ -162,6 +163,23 @@ enum Command {
         /// Tire behaviour [default: the soil file's `tire_mode`].
         #[arg(long, value_enum)]
         mode: Option<Mode>,
+        /// Also solve on N soils drawn from the covariance of the calibration that wrote the
+        /// soil file (its folder's `calibration.json`): mean and 95 % band of pull, torque and
+        /// sinkage.
+        #[arg(long, value_name = "N")]
+        soil_samples: Option<usize>,
+        /// Seed of the soil draws.
+        #[arg(long, value_name = "SEED", default_value_t = 1)]
+        seed: u64,
+    },
+    /// Fit soil parameters to measured plate-sinkage, shear and single-wheel tests: a soil
+    /// file, parameter/covariance/fit tables, a report and a plot in the output folder.
+    Calibrate {
+        /// The calibration file (`data/calibrations/*.toml` format).
+        file: PathBuf,
+        /// Output folder [default: target/calibrations/<name>].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
     /// Torque-split sweep of a scenario over a split grid (dynamic and steady-state rows).
     Sweep {
@@ -292,6 +310,8 @@ fn dispatch(command: Command, registry: &Registry) -> anyhow::Result<ExitCode> {
             passes,
             previous_slip,
             mode,
+            soil_samples,
+            seed,
         } => commands::wheel(
             registry,
             &commands::WheelArgs {
@@ -302,8 +322,11 @@ fn dispatch(command: Command, registry: &Registry) -> anyhow::Result<ExitCode> {
                 passes,
                 previous_slip,
                 mode: mode.map(TireChoice::from),
+                soil_samples,
+                seed,
             },
         ),
+        Command::Calibrate { file, out } => calibrate::calibrate(registry, &file, out.as_deref()),
         Command::Sweep {
             scenario,
             split,

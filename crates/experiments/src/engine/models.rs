@@ -58,6 +58,11 @@ impl Soil {
         self.table("bekker_reece")
     }
 
+    /// The Bekker parameters, for a `\[bekker\]` soil.
+    pub fn bekker(&self) -> Option<terrain::BekkerParams> {
+        self.table("bekker")
+    }
+
     /// Holm's constants, when the file has `\[multi_pass\]`.
     pub fn multi_pass(&self) -> Option<MultiPassParams> {
         self.table("multi_pass")

@@ -1,0 +1,53 @@
+//! `tractive calibrate FILE.toml [--out DIR]`.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use crate::cli::commands::InvalidInput;
+use crate::io::calibfile::{CalibFileError, load_calibration};
+use crate::io::calibout::{soil_file_text, write_outputs};
+use crate::io::registry::Registry;
+
+/// Fits the calibration file and writes its outputs; exit 2 on a bad file or test.
+pub fn calibrate(registry: &Registry, file: &Path, out: Option<&Path>) -> anyhow::Result<ExitCode> {
+    let cf = load_calibration(registry, file).map_err(|e| match e {
+        CalibFileError::Params(p) => anyhow::Error::from(p),
+        other => InvalidInput(other.to_string()).into(),
+    })?;
+    let cal = calibration::calibrate(&cf.problem, &calibration::LmOptions::default())
+        .map_err(|e| InvalidInput(format!("{}: {e}", file.display())))?;
+    let out = out.map_or_else(
+        || {
+            crate::io::workspace_target()
+                .join("calibrations")
+                .join(&cf.name)
+        },
+        Path::to_path_buf,
+    );
+    let written = write_outputs(&cf, &cal, &out)?;
+    println!("calibration {}: {}", cf.name, cal.verdict());
+    for e in cal
+        .estimates
+        .iter()
+        .filter(|e| e.role == calibration::Role::Fitted)
+    {
+        println!(
+            "  {:<22} {:>14.6e} ± {:<12.3e} {:<10} identifiable: {}",
+            e.parameter,
+            e.value,
+            e.std_error.unwrap_or(f64::NAN),
+            e.unit,
+            e.identifiable
+        );
+    }
+    for w in &cal.warnings {
+        println!("  warning: {w}");
+    }
+    if let Err(why) = soil_file_text(&cf, &cal) {
+        println!("  {why}");
+    }
+    for p in written {
+        println!("wrote {}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

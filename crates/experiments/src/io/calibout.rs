@@ -1,0 +1,654 @@
+//! A calibration's outputs: the soil file, the parameter, covariance and fit tables, the
+//! Markdown report, the fit plot and the state `--soil-samples` draws from. Every file is
+//! written atomically.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use calibration::{Calibration, NaturalSoil, PlateLaw, Role, SoilTable, SoilParam};
+
+use crate::io::calibfile::CalibFile;
+use crate::io::files::write_atomically;
+use crate::io::plot::{Panel, PlotSpec, Series, render};
+use crate::io::table::Table;
+
+/// The state file beside a calibrated soil, from which `--soil-samples` draws.
+pub const STATE_FILE: &str = "calibration.json";
+
+/// Why a calibration's outputs could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum CalibOutError {
+    /// A file could not be written.
+    #[error(transparent)]
+    File(#[from] crate::io::files::FileError),
+    /// A table could not be built or written.
+    #[error(transparent)]
+    Table(#[from] crate::io::table::TableError),
+    /// A plot could not be drawn.
+    #[error(transparent)]
+    Plot(#[from] crate::io::plot::PlotError),
+    /// The state file is unreadable or inconsistent.
+    #[error("{}: {message}", path.display())]
+    State {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+fn write_text(path: &Path, text: &str) -> Result<(), CalibOutError> {
+    let err = |source| crate::io::files::FileError {
+        path: path.to_owned(),
+        source,
+    };
+    write_atomically(
+        path,
+        |f| std::io::Write::write_all(f, text.as_bytes()).map_err(err),
+        err,
+    )
+    .map_err(CalibOutError::File)
+}
+
+/// A number as TOML writes it (always a float).
+fn num(v: f64) -> String {
+    let s = format!("{v:.6e}");
+    // Shortest exact form for plain values; scientific keeps the precision of tiny ones.
+    let plain = format!("{v}");
+    if plain.len() <= 18 {
+        if plain.contains('.') || plain.contains('e') {
+            plain
+        } else {
+            format!("{plain}.0")
+        }
+    } else {
+        s
+    }
+}
+
+/// The header lines of the calibrated soil file: sources, data, method and assumptions.
+fn soil_header(file: &CalibFile, cal: &Calibration) -> String {
+    let mut h = String::new();
+    for s in &file.sources {
+        let _ = writeln!(h, "# Source: {s}");
+    }
+    for d in &file.data_files {
+        let _ = writeln!(h, "# Source: data {}", d.display());
+    }
+    let _ = writeln!(
+        h,
+        "# Calibrated by `tractive calibrate {}` ({} law, static exponent: no slip-sinkage term \
+         was measured).",
+        file.path
+            .file_name()
+            .map(|n| n.to_string_lossy())
+            .unwrap_or_default(),
+        cal.parametrisation.law.as_str()
+    );
+    for w in &cal.warnings {
+        let _ = writeln!(h, "# Assumed/warning: {w}");
+    }
+    for held in &cal.held {
+        let _ = writeln!(h, "# Held at its start value (not identifiable): {held}");
+    }
+    h
+}
+
+/// The calibrated soil file's text, or why none can be written (parameters missing or out of
+/// the soil model's range).
+pub fn soil_file_text(file: &CalibFile, cal: &Calibration) -> Result<String, String> {
+    if !cal.missing.is_empty() {
+        return Err(format!(
+            "no soil file: {} neither fitted, fixed nor given by a base soil",
+            cal.missing
+                .iter()
+                .map(|q| q.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    let model = cal
+        .soil
+        .to_model(&file.name)
+        .map_err(|e| format!("no soil file: the fitted soil is outside the model's range: {e}"))?;
+    let mut t = soil_header(file, cal);
+    t.push_str("tire_mode = \"auto\"\n\n");
+    match model {
+        SoilTable::Reece(p) => {
+            let _ = writeln!(t, "[bekker_reece]");
+            let _ = writeln!(t, "name = {:?}", p.name);
+            let _ = writeln!(t, "cohesive_modulus = {}", num(p.cohesive_modulus));
+            let _ = writeln!(t, "frictional_modulus = {}", num(p.frictional_modulus));
+            let _ = writeln!(t, "sinkage_exponent = {}", num(p.sinkage_exponent));
+            let _ = writeln!(t, "cohesion_pa = {}", num(p.cohesion_pa));
+            let _ = writeln!(t, "friction_angle_deg = {}", num(p.friction_angle_deg));
+            let _ = writeln!(t, "shear_modulus_m = {}", num(p.shear_modulus_m));
+            let _ = writeln!(t, "unit_weight_n_per_m3 = {}", num(p.unit_weight_n_per_m3));
+            let _ = writeln!(t, "slip_sinkage_n0 = {}", num(p.slip_sinkage_n0));
+            let _ = writeln!(t, "slip_sinkage_n1 = {}", num(p.slip_sinkage_n1));
+            let _ = writeln!(t, "exponent_reading = \"static_exponent\"");
+        }
+        SoilTable::Bekker(p) => {
+            let _ = writeln!(t, "[bekker]");
+            let _ = writeln!(t, "name = {:?}", p.name);
+            let _ = writeln!(t, "sinkage_exponent = {}", num(p.sinkage_exponent));
+            let _ = writeln!(t, "cohesive_modulus_kn = {}", num(p.cohesive_modulus_kn));
+            let _ = writeln!(
+                t,
+                "frictional_modulus_kn = {}",
+                num(p.frictional_modulus_kn)
+            );
+            let _ = writeln!(t, "cohesion_kpa = {}", num(p.cohesion_kpa));
+            let _ = writeln!(t, "friction_angle_deg = {}", num(p.friction_angle_deg));
+            let _ = writeln!(t, "shear_modulus_m = {}", num(p.shear_modulus_m));
+            let _ = writeln!(t, "unit_weight_n_per_m3 = {}", num(p.unit_weight_n_per_m3));
+        }
+    }
+    Ok(t)
+}
+
+/// `parameters.parquet`: one row per coordinate, soil parameter, derived combination and
+/// fixed value.
+pub fn parameters_table(cal: &Calibration) -> Table {
+    let e = &cal.estimates;
+    Table::new()
+        .str("parameter", e.iter().map(|e| e.parameter.clone()).collect())
+        .f64_all("value", "see unit", e.iter().map(|e| e.value).collect())
+        .f64(
+            "std_error",
+            "see unit",
+            e.iter().map(|e| e.std_error).collect(),
+        )
+        .str("unit", e.iter().map(|e| e.unit.clone()).collect())
+        .str(
+            "identifiable",
+            e.iter().map(|e| e.identifiable.to_string()).collect(),
+        )
+        .str(
+            "role",
+            e.iter().map(|e| e.role.as_str().to_owned()).collect(),
+        )
+        .f64(
+            "ci95_low",
+            "see unit",
+            e.iter().map(|e| e.interval.map(|i| i.0)).collect(),
+        )
+        .f64(
+            "ci95_high",
+            "see unit",
+            e.iter().map(|e| e.interval.map(|i| i.1)).collect(),
+        )
+}
+
+/// `covariance.parquet`: the long form `(row, column, covariance)` over the fit coordinates,
+/// in their own units.
+pub fn covariance_table(cal: &Calibration) -> Table {
+    let names: Vec<&str> = cal
+        .parametrisation
+        .coords
+        .iter()
+        .map(|c| c.name())
+        .collect();
+    let (mut r, mut c, mut v) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, a) in names.iter().enumerate() {
+        for (j, b) in names.iter().enumerate() {
+            r.push((*a).to_owned());
+            c.push((*b).to_owned());
+            v.push(cal.covariance[i][j]);
+        }
+    }
+    Table::new().str("row", r).str("column", c).f64_all(
+        "covariance",
+        "product of the coordinates' units",
+        v,
+    )
+}
+
+/// `fit.parquet`: every kept row, measured against model.
+pub fn fit_table(cal: &Calibration) -> Table {
+    let (mut test, mut kind, mut xn, mut x, mut yn, mut y, mut m) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for c in &cal.curves {
+        for i in 0..c.x.len() {
+            test.push(c.test.clone());
+            kind.push(c.kind.clone());
+            xn.push(c.x_name.to_owned());
+            x.push(c.x[i]);
+            yn.push(c.y_name.to_owned());
+            y.push(c.measured[i]);
+            m.push(c.model[i]);
+        }
+    }
+    let res: Vec<f64> = y.iter().zip(&m).map(|(a, b)| a - b).collect();
+    Table::new()
+        .str("test", test)
+        .str("kind", kind)
+        .str("x_name", xn)
+        .f64_all("x", "unit of x_name", x)
+        .str("y_name", yn)
+        .f64_all("measured", "unit of y_name", y)
+        .f64_all("model", "unit of y_name", m)
+        .f64_all("residual", "unit of y_name", res)
+}
+
+fn fmt(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+/// The Markdown report of a calibration.
+pub fn report(file: &CalibFile, cal: &Calibration, soil_file: &Result<String, String>) -> String {
+    let mut r = String::new();
+    let law = cal.parametrisation.law;
+    let _ = writeln!(r, "# Calibration `{}`\n", file.name);
+    let _ = writeln!(r, "From `{}`; {} law.\n", file.path.display(), law.as_str());
+    for s in &file.sources {
+        let _ = writeln!(r, "- Source: {s}");
+    }
+    let _ = writeln!(
+        r,
+        "\n**Verdict:** {}. LM: {} iterations, {}; robust (block-sandwich) covariance, \
+         {:.0} degrees of freedom.\n",
+        cal.verdict(),
+        cal.iterations,
+        if cal.converged {
+            "converged"
+        } else {
+            "NOT converged"
+        },
+        cal.dof
+    );
+    let _ = writeln!(
+        r,
+        "## Parameters (value ± robust standard error, 95 % interval)\n"
+    );
+    let _ = writeln!(
+        r,
+        "| parameter | role | value | ± | 95 % interval | unit | identifiable |"
+    );
+    let _ = writeln!(r, "|---|---|---|---|---|---|---|");
+    for e in &cal.estimates {
+        let (value, se, lo, hi, unit) = if e.parameter == SoilParam::FrictionAngle.name() {
+            let d = f64::to_degrees;
+            (
+                d(e.value),
+                e.std_error.map(d),
+                e.interval.map(|i| d(i.0)),
+                e.interval.map(|i| d(i.1)),
+                "deg".to_owned(),
+            )
+        } else {
+            (
+                e.value,
+                e.std_error,
+                e.interval.map(|i| i.0),
+                e.interval.map(|i| i.1),
+                e.unit.clone(),
+            )
+        };
+        let _ = writeln!(
+            r,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            e.parameter,
+            e.role.as_str(),
+            fmt(value),
+            se.map(fmt).unwrap_or_else(|| "—".into()),
+            match (lo, hi) {
+                (Some(a), Some(b)) => format!("[{}, {}]", fmt(a), fmt(b)),
+                _ => "—".into(),
+            },
+            unit,
+            if e.role == Role::Fixed {
+                "fixed".into()
+            } else {
+                e.identifiable.to_string()
+            }
+        );
+    }
+    let names: Vec<&str> = cal
+        .parametrisation
+        .coords
+        .iter()
+        .map(|c| c.name())
+        .collect();
+    let _ = writeln!(r, "\n## Correlation of the fit coordinates\n");
+    let _ = writeln!(r, "| | {} |", names.join(" | "));
+    let _ = writeln!(r, "|---|{}", "---|".repeat(names.len()));
+    for (i, row) in cal.correlation().iter().enumerate() {
+        let cells: Vec<String> = row.iter().map(|v| format!("{v:+.3}")).collect();
+        let _ = writeln!(r, "| {} | {} |", names[i], cells.join(" | "));
+    }
+    let s = &cal.singular_values;
+    let _ = writeln!(
+        r,
+        "\nSingular values of the scaled Jacobian (relative to the largest): {}.\n",
+        s.iter()
+            .map(|v| format!("{:.2e}", v / s[0].max(f64::MIN_POSITIVE)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if !cal.held.is_empty() {
+        let _ = writeln!(
+            r,
+            "Held at their start values (below 1e-6 of the largest singular value):\n"
+        );
+        for h in &cal.held {
+            let _ = writeln!(r, "- {h}");
+        }
+        r.push('\n');
+    }
+    let _ = writeln!(r, "## Tests\n");
+    let _ = writeln!(
+        r,
+        "| test | kind | rows kept | rows dropped | RMS residual | block rows |"
+    );
+    let _ = writeln!(r, "|---|---|---|---|---|---|");
+    for c in &cal.curves {
+        let dropped = c.branch.as_ref().map_or_else(
+            || "0".to_owned(),
+            |b| {
+                if b.dropped.is_empty() {
+                    "0".to_owned()
+                } else {
+                    b.dropped
+                        .iter()
+                        .map(|(why, n)| format!("{n} {}", why.describe()))
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                }
+            },
+        );
+        let _ = writeln!(
+            r,
+            "| {} | {} | {} | {} | {} {} | {} |",
+            c.test,
+            c.kind,
+            c.x.len(),
+            dropped,
+            fmt(c.rms),
+            unit_of(c.y_name),
+            c.block_rows
+        );
+    }
+    if !cal.warnings.is_empty() {
+        let _ = writeln!(r, "\n## Warnings\n");
+        for w in &cal.warnings {
+            let _ = writeln!(r, "- {w}");
+        }
+    }
+    let _ = writeln!(r, "\n## Soil file\n");
+    match soil_file {
+        Ok(_) => {
+            let _ = writeln!(r, "Written: `{}.toml`.", file.name);
+        }
+        Err(why) => {
+            let _ = writeln!(r, "{why}.");
+        }
+    }
+    r
+}
+
+fn unit_of(column: &str) -> &'static str {
+    match column {
+        "pressure_pa" | "shear_stress_pa" => "Pa",
+        "drawbar_pull_n" => "N",
+        "torque_nm" => "N*m",
+        "sinkage_m" => "m",
+        _ => "",
+    }
+}
+
+/// The fit plot: per test, data and model (top row) and residuals (bottom row).
+pub fn fit_plot(file: &CalibFile, cal: &Calibration) -> PlotSpec {
+    let cols = cal.curves.len().max(1);
+    let mut panels = Vec::new();
+    let scale = |name: &str| {
+        if name.ends_with("_pa") {
+            (1e-3, "kPa")
+        } else {
+            (1.0, unit_of(name))
+        }
+    };
+    let xs = |name: &str| {
+        if name.ends_with("_m") {
+            (1e3, "mm")
+        } else {
+            (1.0, "-")
+        }
+    };
+    for c in &cal.curves {
+        let (fy, uy) = scale(c.y_name);
+        let (fx, ux) = xs(c.x_name);
+        panels.push(Panel {
+            title: format!("{} ({})", c.test, c.kind),
+            x_label: format!("{} [{ux}]", c.x_name),
+            y_label: format!("{} [{uy}]", c.y_name),
+            series: vec![
+                Series {
+                    label: "measured".into(),
+                    points: c
+                        .x
+                        .iter()
+                        .zip(&c.measured)
+                        .map(|(x, y)| (x * fx, y * fy))
+                        .collect(),
+                    markers: true,
+                },
+                Series {
+                    label: "model".into(),
+                    points: c
+                        .x
+                        .iter()
+                        .zip(&c.model)
+                        .map(|(x, y)| (x * fx, y * fy))
+                        .collect(),
+                    markers: false,
+                },
+            ],
+        });
+    }
+    for c in &cal.curves {
+        let (fy, uy) = scale(c.y_name);
+        let (fx, ux) = xs(c.x_name);
+        panels.push(Panel {
+            title: format!("{}: residual", c.test),
+            x_label: format!("{} [{ux}]", c.x_name),
+            y_label: format!("measured − model [{uy}]"),
+            series: vec![Series {
+                label: format!("RMS {:.3} {uy}", c.rms * fy),
+                points: c
+                    .x
+                    .iter()
+                    .zip(c.measured.iter().zip(&c.model))
+                    .map(|(x, (a, b))| (x * fx, (a - b) * fy))
+                    .collect(),
+                markers: true,
+            }],
+        });
+    }
+    PlotSpec {
+        title: format!(
+            "Calibration {} ({} law)",
+            file.name,
+            cal.parametrisation.law.as_str()
+        ),
+        rows: 2,
+        cols,
+        panels,
+    }
+}
+
+/// The state `--soil-samples` draws from: the parametrisation, the fitted coordinates and
+/// their covariance, as JSON.
+pub fn state_json(file: &CalibFile, cal: &Calibration) -> String {
+    let p = &cal.parametrisation;
+    let b = &p.base;
+    let base: Vec<serde_json::Value> = [b.n, b.kc, b.kphi, b.c, b.phi, b.k, b.gamma, b.n1]
+        .map(|x| {
+            if x.is_finite() {
+                serde_json::json!(x)
+            } else {
+                serde_json::Value::Null
+            }
+        })
+        .to_vec();
+    let v = serde_json::json!({
+        "name": file.name,
+        "law": p.law.as_str(),
+        "coords": p.coords.iter().map(|c| c.name()).collect::<Vec<_>>(),
+        "scales": p.scales,
+        "b_ref_m": p.b_ref,
+        "sigma_ref_pa": p.sigma_ref,
+        "free": p.free.iter().map(|q| q.name()).collect::<Vec<_>>(),
+        "base": base,
+        "u": cal.u,
+        "covariance_scaled": cal.covariance_scaled,
+    });
+    serde_json::to_string_pretty(&v).unwrap_or_default()
+}
+
+/// A fit's state read back: parametrisation, coordinates, scaled covariance.
+pub type State = (calibration::param::Parametrisation, Vec<f64>, Vec<Vec<f64>>);
+
+/// Reads [`STATE_FILE`] from `dir`.
+pub fn read_state(dir: &Path) -> Result<State, CalibOutError> {
+    let path = dir.join(STATE_FILE);
+    let bad = |message: String| CalibOutError::State {
+        path: path.clone(),
+        message,
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        bad(format!(
+            "cannot read ({e}): --soil-samples needs the folder `tractive calibrate` wrote"
+        ))
+    })?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    let law = match v["law"].as_str() {
+        Some("bekker") => PlateLaw::Bekker,
+        Some("reece") => PlateLaw::Reece,
+        other => return Err(bad(format!("unknown law {other:?}"))),
+    };
+    let nums = |key: &str| -> Result<Vec<f64>, CalibOutError> {
+        v[key]
+            .as_array()
+            .ok_or_else(|| bad(format!("no `{key}`")))?
+            .iter()
+            .map(|x| Ok(x.as_f64().unwrap_or(f64::NAN)))
+            .collect()
+    };
+    use calibration::param::Coord;
+    let all = [
+        Coord::LnModulus,
+        Coord::CohesiveModulus,
+        Coord::LnExponent,
+        Coord::LnStrength,
+        Coord::TanPhi,
+        Coord::Cohesion,
+        Coord::LnShearModulus,
+    ];
+    let coords = v["coords"]
+        .as_array()
+        .ok_or_else(|| bad("no `coords`".into()))?
+        .iter()
+        .map(|c| {
+            let name = c.as_str().unwrap_or_default();
+            all.into_iter()
+                .find(|k| k.name() == name)
+                .ok_or_else(|| bad(format!("unknown coordinate `{name}`")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let free = v["free"]
+        .as_array()
+        .ok_or_else(|| bad("no `free`".into()))?
+        .iter()
+        .map(|c| {
+            let name = c.as_str().unwrap_or_default();
+            SoilParam::ALL
+                .into_iter()
+                .find(|k| k.name() == name)
+                .ok_or_else(|| bad(format!("unknown parameter `{name}`")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let b = nums("base")?;
+    if b.len() != 8 {
+        return Err(bad("`base` needs 8 values".into()));
+    }
+    let base = NaturalSoil {
+        law,
+        n: b[0],
+        kc: b[1],
+        kphi: b[2],
+        c: b[3],
+        phi: b[4],
+        k: b[5],
+        gamma: b[6],
+        n1: b[7],
+    };
+    let u = nums("u")?;
+    let cov: Vec<Vec<f64>> = v["covariance_scaled"]
+        .as_array()
+        .ok_or_else(|| bad("no covariance".into()))?
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .map(|r| r.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect())
+                .unwrap_or_default()
+        })
+        .collect();
+    let scales = nums("scales")?;
+    if scales.len() != coords.len() || u.len() != coords.len() || cov.len() != coords.len() {
+        return Err(bad("coordinate counts disagree".into()));
+    }
+    let par = calibration::param::Parametrisation {
+        law,
+        coords,
+        scales,
+        b_ref: v["b_ref_m"].as_f64().unwrap_or(f64::NAN),
+        sigma_ref: v["sigma_ref_pa"].as_f64().unwrap_or(f64::NAN),
+        free,
+        base,
+    };
+    Ok((par, u, cov))
+}
+
+/// Writes every output of a calibration into `out` (created if needed); returns the paths.
+pub fn write_outputs(
+    file: &CalibFile,
+    cal: &Calibration,
+    out: &Path,
+) -> Result<Vec<PathBuf>, CalibOutError> {
+    std::fs::create_dir_all(out).map_err(|source| crate::io::files::FileError {
+        path: out.to_owned(),
+        source,
+    })?;
+    let mut written = Vec::new();
+    let soil = soil_file_text(file, cal);
+    if let Ok(text) = &soil {
+        let p = out.join(format!("{}.toml", file.name));
+        write_text(&p, text)?;
+        written.push(p);
+    }
+    let md = vec![("calibration".to_owned(), file.path.display().to_string())];
+    for (name, table) in [
+        ("parameters", parameters_table(cal)),
+        ("covariance", covariance_table(cal)),
+        ("fit", fit_table(cal)),
+    ] {
+        let p = out.join(format!("{name}.parquet"));
+        table.write_parquet(&p, &md)?;
+        written.push(p);
+    }
+    let p = out.join("report.md");
+    write_text(&p, &report(file, cal, &soil))?;
+    written.push(p);
+    let p = out.join(STATE_FILE);
+    write_text(&p, &state_json(file, cal))?;
+    written.push(p);
+    let (png, svg) = (out.join("fit.png"), out.join("fit.svg"));
+    render(&fit_plot(file, cal), &png, &svg)?;
+    written.extend([png, svg]);
+    Ok(written)
+}

@@ -1,0 +1,215 @@
+//! `tractive calibrate` end to end: the shipped Cullinan set gives a soil file the registry
+//! loads, tables polars reads, a report that says what could not be identified; the soil
+//! samples of `tractive wheel`; and bad input as named errors with exit code 2.
+#![allow(missing_docs, clippy::unwrap_used)] // test code
+
+mod common;
+
+use std::path::Path;
+
+use common::{code, data_dir, exe, s, temp_dir, text};
+use experiments::registry::Registry;
+use polars::prelude::*;
+
+fn calibration(name: &str) -> String {
+    s(&data_dir().join("calibrations").join(format!("{name}.toml"))).to_owned()
+}
+
+fn read(path: &Path) -> DataFrame {
+    ParquetReader::new(std::fs::File::open(path).unwrap())
+        .finish()
+        .unwrap()
+}
+
+#[test]
+fn cullinan_method_5_gives_a_loadable_soil_and_honest_tables() {
+    let out = temp_dir("calibrate", "m5");
+    let o = exe(&[
+        "calibrate",
+        &calibration("cullinan_method_5"),
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    // The soil file is an ordinary registry file, headed by its sources.
+    let soil_path = out.join("cullinan_method_5.toml");
+    let soil_text = std::fs::read_to_string(&soil_path).unwrap();
+    assert!(soil_text.starts_with("# Source: Kruger"), "{soil_text}");
+    assert!(soil_text.contains("cohesive modulus is held at its start 0"));
+    let soil = Registry::builtin().load_soil(&soil_path).unwrap();
+    assert_eq!(soil.kind, "bekker");
+    // parameters.parquet: one plate size and one normal stress separate neither the moduli
+    // nor c and phi; the modulus at the plate's width, n and K are identified.
+    let p = read(&out.join("parameters.parquet"));
+    let names: Vec<String> = ["parameter", "value", "std_error", "unit", "identifiable"]
+        .iter()
+        .map(|c| (*c).to_owned())
+        .collect();
+    for n in &names {
+        assert!(p.column(n).is_ok(), "no column {n}");
+    }
+    let ident = |param: &str, role: &str| -> bool {
+        let mask = p.column("parameter").unwrap().str().unwrap().equal(param)
+            & p.column("role").unwrap().str().unwrap().equal(role);
+        let row = p.filter(&mask).unwrap();
+        assert_eq!(row.height(), 1, "{param}");
+        row.column("identifiable")
+            .unwrap()
+            .str()
+            .unwrap()
+            .get(0)
+            .unwrap()
+            == "true"
+    };
+    assert!(!ident("cohesive_modulus", "fitted"));
+    assert!(!ident("frictional_modulus", "fitted"));
+    assert!(!ident("cohesion", "fitted"));
+    assert!(!ident("friction_angle", "fitted"));
+    assert!(ident("sinkage_exponent", "fitted"));
+    assert!(ident("shear_modulus", "fitted"));
+    assert!(ident("modulus_at_b=0.0757m", "derived"));
+    assert!(ident("strength_at_sigma=93000Pa", "derived"));
+    // The covariance is square over the coordinates, symmetric.
+    let c = read(&out.join("covariance.parquet"));
+    let k = (c.height() as f64).sqrt() as usize;
+    assert_eq!(k * k, c.height());
+    // fit.parquet: the kept rows, with a residual that is measured − model.
+    let f = read(&out.join("fit.parquet"));
+    let (m, y, r) = (
+        f.column("model").unwrap().f64().unwrap(),
+        f.column("measured").unwrap().f64().unwrap(),
+        f.column("residual").unwrap().f64().unwrap(),
+    );
+    for i in 0..f.height() {
+        assert!((y.get(i).unwrap() - m.get(i).unwrap() - r.get(i).unwrap()).abs() < 1e-6);
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("not identifiable: cohesive_modulus"),
+        "{report}"
+    );
+    assert!(report.contains("below the loading envelope") || report.contains("not advancing"));
+    for f in ["fit.png", "fit.svg", "calibration.json"] {
+        assert!(out.join(f).metadata().unwrap().len() > 0, "{f}");
+    }
+
+    // The wheel on soils drawn from the covariance: a band around the fitted soil's pull.
+    let o = exe(&[
+        "wheel",
+        "--soil",
+        s(&soil_path),
+        "--tire",
+        s(&data_dir().join("tires/p265_70r17.toml")),
+        "--load",
+        "7000",
+        "--slip",
+        "0.2",
+        "--mode",
+        "rigid",
+        "--soil-samples",
+        "40",
+    ]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    let t = text(&o.stdout);
+    let field = |line_start: &str, col: usize| -> f64 {
+        let line = t.lines().find(|l| l.starts_with(line_start)).unwrap();
+        line.split_whitespace().nth(col).unwrap().parse().unwrap()
+    };
+    let pull = field("Fx", 2);
+    let (lo, hi) = (field("drawbar_pull_n", 2), field("drawbar_pull_n", 3));
+    assert!(t.contains("40 solved"), "{t}");
+    assert!(
+        lo < pull && pull < hi && hi - lo < 0.5 * pull,
+        "{lo} {pull} {hi}\n{t}"
+    );
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+/// A calibration file in `dir` over one plate CSV with `csv` as its text.
+fn plate_case(dir: &Path, csv: &str, diameter: f64) -> String {
+    std::fs::write(dir.join("plate.csv"), csv).unwrap();
+    let file = dir.join("bad.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "name = \"bad\"\nlaw = \"bekker\"\ndensity_kg_m3 = 1500.0\n\n[[plate]]\ncsv = \"plate.csv\"\nshape = \"circular\"\ndiameter_m = {diameter}\n"
+        ),
+    )
+    .unwrap();
+    s(&file).to_owned()
+}
+
+#[test]
+fn bad_input_is_a_named_error() {
+    let dir = temp_dir("calibrate", "bad");
+    let good: String = std::iter::once("sinkage_m,pressure_pa".to_owned())
+        .chain((1..=10).map(|i| format!("{},{}", 0.001 * f64::from(i), 1000.0 * f64::from(i))))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let cases: [(&str, f64, &str); 5] = [
+        ("", 0.15, "empty file"),
+        (
+            "depth,pressure_pa\n0.01,100\n",
+            0.15,
+            "no column `sinkage_m`",
+        ),
+        (&good, -0.15, "plate width -0.075 m is not positive"),
+        (
+            "sinkage_m,pressure_pa\n0.001,1\n0.002,x\n",
+            0.15,
+            "is not a number",
+        ),
+        (
+            "sinkage_m,pressure_pa\n0.001,1\n0.002,2\n",
+            0.15,
+            "usable rows",
+        ),
+    ];
+    for (csv, diameter, expected) in cases {
+        let file = plate_case(&dir, csv, diameter);
+        let o = exe(&["calibrate", &file, "--out", s(&dir.join("out"))]);
+        let err = text(&o.stderr);
+        assert_eq!(code(&o), 2, "{expected}: {err}");
+        assert!(err.contains(expected), "expected `{expected}` in: {err}");
+        assert!(
+            err.contains("bad.toml") || err.contains("plate.csv"),
+            "{err}"
+        );
+        assert!(!dir.join("out").join("bad.toml").exists());
+    }
+    // A wheel test whose CSV has no slip column.
+    std::fs::write(dir.join("rig.csv"), "drawbar_pull_n\n100\n").unwrap();
+    let file = dir.join("wheel.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "name = \"w\"\nlaw = \"reece\"\nbase_soil = \"{}\"\nfree = [\"frictional_modulus\"]\n\n[[wheel]]\ncsv = \"rig.csv\"\ntire = \"{}\"\nload_n = 7000.0\n",
+            s(&data_dir().join("soils/dry_sand.toml")),
+            s(&data_dir().join("tires/p265_70r17.toml"))
+        ),
+    )
+    .unwrap();
+    let o = exe(&["calibrate", s(&file)]);
+    assert_eq!(code(&o), 2);
+    assert!(
+        text(&o.stderr).contains("no column `slip`"),
+        "{}",
+        text(&o.stderr)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn every_shipped_calibration_validates() {
+    let dir = data_dir().join("calibrations");
+    let files: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| s(&e.unwrap().path()).to_owned())
+        .filter(|p| p.ends_with(".toml"))
+        .collect();
+    assert!(files.len() >= 9);
+    let mut args = vec!["validate"];
+    args.extend(files.iter().map(String::as_str));
+    let o = exe(&args);
+    assert_eq!(code(&o), 0, "{}{}", text(&o.stdout), text(&o.stderr));
+}
