@@ -130,6 +130,16 @@ fn report_headline_counts_only_the_checks_and_every_figure_has_checks() {
             "summary line of {}",
             s.id
         );
+        // A figure beyond the paper (`fig_…`) compares with nothing the paper states: it
+        // reports information only, and must report some.
+        if s.id.starts_with("fig_") {
+            assert!(
+                !mine.is_empty() && checks.is_empty(),
+                "{}: a figure beyond the paper has information lines and no checks",
+                s.id
+            );
+            continue;
+        }
         // A sand figure has checks on both readings, a loam figure on the loam.
         let soils: Vec<&str> = SAND
             .iter()

@@ -125,8 +125,14 @@ fn figures(args: Vec<String>) -> Result<()> {
     Ok(())
 }
 
-/// Test-name filters that select the property tests (module paths).
-const PROPERTY_FILTERS: [&str; 3] = ["proptests::", "zero_pass_identity::", "params_fuzz::"];
+/// Test-name filters that select the property tests (module paths) and the calibration's
+/// interval-coverage tests (fresh seeds under a fuzz run).
+const PROPERTY_FILTERS: [&str; 4] = [
+    "proptests::",
+    "zero_pass_identity::",
+    "params_fuzz::",
+    "coverage_of_",
+];
 
 fn fuzz(args: Vec<String>) -> Result<()> {
     let (mut cases, mut seed, mut tables) = (None, None, 100u64);

@@ -34,6 +34,7 @@ pub mod fig12a;
 pub mod fig13;
 pub mod fig14a;
 pub mod fig14b;
+pub mod fig_calibration;
 pub mod report;
 pub mod run;
 pub mod slip;
@@ -66,6 +67,7 @@ pub fn registry() -> Vec<&'static dyn Figure> {
         &fig13::Fig13,
         &fig14a::Fig14a,
         &fig14b::Fig14b,
+        &fig_calibration::FigCalibration,
     ]
 }
 
@@ -102,6 +104,14 @@ pub enum FigureError {
     /// A scenario or vehicle file is invalid.
     #[error(transparent)]
     Scenario(#[from] crate::io::scenario::ScenarioError),
+    /// A calibration the figure runs failed (its file, data or fit).
+    #[error("figure {figure}: {message}")]
+    Calibration {
+        /// Figure id.
+        figure: &'static str,
+        /// What failed.
+        message: String,
+    },
     /// A vehicle run stopped with an error.
     #[error(transparent)]
     Engine(#[from] EngineError),
