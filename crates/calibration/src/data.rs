@@ -90,7 +90,8 @@ fn check_finite(test: &str, column: &'static str, v: &[f64]) -> Result<(), Calib
 
 /// The loading branch of a record `(x, y)` in record order: a row is kept when `x > 0` and
 /// `y > 0`, when `x` exceeds every kept row's, and (if `tol` is given) when `y` is at least
-/// the highest kept `y` less the tolerance.
+/// the loading envelope less the tolerance. The envelope is the highest median of three
+/// consecutive kept rows, so that one spike does not cut the record after it.
 pub fn loading_branch(x: &[f64], y: &[f64], tol: Option<BranchTolerance>) -> Branch {
     let mut b = Branch::default();
     let (mut xmax, mut ymax) = (0.0_f64, 0.0_f64);
@@ -104,7 +105,15 @@ pub fn loading_branch(x: &[f64], y: &[f64], tol: Option<BranchTolerance>) -> Bra
         } else {
             b.kept.push(i);
             xmax = xi;
-            ymax = ymax.max(yi);
+            // The envelope follows the median of the last three kept rows, so that a single
+            // spike does not raise it and cut the rows after it.
+            let n = b.kept.len();
+            let mut last: Vec<f64> = b.kept[n.saturating_sub(3)..]
+                .iter()
+                .map(|&k| y[k])
+                .collect();
+            last.sort_by(f64::total_cmp);
+            ymax = ymax.max(last[last.len() / 2]);
         }
     }
     b
@@ -372,6 +381,13 @@ mod tests {
         };
         let b = loading_branch(&z, &p, Some(tol));
         assert_eq!(b.kept, vec![2, 3, 7, 8]);
+        // One spike (row 3) does not cut the rows after it.
+        let z = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        let p = [10.0, 20.0, 30.0, 300.0, 40.0, 50.0];
+        assert_eq!(
+            loading_branch(&z, &p, Some(tol)).kept,
+            vec![0, 1, 2, 3, 4, 5]
+        );
         assert_eq!(b.dropped_total(), 5);
         assert!(b.dropped.contains(&(DropReason::ZeroOffset, 2)));
         assert!(b.dropped.contains(&(DropReason::Unloading, 1)));

@@ -166,6 +166,9 @@ pub struct Calibration {
 struct Group {
     rows: std::ops::Range<usize>,
     scale: f64,
+    /// Another channel of the previous group's wheel test: its rows come from the same runs,
+    /// so they share the previous group's blocks.
+    same_runs: bool,
 }
 
 struct Model<'a> {
@@ -447,21 +450,27 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
         .into_iter()
         .filter(|q| !free.contains(q) && !base.get(*q).is_finite())
         .collect();
-    if !p.wheels.is_empty() && !missing.is_empty() {
+    // Every parameter some test's model evaluates must be known.
+    let needed: Vec<SoilParam> = SoilParam::ALL
+        .into_iter()
+        .filter(|&q| {
+            !p.wheels.is_empty()
+                || (q.is_plate() && !p.plates.is_empty())
+                || (!q.is_plate() && !p.shears.is_empty())
+                || (law == PlateLaw::Reece && q == SoilParam::Cohesion && !p.plates.is_empty())
+        })
+        .collect();
+    let lacking: Vec<&str> = missing
+        .iter()
+        .filter(|q| needed.contains(q))
+        .map(|q| q.name())
+        .collect();
+    if !lacking.is_empty() {
         return Err(CalibrationError::NothingToFit(format!(
-            "a wheel test needs every soil parameter: {} neither free, fixed nor in a base soil",
-            missing
-                .iter()
-                .map(|q| q.name())
-                .collect::<Vec<_>>()
-                .join(", ")
+            "the tests' models need {}: neither free, fixed nor given by a base soil (add the \
+             tests that inform them, fix them, or give a base soil)",
+            lacking.join(", ")
         )));
-    }
-    if law == PlateLaw::Reece && !p.plates.is_empty() && missing.contains(&SoilParam::Cohesion) {
-        return Err(CalibrationError::NothingToFit(
-            "Reece's law needs the cohesion: add shear tests, fix cohesion_pa or give a base soil"
-                .into(),
-        ));
     }
     // Reference width and normal stress.
     let b_ref = if !p.plates.is_empty() {
@@ -503,18 +512,18 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
     if has(SoilParam::ShearModulus) {
         coords.push(Coord::LnShearModulus);
     }
+    // Start values.
+    let start = data_start(p, law, b_ref, base, p.base.is_some());
     if law == PlateLaw::Reece
         && coords.contains(&Coord::LnModulus)
         && !has(SoilParam::FrictionalModulus)
-        && base.c == 0.0
+        && start.c == 0.0
     {
         return Err(CalibrationError::NothingToFit(
             "with zero cohesion Reece's cohesive modulus has no effect: free frictional_modulus"
                 .into(),
         ));
     }
-    // Start values.
-    let start = data_start(p, law, b_ref, base, p.base.is_some());
     let mut par = Parametrisation {
         law,
         coords: coords.clone(),
@@ -545,23 +554,24 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
     // Residual groups.
     let mut measured = Vec::new();
     let mut groups = Vec::new();
-    let mut push = |y: &[f64]| {
+    let mut push = |y: &[f64], same_runs: bool| {
         let at = measured.len();
         measured.extend_from_slice(y);
         groups.push(Group {
             rows: at..measured.len(),
             scale: rms(y).max(f64::MIN_POSITIVE),
+            same_runs,
         });
     };
     for t in &p.plates {
-        push(&t.pressure_pa);
+        push(&t.pressure_pa, false);
     }
     for t in &p.shears {
-        push(&t.shear_stress_pa);
+        push(&t.shear_stress_pa, false);
     }
     for t in &p.wheels {
-        for (_, y) in &t.channels {
-            push(y);
+        for (k, (_, y)) in t.channels.iter().enumerate() {
+            push(y, k > 0);
         }
     }
     let model = Model {
@@ -572,8 +582,9 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
     };
     let mut lm_opts = *opts;
     if !p.wheels.is_empty() {
-        // The wheel solve converges to about 1e-10; central differences need a wider step.
-        lm_opts.fd_step = lm_opts.fd_step.max(1e-4);
+        // The wheel solve converges to about 1e-10: a step of 1e-3 keeps the differences'
+        // noise near 1e-7, well below the 1e-6 of the hold threshold.
+        lm_opts.fd_step = lm_opts.fd_step.max(1e-3);
     }
     let mut out = levenberg_marquardt(&model, &u0, &lm_opts)?;
     let np = coords.len();
@@ -595,14 +606,22 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
     let mut block_of = vec![0usize; model.len()];
     let mut block_rows = Vec::new();
     let mut nblocks = 0;
+    let mut runs = (0, 1);
     for g in &model.groups {
         let r = &out.residuals[g.rows.clone()];
-        let len = block_length(r);
+        let (base, len) = if g.same_runs {
+            runs
+        } else {
+            let len = block_length(r);
+            let base = nblocks;
+            nblocks += r.len().div_ceil(len);
+            (base, len)
+        };
+        runs = (base, len);
         block_rows.push(len);
         for (k, i) in g.rows.clone().enumerate() {
-            block_of[i] = nblocks + k / len;
+            block_of[i] = base + k / len;
         }
-        nblocks += r.len().div_ceil(len);
     }
     // A⁺ = V_id S⁻² V_idᵀ (identifiable directions only).
     let a_pinv = Mat::<f64>::from_fn(np, np, |i, j| {
@@ -694,7 +713,12 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
     let cov_units: Vec<Vec<f64>> = cov
         .iter()
         .zip(&par.scales)
-        .map(|(row, si)| row.iter().zip(&par.scales).map(|(x, sj)| x * si * sj).collect())
+        .map(|(row, si)| {
+            row.iter()
+                .zip(&par.scales)
+                .map(|(x, sj)| x * si * sj)
+                .collect()
+        })
         .collect();
     for (i, c) in coords.iter().enumerate() {
         let value = out.u[i] * par.scales[i];
@@ -702,7 +726,10 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
         let mut unit_grad = vec![0.0; np];
         unit_grad[i] = 1.0;
         let rel = if c.is_log() { se } else { se / value.abs() };
-        let shear_scale = matches!(c, Coord::LnShearModulus | Coord::LnStrength);
+        let shear_scale = matches!(
+            c,
+            Coord::LnShearModulus | Coord::LnStrength | Coord::TanPhi | Coord::Cohesion
+        );
         estimates.push(Estimate {
             parameter: c.name().into(),
             value,
@@ -720,9 +747,13 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
                        unit: String,
                        role: Role,
                        f: &dyn Fn(&NaturalSoil) -> f64,
-                       log_coord: Option<Coord>| {
+                       log_coord: Option<Coord>,
+                       floor: f64| {
         let value = f(&soil);
         let grad = gradient(f);
+        // A quantity that moves along a held direction has no standard error: the data do
+        // not bound it (its spread over the identified directions alone would mislead).
+        let held = null_component(&grad) >= 1e-6;
         let se = variance(&grad).max(0.0).sqrt();
         let interval = match log_coord.and_then(|c| coords.iter().position(|&k| k == c)) {
             Some(i) => {
@@ -738,17 +769,18 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
                 || name == SoilParam::Cohesion.name()
                 || name == SoilParam::FrictionAngle.name()
                 || name.starts_with("strength_at_sigma"));
-        let identifiable = null_component(&grad) < 1e-6
-            && se / value.abs() <= MAX_RELATIVE_ERROR
-            && !plateau_bound;
+        // Relative to the value, or to the scale of a linear quantity that may be near zero
+        // (the cohesion of a sand, a cohesive modulus).
+        let magnitude = value.abs().max(floor);
+        let identifiable = !held && se / magnitude <= MAX_RELATIVE_ERROR && !plateau_bound;
         estimates.push(Estimate {
             parameter: name,
             value,
-            std_error: Some(se),
+            std_error: (!held).then_some(se),
             unit,
             identifiable,
             role,
-            interval,
+            interval: if held { None } else { interval },
         });
     };
     for q in SoilParam::ALL {
@@ -758,12 +790,22 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
                 SoilParam::ShearModulus => Some(Coord::LnShearModulus),
                 _ => None,
             };
+            // The scale a near-zero linear parameter is judged against.
+            let floor = match q {
+                SoilParam::Cohesion => start.strength(sigma_ref).abs(),
+                SoilParam::CohesiveModulus => match law {
+                    PlateLaw::Bekker => start.modulus(b_ref).abs() * b_ref,
+                    PlateLaw::Reece => start.modulus(b_ref).abs() / start.c.max(1.0),
+                },
+                _ => 0.0,
+            };
             verdict(
                 q.name().into(),
                 q.unit(law).into(),
                 Role::Fitted,
                 &|s: &NaturalSoil| s.get(q),
                 log,
+                if floor.is_finite() { floor } else { 0.0 },
             );
         }
     }
@@ -780,6 +822,7 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
             Role::Derived,
             &|s: &NaturalSoil| s.modulus(b),
             None,
+            0.0,
         );
     }
     for sig in distinct(p.shears.iter().map(|t| t.normal_stress_pa)) {
@@ -789,6 +832,7 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
             Role::Derived,
             &|s: &NaturalSoil| s.strength(sig),
             None,
+            0.0,
         );
     }
     if !p.shears.is_empty() && has(SoilParam::ShearModulus) {
@@ -798,6 +842,7 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
             Role::Derived,
             &|s: &NaturalSoil| s.strength(sigma_ref) / s.k,
             None,
+            0.0,
         );
     }
     for q in SoilParam::ALL {
@@ -892,23 +937,51 @@ pub fn calibrate(p: &Problem, opts: &LmOptions) -> Result<Calibration, Calibrati
     }
     // Warnings.
     let mut warnings = Vec::new();
+    let is_held = |c: Coord| {
+        coords
+            .iter()
+            .position(|&k| k == c)
+            .is_some_and(|i| wholly_held[i])
+    };
     let widths = distinct(p.plates.iter().map(|t| t.width_m));
-    if widths.len() == 1 && has(SoilParam::CohesiveModulus) && has(SoilParam::FrictionalModulus) {
+    if is_held(Coord::CohesiveModulus) && !widths.is_empty() {
         warnings.push(format!(
-            "one plate width (b = {:.4} m) determines only the modulus at that width and n: the \
-             cohesive modulus is held at its start {} and the frictional modulus carries the whole \
-             modulus; the soil is valid near b = {:.4} m and extrapolates at other widths (a tire)",
-            widths[0], start.kc, widths[0]
+            "{} plate width{} (b = {}) cannot separate the moduli: the cohesive modulus is held \
+             at its start {} and the frictional modulus carries the modulus at b = {:.4} m; the \
+             soil is valid near that width and extrapolates at others (a tire)",
+            if widths.len() == 1 { "one" } else { "these" },
+            if widths.len() == 1 { "" } else { "s" },
+            widths
+                .iter()
+                .map(|w| format!("{w:.4} m"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            start.kc,
+            b_ref
         ));
     }
     let stresses = distinct(p.shears.iter().map(|t| t.normal_stress_pa));
-    if stresses.len() == 1 && has(SoilParam::Cohesion) && has(SoilParam::FrictionAngle) {
+    if is_held(Coord::Cohesion) && !stresses.is_empty() {
         warnings.push(format!(
-            "one normal stress ({:.0} Pa) determines only the strength there: the cohesion is held \
-             at its start c = {:.0} Pa and the friction angle carries the strength; other normal \
-             stresses extrapolate",
-            stresses[0], start.c
+            "the normal stress{} ({} Pa) determine{} only the strength there: the cohesion is \
+             held at its start c = {:.0} Pa and the friction angle carries the strength; other \
+             normal stresses extrapolate",
+            if stresses.len() == 1 { "" } else { "es" },
+            stresses
+                .iter()
+                .map(|v| format!("{v:.0}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            if stresses.len() == 1 { "s" } else { "" },
+            start.c
         ));
+    }
+    if law == PlateLaw::Reece && widths.len() >= 2 && soil.c == 0.0 {
+        warnings.push(
+            "with zero cohesion Reece's cohesive term c·k′c vanishes: the plate sizes cannot \
+             decide k′c, and the width dependence is the law's frictional b^(1−n)"
+                .into(),
+        );
     }
     for (name, rise) in &hardening {
         warnings.push(format!(
@@ -1026,8 +1099,8 @@ impl Calibration {
 }
 
 /// `n` soils drawn from a fit's covariance `cov` (of the scaled coordinates) around `u`, in
-/// the fit's coordinates, so that logs stay logs: `n`, `K` and the moduli at `b_ref` stay
-/// positive. Deterministic for a given `seed`. Held directions have no variance and stay put.
+/// the fit's coordinates, so that logs stay logs: `n`, `K`, the modulus at `b_ref` and the
+/// strength at `σ_ref` stay positive (what follows from them need not). Deterministic for a given `seed`. Held directions have no variance and stay put.
 pub fn sample(
     par: &Parametrisation,
     u: &[f64],

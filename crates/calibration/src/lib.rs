@@ -42,4 +42,4 @@ pub use data::{
 pub use error::CalibrationError;
 pub use fit::{Calibration, CurveFit, Estimate, Problem, Role, block_length, calibrate, sample};
 pub use lm::LmOptions;
-pub use soil::{NaturalSoil, PlateLaw, SoilTable, SoilParam};
+pub use soil::{NaturalSoil, PlateLaw, SoilParam, SoilTable};

@@ -6,8 +6,8 @@
 //! data cannot see; leaving it out of every step holds that combination of coordinates at its
 //! start value, instead of letting round-off pick an arbitrary split.
 //!
-//! The damping follows Nielsen's rule (λ ÷ 3 after an accepted step, × 4 after a rejected
-//! one); the Jacobian is by central differences, one-sided where one side cannot be
+//! The damping is divided by 3 after an accepted step and multiplied by 4 after a rejected
+//! one; the Jacobian is by central differences, one-sided where one side cannot be
 //! evaluated.
 
 use faer::Mat;

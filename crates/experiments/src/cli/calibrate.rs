@@ -31,13 +31,12 @@ pub fn calibrate(registry: &Registry, file: &Path, out: Option<&Path>) -> anyhow
         .iter()
         .filter(|e| e.role == calibration::Role::Fitted)
     {
+        let se = e
+            .std_error
+            .map_or_else(|| "— (held)".to_owned(), |v| format!("{v:.3e}"));
         println!(
-            "  {:<22} {:>14.6e} ± {:<12.3e} {:<10} identifiable: {}",
-            e.parameter,
-            e.value,
-            e.std_error.unwrap_or(f64::NAN),
-            e.unit,
-            e.identifiable
+            "  {:<22} {:>14.6e} ± {:<12} {:<10} identifiable: {}",
+            e.parameter, e.value, se, e.unit, e.identifiable
         );
     }
     for w in &cal.warnings {

@@ -114,9 +114,12 @@ fn pm(cal: &Calibration, name: &str, scale: f64, unit: &str) -> String {
             format!("{name} = {:.4} {unit} (fixed)", e.value * scale)
         }
         Some(e) => format!(
-            "{name} = {:.4} ± {:.2} {unit}{}",
+            "{name} = {:.4}{} {unit}{}",
             e.value * scale,
-            e.std_error.unwrap_or(f64::NAN) * scale,
+            e.std_error.map_or_else(
+                || " (held, no error)".to_owned(),
+                |se| format!(" ± {:.2}", se * scale)
+            ),
             if e.identifiable {
                 ""
             } else {
@@ -301,7 +304,7 @@ impl Figure for FigCalibration {
                         Some(e) => format!(
                             "friction_angle = {:.2} ± {:.2} deg{}",
                             e.value.to_degrees(),
-                            e.std_error.unwrap_or(f64::NAN).to_degrees(),
+                            e.std_error.map_or(f64::INFINITY, f64::to_degrees),
                             if e.identifiable {
                                 ""
                             } else {

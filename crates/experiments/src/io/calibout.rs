@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use calibration::{Calibration, NaturalSoil, PlateLaw, Role, SoilTable, SoilParam};
+use calibration::{Calibration, NaturalSoil, PlateLaw, Role, SoilParam, SoilTable};
 
 use crate::io::calibfile::CalibFile;
 use crate::io::files::write_atomically;
