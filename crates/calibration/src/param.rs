@@ -32,6 +32,17 @@ pub enum Coord {
 }
 
 impl Coord {
+    /// Every coordinate.
+    pub const ALL: [Self; 7] = [
+        Self::LnModulus,
+        Self::CohesiveModulus,
+        Self::LnExponent,
+        Self::LnStrength,
+        Self::TanPhi,
+        Self::Cohesion,
+        Self::LnShearModulus,
+    ];
+
     /// The coordinate's name in tables.
     pub fn name(self) -> &'static str {
         match self {

@@ -648,13 +648,9 @@ pub fn wheel(registry: &Registry, a: &WheelArgs) -> anyhow::Result<ExitCode> {
     let (model, behaviour): (Arc<dyn TireModel>, String) = match &tire.model {
         TireSpec::Pair(params) => {
             let choice = a.mode.unwrap_or_else(|| soil.tire_mode());
-            let built = Tire::build(choice, params, TireSize::of(params))
-                .map_err(|e| InvalidInput(format!("{}: {e}", tire.path.display())))?;
-            let model: Arc<dyn TireModel> = match built {
-                Tire::Rigid(w) => Arc::new(w),
-                Tire::Flexible(t) => Arc::new(t),
-                Tire::Auto(t) => Arc::new(t),
-            };
+            let model = Tire::build(choice, params, TireSize::of(params))
+                .map_err(|e| InvalidInput(format!("{}: {e}", tire.path.display())))?
+                .into_shared();
             (model, choice.as_str().to_owned())
         }
         TireSpec::Model(model) => {

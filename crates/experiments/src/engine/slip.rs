@@ -82,6 +82,15 @@ impl Tire {
         })
     }
 
+    /// The model as a shared trait object (for contacts, CLI solves and fits that keep it).
+    pub fn into_shared(self) -> std::sync::Arc<dyn TireModel> {
+        match self {
+            Self::Rigid(w) => std::sync::Arc::new(w),
+            Self::Flexible(t) => std::sync::Arc::new(t),
+            Self::Auto(t) => std::sync::Arc::new(t),
+        }
+    }
+
     /// The model as a trait object.
     pub fn model(&self) -> &dyn TireModel {
         match self {

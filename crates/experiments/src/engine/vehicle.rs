@@ -137,17 +137,12 @@ impl ContactCache {
                     width_m: params.width_m,
                     inflation_pa,
                 };
-                let built = Tire::build(soil.tire_mode(), params, size).map_err(
-                    |TireChoiceError::Params(source)| EngineError::Tire {
+                Tire::build(soil.tire_mode(), params, size)
+                    .map_err(|TireChoiceError::Params(source)| EngineError::Tire {
                         tire: tire.name.clone(),
                         source,
-                    },
-                )?;
-                match built {
-                    Tire::Rigid(w) => Arc::new(w),
-                    Tire::Flexible(t) => Arc::new(t),
-                    Tire::Auto(a) => Arc::new(a),
-                }
+                    })?
+                    .into_shared()
             }
             TireSpec::Model(model) => Arc::clone(model),
         };

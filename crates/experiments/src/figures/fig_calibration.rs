@@ -320,14 +320,9 @@ impl Figure for FigCalibration {
         // The SUV wheel on calibrated Cullinan sand (method 5).
         let cal = wheel_cal.ok_or_else(|| fail(format!("{WHEEL_SOIL} not calibrated")))?;
         let params = ctx.tire_params(ID)?;
-        let tire: Arc<dyn TireModel> =
-            match Tire::build(TireChoice::Rigid, params, TireSize::of(params))
-                .map_err(|e| fail(e.to_string()))?
-            {
-                Tire::Rigid(w) => Arc::new(w),
-                Tire::Flexible(f) => Arc::new(f),
-                Tire::Auto(a) => Arc::new(a),
-            };
+        let tire: Arc<dyn TireModel> = Tire::build(TireChoice::Rigid, params, TireSize::of(params))
+            .map_err(|e| fail(e.to_string()))?
+            .into_shared();
         let (step, samples) = match ctx.grid {
             Grid::Full => (0.025, 200),
             Grid::Quick => (0.05, 40),

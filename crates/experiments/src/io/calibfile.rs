@@ -142,7 +142,7 @@ struct RawWheel {
     csv: PathBuf,
     tire: PathBuf,
     load_n: f64,
-    mode: Option<String>,
+    mode: Option<TireChoice>,
 }
 
 /// A calibration file, read and checked.
@@ -495,30 +495,13 @@ pub fn load_calibration(registry: &Registry, path: &Path) -> Result<CalibFile, C
     for (i, t) in raw.wheel.iter().enumerate() {
         let tire_file = registry.load_tire(&dir.join(&t.tire))?;
         let model: Arc<dyn TireModel> = match &tire_file.model {
-            TireSpec::Pair(params) => {
-                let choice = match t.mode.as_deref().unwrap_or("rigid") {
-                    "rigid" => TireChoice::Rigid,
-                    "flexible" => TireChoice::Flexible,
-                    "auto" => TireChoice::Auto,
-                    other => {
-                        return Err(invalid(
-                            Some("wheel"),
-                            "mode",
-                            format!(
-                                "[[wheel]] #{}: mode `{other}`: expected rigid, flexible or auto",
-                                i + 1
-                            ),
-                        ));
-                    }
-                };
-                match Tire::build(choice, params, TireSize::of(params)).map_err(|e| {
-                    invalid(Some("wheel"), "tire", format!("[[wheel]] #{}: {e}", i + 1))
-                })? {
-                    Tire::Rigid(w) => Arc::new(w),
-                    Tire::Flexible(f) => Arc::new(f),
-                    Tire::Auto(a) => Arc::new(a),
-                }
-            }
+            TireSpec::Pair(params) => Tire::build(
+                t.mode.unwrap_or(TireChoice::Rigid),
+                params,
+                TireSize::of(params),
+            )
+            .map_err(|e| invalid(Some("wheel"), "tire", format!("[[wheel]] #{}: {e}", i + 1)))?
+            .into_shared(),
             TireSpec::Model(m) => Arc::clone(m),
         };
         let csv_path = dir.join(&t.csv);

@@ -426,28 +426,14 @@ pub fn fit_plot(file: &CalibFile, cal: &Calibration) -> PlotSpec {
             title: format!("{} ({})", c.test, c.kind),
             x_label: format!("{} [{ux}]", c.x_name),
             y_label: format!("{} [{uy}]", c.y_name),
-            series: vec![
-                Series {
-                    label: "measured".into(),
-                    points: c
-                        .x
-                        .iter()
-                        .zip(&c.measured)
-                        .map(|(x, y)| (x * fx, y * fy))
-                        .collect(),
-                    markers: true,
-                },
-                Series {
-                    label: "model".into(),
-                    points: c
-                        .x
-                        .iter()
-                        .zip(&c.model)
-                        .map(|(x, y)| (x * fx, y * fy))
-                        .collect(),
-                    markers: false,
-                },
-            ],
+            series: [("measured", &c.measured, true), ("model", &c.model, false)]
+                .into_iter()
+                .map(|(label, ys, markers)| Series {
+                    label: label.into(),
+                    points: c.x.iter().zip(ys).map(|(x, y)| (x * fx, y * fy)).collect(),
+                    markers,
+                })
+                .collect(),
         });
     }
     for c in &cal.curves {
@@ -540,22 +526,15 @@ pub fn read_state(dir: &Path) -> Result<State, CalibOutError> {
             .collect()
     };
     use calibration::param::Coord;
-    let all = [
-        Coord::LnModulus,
-        Coord::CohesiveModulus,
-        Coord::LnExponent,
-        Coord::LnStrength,
-        Coord::TanPhi,
-        Coord::Cohesion,
-        Coord::LnShearModulus,
-    ];
+
     let coords = v["coords"]
         .as_array()
         .ok_or_else(|| bad("no `coords`".into()))?
         .iter()
         .map(|c| {
             let name = c.as_str().unwrap_or_default();
-            all.into_iter()
+            Coord::ALL
+                .into_iter()
                 .find(|k| k.name() == name)
                 .ok_or_else(|| bad(format!("unknown coordinate `{name}`")))
         })
