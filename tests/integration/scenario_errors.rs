@@ -157,7 +157,7 @@ fn bad_vehicle_file_names_the_file_field_and_line() {
     let path = write(dir.path(), "bad_suv.toml", &bad);
     let e = load_vehicle(&path).expect_err("negative mass is rejected");
     match &e {
-        ScenarioError::Vehicle {
+        ScenarioError::Chassis {
             path: p,
             line,
             source,

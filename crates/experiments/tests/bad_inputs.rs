@@ -1,5 +1,5 @@
-//! Bad input, table-driven: 41 distinct bad inputs across soil, tire, vehicle and
-//! scenario files (35) and API calls (6). Each gives its own typed error variant whose message names
+//! Bad input, table-driven: 44 distinct bad inputs across soil, tire, vehicle and
+//! scenario files (38) and API calls (6). Each gives its own typed error variant whose message names
 //! the file, the field (and the line where the format has one), the value and the allowed
 //! range; `experiments validate` prints the same message for every file case and exits 2.
 #![allow(missing_docs, clippy::unwrap_used)] // test code
@@ -66,7 +66,7 @@ fn load(kind: Kind, path: &Path) -> Option<(String, String)> {
     let scenario_variant = |e: &ScenarioError| match e {
         ScenarioError::Params(p) => variant(p),
         ScenarioError::OutOfRange { .. } => "ScenarioOutOfRange",
-        ScenarioError::Vehicle { .. } => "VehicleOutOfRange",
+        ScenarioError::Vehicle { .. } | ScenarioError::Chassis { .. } => "VehicleOutOfRange",
         ScenarioError::MissingFile { .. } => "MissingFile",
     };
     match kind {
@@ -100,6 +100,7 @@ fn cases() -> Vec<Case> {
     let soil = shipped("soils/dry_sand.toml");
     let tire = shipped("tires/p265_70r17.toml");
     let veh = shipped("vehicles/suv_table4.toml");
+    let truck = shipped("vehicles/truck_6x6.toml");
     let sc = shipped("scenarios/fig10.toml");
     let c = |name, kind, file, text: String, variant, fragments| Case {
         name,
@@ -329,6 +330,33 @@ fn cases() -> Vec<Case> {
             set(&veh, "spring_front_n_per_m", "nan"),
             "VehicleOutOfRange",
             &["spring_front_n_per_m", "not finite"],
+        ),
+        c(
+            "axles out of order",
+            Kind::Vehicle,
+            "v_axle1.toml",
+            set(&truck, "position_m", "-0.5"),
+            "VehicleOutOfRange",
+            &["axle 2 at position_m = -0.4 m is not behind axle 1", ":44"],
+        ),
+        c(
+            "a single axle",
+            Kind::Vehicle,
+            "v_axle2.toml",
+            truck[..truck
+                .find("[[axle]]                             # middle")
+                .unwrap()]
+                .to_owned(),
+            "VehicleOutOfRange",
+            &["2 to 5 axles", "has 1"],
+        ),
+        c(
+            "static loads that do not balance",
+            Kind::Vehicle,
+            "v_axle3.toml",
+            set(&truck, "static_load_n", "13130.78"),
+            "VehicleOutOfRange",
+            &["do not balance", "39382.34", "39377.34"],
         ),
         c(
             "unknown vehicle key",

@@ -1,7 +1,8 @@
 //! Vehicle benchmarks: one RK4 step (2 ms, the scenarios' step) of the full vehicle (four rigid wheels, default nodes per
 //! piece) on dry sand at 25 km/h, AWD 50 %, with direct contact solves and with the tabulated
 //! contact of V-10.4; one direct steady-state solve (V-11); and one mobility solve (go/no-go,
-//! steady state and traction reserve).
+//! steady state and traction reserve); the joint steady state of the three-axle vehicle and its
+//! optimal distribution.
 #![allow(missing_docs, clippy::unwrap_used)] // benchmark harness; setup may unwrap
 
 use std::sync::Arc;
@@ -14,6 +15,7 @@ use tire::{DirectContact, RigidWheel, SharedContact, TableGrid, TabulatedContact
 use vehicle::{Chassis, RunConfig, RunParams, Simulation, Vehicle, VehicleParams};
 
 const SUV: &str = include_str!("../../../data/vehicles/suv_table4.toml");
+const TRUCK_6X6: &str = include_str!("../../../data/vehicles/truck_6x6.toml");
 const HOLM: MultiPassParams = MultiPassParams {
     k1: 0.1178,
     k2: 0.1672,
@@ -107,5 +109,33 @@ fn bench_mobility(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_step, bench_steady, bench_mobility);
+/// The joint steady state of the illustrative 6×6 at equal shares on the same sand and
+/// wheel, and its optimal distribution (Nelder–Mead from four starts).
+fn bench_axles(c: &mut Criterion) {
+    let soil = sand(9.81);
+    let tire = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
+    let chassis = Chassis::try_from(toml::from_str::<VehicleParams>(TRUCK_6X6).unwrap()).unwrap();
+    let run = run_config(50.0);
+    let equal = vehicle::Distribution::equal(3).unwrap();
+    let contact = DirectContact::new(&tire, &soil);
+    c.bench_function("steady_state_6x6_sand_kphi_g_equal", |b| {
+        b.iter(|| vehicle::axles_steady_state(&chassis, &run, &equal, &contact).unwrap())
+    });
+    let mut group = c.benchmark_group("optimum");
+    group.sample_size(10);
+    group.bench_function("optimal_distribution_6x6_sand_kphi_g", |b| {
+        b.iter(|| {
+            vehicle::optimal_distribution(&chassis, &run, &contact, &Default::default()).unwrap()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_step,
+    bench_steady,
+    bench_mobility,
+    bench_axles
+);
 criterion_main!(benches);

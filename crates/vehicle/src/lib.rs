@@ -27,6 +27,7 @@
 //!
 //! This crate does no I/O (architecture invariant 4).
 
+pub mod axles;
 mod control;
 mod error;
 pub mod integrate;
@@ -40,13 +41,16 @@ mod sim;
 pub mod state;
 mod steady;
 
+pub use axles::{
+    Axle as AxleSpec, AxleError, AxleParams, Distribution, DistributionError, MAX_AXLES, MIN_AXLES,
+};
 pub use control::{PiSpeedController, TorqueSplit};
 pub use error::{LoadSolveError, ParamError, VehicleError};
 pub use load::{LOAD_TOL_M, MIN_LOAD_N, WheelHint};
 pub use model::{Evaluation, Vehicle, WheelState};
 pub use outcome::{Observer, RunOutcome, Status, SteadyCriteria, WindowMeans, run_to_outcome};
 pub use params::{
-    Chassis, CruiseControlParams, LateralParams, RunConfig, RunParams, VehicleParams,
+    Chassis, ChassisError, CruiseControlParams, LateralParams, RunConfig, RunParams, VehicleParams,
 };
 pub use rut::{RutMap, RutSample};
 pub use sim::{RUT_MARGIN_M, RUT_SPACING_M, Simulation};
@@ -55,4 +59,8 @@ pub use steady::{
     Axle, HITCH_TOL_N, Mobility, OptimalSplit, SLIP_MIN, SLIP_TOL, SplitPoint, SplitSearch,
     SteadyError, SteadyState, TORQUE_TOL_NM, TractionLimit, TractionReserve, WheelSteady, mobility,
     optimal_split, steady_state,
+};
+pub use steady::{
+    AxleSteady, AxlesSteady, AxlesSteadyError, DistributionSearch, LOAD_TOL_N, Method,
+    OptimalDistribution, axles_steady_state, axles_steady_state_joint, optimal_distribution,
 };

@@ -128,6 +128,14 @@ impl<'a> Vehicle<'a> {
         run: RunConfig,
         contacts: [&'a dyn Contact; 4],
     ) -> Result<Self, ParamError> {
+        if chassis.axle_count() != 2 {
+            return Err(ParamError::OutOfRange {
+                field: "axle",
+                value: chassis.axle_count() as f64,
+                range: "2 axles: the time simulation models two-axle vehicles (the steady \
+                        state takes any number)",
+            });
+        }
         let r_u = contacts[0].radius_m();
         if let Some(other) = contacts
             .iter()

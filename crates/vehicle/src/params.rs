@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::axles::{self, Axle, AxleError, AxleParams};
 use crate::error::{ParamError, check};
 
 /// Speed-controller gains and limit (`[cruise_control]` table, V-9, all **\[PROPOSED\]**).
@@ -30,6 +31,10 @@ pub struct LateralParams {
 
 /// A vehicle parameter file (`data/vehicles/*.toml`): Table 4 of the paper plus the
 /// proposed values of V-2.2. Units are in the key names; validated into a [`Chassis`].
+///
+/// A two-axle vehicle gives its geometry, suspension and unsprung mass with the front and
+/// rear keys (`cg_to_front_axle_m` …, the `Option` fields); a vehicle with any number of
+/// axles from 2 to 5 gives them in `[[axle]]` tables instead ([`AxleParams`]).
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleParams {
@@ -38,7 +43,8 @@ pub struct VehicleParams {
     /// Sprung mass `m_s` \[kg\], in (0, 1e5] (Table 4: 2500).
     pub sprung_mass_kg: f64,
     /// Unsprung mass per corner `m_u` \[kg\], in (0, 1e4] (Table 4: 44).
-    pub unsprung_mass_kg: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unsprung_mass_kg: Option<f64>,
     /// Roll inertia of the sprung mass about its CG `J_x` [kg m²], in (0, 1e6] (Table 4: 1165).
     pub roll_inertia_kg_m2: f64,
     /// Pitch inertia `J_y` [kg m²], in (0, 1e6] (Table 4: 5348).
@@ -46,22 +52,28 @@ pub struct VehicleParams {
     /// Yaw inertia `J_z` [kg m²], in (0, 1e6] (Table 4: 5721).
     pub yaw_inertia_kg_m2: f64,
     /// Longitudinal distance CG → front axle `a` \[m\], in (0, 10] (Table 4: 1.48).
-    pub cg_to_front_axle_m: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cg_to_front_axle_m: Option<f64>,
     /// Longitudinal distance CG → rear axle `b` \[m\], in (0, 10] (Table 4: 1.52).
-    pub cg_to_rear_axle_m: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cg_to_rear_axle_m: Option<f64>,
     /// Track `B` \[m\] (front = rear), in (0, 5] (Table 4: 1.7).
     pub track_m: f64,
     /// Sprung CG height `h_cg` \[m\] above the plane of the lowest points of the undeformed
     /// wheels in the design position, in (R_u, 5] (**\[PROPOSED\]** 0.70, V-3).
     pub cg_height_m: f64,
     /// Suspension spring rate per front corner `k_f` \[N/m\], in (0, 1e7] (Table 4: 25 000).
-    pub spring_front_n_per_m: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spring_front_n_per_m: Option<f64>,
     /// Suspension spring rate per rear corner `k_r` \[N/m\], in (0, 1e7] (Table 4: 21 000).
-    pub spring_rear_n_per_m: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spring_rear_n_per_m: Option<f64>,
     /// Damping per front corner `c_f` [N s/m], in [0, 1e6] (Table 4: 2700).
-    pub damper_front_n_s_per_m: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damper_front_n_s_per_m: Option<f64>,
     /// Damping per rear corner `c_r` [N s/m], in [0, 1e6] (Table 4: 3300).
-    pub damper_rear_n_s_per_m: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damper_rear_n_s_per_m: Option<f64>,
     /// Air density `ρ` \[kg/m³\], in [0, 10] (Table 4: 1.28).
     pub air_density_kg_per_m3: f64,
     /// Frontal (reference) area `S` \[m²\], in [0, 20] (Table 4 "Sc": 2.44, V-16 (f)).
@@ -90,6 +102,11 @@ pub struct VehicleParams {
     /// `h_h` moves `(h_h − R_u) F_h / L` of the load from the front axle to the rear one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hitch_height_m: Option<f64>,
+    /// The axles, front to back (`[[axle]]` tables), for a vehicle with 2 to 5 axles. Empty
+    /// for a two-axle file written with the front and rear keys above (then required); when
+    /// given, those seven keys must be absent.
+    #[serde(default, rename = "axle", skip_serializing_if = "Vec::is_empty")]
+    pub axles: Vec<AxleParams>,
 }
 
 /// The validated vehicle, SI units throughout (see [`VehicleParams`] for the meaning of
@@ -141,6 +158,8 @@ pub struct Chassis {
     pub(crate) v_alpha: f64,
     /// `h_h` \[m\], `None` = the axle height.
     pub(crate) hitch_height: Option<f64>,
+    /// The axles, front to back (two for a file with the front and rear keys).
+    pub(crate) axles: Vec<Axle>,
 }
 
 impl Chassis {
@@ -197,17 +216,155 @@ impl Chassis {
     pub fn hitch_height_m(&self) -> Option<f64> {
         self.hitch_height
     }
+
+    /// The axles, front to back (2 to 5).
+    pub fn axles(&self) -> &[Axle] {
+        &self.axles
+    }
+
+    /// Number of axles `N`.
+    pub fn axle_count(&self) -> usize {
+        self.axles.len()
+    }
+
+    /// Sprung mass `m_s` \[kg\].
+    pub fn sprung_mass_kg(&self) -> f64 {
+        self.m_s
+    }
+
+    /// Sprung CG height `h_cg` \[m\] above the wheels' lowest points.
+    pub fn cg_height_m(&self) -> f64 {
+        self.h_cg
+    }
+
+    /// The controller's drive-torque limit `T_max` \[N m\].
+    pub fn max_torque_nm(&self) -> f64 {
+        self.t_max
+    }
+}
+
+/// Why a vehicle file is not a vehicle: a value out of range, or axles that do not make one.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ChassisError {
+    /// A value is out of range (names the field, the value and the range).
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The axles are not a vehicle (count, order, balance).
+    #[error(transparent)]
+    Axles(#[from] AxleError),
+}
+
+impl ChassisError {
+    /// The top-level field the error is about, when there is one (a dotted `table.key` for a
+    /// nested table); `None` for an error about the `[[axle]]` tables (see
+    /// [`AxleError::axle_field`]).
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            Self::Param(e) => Some(e.field()),
+            Self::Axles(_) => None,
+        }
+    }
+}
+
+/// The two-axle geometry of a chassis: `(m_u, a, b, [k_f, k_r], [c_f, c_r])`.
+type TwoAxle = (f64, f64, f64, [f64; 2], [f64; 2]);
+
+/// The two-axle keys validated (all present), or the `[[axle]]` tables (the keys absent).
+fn layout(p: &VehicleParams, m_s: f64, g: f64) -> Result<(TwoAxle, Vec<Axle>), ChassisError> {
+    let keys = [
+        p.unsprung_mass_kg,
+        p.cg_to_front_axle_m,
+        p.cg_to_rear_axle_m,
+        p.spring_front_n_per_m,
+        p.spring_rear_n_per_m,
+        p.damper_front_n_s_per_m,
+        p.damper_rear_n_s_per_m,
+    ];
+    if !p.axles.is_empty() {
+        if keys.iter().any(Option::is_some) {
+            return Err(AxleError::Layout(
+                "a vehicle file gives either [[axle]] tables or the two-axle keys \
+                 (unsprung_mass_kg, cg_to_front_axle_m, cg_to_rear_axle_m, spring_*, damper_*), \
+                 not both",
+            )
+            .into());
+        }
+        let axles = axles::validate(&p.axles, m_s, g)?;
+        let (first, last) = (axles[0], axles[axles.len() - 1]);
+        if axles.len() == 2 && first.unsprung_mass_kg.to_bits() != last.unsprung_mass_kg.to_bits() {
+            return Err(AxleError::UnequalUnsprung {
+                front_kg: first.unsprung_mass_kg,
+                rear_kg: last.unsprung_mass_kg,
+            }
+            .into());
+        }
+        let two = (
+            first.unsprung_mass_kg,
+            first.position_m,
+            -last.position_m,
+            [first.spring_n_per_m, last.spring_n_per_m],
+            [first.damper_n_s_per_m, last.damper_n_s_per_m],
+        );
+        if !(two.1 > 0.0 && two.2 > 0.0) {
+            return Err(AxleError::Layout(
+                "the sprung CG must lie between the first and the last axle (the first \
+                 position_m > 0, the last < 0)",
+            )
+            .into());
+        }
+        return Ok((two, axles));
+    }
+    let [
+        Some(m_u),
+        Some(a),
+        Some(b),
+        Some(kf),
+        Some(kr),
+        Some(cf),
+        Some(cr),
+    ] = keys
+    else {
+        return Err(AxleError::Layout(
+            "a two-axle vehicle file needs all of unsprung_mass_kg, cg_to_front_axle_m, \
+             cg_to_rear_axle_m, spring_front_n_per_m, spring_rear_n_per_m, \
+             damper_front_n_s_per_m and damper_rear_n_s_per_m (or [[axle]] tables)",
+        )
+        .into());
+    };
+    let pos = |field, v, range, max: f64| check(field, v, range, |x| x > 0.0 && x <= max);
+    let nonneg = |field, v, range, max: f64| check(field, v, range, |x| (0.0..=max).contains(&x));
+    let m_u = pos("unsprung_mass_kg", m_u, "(0, 1e4] kg", 1e4)?;
+    let a = pos("cg_to_front_axle_m", a, "(0, 10] m", 10.0)?;
+    let b = pos("cg_to_rear_axle_m", b, "(0, 10] m", 10.0)?;
+    let kf = pos("spring_front_n_per_m", kf, "(0, 1e7] N/m", 1e7)?;
+    let kr = pos("spring_rear_n_per_m", kr, "(0, 1e7] N/m", 1e7)?;
+    let cf = nonneg("damper_front_n_s_per_m", cf, "[0, 1e6] N s/m", 1e6)?;
+    let cr = nonneg("damper_rear_n_s_per_m", cr, "[0, 1e6] N s/m", 1e6)?;
+    // V-6.3: the static sprung corner loads m_s g b/(2L), m_s g a/(2L).
+    let l = a + b;
+    let axle = |x: f64, arm: f64, k: f64, c: f64| {
+        let preload = m_s * g * arm / (2.0 * l);
+        Axle {
+            position_m: x,
+            spring_n_per_m: k,
+            damper_n_s_per_m: c,
+            unsprung_mass_kg: m_u,
+            static_load_n: 2.0 * (preload + m_u * g),
+            preload_n: preload,
+        }
+    };
+    let axles = vec![axle(a, b, kf, cf), axle(-b, a, kr, cr)];
+    Ok(((m_u, a, b, [kf, kr], [cf, cr]), axles))
 }
 
 impl TryFrom<VehicleParams> for Chassis {
-    type Error = ParamError;
+    type Error = ChassisError;
 
-    fn try_from(p: VehicleParams) -> Result<Self, ParamError> {
+    fn try_from(p: VehicleParams) -> Result<Self, ChassisError> {
         let pos = |field, v, range, max: f64| check(field, v, range, |x| x > 0.0 && x <= max);
         let nonneg =
             |field, v, range, max: f64| check(field, v, range, |x| (0.0..=max).contains(&x));
         let m_s = pos("sprung_mass_kg", p.sprung_mass_kg, "(0, 1e5] kg", 1e5)?;
-        let m_u = pos("unsprung_mass_kg", p.unsprung_mass_kg, "(0, 1e4] kg", 1e4)?;
         let jx = pos(
             "roll_inertia_kg_m2",
             p.roll_inertia_kg_m2,
@@ -226,39 +383,8 @@ impl TryFrom<VehicleParams> for Chassis {
             "(0, 1e6] kg m^2",
             1e6,
         )?;
-        let a = pos(
-            "cg_to_front_axle_m",
-            p.cg_to_front_axle_m,
-            "(0, 10] m",
-            10.0,
-        )?;
-        let b = pos("cg_to_rear_axle_m", p.cg_to_rear_axle_m, "(0, 10] m", 10.0)?;
         let track = pos("track_m", p.track_m, "(0, 5] m", 5.0)?;
         let h_cg = pos("cg_height_m", p.cg_height_m, "(0, 5] m", 5.0)?;
-        let kf = pos(
-            "spring_front_n_per_m",
-            p.spring_front_n_per_m,
-            "(0, 1e7] N/m",
-            1e7,
-        )?;
-        let kr = pos(
-            "spring_rear_n_per_m",
-            p.spring_rear_n_per_m,
-            "(0, 1e7] N/m",
-            1e7,
-        )?;
-        let cf = nonneg(
-            "damper_front_n_s_per_m",
-            p.damper_front_n_s_per_m,
-            "[0, 1e6] N s/m",
-            1e6,
-        )?;
-        let cr = nonneg(
-            "damper_rear_n_s_per_m",
-            p.damper_rear_n_s_per_m,
-            "[0, 1e6] N s/m",
-            1e6,
-        )?;
         let rho = nonneg(
             "air_density_kg_per_m3",
             p.air_density_kg_per_m3,
@@ -324,6 +450,8 @@ impl TryFrom<VehicleParams> for Chassis {
             "(0, 100] m/s",
             100.0,
         )?;
+        let ((m_u, a, b, k, c), axles) = layout(&p, m_s, g)?;
+        let unsprung: f64 = axles.iter().map(|x| 2.0 * x.unsprung_mass_kg).sum();
         let hitch_height = p
             .hitch_height_m
             .map(|h| pos("hitch_height_m", h, "(0, 5] m", 5.0))
@@ -331,14 +459,19 @@ impl TryFrom<VehicleParams> for Chassis {
         Ok(Self {
             m_s,
             m_u,
-            m_t: m_s + 4.0 * m_u,
+            // m_s + 4 m_u for two axles, summed in that form.
+            m_t: if axles.len() == 2 {
+                m_s + 4.0 * m_u
+            } else {
+                m_s + unsprung
+            },
             j: [jx, jy, jz],
             a,
             b,
             track,
             h_cg,
-            k: [kf, kr],
-            c: [cf, cr],
+            k,
+            c,
             drag_factor: 0.5 * rho * cd * area,
             kt0,
             p0: p0 * 1e3,
@@ -351,6 +484,7 @@ impl TryFrom<VehicleParams> for Chassis {
             c_alpha,
             v_alpha,
             hitch_height,
+            axles,
             params: p,
         })
     }

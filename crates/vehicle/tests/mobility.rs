@@ -91,9 +91,9 @@ fn loads_at_zero(c: &Chassis, v_kmh: f64, grade: f64, f_h: f64, arm: f64) -> (f6
     let p = c.params();
     let (ms, mu, a, b) = (
         p.sprung_mass_kg,
-        p.unsprung_mass_kg,
-        p.cg_to_front_axle_m,
-        p.cg_to_rear_axle_m,
+        p.unsprung_mass_kg.unwrap(),
+        p.cg_to_front_axle_m.unwrap(),
+        p.cg_to_rear_axle_m.unwrap(),
     );
     let (g, e, l) = (c.gravity(), p.cg_height_m - R_U, a + b);
     let (sa, ca) = grade.atan().sin_cos();
@@ -276,6 +276,7 @@ fn hitch_load_transfer_gives_the_closed_form_reserve() {
         match axle {
             Axle::Front => assert!(r.reserve_n < at_axle.reserve_n - 10.0),
             Axle::Rear => assert!(r.reserve_n > at_axle.reserve_n + 10.0),
+            Axle::Numbered(k) => panic!("a two-axle vehicle reported axle {k}"),
         }
         // Whether the split goes does not depend on the hitch.
         assert_eq!(m.goes(), mobility(&low, &cfg, &contact).unwrap().goes());

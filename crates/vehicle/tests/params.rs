@@ -4,7 +4,7 @@
 
 mod common;
 
-use vehicle::{Chassis, ParamError, RunConfig, RunParams, TorqueSplit};
+use vehicle::{Chassis, ChassisError, ParamError, RunConfig, RunParams, TorqueSplit};
 
 fn run_params() -> RunParams {
     RunParams {
@@ -39,11 +39,11 @@ fn negative_mass_is_rejected_with_field_value_and_range() {
     let err = Chassis::try_from(p).unwrap_err();
     assert_eq!(
         err,
-        ParamError::OutOfRange {
+        ChassisError::Param(ParamError::OutOfRange {
             field: "sprung_mass_kg",
             value: -2500.0,
             range: "(0, 1e5] kg"
-        }
+        })
     );
     let msg = err.to_string();
     assert!(msg.contains("sprung_mass_kg") && msg.contains("-2500") && msg.contains("(0, 1e5] kg"));
@@ -52,14 +52,14 @@ fn negative_mass_is_rejected_with_field_value_and_range() {
 #[test]
 fn nan_stiffness_is_rejected_as_non_finite() {
     let mut p = common::vehicle_params();
-    p.spring_rear_n_per_m = f64::NAN;
+    p.spring_rear_n_per_m = Some(f64::NAN);
     let err = Chassis::try_from(p).unwrap_err();
     assert!(matches!(
         err,
-        ParamError::NonFinite {
+        ChassisError::Param(ParamError::NonFinite {
             field: "spring_rear_n_per_m",
             ..
-        }
+        })
     ));
 }
 

@@ -24,8 +24,8 @@ fn chassis(dampers: bool) -> Chassis {
     let mut p = common::vehicle_params();
     p.lateral.cornering_stiffness_n_per_rad = 0.0;
     if !dampers {
-        p.damper_front_n_s_per_m = 0.0;
-        p.damper_rear_n_s_per_m = 0.0;
+        p.damper_front_n_s_per_m = Some(0.0);
+        p.damper_rear_n_s_per_m = Some(0.0);
     }
     Chassis::try_from(p).unwrap()
 }

@@ -39,8 +39,8 @@ fn run(split_pct: f64, v_kmh: f64, grade: f64, inflation_kpa: f64) -> RunConfig 
 /// The Fig. 12 chassis: CG moved forward to `a = 1.30 m, b = 1.70 m` (V-2.2).
 fn chassis_fig12() -> Chassis {
     let mut p = common::vehicle_params();
-    p.cg_to_front_axle_m = 1.30;
-    p.cg_to_rear_axle_m = 1.70;
+    p.cg_to_front_axle_m = Some(1.30);
+    p.cg_to_rear_axle_m = Some(1.70);
     Chassis::try_from(p).unwrap()
 }
 
@@ -67,9 +67,9 @@ fn v11_loads(c: &Chassis, v_kmh: f64, grade: f64, t: f64) -> (f64, f64) {
     let p = c.params();
     let (ms, mu, a, b) = (
         p.sprung_mass_kg,
-        p.unsprung_mass_kg,
-        p.cg_to_front_axle_m,
-        p.cg_to_rear_axle_m,
+        p.unsprung_mass_kg.unwrap(),
+        p.cg_to_front_axle_m.unwrap(),
+        p.cg_to_rear_axle_m.unwrap(),
     );
     let (g, e, l) = (c.gravity(), p.cg_height_m - 0.4, a + b);
     let (sa, ca) = grade.atan().sin_cos();

@@ -77,6 +77,16 @@ pub enum ScenarioError {
         /// The validation error (names the field, the value and the range).
         source: vehicle::ParamError,
     },
+    /// A vehicle file whose values or axles do not make a vehicle.
+    #[error("{}{}: {source}", path.display(), line_suffix(*line))]
+    Chassis {
+        /// The vehicle file (or the scenario, for its CG override).
+        path: PathBuf,
+        /// 1-based line of the field (or of the `[[axle]]` table), when found.
+        line: Option<usize>,
+        /// The validation error (names the field or the axle, the value and the range).
+        source: vehicle::ChassisError,
+    },
     /// A file the scenario names does not exist.
     #[error("{}{}: field `{field}`: no file {}", path.display(), line_suffix(*line), missing.display())]
     MissingFile {
@@ -278,14 +288,38 @@ fn vehicle_field_line(text: &str, field: &str) -> Option<usize> {
     }
 }
 
+/// The line of a chassis error: its field, or its key in the `axle`-th `[[axle]]` table
+/// (1-based), or that table's header.
+fn chassis_error_line(text: &str, error: &vehicle::ChassisError) -> Option<usize> {
+    if let Some(field) = error.field() {
+        return vehicle_field_line(text, field);
+    }
+    let vehicle::ChassisError::Axles(e) = error else {
+        return None;
+    };
+    let (axle, key) = e.axle_field()?;
+    let lines: Vec<&str> = text.lines().collect();
+    let header = lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.trim_start().starts_with("[[axle]]"))
+        .nth(axle - 1)?
+        .0;
+    let in_table = lines[header + 1..]
+        .iter()
+        .take_while(|l| !l.trim_start().starts_with('['))
+        .position(|l| l.split('=').next().map(str::trim) == Some(key) && l.contains('='));
+    Some(in_table.map_or(header + 1, |i| header + 2 + i))
+}
+
 /// Loads and validates a vehicle file (`data/vehicles/*.toml`).
 pub fn load_vehicle(path: &Path) -> Result<(VehicleFile, Chassis), ScenarioError> {
     let text = read_params_file(path)?;
     let name = file_stem(path)?;
     let params: VehicleParams = parse_params(path, &text)?;
-    let chassis = Chassis::try_from(params.clone()).map_err(|source| ScenarioError::Vehicle {
+    let chassis = Chassis::try_from(params.clone()).map_err(|source| ScenarioError::Chassis {
         path: path.to_owned(),
-        line: vehicle_field_line(&text, source.field()),
+        line: chassis_error_line(&text, &source),
         source,
     })?;
     Ok((
@@ -460,12 +494,28 @@ pub fn load_scenario_with(
     let chassis = match &params.cg {
         None => nominal,
         Some(cg) => {
+            let line = |field: Option<&str>| {
+                field
+                    .and_then(|f| line_of_key(&text, Some("cg"), f))
+                    .or_else(|| line_of_key(&text, Some("cg"), "cg_to_front_axle_m"))
+            };
+            if !vehicle.params.axles.is_empty() {
+                let source = vehicle::ChassisError::Axles(vehicle::AxleError::Layout(
+                    "the scenario's [cg] table moves the CG of a two-axle vehicle file; a \
+                     vehicle with [[axle]] tables gives its axle positions from the CG instead",
+                ));
+                return Err(ScenarioError::Chassis {
+                    path: path.to_owned(),
+                    line: line(None),
+                    source,
+                });
+            }
             let mut p = vehicle.params.clone();
-            p.cg_to_front_axle_m = cg.cg_to_front_axle_m;
-            p.cg_to_rear_axle_m = cg.cg_to_rear_axle_m;
-            Chassis::try_from(p).map_err(|source| ScenarioError::Vehicle {
+            p.cg_to_front_axle_m = Some(cg.cg_to_front_axle_m);
+            p.cg_to_rear_axle_m = Some(cg.cg_to_rear_axle_m);
+            Chassis::try_from(p).map_err(|source| ScenarioError::Chassis {
                 path: path.to_owned(),
-                line: line_of_key(&text, Some("cg"), source.field()),
+                line: line(source.field()),
                 source,
             })?
         }

@@ -41,8 +41,13 @@ use crate::load::MIN_LOAD_N;
 use crate::outcome::Status;
 use crate::params::{Chassis, RunConfig};
 
+mod multi;
 mod reserve;
 
+pub use multi::{
+    AxleSteady, AxlesSteady, AxlesSteadyError, DistributionSearch, LOAD_TOL_N, Method,
+    OptimalDistribution, axles_steady_state, axles_steady_state_joint, optimal_distribution,
+};
 pub use reserve::{HITCH_TOL_N, Mobility, TractionLimit, TractionReserve, mobility};
 
 /// Lower end of the slip bracket `[−0.8, s_max]` of the torque inversion [-] (V-11.2).
@@ -55,26 +60,35 @@ pub const TORQUE_TOL_NM: f64 = 1e-4;
 pub const SLIP_TOL: f64 = 1e-10;
 
 /// Brent iteration budget (slip inversion and force balance).
-const MAX_BRENT_ITER: u32 = 200;
+pub(crate) const MAX_BRENT_ITER: u32 = 200;
 
 /// Bracketing steps of the force balance before giving up.
-const MAX_BRACKET_STEPS: usize = 400;
+pub(crate) const MAX_BRACKET_STEPS: usize = 400;
 
 /// An axle (both wheels of an axle are equal in straight running).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Axle {
-    /// Front wheels (FL, FR), on virgin soil.
+    /// Front wheels (FL, FR) of a two-axle vehicle, on virgin soil.
     Front,
-    /// Rear wheels (RL, RR), in the front wheels' rut.
+    /// Rear wheels (RL, RR) of a two-axle vehicle, in the front wheels' rut.
     Rear,
+    /// Axle `k` (1-based, front to back, at most [`crate::MAX_AXLES`]) of a vehicle with any
+    /// number of axles.
+    Numbered(u8),
 }
 
 impl Axle {
-    /// `front` or `rear`.
+    /// `front`, `rear`, or `axle k`.
     pub fn as_str(self) -> &'static str {
+        const NUMBERED: [&str; crate::MAX_AXLES] =
+            ["axle 1", "axle 2", "axle 3", "axle 4", "axle 5"];
         match self {
             Self::Front => "front",
             Self::Rear => "rear",
+            Self::Numbered(k) => NUMBERED
+                .get(usize::from(k).wrapping_sub(1))
+                .copied()
+                .unwrap_or("axle"),
         }
     }
 }
@@ -580,11 +594,11 @@ struct Problem<'a> {
 
 /// One wheel after its torque inversion.
 #[derive(Debug, Clone, Copy)]
-struct Wheel {
-    load: f64,
-    target: f64,
-    history: PassHistory,
-    sol: ContactSolution,
+pub(crate) struct Wheel {
+    pub(crate) load: f64,
+    pub(crate) target: f64,
+    pub(crate) history: PassHistory,
+    pub(crate) sol: ContactSolution,
 }
 
 /// `R(T_tot)` and the wheels, or the axle that saturated.
@@ -615,7 +629,7 @@ struct Saturation {
 /// the models): the tire model's entry angle, the last two roots as (torque target, slip)
 /// pairs (NaN before there are any), and the last secant slope `dT/ds` (0 before the first).
 #[derive(Debug, Clone, Copy)]
-struct Warm {
+pub(crate) struct Warm {
     tire: Option<WarmStart>,
     slip: f64,
     target: f64,
@@ -678,134 +692,21 @@ const PREDICTED_OVERSHOOT: f64 = 1.1;
 
 // Short-lived stack values; boxing would allocate on every slip inversion.
 #[allow(clippy::large_enum_variant)]
-enum Inversion {
+pub(crate) enum Inversion {
     Root(Wheel),
     Saturated { max_torque: f64 },
 }
 
-impl<'a> Problem<'a> {
-    fn new(
-        chassis: &Chassis,
-        run: &RunConfig,
-        contact: &'a dyn Contact,
-    ) -> Result<Self, SteadyError> {
-        let bad = |field, value, range| {
-            Err(SteadyError::InvalidInput {
-                field,
-                value,
-                range,
-            })
-        };
-        let lambda = run.split_rear;
-        if !(lambda.is_finite() && (0.0..=1.0).contains(&lambda)) {
-            return bad("split_rear", lambda, "[0, 1]");
-        }
-        let v = run.target_speed;
-        if !(v.is_finite() && v > 0.0) {
-            return bad("target_speed", v, "(0, inf) m/s");
-        }
-        let alpha = run.slope_rad;
-        if !(alpha.is_finite() && alpha.abs() < std::f64::consts::FRAC_PI_2) {
-            return bad("slope_rad", alpha, "(-pi/2, pi/2) rad");
-        }
-        let p = chassis.params();
-        let r_u = contact.radius_m();
-        let e = p.cg_height_m - r_u;
-        if !(e.is_finite() && e > 0.0) {
-            return bad(
-                "cg_height_m",
-                p.cg_height_m,
-                "above the wheel radius R_u (e = h_cg - R_u > 0)",
-            );
-        }
-        let (sa, ca) = alpha.sin_cos();
-        let (m_s, m_u, a, b) = (
-            p.sprung_mass_kg,
-            p.unsprung_mass_kg,
-            p.cg_to_front_axle_m,
-            p.cg_to_rear_axle_m,
-        );
-        let g = chassis.gravity();
-        let l = chassis.wheelbase_m();
-        let drag = chassis.drag_n(v);
-        let t_max = p.cruise_control.max_torque_nm;
-        let mut problem = Self {
-            contact,
-            lambda,
-            v,
-            sa,
-            ca,
-            m_s,
-            m_u,
-            m_t: chassis.total_mass_kg(),
-            a,
-            b,
-            l,
-            e,
-            g,
-            drag,
-            s_max: chassis.failure_slip(),
-            t_cap: t_max,
-            cap_is_t_max: true,
-            t_max,
-            hitch_force: 0.0,
-            hitch_arm: 0.0,
-        };
-        problem.set_cap();
-        Ok(problem)
-    }
+/// The torque inversion of one wheel (V-11.2): the contact every wheel rolls on and the
+/// slip limit. Shared by the two-axle and the N-axle steady states.
+#[derive(Clone, Copy)]
+pub(crate) struct Inverter<'a> {
+    pub(crate) contact: &'a dyn Contact,
+    /// `s_max` [-].
+    pub(crate) s_max: f64,
+}
 
-    /// Sets the upper end of the `T_tot` search: `T_max`, or the torque at which the V-11.1
-    /// front load reaches [`MIN_LOAD_N`] (beyond it the front lifts off), whichever is lower.
-    fn set_cap(&mut self) {
-        let t_lift = self.b * self.m_s * self.g * self.ca - self.hub_moment()
-            + 2.0 * self.l * (self.m_u * self.g * self.ca - MIN_LOAD_N);
-        (self.t_cap, self.cap_is_t_max) = if self.t_max <= t_lift {
-            (self.t_max, true)
-        } else {
-            (t_lift, false)
-        };
-    }
-
-    /// Applies the drawbar load `force` \[N\] at `arm` \[m\] above the axle line.
-    fn set_hitch(&mut self, force: f64, arm: f64) {
-        self.hitch_force = force;
-        self.hitch_arm = arm;
-        self.set_cap();
-    }
-
-    /// Pitch moment about the axle line of the forces on the sprung body that are not loads
-    /// or drive-torque reactions: grade, drag and the hitch load
-    /// `e (m_s g sin α + D) + (h_h − R_u) F_h` \[N m\].
-    fn hub_moment(&self) -> f64 {
-        self.e * (self.m_s * self.g * self.sa + self.drag) + self.hitch_arm * self.hitch_force
-    }
-
-    fn pct(&self) -> f64 {
-        self.lambda * 100.0
-    }
-
-    /// Resistance to overcome `D + m_t g sin α + F_h` \[N\].
-    fn resistance(&self) -> f64 {
-        self.drag + self.m_t * self.g * self.sa + self.hitch_force
-    }
-
-    /// V-11.1: per-wheel loads `(Fz_f, Fz_r)` \[N\] at total torque `t` \[N m\].
-    fn loads(&self, t: f64) -> (f64, f64) {
-        let (g, l2) = (self.g, 2.0 * self.l);
-        let hub = self.hub_moment();
-        let unsprung = self.m_u * g * self.ca;
-        let fs_f = (self.b * self.m_s * g * self.ca - hub - t) / l2;
-        let fs_r = (self.a * self.m_s * g * self.ca + hub + t) / l2;
-        (fs_f + unsprung, fs_r + unsprung)
-    }
-
-    /// Per-wheel drive torques `(T_f, T_r)` \[N m\] (V-6.4).
-    fn wheel_torques(&self, t: f64) -> (f64, f64) {
-        let rear_axle = self.lambda * t;
-        (0.5 * (t - rear_axle), 0.5 * rear_axle)
-    }
-
+impl Inverter<'_> {
     fn contact(
         &self,
         axle: Axle,
@@ -831,7 +732,7 @@ impl<'a> Problem<'a> {
     /// Inverts `T(load, s; history) = target` for `s` in `[SLIP_MIN, s_max]` (V-11.2):
     /// secant steps from the wheel's last slip and slope; failing those, brackets from the
     /// last iterate with doubling steps, then Brent.
-    fn invert(
+    pub(crate) fn invert(
         &self,
         axle: Axle,
         load: f64,
@@ -974,6 +875,139 @@ impl<'a> Problem<'a> {
         warm.accept(s, target);
         Ok(Inversion::Root(wheel(sol)))
     }
+}
+
+impl<'a> Problem<'a> {
+    fn new(
+        chassis: &Chassis,
+        run: &RunConfig,
+        contact: &'a dyn Contact,
+    ) -> Result<Self, SteadyError> {
+        let bad = |field, value, range| {
+            Err(SteadyError::InvalidInput {
+                field,
+                value,
+                range,
+            })
+        };
+        let lambda = run.split_rear;
+        if !(lambda.is_finite() && (0.0..=1.0).contains(&lambda)) {
+            return bad("split_rear", lambda, "[0, 1]");
+        }
+        let v = run.target_speed;
+        if !(v.is_finite() && v > 0.0) {
+            return bad("target_speed", v, "(0, inf) m/s");
+        }
+        let alpha = run.slope_rad;
+        if !(alpha.is_finite() && alpha.abs() < std::f64::consts::FRAC_PI_2) {
+            return bad("slope_rad", alpha, "(-pi/2, pi/2) rad");
+        }
+        if chassis.axle_count() != 2 {
+            return bad(
+                "axles",
+                chassis.axle_count() as f64,
+                "2 (a vehicle with more axles takes axles_steady_state)",
+            );
+        }
+        let p = chassis.params();
+        let r_u = contact.radius_m();
+        let e = p.cg_height_m - r_u;
+        if !(e.is_finite() && e > 0.0) {
+            return bad(
+                "cg_height_m",
+                p.cg_height_m,
+                "above the wheel radius R_u (e = h_cg - R_u > 0)",
+            );
+        }
+        let (sa, ca) = alpha.sin_cos();
+        let (m_s, m_u, a, b) = (p.sprung_mass_kg, chassis.m_u, chassis.a, chassis.b);
+        let g = chassis.gravity();
+        let l = chassis.wheelbase_m();
+        let drag = chassis.drag_n(v);
+        let t_max = p.cruise_control.max_torque_nm;
+        let mut problem = Self {
+            contact,
+            lambda,
+            v,
+            sa,
+            ca,
+            m_s,
+            m_u,
+            m_t: chassis.total_mass_kg(),
+            a,
+            b,
+            l,
+            e,
+            g,
+            drag,
+            s_max: chassis.failure_slip(),
+            t_cap: t_max,
+            cap_is_t_max: true,
+            t_max,
+            hitch_force: 0.0,
+            hitch_arm: 0.0,
+        };
+        problem.set_cap();
+        Ok(problem)
+    }
+
+    /// Sets the upper end of the `T_tot` search: `T_max`, or the torque at which the V-11.1
+    /// front load reaches [`MIN_LOAD_N`] (beyond it the front lifts off), whichever is lower.
+    fn set_cap(&mut self) {
+        let t_lift = self.b * self.m_s * self.g * self.ca - self.hub_moment()
+            + 2.0 * self.l * (self.m_u * self.g * self.ca - MIN_LOAD_N);
+        (self.t_cap, self.cap_is_t_max) = if self.t_max <= t_lift {
+            (self.t_max, true)
+        } else {
+            (t_lift, false)
+        };
+    }
+
+    /// Applies the drawbar load `force` \[N\] at `arm` \[m\] above the axle line.
+    fn set_hitch(&mut self, force: f64, arm: f64) {
+        self.hitch_force = force;
+        self.hitch_arm = arm;
+        self.set_cap();
+    }
+
+    /// Pitch moment about the axle line of the forces on the sprung body that are not loads
+    /// or drive-torque reactions: grade, drag and the hitch load
+    /// `e (m_s g sin α + D) + (h_h − R_u) F_h` \[N m\].
+    fn hub_moment(&self) -> f64 {
+        self.e * (self.m_s * self.g * self.sa + self.drag) + self.hitch_arm * self.hitch_force
+    }
+
+    fn pct(&self) -> f64 {
+        self.lambda * 100.0
+    }
+
+    /// Resistance to overcome `D + m_t g sin α + F_h` \[N\].
+    fn resistance(&self) -> f64 {
+        self.drag + self.m_t * self.g * self.sa + self.hitch_force
+    }
+
+    /// V-11.1: per-wheel loads `(Fz_f, Fz_r)` \[N\] at total torque `t` \[N m\].
+    fn loads(&self, t: f64) -> (f64, f64) {
+        let (g, l2) = (self.g, 2.0 * self.l);
+        let hub = self.hub_moment();
+        let unsprung = self.m_u * g * self.ca;
+        let fs_f = (self.b * self.m_s * g * self.ca - hub - t) / l2;
+        let fs_r = (self.a * self.m_s * g * self.ca + hub + t) / l2;
+        (fs_f + unsprung, fs_r + unsprung)
+    }
+
+    /// Per-wheel drive torques `(T_f, T_r)` \[N m\] (V-6.4).
+    fn wheel_torques(&self, t: f64) -> (f64, f64) {
+        let rear_axle = self.lambda * t;
+        (0.5 * (t - rear_axle), 0.5 * rear_axle)
+    }
+
+    fn inverter(&self) -> Inverter<'a> {
+        Inverter {
+            contact: self.contact,
+            s_max: self.s_max,
+        }
+    }
 
     /// `R(T_tot)` at total torque `t` \[N m\] (V-11.2).
     fn eval(&self, t: f64, warm: &mut [Warm; 2]) -> Result<Eval, SteadyError> {
@@ -986,7 +1020,13 @@ impl<'a> Problem<'a> {
             });
         }
         let (t_f, t_r) = self.wheel_torques(t);
-        let front = match self.invert(Axle::Front, fz_f, PassHistory::VIRGIN, t_f, &mut warm[0])? {
+        let front = match self.inverter().invert(
+            Axle::Front,
+            fz_f,
+            PassHistory::VIRGIN,
+            t_f,
+            &mut warm[0],
+        )? {
             Inversion::Root(w) => w,
             Inversion::Saturated { max_torque } => {
                 return Ok(Eval::Saturated(Saturation {
@@ -1000,7 +1040,10 @@ impl<'a> Problem<'a> {
         // (capped at 1, the range of Holm's fit, as in the dynamic model).
         let s0 = front.sol.query.slip.clamp(0.0, 1.0);
         let history = PassHistory::new(1, s0);
-        let rear = match self.invert(Axle::Rear, fz_r, history, t_r, &mut warm[1])? {
+        let rear = match self
+            .inverter()
+            .invert(Axle::Rear, fz_r, history, t_r, &mut warm[1])?
+        {
             Inversion::Root(w) => w,
             Inversion::Saturated { max_torque } => {
                 return Ok(Eval::Saturated(Saturation {

@@ -1,0 +1,348 @@
+//! Vehicles with N axles: the `[[axle]]` tables and their named errors, the joint steady
+//! state (balances, its reduction to the two-axle loads, rigid-ground static loads, the pass
+//! histories along the axles) and the optimal distribution against a 5 % grid.
+#![allow(clippy::unwrap_used)] // tests
+
+mod common;
+
+use common::{NoSoil, TestTire};
+use tire::DirectContact;
+use vehicle::{
+    AxleError, AxleParams, AxlesSteady, AxlesSteadyError, Chassis, ChassisError, Distribution,
+    DistributionError, DistributionSearch, Method, RunConfig, VehicleParams, axles_steady_state,
+    axles_steady_state_joint, optimal_distribution, optimal_split,
+};
+
+const TRUCK_6X6: &str = include_str!("../../../data/vehicles/truck_6x6.toml");
+const TRUCK_8X8: &str = include_str!("../../../data/vehicles/truck_8x8.toml");
+
+fn params(text: &str) -> VehicleParams {
+    toml::from_str(text).unwrap()
+}
+
+fn chassis(text: &str) -> Chassis {
+    Chassis::try_from(params(text)).unwrap()
+}
+
+fn run(v_kmh: f64, grade: f64) -> RunConfig {
+    common::run(50.0, v_kmh, v_kmh - 5.0, grade)
+}
+
+fn axle_error(p: VehicleParams) -> AxleError {
+    match Chassis::try_from(p).unwrap_err() {
+        ChassisError::Axles(e) => e,
+        other => panic!("expected an axle error, got {other}"),
+    }
+}
+
+#[test]
+fn shipped_files_have_their_axles_and_the_suv_derives_its_static_loads() {
+    let suv = common::chassis();
+    assert_eq!(suv.axle_count(), 2);
+    let g = suv.gravity();
+    let w = suv.total_mass_kg() * g;
+    let sum: f64 = suv.axles().iter().map(|a| a.static_load_n).sum();
+    assert!((sum - w).abs() < 1e-9 * w, "Σ S {sum} vs W {w}");
+    // V-6.3: the front corner preload m_s g b / (2 L) = 6213.0 N.
+    assert!((suv.axles()[0].preload_n - 6213.0).abs() < 0.05);
+    for (text, n, m_s) in [(TRUCK_6X6, 3, 3750.0), (TRUCK_8X8, 4, 5000.0)] {
+        let c = chassis(text);
+        assert_eq!(c.axle_count(), n);
+        assert!((c.total_mass_kg() - (m_s + 2.0 * n as f64 * 44.0)).abs() < 1e-9);
+        let moment: f64 = c
+            .axles()
+            .iter()
+            .map(|a| (a.static_load_n - 2.0 * a.unsprung_mass_kg * g) * a.position_m)
+            .sum();
+        assert!(moment.abs() < 1.0, "moment {moment}");
+        assert!(
+            c.axles()
+                .windows(2)
+                .all(|p| p[0].position_m > p[1].position_m)
+        );
+    }
+}
+
+#[test]
+fn bad_axle_tables_give_named_errors() {
+    let base = params(TRUCK_6X6);
+    // Fewer than 2, more than 5.
+    let mut one = base.clone();
+    one.axles.truncate(1);
+    assert_eq!(axle_error(one), AxleError::Count { count: 1 });
+    let mut six = base.clone();
+    let a = six.axles[2].clone();
+    six.axles = (0..6)
+        .map(|k| AxleParams {
+            position_m: 2.5 - k as f64,
+            ..a.clone()
+        })
+        .collect();
+    let e = axle_error(six);
+    assert_eq!(e, AxleError::Count { count: 6 });
+    assert!(e.to_string().contains("2 to 5 axles"), "{e}");
+    // Out of order (and coincident).
+    let mut swapped = base.clone();
+    swapped.axles.swap(1, 2);
+    assert!(matches!(
+        axle_error(swapped),
+        AxleError::OutOfOrder { axle: 3, .. }
+    ));
+    let mut same = base.clone();
+    same.axles[2].position_m = same.axles[1].position_m;
+    let e = axle_error(same);
+    assert_eq!(e.axle_field(), Some((3, "position_m")));
+    // Static loads that do not balance: 5 N too much, or moved between axles.
+    let mut heavy = base.clone();
+    heavy.axles[0].static_load_n += 5.0;
+    let e = axle_error(heavy);
+    assert!(
+        matches!(e, AxleError::Unbalanced { load_sum_n, weight_n, .. } if (load_sum_n - weight_n - 5.0).abs() < 0.01),
+        "{e}"
+    );
+    let mut shifted = base.clone();
+    shifted.axles[0].static_load_n += 100.0;
+    shifted.axles[2].static_load_n -= 100.0;
+    let e = axle_error(shifted);
+    assert!(
+        matches!(e, AxleError::Unbalanced { moment_nm, .. } if (moment_nm - 360.0).abs() < 0.01),
+        "{e}"
+    );
+    assert!(e.to_string().contains("pitch"), "{e}");
+    // A value out of range names the axle and the field.
+    let mut soft = base.clone();
+    soft.axles[1].spring_n_per_m = -1.0;
+    let e = axle_error(soft);
+    assert_eq!(e.axle_field(), Some((2, "spring_n_per_m")));
+    assert!(e.to_string().starts_with("axle 2:"), "{e}");
+    // Both layouts at once.
+    let mut both = base.clone();
+    both.cg_to_front_axle_m = Some(1.5);
+    assert!(matches!(axle_error(both), AxleError::Layout(_)));
+    // Wheels that overlap: 1.2 m bogie spacing against a 1.0 m radius tire.
+    let c = chassis(TRUCK_6X6);
+    let big = TestTire {
+        radius_m: 0.65,
+        ..TestTire::new(0.05, 5.0)
+    };
+    let e = axles_steady_state(
+        &c,
+        &run(25.0, 0.0),
+        &Distribution::equal(3).unwrap(),
+        &DirectContact::new(&big, &NoSoil),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            AxlesSteadyError::Axles(AxleError::Overlapping { axle: 3, .. })
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn distributions_must_fit_the_vehicle_and_sum_to_100() {
+    assert!(matches!(
+        Distribution::from_pct(&[30.0, 30.0, 30.0], 3),
+        Err(DistributionError::Sum { sum }) if (sum - 90.0).abs() < 1e-12
+    ));
+    assert!(matches!(
+        Distribution::from_pct(&[-10.0, 60.0, 50.0], 3),
+        Err(DistributionError::Entry { axle: 1, .. })
+    ));
+    assert!(matches!(
+        Distribution::from_pct(&[50.0, 50.0], 3),
+        Err(DistributionError::Length {
+            entries: 2,
+            axles: 3
+        })
+    ));
+    let d = Distribution::from_pct(&[20.0, 30.0, 50.0], 3).unwrap();
+    assert_eq!(d.shares(), &[0.2, 0.3, 0.5]);
+    let e = axles_steady_state(
+        &common::chassis(),
+        &run(25.0, 0.0),
+        &d,
+        &DirectContact::new(&TestTire::new(0.05, 5.0), &NoSoil),
+    )
+    .unwrap_err();
+    assert!(matches!(e, AxlesSteadyError::Distribution(_)), "{e}");
+}
+
+/// The balances every steady state must satisfy, from the chassis alone: vertical, pitch
+/// about the sprung CG and longitudinal; the wheel torque balances; `P = 2 Σ T ω`.
+fn check_balances(c: &Chassis, s: &AxlesSteady) {
+    let (sa, ca) = s.slope_rad.sin_cos();
+    let g = c.gravity();
+    let w = c.total_mass_kg() * g;
+    assert!(s.vertical_residual_n(c).abs() < 1e-6 * w, "vertical");
+    // Every tire here has R_u = 0.4 m.
+    let e = c.cg_height_m() - 0.4;
+    let moment: f64 = s
+        .axles()
+        .iter()
+        .zip(c.axles())
+        .map(|(a, spec)| 2.0 * spec.position_m * (a.wheel.load_n - spec.unsprung_mass_kg * g * ca))
+        .sum();
+    let want = -(e * (c.sprung_mass_kg() * g * sa + s.drag_n) + s.torque_total_nm);
+    assert!((moment - want).abs() < 1e-6 * w, "pitch {moment} vs {want}");
+    let pull: f64 = s.axles().iter().map(|a| 2.0 * a.wheel.drawbar_pull_n).sum();
+    let resist = s.drag_n + w * sa;
+    assert!((pull - resist).abs() < 0.01, "ΣFx {pull} vs {resist}");
+    let mut power = 0.0;
+    for a in s.axles() {
+        let wh = &a.wheel;
+        assert!((wh.soil_torque_nm - wh.drive_torque_nm).abs() < 1e-3);
+        assert!((2.0 * wh.drive_torque_nm - a.share * s.torque_total_nm).abs() < 1e-9);
+        power += 2.0 * wh.drive_torque_nm * wh.omega_rad_per_s;
+    }
+    assert!((power / s.power_w - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn on_rigid_ground_with_no_torque_the_loads_are_the_static_loads() {
+    // No rolling resistance, no air, flat: T_tot = 0 and the springs carry the static loads.
+    let tire = TestTire::new(0.0, 5.0);
+    let contact = DirectContact::new(&tire, &NoSoil);
+    for text in [TRUCK_6X6, TRUCK_8X8] {
+        let mut p = params(text);
+        p.air_density_kg_per_m3 = 0.0;
+        let c = Chassis::try_from(p).unwrap();
+        let n = c.axle_count();
+        let s = axles_steady_state(
+            &c,
+            &run(25.0, 0.0),
+            &Distribution::equal(n).unwrap(),
+            &contact,
+        )
+        .unwrap();
+        assert_eq!(s.method, Method::Joint);
+        assert!(s.torque_total_nm.abs() < 1e-3);
+        for (a, spec) in s.axles().iter().zip(c.axles()) {
+            assert!(
+                (2.0 * a.wheel.load_n - spec.static_load_n).abs() < 0.01,
+                "{} vs {}",
+                2.0 * a.wheel.load_n,
+                spec.static_load_n
+            );
+        }
+    }
+}
+
+#[test]
+fn joint_solve_of_two_axles_reproduces_the_determinate_loads() {
+    let c = common::chassis();
+    let wheel = common::rigid_wheel();
+    let sand = common::sand_kphi_g();
+    let contact = DirectContact::new(&wheel, &sand);
+    for (grade, rear_pct) in [(0.0, 50.0), (0.1, 70.0), (0.05, 20.0)] {
+        let d = Distribution::from_pct(&[100.0 - rear_pct, rear_pct], 2).unwrap();
+        let r = run(25.0, grade);
+        let det = axles_steady_state(&c, &r, &d, &contact).unwrap();
+        let joint = axles_steady_state_joint(&c, &r, &d, &contact).unwrap();
+        assert_eq!(det.method, Method::Determinate);
+        assert_eq!(joint.method, Method::Joint);
+        check_balances(&c, &det);
+        check_balances(&c, &joint);
+        for (a, b) in det.axles().iter().zip(joint.axles()) {
+            assert!((a.wheel.load_n - b.wheel.load_n).abs() < 1e-3, "load");
+            assert!((a.wheel.slip - b.wheel.slip).abs() < 1e-6, "slip");
+        }
+        assert!((det.power_w / joint.power_w - 1.0).abs() < 1e-6);
+        // The pose the joint solve found is the one the two-axle loads imply.
+        assert!((det.pitch_rad - joint.pitch_rad).abs() < 1e-6);
+        assert!((det.heave_m - joint.heave_m).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn pass_histories_and_ruts_accumulate_along_the_axles() {
+    let wheel = common::rigid_wheel();
+    let sand = common::sand_kphi_g();
+    let contact = DirectContact::new(&wheel, &sand);
+    for (text, pct) in [
+        (TRUCK_6X6, vec![0.0, 40.0, 60.0]),
+        (TRUCK_6X6, vec![60.0, 0.0, 40.0]),
+        (TRUCK_8X8, vec![25.0, 25.0, 25.0, 25.0]),
+        (TRUCK_8X8, vec![40.0, 0.0, 30.0, 30.0]),
+    ] {
+        let c = chassis(text);
+        let d = Distribution::from_pct(&pct, c.axle_count()).unwrap();
+        let s = axles_steady_state(&c, &run(25.0, 0.0), &d, &contact).unwrap();
+        check_balances(&c, &s);
+        let (mut s0, mut rut) = (0.0_f64, 0.0);
+        for (k, a) in s.axles().iter().enumerate() {
+            let h = a.wheel.history;
+            assert_eq!(h.n_passes as usize, k, "n_p of axle {}", k + 1);
+            if k > 0 {
+                assert_eq!(
+                    h.previous_slip.to_bits(),
+                    s0.to_bits(),
+                    "s0 of axle {}",
+                    k + 1
+                );
+            }
+            assert!((a.surface_depth_m - rut).abs() < 1e-15);
+            s0 = s0.max(a.wheel.slip.max(0.0));
+            rut += a.wheel.sinkage_m;
+        }
+        // A towed axle behind a driven one keeps the driven one's compaction.
+        if pct[1] == 0.0 {
+            let first = s.axles()[0].wheel.slip;
+            assert!(s.axles()[2].wheel.history.previous_slip >= first);
+        }
+    }
+}
+
+#[test]
+fn optimal_distribution_of_three_axles_is_no_dearer_than_the_5_pct_grid() {
+    let c = chassis(TRUCK_6X6);
+    let wheel = common::rigid_wheel();
+    let sand = common::sand_kphi_g();
+    let contact = DirectContact::new(&wheel, &sand);
+    for grade in [0.0, 0.1] {
+        let r = run(25.0, grade);
+        let mut grid_min = f64::INFINITY;
+        for i in 0..=20 {
+            for j in 0..=(20 - i) {
+                let pct = [5.0 * i as f64, 5.0 * j as f64, 100.0 - 5.0 * (i + j) as f64];
+                let d = Distribution::from_pct(&pct, 3).unwrap();
+                match axles_steady_state(&c, &r, &d, &contact) {
+                    Ok(s) => grid_min = grid_min.min(s.power_w),
+                    Err(e) => assert!(e.is_infeasible(), "{e}"),
+                }
+            }
+        }
+        let opt = optimal_distribution(&c, &r, &contact, &DistributionSearch::default()).unwrap();
+        check_balances(&c, &opt.optimum);
+        assert!(
+            opt.optimum.power_w <= grid_min * 1.001,
+            "grade {grade}: search {} W vs grid {grid_min} W",
+            opt.optimum.power_w
+        );
+        eprintln!(
+            "grade {grade}: optimum {} at {:.1} W ({} solves), grid minimum {grid_min:.1} W",
+            opt.optimum.distribution, opt.optimum.power_w, opt.evaluations
+        );
+        let saved = opt.power_saved_vs_equal_w.unwrap();
+        assert!(saved >= 0.0, "saved {saved}");
+    }
+}
+
+#[test]
+fn optimal_distribution_of_two_axles_is_the_optimal_split() {
+    let c = common::chassis();
+    let wheel = common::rigid_wheel();
+    let sand = common::sand_kphi_g();
+    let contact = DirectContact::new(&wheel, &sand);
+    let r = run(25.0, 0.0);
+    let opt = optimal_distribution(&c, &r, &contact, &DistributionSearch::default()).unwrap();
+    let split = optimal_split(&c, &r, &contact, &Default::default()).unwrap();
+    // The same solve: the same bits.
+    assert_eq!(
+        opt.optimum.power_w.to_bits(),
+        split.optimum.power_w.to_bits()
+    );
+    assert!((opt.optimum.distribution.shares()[1] - split.split_rear_pct / 100.0).abs() < 1e-15);
+}
