@@ -15,8 +15,9 @@
 //!   `[0, 0.9]`, dense near 0 where drawbar pull rises steeply; `s = 0` is a table edge
 //!   because `θ_m` (eq 7) and `n` (eq 8) depend on `|s|`, which puts a kink in every output
 //!   there;
-//! * soil history: virgin soil (`n_p = 0`) and one earlier pass (`n_p = 1`) at previous slips
-//!   uniform in `asinh(s0 / s0_scale)` on `[0, 1]`.
+//! * soil history: virgin soil (`n_p = 0`) and `n_p = 1 …` [`TableGrid::max_passes`] earlier
+//!   passes (one for a two-axle vehicle), each at previous slips uniform in
+//!   `asinh(s0 / s0_scale)` on `[0, 1]`.
 //!
 //! [`TabulatedContact::build`] solves the whole grid at once on all cores;
 //! [`TabulatedContact::on_demand`] solves each slip line (one load, history and side) the
@@ -95,6 +96,9 @@ pub struct TableGrid {
     pub previous_slip_scale: f64,
     /// Previous-slip knots on `[0, 1]` (≥ 4); 0 tabulates virgin soil only.
     pub previous_slip_knots: usize,
+    /// Most earlier passes tabulated, `n_p` from 1 up to this (≥ 1; a vehicle with `N` axles
+    /// needs `N − 1`). Each pass count is a layer of previous-slip knots of its own.
+    pub max_passes: u32,
 }
 
 impl TableGrid {
@@ -110,6 +114,7 @@ impl TableGrid {
             slip_knots_per_side: 56,
             previous_slip_scale: 0.05,
             previous_slip_knots: 14,
+            max_passes: 1,
         }
     }
 }
@@ -251,7 +256,7 @@ impl TabulatedContact {
                 g.previous_slip_knots,
             )
         });
-        let layers = 1 + s0.map_or(0, |a| a.n);
+        let layers = 1 + s0.map_or(0, |a| a.n) * g.max_passes.max(1) as usize;
         let units = layers * 2 * load.n;
         Self {
             direct,
@@ -276,7 +281,12 @@ impl TabulatedContact {
             let history = match (layer, self.s0) {
                 (0, _) | (_, None) => PassHistory::VIRGIN,
                 (l, Some(ax)) => {
-                    PassHistory::new(1, self.grid.previous_slip_scale * ax.knot(l - 1).sinh())
+                    // Layers 1 + (n_p − 1) n_s0 + k: pass count n_p, previous-slip knot k.
+                    let (passes, k) = ((l - 1) / ax.n, (l - 1) % ax.n);
+                    PassHistory::new(
+                        passes as u32 + 1,
+                        self.grid.previous_slip_scale * ax.knot(k).sinh(),
+                    )
                 }
             };
             let f = self.load.knot(i);
@@ -341,11 +351,12 @@ impl TabulatedContact {
         let mut layer_w = [1.0, 0.0, 0.0, 0.0];
         let n_layers = match q.history.n_passes {
             0 => 1,
-            1 if q.history.previous_slip >= 0.0 => {
+            p if p <= self.grid.max_passes.max(1) && q.history.previous_slip >= 0.0 => {
                 let ax = self.s0?;
                 let (ki, kw) =
                     ax.stencil((q.history.previous_slip / self.grid.previous_slip_scale).asinh())?;
-                layers = [1 + ki, 2 + ki, 3 + ki, 4 + ki];
+                let first = 1 + (p as usize - 1) * ax.n + ki;
+                layers = [first, first + 1, first + 2, first + 3];
                 layer_w = kw;
                 4
             }

@@ -101,7 +101,8 @@ fn figure_invalid(e: &FigureError) -> bool {
         | FigureError::Scenario(_)
         | FigureError::Calibration { .. } => true,
         FigureError::Engine(e) => engine_invalid(e),
-        FigureError::Table(_) | FigureError::Plot(_) => false,
+        // A solver failure (no convergence), not bad input.
+        FigureError::Table(_) | FigureError::Plot(_) | FigureError::Axles { .. } => false,
     }
 }
 
@@ -375,6 +376,7 @@ fn trace_plot(s: &Scenario, traces: &[Trace]) -> PlotSpec {
                     label: label(t),
                     points: t.samples.iter().map(|p| (p.t_s, p.speed_kmh)).collect(),
                     markers: false,
+                    line: true,
                 })
                 .collect(),
         });
@@ -396,6 +398,7 @@ fn trace_plot(s: &Scenario, traces: &[Trace]) -> PlotSpec {
                         })
                         .collect(),
                     markers: false,
+                    line: true,
                 });
             }
         }

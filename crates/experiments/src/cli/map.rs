@@ -390,6 +390,7 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
                             label: format!("{:.0} kPa", f64::from_bits(*p)),
                             points: pts,
                             markers: true,
+                            line: true,
                         }
                     })
                     .collect(),

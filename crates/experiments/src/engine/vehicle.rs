@@ -160,7 +160,13 @@ impl ContactCache {
         let soil = Arc::clone(&soil.model);
         Ok(Arc::clone(cell.get_or_init(move || {
             let direct = Arc::new(SharedContact::new(inner, soil));
-            let table = TabulatedContact::on_demand(direct, TableGrid::vehicle_default());
+            // Layers for every earlier pass a vehicle's last axle can see (solved only when a
+            // run asks, so a two-axle run pays nothing for them).
+            let grid = TableGrid {
+                max_passes: vehicle::MAX_AXLES as u32 - 1,
+                ..TableGrid::vehicle_default()
+            };
+            let table = TabulatedContact::on_demand(direct, grid);
             Arc::new(VehicleTire { table })
         })))
     }

@@ -107,6 +107,7 @@ impl Figure for Fig01 {
                         label: format!("s = {SLIP}, Fz = {NOMINAL_LOAD_N:.0} N"),
                         points: pts(f),
                         markers: false,
+                        line: true,
                     }],
                 });
             }

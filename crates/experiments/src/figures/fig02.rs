@@ -266,6 +266,7 @@ fn panels(shape: &TireShape, sol: &ContactSolution) -> Vec<Panel> {
                 .map(|p| (p.x_m * 1e3, p.z_m * 1e3))
                 .collect(),
             markers: false,
+            line: true,
         }];
         let mut names: Vec<String> = pts
             .iter()
@@ -283,6 +284,7 @@ fn panels(shape: &TireShape, sol: &ContactSolution) -> Vec<Panel> {
                 label,
                 points: these.iter().map(|p| (p.x_m * 1e3, p.z_m * 1e3)).collect(),
                 markers: true,
+                line: true,
             });
         }
         series

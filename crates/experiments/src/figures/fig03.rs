@@ -116,6 +116,7 @@ impl Figure for Fig03 {
                         label: (*label).to_owned(),
                         points: line(case),
                         markers: true,
+                        line: true,
                     })
                     .collect(),
             });

@@ -36,6 +36,7 @@ impl Figure for Fig09 {
                         label: format!("{}{axle}", drive_name(t.split_rear_pct)),
                         points: t.samples.iter().map(|s| (s.t_s, f(s))).collect(),
                         markers: false,
+                        line: true,
                     })
                     .collect::<Vec<_>>()
             };

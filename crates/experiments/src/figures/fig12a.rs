@@ -41,6 +41,7 @@ impl Figure for Fig12a {
                         .map(|s| (s.t_s, s.load_front_n / 1e3))
                         .collect(),
                     markers: false,
+                    line: true,
                 });
                 series.push(Series {
                     label: format!("{d} rear wheel"),
@@ -50,6 +51,7 @@ impl Figure for Fig12a {
                         .map(|s| (s.t_s, s.load_rear_n / 1e3))
                         .collect(),
                     markers: false,
+                    line: true,
                 });
             }
             panels.push(Panel {

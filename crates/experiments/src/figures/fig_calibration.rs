@@ -204,11 +204,13 @@ impl Figure for FigCalibration {
                         label: format!("{method} data"),
                         points: measured.iter().map(|(x, y)| (x * 1e3, y * 1e-3)).collect(),
                         markers: true,
+                        line: true,
                     });
                     panel.push(Series {
                         label: format!("{method} fit"),
                         points: model.iter().map(|(x, y)| (x * 1e3, y * 1e-3)).collect(),
                         markers: false,
+                        line: true,
                     });
                 }
             }
@@ -287,11 +289,13 @@ impl Figure for FigCalibration {
                 label: format!("{} peaks", stem.trim_start_matches("bendix_")),
                 points: measured.iter().map(|(x, y)| (x * 1e-3, y * 1e-3)).collect(),
                 markers: true,
+                line: true,
             });
             bendix_panel.push(Series {
                 label: format!("{} fit", stem.trim_start_matches("bendix_")),
                 points: line.iter().map(|(x, y)| (x * 1e-3, y * 1e-3)).collect(),
                 markers: false,
+                line: true,
             });
             checks.push(info(
                 stem,
@@ -438,6 +442,7 @@ impl Figure for FigCalibration {
                     label: label.into(),
                     points: pts.iter().map(|(x, y)| (*x, y * scale)).collect(),
                     markers,
+                    line: true,
                 });
             }
         }

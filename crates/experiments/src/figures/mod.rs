@@ -34,6 +34,7 @@ pub mod fig12a;
 pub mod fig13;
 pub mod fig14a;
 pub mod fig14b;
+pub mod fig_axles;
 pub mod fig_calibration;
 pub mod report;
 pub mod run;
@@ -68,6 +69,7 @@ pub fn registry() -> Vec<&'static dyn Figure> {
         &fig14a::Fig14a,
         &fig14b::Fig14b,
         &fig_calibration::FigCalibration,
+        &fig_axles::FigAxles,
     ]
 }
 
@@ -107,6 +109,14 @@ pub enum FigureError {
     /// A calibration the figure runs failed (its file, data or fit).
     #[error("figure {figure}: {message}")]
     Calibration {
+        /// Figure id.
+        figure: &'static str,
+        /// What failed.
+        message: String,
+    },
+    /// A steady state of a vehicle with several axles failed other than as an outcome.
+    #[error("figure {figure}: {message}")]
+    Axles {
         /// Figure id.
         figure: &'static str,
         /// What failed.

@@ -1044,6 +1044,7 @@ impl SlipFigure {
             label,
             points: points(rows, soil, case, load_n, p.quantity),
             markers: false,
+            line: true,
         };
         let series = match p.series {
             SeriesOf::Loads(case) => self

@@ -95,11 +95,13 @@ pub fn sweep_plot(
                     label: format!("{tag}{}", m.as_str()),
                     points: sweep.points(scn, soil, m, |v| v.power_kw),
                     markers: m == Method::Dynamic,
+                    line: true,
                 });
                 slip.push(Series {
                     label: format!("{tag}{}", m.as_str()),
                     points: sweep.points(scn, soil, m, |v| v.slip_difference),
                     markers: m == Method::Dynamic,
+                    line: true,
                 });
             }
             if let Some(o) = sweep.optimum(scn, soil) {
@@ -107,11 +109,13 @@ pub fn sweep_plot(
                     label: format!("{tag}optimum {:.1} %", o.split_rear_pct),
                     points: vec![(o.split_rear_pct, o.optimum.power_w / 1e3)],
                     markers: true,
+                    line: true,
                 });
                 slip.push(Series {
                     label: format!("{tag}optimum {:.1} %", o.split_rear_pct),
                     points: vec![(o.split_rear_pct, o.optimum.slip_difference())],
                     markers: true,
+                    line: true,
                 });
             }
         }

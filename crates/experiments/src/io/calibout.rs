@@ -432,6 +432,7 @@ pub fn fit_plot(file: &CalibFile, cal: &Calibration) -> PlotSpec {
                     label: label.into(),
                     points: c.x.iter().zip(ys).map(|(x, y)| (x * fx, y * fy)).collect(),
                     markers,
+                    line: true,
                 })
                 .collect(),
         });
@@ -452,6 +453,7 @@ pub fn fit_plot(file: &CalibFile, cal: &Calibration) -> PlotSpec {
                     .map(|(x, (a, b))| (x * fx, (a - b) * fy))
                     .collect(),
                 markers: true,
+                line: true,
             }],
         });
     }

@@ -43,6 +43,8 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Draw markers at the points as well as the line.
     pub markers: bool,
+    /// Draw the line through the points (false: markers only, e.g. a scattered grid).
+    pub line: bool,
 }
 
 /// One panel (axes) of a figure.
@@ -157,11 +159,12 @@ fn draw_panel<DB: DrawingBackend>(
     for (i, s) in panel.series.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let style = ShapeStyle::from(&color).stroke_width(2);
+        let line = if s.line { s.points.as_slice() } else { &[] };
         chart
-            .draw_series(LineSeries::new(s.points.iter().copied(), style))?
+            .draw_series(LineSeries::new(line.iter().copied(), style))?
             .label(s.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        if s.markers {
+        if s.markers || !s.line {
             chart.draw_series(
                 s.points
                     .iter()

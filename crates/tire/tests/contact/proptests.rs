@@ -281,6 +281,7 @@ const FUZZ_GRID: TableGrid = TableGrid {
     slip_knots_per_side: 20,
     previous_slip_scale: 0.05,
     previous_slip_knots: 5,
+    max_passes: 2,
 };
 
 /// Tables on random soils for each tire kind: where the direct model solves, the table solves

@@ -25,7 +25,18 @@ fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
     );
     // The same table solved line by line as the queries below reach it, in their random
     // order: every answer is the built table's, bit for bit.
-    let lazy = TabulatedContact::on_demand(direct, TableGrid::vehicle_default());
+    let lazy = TabulatedContact::on_demand(direct.clone(), TableGrid::vehicle_default());
+    // A table of up to four earlier passes (a five-axle vehicle's): the same layers for one
+    // pass, and layers of their own for two to four.
+    let passes = TabulatedContact::on_demand(
+        direct,
+        TableGrid {
+            max_passes: 4,
+            ..TableGrid::vehicle_default()
+        },
+    );
+    let mut worst_passes = 0.0f64;
+    let mut compared_passes = 0usize;
     let bits = |s: &tire::ContactSolution| {
         [
             s.entry_angle_rad,
@@ -76,7 +87,32 @@ fn check(tire: Arc<dyn TireModel>, soil: Arc<dyn SoilModel>, label: &str) {
         worst_t = worst_t.max(rel(tab.torque_nm, direct.torque_nm, 0.01 * 0.4 * load));
         worst_z = worst_z.max(rel(tab.sinkage_m, direct.sinkage_m, 1e-3));
         assert_eq!(tab.mode, direct.mode);
+        if history.n_passes == 1 {
+            assert_eq!(
+                bits(&passes.solve(&q, None).unwrap()),
+                bits(&tab),
+                "{label}"
+            );
+        }
+        // Every tenth point again after two to four passes.
+        if k % 10 == 1 {
+            let n_p = 2 + (k / 10 % 3) as u32;
+            let q = q.with_history(PassHistory::new(n_p, history.previous_slip));
+            let Ok(direct) = tire.solve(&*soil, &q, None) else {
+                continue;
+            };
+            assert!(passes.answers(&q), "{label}: {q:?}");
+            let tab = passes.solve(&q, None).unwrap();
+            compared_passes += 1;
+            worst_passes = worst_passes
+                .max(rel(tab.drawbar_pull_n, direct.drawbar_pull_n, 0.01 * load))
+                .max(rel(tab.torque_nm, direct.torque_nm, 0.01 * 0.4 * load));
+        }
     }
+    eprintln!(
+        "{label}: {compared_passes} points after 2-4 passes; max rel. error {worst_passes:.2e}"
+    );
+    assert!(compared_passes >= 25 && worst_passes <= 2e-3, "{label}");
     eprintln!(
         "{label}: {compared} of 600 points compared; max rel. error Fx {worst_fx:.2e}, \
          T {worst_t:.2e}, z0 {worst_z:.2e}"

@@ -1025,7 +1025,8 @@ pub struct OptimalDistribution {
     /// Power saved at the optimum against equal shares \[W\] (`None` when equal shares are
     /// infeasible).
     pub power_saved_vs_equal_w: Option<f64>,
-    /// Steady solves done.
+    /// Steady solves of the search (two axles: the points of the split sweep, without the
+    /// golden-section refinement's).
     pub evaluations: usize,
     /// Two axles: the split sweep it came from.
     pub two_axle: Option<OptimalSplit>,
