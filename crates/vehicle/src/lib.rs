@@ -28,6 +28,7 @@
 //! This crate does no I/O (architecture invariant 4).
 
 pub mod axles;
+pub mod axles_sim;
 mod control;
 mod error;
 pub mod integrate;
@@ -43,6 +44,9 @@ mod steady;
 
 pub use axles::{
     Axle as AxleSpec, AxleError, AxleParams, Distribution, DistributionError, MAX_AXLES, MIN_AXLES,
+};
+pub use axles_sim::{
+    AXLES_STATES, AxlesEvaluation, AxlesSimulation, AxlesState, AxlesVehicle, AxlesVehicleError,
 };
 pub use control::{PiSpeedController, TorqueSplit};
 pub use error::{LoadSolveError, ParamError, VehicleError};

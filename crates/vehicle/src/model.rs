@@ -1,6 +1,6 @@
 //! The 14-DOF vehicle: forces, moments and the state derivative (V-5 to V-7, V-10).
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use terrain::PassHistory;
 use tire::Contact;
 
@@ -239,183 +239,61 @@ impl<'a> Vehicle<'a> {
         dy: &mut State,
     ) -> Result<Evaluation, VehicleError> {
         let ch = &self.chassis;
-        let c = dcm(y[ix::PSI], y[ix::THETA], y[ix::PHI]);
-        let ct = c.transpose();
-        let pos = Vector3::new(y[ix::X], y[ix::Y], y[ix::Z]);
-        let vel = Vector3::new(y[ix::U], y[ix::V], y[ix::W]);
-        let om = Vector3::new(y[ix::P], y[ix::Q], y[ix::R]);
-        let g_b = c * self.g_e;
-
-        // V-1.1: contact frame, heading projected onto the terrain plane (δ = 0).
-        let (sps, cps) = y[ix::PSI].sin_cos();
-        let x_k = Vector3::new(cps, sps, 0.0);
-        let y_k = Vector3::new(-sps, cps, 0.0);
-        let z_k = Vector3::new(0.0, 0.0, 1.0);
+        let body = Body::of(y.as_slice(), self.g_e);
 
         // V-9: PI controller, V-6.4: driveline.
         let err = self.target_speed - y[ix::U];
         let (t_tot, i_rate) = self.pi.command(err, y[ix::INTEGRAL]);
         let t_d = self.split.wheel_torques(t_tot);
 
-        let mut wheels = [WheelState {
-            in_contact: false,
-            load_n: 0.0,
-            drawbar_pull_n: 0.0,
-            lateral_force_n: 0.0,
-            soil_torque_nm: 0.0,
-            drive_torque_nm: 0.0,
-            sinkage_m: 0.0,
-            rolling_radius_m: self.r_u,
-            slip: 0.0,
-            slip_clamped: false,
-            slip_angle_rad: 0.0,
-            vx_m_per_s: 0.0,
-            x_m: 0.0,
-            z_m: 0.0,
-            surface_depth_m: 0.0,
-            overlap_m: 0.0,
-            history: PassHistory::VIRGIN,
-            omega_rad_per_s: 0.0,
-            hint: WheelHint::NONE,
-        }; 4];
+        let mut wheels = [idle_wheel(self.r_u); 4];
         let mut f_tire_b = [Vector3::<f64>::zeros(); 4];
         let mut fs = [0.0; 4];
+        let common = WheelCommon::of(ch, self.kt, self.f_hi, self.r_u);
         for i in 0..4 {
-            let sigma = y[ix::SIGMA + i];
-            let sigma_dot = y[ix::SIGMA_DOT + i];
-            let omega = y[ix::OMEGA + i];
-            let a_i = self.attach[i];
-            // V-5.2: wheel-centre position and velocity.
-            let r_w = Vector3::new(a_i.x, a_i.y, a_i.z + sigma);
-            let p_w = pos + ct * r_w;
-            let v_wb = vel + om.cross(&r_w) + Vector3::new(0.0, 0.0, sigma_dot);
-            let v_we = ct * v_wb;
-            let vx = v_we.dot(&x_k);
-            let vy = v_we.dot(&y_k);
-            // V-8: front wheels on virgin soil, rear wheels in the rut of the same side.
-            let (history, z_surf) = if i < 2 {
-                (PassHistory::VIRGIN, 0.0)
-            } else {
-                let (s_prev, d) = ruts[i - 2].lookup(p_w.x).unwrap_or((0.0, 0.0));
-                // s0 = max(0, s_prev) (V-8); capped at 1, the range of Holm's fit.
-                (PassHistory::new(1, s_prev.clamp(0.0, 1.0)), d)
+            let spec = WheelSpec {
+                contact: self.contacts[i],
+                attach: self.attach[i],
+                preload: self.preload[i],
+                spring: self.spring[i],
+                name: WHEEL_NAMES[i],
             };
-            // V-5.4: overlap of the undeformed wheel with its surface.
-            let overlap = p_w.z + self.r_u - z_surf;
-            // V-5.3: regularised slip angle.
-            let alpha = vy.atan2(vx.abs().max(ch.v_alpha));
-            let w = &mut wheels[i];
-            w.vx_m_per_s = vx;
-            w.x_m = p_w.x;
-            w.z_m = p_w.z;
-            w.surface_depth_m = z_surf;
-            w.overlap_m = overlap;
-            w.history = history;
-            w.omega_rad_per_s = omega;
-            w.drive_torque_nm = t_d[i];
-            w.slip_angle_rad = alpha;
-            w.hint = hints[i];
-            w.slip = kinematic_slip(vx, omega, self.contacts[i].rolling_radius_m(0.0));
-            if overlap > 0.0 {
-                let problem = LoadProblem {
-                    contact: self.contacts[i],
-                    history,
-                    overlap_m: overlap,
-                    vx,
-                    omega,
-                    kt: self.kt,
-                    f_hi: self.f_hi,
-                };
-                let sol = problem
-                    .solve(&hints[i])
-                    .map_err(|source| VehicleError::Contact {
-                        wheel: WHEEL_NAMES[i],
-                        t_s: t,
-                        source,
-                    })?;
-                if let Some(s) = sol.filter(|s| s.load_n >= MIN_LOAD_N) {
-                    w.in_contact = true;
-                    w.load_n = s.load_n;
-                    w.drawbar_pull_n = s.contact.drawbar_pull_n;
-                    w.soil_torque_nm = s.contact.torque_nm;
-                    w.sinkage_m = s.contact.sinkage_m;
-                    w.rolling_radius_m = s.contact.rolling_radius_m;
-                    w.slip = s.slip_raw;
-                    w.slip_clamped = s.clamped;
-                    // V-6.5: stabiliser in place of a lateral tire model.
-                    w.lateral_force_n = -ch.c_alpha * alpha;
-                    w.hint = WheelHint {
-                        load_n: s.load_n,
-                        slope_m_per_n: s.slope_m_per_n,
-                        tire: Some(s.contact.warm_start()),
-                    };
+            let dofs = (y[ix::SIGMA + i], y[ix::SIGMA_DOT + i], y[ix::OMEGA + i]);
+            // V-8: front wheels on virgin soil, rear wheels in the rut of the same side.
+            let surface = |x: f64| {
+                if i < 2 {
+                    (PassHistory::VIRGIN, 0.0)
+                } else {
+                    ruts[i - 2].behind(x, 1)
                 }
-            }
-            // V-6.5: tire force in the contact frame, to B.
-            let f_e = x_k * w.drawbar_pull_n + y_k * w.lateral_force_n - z_k * w.load_n;
-            f_tire_b[i] = c * f_e;
-            // V-6.3: suspension force on the unsprung mass along +z_B.
-            let (k, damp) = self.spring[i];
-            fs[i] = self.preload[i] - k * sigma - damp * sigma_dot;
+            };
+            (wheels[i], f_tire_b[i], fs[i]) =
+                wheel_forces(&common, &body, &spec, dofs, t_d[i], &hints[i], surface, t)?;
         }
 
         // V-6.2: drag at the CG.
         let u = y[ix::U];
         let drag = ch.drag_factor * u * u.abs();
-
-        // V-7.1: sprung mass, force equations.
-        let (m_s, m_u, m_t) = (ch.m_s, ch.m_u, ch.m_t);
-        let mut sum_f = Vector3::<f64>::zeros();
-        let mut m = Vector3::<f64>::zeros();
-        for i in 0..4 {
-            sum_f += f_tire_b[i];
-            let a_i = self.attach[i];
-            let hx = f_tire_b[i].x + m_u * g_b.x;
-            let hy = f_tire_b[i].y + m_u * g_b.y;
-            let w = &wheels[i];
-            m.x += -self.e * hy - w.rolling_radius_m * w.lateral_force_n - a_i.y * fs[i];
-            m.y += self.e * hx + a_i.x * fs[i] + w.drive_torque_nm;
-            m.z += a_i.x * hy - a_i.y * hx;
-        }
-        let sum_fs: f64 = fs.iter().sum();
-        let (uu, vv, ww) = (y[ix::U], y[ix::V], y[ix::W]);
-        let (p, q, r) = (om.x, om.y, om.z);
-        let u_dot = (sum_f.x + m_t * g_b.x - drag) / m_t - ww * q + vv * r;
-        let v_dot = (sum_f.y + m_t * g_b.y) / m_t - uu * r + ww * p;
-        let a_cg_z = (-sum_fs + m_s * g_b.z) / m_s; // = ẇ + v p − u q
-        let w_dot = a_cg_z - vv * p + uu * q;
-        let [jx, jy, jz] = ch.j;
-        let p_dot = (m.x - (jz - jy) * q * r) / jx;
-        let q_dot = (m.y - (jx - jz) * r * p) / jy;
-        let r_dot = (m.z - (jy - jx) * p * q) / jz;
-
-        // V-5.1: kinematics.
-        let pos_dot = ct * vel;
-        let (psi_dot, theta_dot, phi_dot) = euler_rates(y[ix::THETA], y[ix::PHI], &om);
-        dy[ix::X] = pos_dot.x;
-        dy[ix::Y] = pos_dot.y;
-        dy[ix::Z] = pos_dot.z;
-        dy[ix::PSI] = psi_dot;
-        dy[ix::THETA] = theta_dot;
-        dy[ix::PHI] = phi_dot;
-        dy[ix::U] = u_dot;
-        dy[ix::V] = v_dot;
-        dy[ix::W] = w_dot;
-        dy[ix::P] = p_dot;
-        dy[ix::Q] = q_dot;
-        dy[ix::R] = r_dot;
+        let m_u = [ch.m_u; 4];
+        let sums = BodySums::of(&body, self.e, &wheels, &f_tire_b, &fs, &self.attach, &m_u);
+        let rates = body_rates(ch, &body, y.as_slice(), &sums, drag, dy.as_mut_slice());
 
         // V-7.2: unsprung masses relative to the body; V-7.3: wheel spin.
-        let om2 = om.norm_squared();
         for i in 0..4 {
-            let a_i = self.attach[i];
-            let a_az =
-                a_cg_z + (p_dot * a_i.y - q_dot * a_i.x) + r * (p * a_i.x + q * a_i.y + r * self.e)
-                    - self.e * om2;
+            let (sigma_dot, omega_dot) = unsprung_rates(
+                &body,
+                &rates,
+                self.e,
+                self.attach[i],
+                fs[i],
+                f_tire_b[i],
+                m_u[i],
+                &wheels[i],
+                ch.i_w,
+            );
             dy[ix::SIGMA + i] = y[ix::SIGMA_DOT + i];
-            dy[ix::SIGMA_DOT + i] = (fs[i] + f_tire_b[i].z + m_u * g_b.z) / m_u - a_az;
-            let w = &wheels[i];
-            dy[ix::OMEGA + i] = (w.drive_torque_nm - w.soil_torque_nm) / ch.i_w;
+            dy[ix::SIGMA_DOT + i] = sigma_dot;
+            dy[ix::OMEGA + i] = omega_dot;
         }
         // V-7.4: PI integrator with anti-windup.
         dy[ix::INTEGRAL] = i_rate;
@@ -425,4 +303,299 @@ impl<'a> Vehicle<'a> {
             drag_n: drag,
         })
     }
+}
+
+/// A wheel with no contact, as every evaluation starts it.
+pub(crate) fn idle_wheel(r_u: f64) -> WheelState {
+    WheelState {
+        in_contact: false,
+        load_n: 0.0,
+        drawbar_pull_n: 0.0,
+        lateral_force_n: 0.0,
+        soil_torque_nm: 0.0,
+        drive_torque_nm: 0.0,
+        sinkage_m: 0.0,
+        rolling_radius_m: r_u,
+        slip: 0.0,
+        slip_clamped: false,
+        slip_angle_rad: 0.0,
+        vx_m_per_s: 0.0,
+        x_m: 0.0,
+        z_m: 0.0,
+        surface_depth_m: 0.0,
+        overlap_m: 0.0,
+        history: PassHistory::VIRGIN,
+        omega_rad_per_s: 0.0,
+        hint: WheelHint::NONE,
+    }
+}
+
+/// The body's pose and motion at one evaluation: the rotation from E to B, its transpose,
+/// position, body-frame velocity and rates, gravity in B and the contact frame (V-1.1).
+pub(crate) struct Body {
+    pub(crate) c: Matrix3<f64>,
+    pub(crate) ct: Matrix3<f64>,
+    pub(crate) pos: Vector3<f64>,
+    pub(crate) vel: Vector3<f64>,
+    pub(crate) om: Vector3<f64>,
+    pub(crate) g_b: Vector3<f64>,
+    pub(crate) x_k: Vector3<f64>,
+    pub(crate) y_k: Vector3<f64>,
+    pub(crate) z_k: Vector3<f64>,
+}
+
+impl Body {
+    /// From the first 12 entries of a state (the body's, in the order of [`crate::state`])
+    /// and gravity in E `g_e` \[m/s²\].
+    pub(crate) fn of(y: &[f64], g_e: Vector3<f64>) -> Self {
+        let c = dcm(y[ix::PSI], y[ix::THETA], y[ix::PHI]);
+        // V-1.1: contact frame, heading projected onto the terrain plane (δ = 0).
+        let (sps, cps) = y[ix::PSI].sin_cos();
+        Self {
+            c,
+            ct: c.transpose(),
+            pos: Vector3::new(y[ix::X], y[ix::Y], y[ix::Z]),
+            vel: Vector3::new(y[ix::U], y[ix::V], y[ix::W]),
+            om: Vector3::new(y[ix::P], y[ix::Q], y[ix::R]),
+            g_b: c * g_e,
+            x_k: Vector3::new(cps, sps, 0.0),
+            y_k: Vector3::new(-sps, cps, 0.0),
+            z_k: Vector3::new(0.0, 0.0, 1.0),
+        }
+    }
+}
+
+/// What every wheel's force evaluation shares: `k_t` \[N/m\], the load bracket's upper end
+/// \[N\], `R_u` \[m\], the stabiliser's `C_α` [N/rad] and `V_α` \[m/s\].
+pub(crate) struct WheelCommon {
+    pub(crate) kt: f64,
+    pub(crate) f_hi: f64,
+    pub(crate) r_u: f64,
+    pub(crate) c_alpha: f64,
+    pub(crate) v_alpha: f64,
+}
+
+impl WheelCommon {
+    /// For `chassis` with tire stiffness `kt`, load bracket end `f_hi` and radius `r_u`.
+    pub(crate) fn of(chassis: &Chassis, kt: f64, f_hi: f64, r_u: f64) -> Self {
+        Self {
+            kt,
+            f_hi,
+            r_u,
+            c_alpha: chassis.c_alpha,
+            v_alpha: chassis.v_alpha,
+        }
+    }
+}
+
+/// One wheel: its contact, design position `A_i` in B \[m\], preload \[N\], `(k, c)` and name.
+pub(crate) struct WheelSpec<'c> {
+    pub(crate) contact: &'c dyn Contact,
+    pub(crate) attach: Vector3<f64>,
+    pub(crate) preload: f64,
+    pub(crate) spring: (f64, f64),
+    pub(crate) name: &'static str,
+}
+
+/// One wheel's forces (V-5.2 to V-6.5) at suspension extension, rate and spin `dofs`, drive
+/// torque `t_d` \[N m\] and warm start `hint`; `surface(X_w)` gives the soil history and the
+/// depth of the surface under the wheel centre at `X_w`. Returns the wheel, the tire force in
+/// B and the suspension force on the unsprung mass along `+z_B`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn wheel_forces(
+    common: &WheelCommon,
+    body: &Body,
+    spec: &WheelSpec<'_>,
+    (sigma, sigma_dot, omega): (f64, f64, f64),
+    t_d: f64,
+    hint: &WheelHint,
+    surface: impl FnOnce(f64) -> (PassHistory, f64),
+    t: f64,
+) -> Result<(WheelState, Vector3<f64>, f64), VehicleError> {
+    let a_i = spec.attach;
+    // V-5.2: wheel-centre position and velocity.
+    let r_w = Vector3::new(a_i.x, a_i.y, a_i.z + sigma);
+    let p_w = body.pos + body.ct * r_w;
+    let v_wb = body.vel + body.om.cross(&r_w) + Vector3::new(0.0, 0.0, sigma_dot);
+    let v_we = body.ct * v_wb;
+    let vx = v_we.dot(&body.x_k);
+    let vy = v_we.dot(&body.y_k);
+    let (history, z_surf) = surface(p_w.x);
+    // V-5.4: overlap of the undeformed wheel with its surface.
+    let overlap = p_w.z + common.r_u - z_surf;
+    // V-5.3: regularised slip angle.
+    let alpha = vy.atan2(vx.abs().max(common.v_alpha));
+    let mut w = idle_wheel(common.r_u);
+    w.vx_m_per_s = vx;
+    w.x_m = p_w.x;
+    w.z_m = p_w.z;
+    w.surface_depth_m = z_surf;
+    w.overlap_m = overlap;
+    w.history = history;
+    w.omega_rad_per_s = omega;
+    w.drive_torque_nm = t_d;
+    w.slip_angle_rad = alpha;
+    w.hint = *hint;
+    w.slip = kinematic_slip(vx, omega, spec.contact.rolling_radius_m(0.0));
+    if overlap > 0.0 {
+        let problem = LoadProblem {
+            contact: spec.contact,
+            history,
+            overlap_m: overlap,
+            vx,
+            omega,
+            kt: common.kt,
+            f_hi: common.f_hi,
+        };
+        let sol = problem
+            .solve(hint)
+            .map_err(|source| VehicleError::Contact {
+                wheel: spec.name,
+                t_s: t,
+                source,
+            })?;
+        if let Some(s) = sol.filter(|s| s.load_n >= MIN_LOAD_N) {
+            w.in_contact = true;
+            w.load_n = s.load_n;
+            w.drawbar_pull_n = s.contact.drawbar_pull_n;
+            w.soil_torque_nm = s.contact.torque_nm;
+            w.sinkage_m = s.contact.sinkage_m;
+            w.rolling_radius_m = s.contact.rolling_radius_m;
+            w.slip = s.slip_raw;
+            w.slip_clamped = s.clamped;
+            // V-6.5: stabiliser in place of a lateral tire model.
+            w.lateral_force_n = -common.c_alpha * alpha;
+            w.hint = WheelHint {
+                load_n: s.load_n,
+                slope_m_per_n: s.slope_m_per_n,
+                tire: Some(s.contact.warm_start()),
+            };
+        }
+    }
+    // V-6.5: tire force in the contact frame, to B.
+    let f_e = body.x_k * w.drawbar_pull_n + body.y_k * w.lateral_force_n - body.z_k * w.load_n;
+    let f_tire_b = body.c * f_e;
+    // V-6.3: suspension force on the unsprung mass along +z_B.
+    let (k, damp) = spec.spring;
+    let fs = spec.preload - k * sigma - damp * sigma_dot;
+    Ok((w, f_tire_b, fs))
+}
+
+/// The sums over the wheels of the body's equations (V-7.1): tire forces in B, moments
+/// about the CG, suspension forces.
+pub(crate) struct BodySums {
+    pub(crate) sum_f: Vector3<f64>,
+    pub(crate) m: Vector3<f64>,
+    pub(crate) sum_fs: f64,
+}
+
+impl BodySums {
+    /// Over the wheels in order (`e = h_cg − R_u` \[m\], unsprung mass per wheel `m_u`).
+    pub(crate) fn of(
+        body: &Body,
+        e: f64,
+        wheels: &[WheelState],
+        f_tire_b: &[Vector3<f64>],
+        fs: &[f64],
+        attach: &[Vector3<f64>],
+        m_u: &[f64],
+    ) -> Self {
+        let g_b = body.g_b;
+        let mut sum_f = Vector3::<f64>::zeros();
+        let mut m = Vector3::<f64>::zeros();
+        for i in 0..wheels.len() {
+            sum_f += f_tire_b[i];
+            let a_i = attach[i];
+            let hx = f_tire_b[i].x + m_u[i] * g_b.x;
+            let hy = f_tire_b[i].y + m_u[i] * g_b.y;
+            let w = &wheels[i];
+            m.x += -e * hy - w.rolling_radius_m * w.lateral_force_n - a_i.y * fs[i];
+            m.y += e * hx + a_i.x * fs[i] + w.drive_torque_nm;
+            m.z += a_i.x * hy - a_i.y * hx;
+        }
+        Self {
+            sum_f,
+            m,
+            sum_fs: fs.iter().sum(),
+        }
+    }
+}
+
+/// The body's angular accelerations and the CG's vertical acceleration, for the unsprung
+/// masses' equations.
+pub(crate) struct BodyRates {
+    pub(crate) a_cg_z: f64,
+    pub(crate) p_dot: f64,
+    pub(crate) q_dot: f64,
+}
+
+/// V-7.1 and V-5.1: the body's 12 derivatives into `dy[..12]` from the sums and drag `D`
+/// \[N\].
+pub(crate) fn body_rates(
+    ch: &Chassis,
+    body: &Body,
+    y: &[f64],
+    sums: &BodySums,
+    drag: f64,
+    dy: &mut [f64],
+) -> BodyRates {
+    let (m_s, m_t) = (ch.m_s, ch.m_t);
+    let (sum_f, m, g_b, om) = (sums.sum_f, sums.m, body.g_b, body.om);
+    let (uu, vv, ww) = (y[ix::U], y[ix::V], y[ix::W]);
+    let (p, q, r) = (om.x, om.y, om.z);
+    let u_dot = (sum_f.x + m_t * g_b.x - drag) / m_t - ww * q + vv * r;
+    let v_dot = (sum_f.y + m_t * g_b.y) / m_t - uu * r + ww * p;
+    let a_cg_z = (-sums.sum_fs + m_s * g_b.z) / m_s; // = ẇ + v p − u q
+    let w_dot = a_cg_z - vv * p + uu * q;
+    let [jx, jy, jz] = ch.j;
+    let p_dot = (m.x - (jz - jy) * q * r) / jx;
+    let q_dot = (m.y - (jx - jz) * r * p) / jy;
+    let r_dot = (m.z - (jy - jx) * p * q) / jz;
+
+    // V-5.1: kinematics.
+    let pos_dot = body.ct * body.vel;
+    let (psi_dot, theta_dot, phi_dot) = euler_rates(y[ix::THETA], y[ix::PHI], &om);
+    dy[ix::X] = pos_dot.x;
+    dy[ix::Y] = pos_dot.y;
+    dy[ix::Z] = pos_dot.z;
+    dy[ix::PSI] = psi_dot;
+    dy[ix::THETA] = theta_dot;
+    dy[ix::PHI] = phi_dot;
+    dy[ix::U] = u_dot;
+    dy[ix::V] = v_dot;
+    dy[ix::W] = w_dot;
+    dy[ix::P] = p_dot;
+    dy[ix::Q] = q_dot;
+    dy[ix::R] = r_dot;
+    BodyRates {
+        a_cg_z,
+        p_dot,
+        q_dot,
+    }
+}
+
+/// V-7.2 and V-7.3: one wheel's suspension acceleration `σ̈` \[m/s²\] and spin acceleration
+/// `ω̇` \[rad/s²\] (wheel inertia `i_w` [kg m²]).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn unsprung_rates(
+    body: &Body,
+    rates: &BodyRates,
+    e: f64,
+    a_i: Vector3<f64>,
+    fs: f64,
+    f_tire_b: Vector3<f64>,
+    m_u: f64,
+    w: &WheelState,
+    i_w: f64,
+) -> (f64, f64) {
+    let (p, q, r) = (body.om.x, body.om.y, body.om.z);
+    let om2 = body.om.norm_squared();
+    let a_az = rates.a_cg_z
+        + (rates.p_dot * a_i.y - rates.q_dot * a_i.x)
+        + r * (p * a_i.x + q * a_i.y + r * e)
+        - e * om2;
+    (
+        (fs + f_tire_b.z + m_u * body.g_b.z) / m_u - a_az,
+        (w.drive_torque_nm - w.soil_torque_nm) / i_w,
+    )
 }

@@ -6,6 +6,8 @@
 //! allocates; samples closer than the minimum spacing overwrite the newest one, so a slow or
 //! stopped vehicle does not flood the buffer.
 
+use terrain::PassHistory;
+
 /// One rut sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RutSample {
@@ -127,5 +129,14 @@ impl RutMap {
             a.slip + t * (b.slip - a.slip),
             a.depth_m + t * (b.depth_m - a.depth_m),
         ))
+    }
+
+    /// The soil history and surface depth a wheel finds at `x_m` \[m\] behind the wheel
+    /// that left this rut, its soil having seen `n_passes` passes: `s0 = max(0, s)` of the
+    /// rut, capped at 1 (the range of Holm's fit), and the rut's depth (V-8); `s0 = 0` and depth
+    /// 0 when the map is empty.
+    pub fn behind(&self, x_m: f64, n_passes: u32) -> (PassHistory, f64) {
+        let (s_prev, d) = self.lookup(x_m).unwrap_or((0.0, 0.0));
+        (PassHistory::new(n_passes, s_prev.clamp(0.0, 1.0)), d)
     }
 }
