@@ -28,10 +28,14 @@ fn case_pairs() -> Vec<(VehicleCase, VehicleCase)> {
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
-    assert!(files.len() >= 8, "{} scenario files", files.len());
+    assert!(files.len() >= 9, "{} scenario files", files.len());
     let mut pairs = Vec::new();
     for path in &files {
         let scenario = load_scenario(path, &data).expect("a shipped scenario loads");
+        // The split sweeps run two-axle vehicles; a scenario of more axles has none.
+        if scenario.chassis.axle_count() != 2 {
+            continue;
+        }
         for soil_path in &scenario.soil_paths {
             let soil = registry.load_soil(soil_path).expect("its soil loads");
             let own = scenario

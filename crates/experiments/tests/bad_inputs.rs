@@ -1,5 +1,5 @@
-//! Bad input, table-driven: 44 distinct bad inputs across soil, tire, vehicle and
-//! scenario files (38) and API calls (6). Each gives its own typed error variant whose message names
+//! Bad input, table-driven: 47 distinct bad inputs across soil, tire, vehicle and
+//! scenario files (41) and API calls (6). Each gives its own typed error variant whose message names
 //! the file, the field (and the line where the format has one), the value and the allowed
 //! range; `experiments validate` prints the same message for every file case and exits 2.
 #![allow(missing_docs, clippy::unwrap_used)] // test code
@@ -102,6 +102,7 @@ fn cases() -> Vec<Case> {
     let veh = shipped("vehicles/suv_table4.toml");
     let truck = shipped("vehicles/truck_6x6.toml");
     let sc = shipped("scenarios/fig10.toml");
+    let sc6 = shipped("scenarios/axles_6x6.toml");
     let c = |name, kind, file, text: String, variant, fragments| Case {
         name,
         kind,
@@ -381,6 +382,30 @@ fn cases() -> Vec<Case> {
             set(&veh, "kp_nm_per_m_per_s", "-800.0"),
             "VehicleOutOfRange",
             &["kp_nm_per_m_per_s", "-800"],
+        ),
+        c(
+            "distribution not summing to 100 %",
+            Kind::Scenario,
+            "c_axles1.toml",
+            set(&sc6, "distribution_pct", "[20.0, 30.0, 40.0]"),
+            "ScenarioOutOfRange",
+            &["distribution_pct", "90", "summing to 100 %", ":16"],
+        ),
+        c(
+            "distribution with the wrong number of axles",
+            Kind::Scenario,
+            "c_axles2.toml",
+            set(&sc6, "distribution_pct", "[50.0, 50.0]"),
+            "ScenarioOutOfRange",
+            &["distribution_pct", "one entry per axle: 3 entries"],
+        ),
+        c(
+            "distribution for a two-axle vehicle",
+            Kind::Scenario,
+            "c_axles3.toml",
+            sc.replace("grade = ", "distribution_pct = [40.0, 60.0]\ngrade = "),
+            "ScenarioOutOfRange",
+            &["distribution_pct", "absent for a two-axle vehicle"],
         ),
         c(
             "split stop 120 %",

@@ -232,6 +232,16 @@ impl Job {
         data_dir: PathBuf,
         grid: Grid,
     ) -> anyhow::Result<Self> {
+        let axles = scenario.chassis.axle_count();
+        if axles != 2 {
+            return Err(anyhow!(InvalidInput(format!(
+                "scenario {}: vehicle {} has {axles} axles; `run` and `sweep` simulate the \
+                 torque-split sweeps of two-axle vehicles. `optimize-split` gives a vehicle \
+                 with more axles its optimal distribution and the steady state at the \
+                 scenario's distribution_pct",
+                scenario.name, scenario.vehicle.name
+            ))));
+        }
         let soils = scenario_soils(registry, &scenario)?;
         Ok(Self {
             scenario,
@@ -519,15 +529,17 @@ pub fn sweep(
     if let Some(g) = grid {
         // The grid replaces the file's `[splits]`, in the metadata too.
         s.split_grid = g;
-        s.params.splits.start_pct = g.start_pct();
-        s.params.splits.stop_pct = g.stop_pct();
-        s.params.splits.step_pct = g.step_pct();
+        if let Some(sp) = s.params.splits.as_mut() {
+            sp.start_pct = g.start_pct();
+            sp.stop_pct = g.stop_pct();
+            sp.step_pct = g.step_pct();
+        }
     }
     let job = Job::new(registry, s, data_dir, Grid::Full)?;
     let s = &job.scenario;
     let out = o.out.clone().unwrap_or_else(default_out_dir);
     prepare_out(&out)?;
-    let sp = &s.params.splits;
+    let sp = &s.split_grid;
     let w = Writer {
         scenario: s,
         job: &job,
@@ -536,7 +548,7 @@ pub fn sweep(
         command: "sweep",
         extra: vec![(
             "tractive.splits_pct".into(),
-            format!("{}:{}:{}", sp.start_pct, sp.stop_pct, sp.step_pct),
+            format!("{}:{}:{}", sp.start_pct(), sp.stop_pct(), sp.step_pct()),
         )],
     };
     let pool = pool(o.jobs)?;
@@ -564,6 +576,9 @@ pub fn optimize_split(
         None => scenario_soils(registry, &s)?,
     };
     let contacts = ContactCache::default();
+    if let Some(d) = s.distribution {
+        return optimize_distribution(&s, &soils, &contacts, &d);
+    }
     println!(
         "{:<12} {:<18} {:>22} {:>10} {:>14} {:>13} {:>29}",
         "scenario",
@@ -602,6 +617,81 @@ pub fn optimize_split(
             Err(e) => {
                 return Err(anyhow!(e).context(format!(
                     "optimal split of scenario {} on soil {}",
+                    s.name, soil.name
+                )));
+            }
+        }
+    }
+    Ok(if failed.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// `optimize-split` for a vehicle with three or more axles: per soil, the steady state at
+/// the scenario's `distribution_pct`, the optimal distribution
+/// ([`vehicle::optimal_distribution`]) and the power it saves against both. Exit 1 when a
+/// soil has no feasible distribution.
+fn optimize_distribution(
+    s: &Scenario,
+    soils: &[Soil],
+    contacts: &ContactCache,
+    given: &vehicle::Distribution,
+) -> anyhow::Result<ExitCode> {
+    let cfg = vehicle::RunConfig::try_from(s.run_params())?;
+    let pct = |d: &vehicle::Distribution| {
+        let parts: Vec<String> = d.pct().map(|p| format!("{p:.1}")).collect();
+        parts.join("/")
+    };
+    println!(
+        "{:<12} {:<18} {:>22} {:>10} {:>24} {:>16} {:>14}",
+        "scenario",
+        "soil",
+        "optimum_pct",
+        "power_kw",
+        "distribution_pct",
+        "power_given_kw",
+        "power_saved_w"
+    );
+    let mut failed = Vec::new();
+    for soil in soils {
+        let contact = contacts.get(soil, &s.tire, s.inflation_pa())?;
+        let at_given = vehicle::axles_steady_state(&s.chassis, &cfg, given, &contact.table);
+        let search = vehicle::DistributionSearch::default();
+        match vehicle::optimal_distribution(&s.chassis, &cfg, &contact.table, &search) {
+            Ok(o) => {
+                let p = o.optimum.power_w;
+                let (given_kw, saved) = match &at_given {
+                    Ok(g) => (
+                        format!("{:.4}", g.power_w / 1e3),
+                        format!("{:.1}", g.power_w - p),
+                    ),
+                    Err(e) => (e.kind().to_owned(), "n/a".to_owned()),
+                };
+                println!(
+                    "{:<12} {:<18} {:>22} {:>10.4} {:>24} {:>16} {:>14}",
+                    s.name,
+                    soil.name,
+                    pct(&o.optimum.distribution),
+                    p / 1e3,
+                    pct(given),
+                    given_kw,
+                    saved
+                );
+            }
+            Err(e) if e.is_infeasible() || e.kind() == "no_feasible_distribution" => {
+                eprintln!(
+                    "error: scenario {}, soil {}: no feasible distribution ({}): {e}",
+                    s.name,
+                    soil.name,
+                    e.kind()
+                );
+                failed.push(soil.name.clone());
+            }
+            Err(e) => {
+                return Err(anyhow!(e).context(format!(
+                    "optimal distribution of scenario {} on soil {}",
                     s.name, soil.name
                 )));
             }

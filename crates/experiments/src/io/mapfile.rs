@@ -389,6 +389,17 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
     let mut vehicle_files = Vec::new();
     for v in &params.vehicles {
         let (vf, chassis) = load_vehicle(&file("vehicles", "vehicles", v)?)?;
+        if chassis.axle_count() != 2 {
+            return Err(f.bad(
+                None,
+                "vehicles",
+                format!(
+                    "`{v}` has {} axles; a map runs two-axle vehicles (its policies are torque \
+                     splits, its reserve the two-axle traction reserve)",
+                    chassis.axle_count()
+                ),
+            ));
+        }
         vehicles.push(MapVehicle {
             name: vf.name.clone(),
             chassis,

@@ -38,7 +38,7 @@
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use vehicle::{Chassis, RunConfig, RunParams, VehicleParams};
+use vehicle::{Chassis, Distribution, DistributionError, RunConfig, RunParams, VehicleParams};
 
 use crate::engine::models::{Soil, TireFile};
 use crate::engine::vehicle::{ContactCache, EngineError, VehicleCase};
@@ -119,7 +119,7 @@ pub struct SplitsParams {
     pub quick_pct: Vec<f64>,
 }
 
-/// What a scenario writes (`[outputs]`).
+/// What a scenario writes (`[outputs]`; absent: the sweep, no time histories).
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputsParams {
@@ -131,6 +131,17 @@ pub struct OutputsParams {
     pub time_history_splits_pct: Vec<f64>,
     /// Recorded duration of a time history \[s\], in (0, t_end].
     pub time_history_duration_s: f64,
+}
+
+impl Default for OutputsParams {
+    fn default() -> Self {
+        Self {
+            sweep: true,
+            time_history: false,
+            time_history_splits_pct: Vec::new(),
+            time_history_duration_s: 15.0,
+        }
+    }
 }
 
 /// An optional CG override (`[cg]`, Fig. 12).
@@ -167,9 +178,18 @@ pub struct ScenarioParams {
     pub dt_s: f64,
     /// End time `t_end` \[s\] (V-12.3: 40).
     pub t_end_s: f64,
-    /// The torque splits.
-    pub splits: SplitsParams,
-    /// The outputs.
+    /// The torque splits of a two-axle vehicle (required for one; absent for a vehicle with
+    /// three or more axles, which takes `distribution_pct`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub splits: Option<SplitsParams>,
+    /// The torque distribution over the axles \[%\], front to back, each in [0, 100],
+    /// summing to 100: required for a vehicle with three or more axles, absent for a
+    /// two-axle one (which sweeps `[splits]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distribution_pct: Option<Vec<f64>>,
+    /// The outputs of `run` (absent: the sweep only). A vehicle with three or more axles
+    /// has no sweep; its scenario leaves the table out.
+    #[serde(default)]
     pub outputs: OutputsParams,
     /// CG override; absent = the vehicle file's CG.
     #[serde(default)]
@@ -204,8 +224,11 @@ pub struct Scenario {
     pub tire: TireFile,
     /// The soil files named by the scenario.
     pub soil_paths: Vec<PathBuf>,
-    /// The validated `[splits]` grid (a command line may replace it, `--split`).
+    /// The validated `[splits]` grid (a command line may replace it, `--split`); for a
+    /// vehicle with three or more axles, which has no splits, the default 0–100 % by 5 %.
     pub split_grid: SplitGrid,
+    /// The validated `distribution_pct` of a vehicle with three or more axles.
+    pub distribution: Option<Distribution>,
 }
 
 impl Scenario {
@@ -214,7 +237,11 @@ impl Scenario {
     pub fn splits(&self, grid: Grid) -> Vec<f64> {
         let mut v: Vec<f64> = match grid {
             Grid::Full => self.split_grid.splits(),
-            Grid::Quick => self.params.splits.quick_pct.clone(),
+            Grid::Quick => self
+                .params
+                .splits
+                .as_ref()
+                .map_or_else(Vec::new, |s| s.quick_pct.clone()),
         };
         v.sort_by(f64::total_cmp);
         v.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
@@ -398,7 +425,14 @@ pub fn load_scenario_with(
     let params: ScenarioParams = parse_params(path, &text)?;
     let c = Checker { path, text: &text };
     let pct = "[0, 100] %";
-    let s = &params.splits;
+    // A vehicle with three or more axles has no splits: the default grid, checked below.
+    let default_splits = SplitsParams {
+        start_pct: 0.0,
+        stop_pct: 100.0,
+        step_pct: 5.0,
+        quick_pct: vec![50.0],
+    };
+    let s = params.splits.as_ref().unwrap_or(&default_splits);
     let sp = Some("splits");
     let split_grid = SplitGrid::new(s.start_pct, s.stop_pct, s.step_pct).map_err(|e| {
         ScenarioError::OutOfRange {
@@ -520,6 +554,7 @@ pub fn load_scenario_with(
             })?
         }
     };
+    let distribution = axle_layout(path, &text, &params, &chassis)?;
     Ok(Scenario {
         name,
         path: path.to_owned(),
@@ -529,5 +564,73 @@ pub fn load_scenario_with(
         tire,
         soil_paths,
         split_grid,
+        distribution,
     })
+}
+
+/// `[splits]` for a two-axle vehicle, `distribution_pct` for more: the validated
+/// distribution, or a named error with the file and line.
+fn axle_layout(
+    path: &Path,
+    text: &str,
+    params: &ScenarioParams,
+    chassis: &Chassis,
+) -> Result<Option<Distribution>, ScenarioError> {
+    let axles = chassis.axle_count();
+    let err = |key: &str, value: f64, range: String| ScenarioError::OutOfRange {
+        path: path.to_owned(),
+        line: line_of_key(text, None, key).or_else(|| line_of_key(text, Some(key), "start_pct")),
+        field: key.to_owned(),
+        value,
+        range,
+    };
+    match (&params.distribution_pct, axles) {
+        (None, 2) if params.splits.is_none() => Err(err(
+            "splits",
+            2.0,
+            "a [splits] table for a two-axle vehicle".into(),
+        )),
+        (None, 2) => Ok(None),
+        (Some(pct), 2) => Err(err(
+            "distribution_pct",
+            pct.len() as f64,
+            "absent for a two-axle vehicle, whose torque split is swept over [splits]".into(),
+        )),
+        (None, n) => Err(err(
+            "distribution_pct",
+            n as f64,
+            format!(
+                "one entry per axle, front to back, summing to 100 %, for this {n}-axle vehicle"
+            ),
+        )),
+        (Some(pct), n) => {
+            if params.splits.is_some() {
+                return Err(err(
+                    "splits",
+                    n as f64,
+                    format!(
+                        "absent for this {n}-axle vehicle, whose drive torque is split by \
+                         distribution_pct"
+                    ),
+                ));
+            }
+            Distribution::from_pct(pct, n)
+                .map(Some)
+                .map_err(|e| match e {
+                    DistributionError::Sum { sum } => {
+                        err("distribution_pct", sum, "entries summing to 100 %".into())
+                    }
+                    DistributionError::Entry { axle, value } => err(
+                        "distribution_pct",
+                        value,
+                        format!("[0, 100] % for each axle (axle {axle})"),
+                    ),
+                    DistributionError::Length { entries, axles } => err(
+                        "distribution_pct",
+                        entries as f64,
+                        format!("one entry per axle: {axles} entries"),
+                    ),
+                })
+        }
+    }
 }
