@@ -605,28 +605,47 @@ pub fn optimize_split(
                     .map_or_else(|| "n/a".into(), |p| format!("{p:.1}")),
                 o.min_slip_difference_split_pct
             ),
-            Err(e) if e.is_infeasible() => {
-                eprintln!(
-                    "error: scenario {}, soil {}: no feasible split ({}): {e}",
-                    s.name,
-                    soil.name,
-                    e.kind()
-                );
-                failed.push(soil.name.clone());
-            }
             Err(e) => {
-                return Err(anyhow!(e).context(format!(
-                    "optimal split of scenario {} on soil {}",
-                    s.name, soil.name
-                )));
+                let outcome = e.is_infeasible();
+                no_optimum(&s, soil, "split", outcome, e.kind(), e, &mut failed)?;
             }
         }
     }
-    Ok(if failed.is_empty() {
+    Ok(exit_of(&failed))
+}
+
+/// A soil without an optimum: an outcome is printed and the soil marked failed; anything
+/// else is the command's error.
+fn no_optimum<E: std::error::Error + Send + Sync + 'static>(
+    s: &Scenario,
+    soil: &Soil,
+    what: &str,
+    outcome: bool,
+    kind: &str,
+    e: E,
+    failed: &mut Vec<String>,
+) -> anyhow::Result<()> {
+    if outcome {
+        eprintln!(
+            "error: scenario {}, soil {}: no feasible {what} ({kind}): {e}",
+            s.name, soil.name
+        );
+        failed.push(soil.name.clone());
+        return Ok(());
+    }
+    Err(anyhow!(e).context(format!(
+        "optimal {what} of scenario {} on soil {}",
+        s.name, soil.name
+    )))
+}
+
+/// Exit 1 when a soil failed, else success.
+fn exit_of(failed: &[String]) -> ExitCode {
+    if failed.is_empty() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
-    })
+    }
 }
 
 /// `optimize-split` for a vehicle with three or more axles: per soil, the steady state at
@@ -680,28 +699,13 @@ fn optimize_distribution(
                     saved
                 );
             }
-            Err(e) if e.is_infeasible() || e.kind() == "no_feasible_distribution" => {
-                eprintln!(
-                    "error: scenario {}, soil {}: no feasible distribution ({}): {e}",
-                    s.name,
-                    soil.name,
-                    e.kind()
-                );
-                failed.push(soil.name.clone());
-            }
             Err(e) => {
-                return Err(anyhow!(e).context(format!(
-                    "optimal distribution of scenario {} on soil {}",
-                    s.name, soil.name
-                )));
+                let outcome = e.is_infeasible() || e.kind() == "no_feasible_distribution";
+                no_optimum(s, soil, "distribution", outcome, e.kind(), e, &mut failed)?;
             }
         }
     }
-    Ok(if failed.is_empty() {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok(exit_of(&failed))
 }
 
 /// Arguments of `wheel`.
