@@ -43,7 +43,8 @@ pub struct AxleParams {
     pub damper_n_s_per_m: f64,
     /// Unsprung mass per wheel `m_u,k` \[kg\], in (0, 1e4].
     pub unsprung_mass_kg: f64,
-    /// Static load of the axle (both wheels) on flat hard ground `S_k` \[N\], in (0, 1e7].
+    /// Static load of the axle (both wheels) at rest on flat hard ground, at the tire's
+    /// reference pressure, `S_k` \[N\], in (0, 1e7].
     pub static_load_n: f64,
 }
 
@@ -63,6 +64,12 @@ pub struct Axle {
     /// Suspension preload per wheel `F0_k = S_k/2 − m_u,k g` \[N\]: the sprung load each of the
     /// axle's springs carries at rest on flat hard ground.
     pub preload_n: f64,
+    /// Design travel `σ̄_k` \[m\]: the suspension travel at which the spring carries `F0_k`.
+    /// With three or more axles the tire deflections `S_k/(2 k_t0)` at rest need not lie on a
+    /// straight line along the body; `σ̄_k` is each one's distance from the least-squares
+    /// line through them, so that at rest on flat hard ground (at the tire's reference
+    /// pressure) every axle carries its static load. Zero for two axles.
+    pub design_travel_m: f64,
 }
 
 /// Why the axles of a vehicle file are not a vehicle. Every variant names the axle (1-based,
@@ -237,6 +244,7 @@ pub(crate) fn validate(params: &[AxleParams], m_s: f64, g: f64) -> Result<Vec<Ax
             unsprung_mass_kg: m_u,
             static_load_n: load,
             preload_n: preload,
+            design_travel_m: 0.0,
         });
     }
     let unsprung: f64 = axles.iter().map(|a| 2.0 * a.unsprung_mass_kg).sum();
@@ -255,6 +263,30 @@ pub(crate) fn validate(params: &[AxleParams], m_s: f64, g: f64) -> Result<Vec<Ax
         });
     }
     Ok(axles)
+}
+
+/// Sets each axle's design travel `σ̄_k` for the tire stiffness `kt0` \[N/m\] at the tire's
+/// reference pressure (see [`Axle::design_travel_m`]); two axles keep 0 exactly.
+pub(crate) fn set_design_travel(axles: &mut [Axle], kt0: f64) {
+    if axles.len() <= 2 {
+        return;
+    }
+    let n = axles.len() as f64;
+    let deflection = |a: &Axle| a.static_load_n / (2.0 * kt0);
+    let (sx, sd) = axles.iter().fold((0.0, 0.0), |(x, d), a| {
+        (x + a.position_m, d + deflection(a))
+    });
+    let (sxx, sxd) = axles.iter().fold((0.0, 0.0), |(xx, xd), a| {
+        (
+            xx + a.position_m * a.position_m,
+            xd + a.position_m * deflection(a),
+        )
+    });
+    let slope = (n * sxd - sx * sd) / (n * sxx - sx * sx);
+    let c0 = (sd - slope * sx) / n;
+    for a in axles {
+        a.design_travel_m = deflection(a) - (c0 + slope * a.position_m);
+    }
 }
 
 /// Checks that neighbouring axles are at least a wheel diameter `2 r_u` apart (the tire is
@@ -353,6 +385,18 @@ impl Distribution {
                 axles: MAX_AXLES,
             });
         }
+        // Shares within a rounding of [0, 1] (a projection's) are the bounds.
+        let mut exact = [0.0; MAX_AXLES];
+        for (e, s) in exact.iter_mut().zip(shares) {
+            *e = if (-1e-12..0.0).contains(s) {
+                0.0
+            } else if (1.0..1.0 + 1e-12).contains(s) {
+                1.0
+            } else {
+                *s
+            };
+        }
+        let shares = &exact[..n];
         let mut d = Self::from_pct(&pct[..n], n)?;
         // Keep the shares exactly as given.
         d.shares[..n].copy_from_slice(shares);

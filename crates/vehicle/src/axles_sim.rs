@@ -110,6 +110,7 @@ pub struct AxlesVehicle<'a> {
     n_wheels: usize,
     attach: [Vector3<f64>; MAX_WHEELS],
     preload: [f64; MAX_WHEELS],
+    design_travel: [f64; MAX_WHEELS],
     spring: [(f64, f64); MAX_WHEELS],
     m_u: [f64; MAX_WHEELS],
     g_e: Vector3<f64>,
@@ -161,6 +162,7 @@ impl<'a> AxlesVehicle<'a> {
         let hb = 0.5 * chassis.track;
         let mut attach = [Vector3::zeros(); MAX_WHEELS];
         let mut preload = [0.0; MAX_WHEELS];
+        let mut design_travel = [0.0; MAX_WHEELS];
         let mut spring = [(0.0, 0.0); MAX_WHEELS];
         let mut m_u = [0.0; MAX_WHEELS];
         for (k, a) in chassis.axles().iter().enumerate() {
@@ -168,6 +170,7 @@ impl<'a> AxlesVehicle<'a> {
                 let w = 2 * k + side;
                 attach[w] = Vector3::new(a.position_m, y, e);
                 preload[w] = a.preload_n;
+                design_travel[w] = a.design_travel_m;
                 spring[w] = (a.spring_n_per_m, a.damper_n_s_per_m);
                 m_u[w] = a.unsprung_mass_kg;
             }
@@ -181,6 +184,7 @@ impl<'a> AxlesVehicle<'a> {
             n_wheels: 2 * n,
             attach,
             preload,
+            design_travel,
             spring,
             m_u,
             g_e: Vector3::new(-g * sa, 0.0, g * ca),
@@ -220,6 +224,14 @@ impl<'a> AxlesVehicle<'a> {
     ) -> Result<AxlesEvaluation, VehicleError> {
         let ch = &self.chassis;
         let n = self.n_wheels;
+        if ruts.len() < n - 2 {
+            return Err(ParamError::OutOfRange {
+                field: "ruts",
+                value: ruts.len() as f64,
+                range: "one rut map per side of every axle but the last",
+            }
+            .into());
+        }
         let body = Body::of(y.as_slice(), self.g_e);
         let (t_tot, i_rate) = self.pi.command(self.target_speed - y[ix::U], y[INTEGRAL]);
         let shares = self.distribution.shares();
@@ -233,6 +245,7 @@ impl<'a> AxlesVehicle<'a> {
                 contact: self.contact,
                 attach: self.attach[w],
                 preload: self.preload[w],
+                design_travel: self.design_travel[w],
                 spring: self.spring[w],
                 name: AXLE_WHEEL_NAMES[w],
             };
@@ -357,11 +370,13 @@ pub struct AxlesSimulation<'a> {
 }
 
 impl<'a> AxlesSimulation<'a> {
-    /// Starts from the static pose on the slope: each wheel at its static load on rigid
-    /// ground (preload plus unsprung weight) with the static sinkage of its soil history,
-    /// the body on the least-squares line through the wheel centres and each suspension at
-    /// the travel that puts its wheel there; velocity `V_0` along the terrain, zero-slip
-    /// spins; each rut map pre-filled with its axle's static rut.
+    /// Starts from a static pose on the slope: each wheel at its rigid-ground static load
+    /// (preload plus unsprung weight) with the static sinkage of its soil history, the body
+    /// on the least-squares line through the wheel centres and each suspension at the travel
+    /// that puts its wheel there (an exact rest on flat rigid ground at the tire's reference
+    /// pressure; on soil the run settles from it, as the two-axle one does); velocity `V_0`
+    /// along the terrain, zero-slip spins; each rut map pre-filled with its axle's static
+    /// rut.
     pub fn new(vehicle: AxlesVehicle<'a>) -> Result<Self, VehicleError> {
         let ch = vehicle.chassis.clone();
         let run = vehicle.run;
@@ -461,6 +476,11 @@ impl<'a> AxlesSimulation<'a> {
         &self.y
     }
 
+    /// The state derivative at the current state.
+    pub fn derivative(&self) -> &AxlesState {
+        &self.dy
+    }
+
     /// Forces, loads and slips at the current state.
     pub fn evaluation(&self) -> &AxlesEvaluation {
         &self.current
@@ -503,6 +523,14 @@ impl<'a> AxlesSimulation<'a> {
         let current = self
             .vehicle
             .evaluate(t_new, &y_new, &self.ruts, &hints, &mut dy)?;
+        if let Some((i, &v)) = dy.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(VehicleError::AxlesState {
+                t_s: t_new,
+                entry: format!("d/dt {}", entry_name(i)),
+                value: v,
+                bound: f64::INFINITY,
+            });
+        }
         self.t = t_new;
         self.y = y_new;
         self.dy = dy;

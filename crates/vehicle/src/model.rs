@@ -255,6 +255,7 @@ impl<'a> Vehicle<'a> {
                 contact: self.contacts[i],
                 attach: self.attach[i],
                 preload: self.preload[i],
+                design_travel: 0.0,
                 spring: self.spring[i],
                 name: WHEEL_NAMES[i],
             };
@@ -388,11 +389,14 @@ impl WheelCommon {
     }
 }
 
-/// One wheel: its contact, design position `A_i` in B \[m\], preload \[N\], `(k, c)` and name.
+/// One wheel: its contact, design position `A_i` in B \[m\], preload \[N\], the travel at
+/// which the spring carries it \[m\] (0 but for vehicles of three or more axles), `(k, c)`
+/// and name.
 pub(crate) struct WheelSpec<'c> {
     pub(crate) contact: &'c dyn Contact,
     pub(crate) attach: Vector3<f64>,
     pub(crate) preload: f64,
+    pub(crate) design_travel: f64,
     pub(crate) spring: (f64, f64),
     pub(crate) name: &'static str,
 }
@@ -477,7 +481,8 @@ pub(crate) fn wheel_forces(
     let f_tire_b = body.c * f_e;
     // V-6.3: suspension force on the unsprung mass along +z_B.
     let (k, damp) = spec.spring;
-    let fs = spec.preload - k * sigma - damp * sigma_dot;
+    // `σ − 0` is `σ` exactly, so a two-axle wheel computes what it always has.
+    let fs = spec.preload - k * (sigma - spec.design_travel) - damp * sigma_dot;
     Ok((w, f_tire_b, fs))
 }
 

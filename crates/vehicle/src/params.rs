@@ -168,12 +168,12 @@ impl Chassis {
         &self.params
     }
 
-    /// Total mass `m_t = m_s + 4 m_u` \[kg\].
+    /// Total mass `m_t = m_s + 2 Σ m_u,k` \[kg\] (`m_s + 4 m_u` for two axles).
     pub fn total_mass_kg(&self) -> f64 {
         self.m_t
     }
 
-    /// Wheelbase `L = a + b` \[m\].
+    /// Wheelbase `L = a + b` \[m\] (first to last axle for more than two).
     pub fn wheelbase_m(&self) -> f64 {
         self.a + self.b
     }
@@ -289,7 +289,7 @@ fn layout(p: &VehicleParams, m_s: f64, g: f64) -> Result<(TwoAxle, Vec<Axle>), C
             )
             .into());
         }
-        let axles = axles::validate(&p.axles, m_s, g)?;
+        let mut axles = axles::validate(&p.axles, m_s, g)?;
         let (first, last) = (axles[0], axles[axles.len() - 1]);
         if axles.len() == 2 && first.unsprung_mass_kg.to_bits() != last.unsprung_mass_kg.to_bits() {
             return Err(AxleError::UnequalUnsprung {
@@ -312,6 +312,16 @@ fn layout(p: &VehicleParams, m_s: f64, g: f64) -> Result<(TwoAxle, Vec<Axle>), C
             )
             .into());
         }
+        if axles.len() == 2 {
+            // Two axles: the preloads of V-6.3, as for the front/rear keys, so that every
+            // model of the vehicle carries the same ones (the balance check makes them agree
+            // with the file's static loads to within a newton).
+            let l = two.1 + two.2;
+            axles[0].preload_n = m_s * g * two.2 / (2.0 * l);
+            axles[1].preload_n = m_s * g * two.1 / (2.0 * l);
+        }
+        let kt0 = p.tire_stiffness_n_per_m;
+        axles::set_design_travel(&mut axles, kt0);
         return Ok((two, axles));
     }
     let [
@@ -351,6 +361,7 @@ fn layout(p: &VehicleParams, m_s: f64, g: f64) -> Result<(TwoAxle, Vec<Axle>), C
             unsprung_mass_kg: m_u,
             static_load_n: 2.0 * (preload + m_u * g),
             preload_n: preload,
+            design_travel_m: 0.0,
         }
     };
     let axles = vec![axle(a, b, kf, cf), axle(-b, a, kr, cr)];

@@ -230,6 +230,58 @@ fn on_rigid_ground_with_no_torque_the_loads_are_the_static_loads() {
     }
 }
 
+/// The 6×6 with unequal static loads that still balance (its rest tire deflections are not
+/// on one line along the body).
+fn unequal_6x6() -> VehicleParams {
+    let mut p = params(TRUCK_6X6);
+    for (a, s) in p.axles.iter_mut().zip([11835.0, 16998.1, 10544.2]) {
+        a.static_load_n = s;
+    }
+    p
+}
+
+#[test]
+fn at_rest_on_rigid_ground_every_axle_carries_its_static_load() {
+    // At the tire's reference pressure (240 kPa), no air, no rolling resistance, flat.
+    let tire = TestTire::new(0.0, 5.0);
+    let contact = DirectContact::new(&tire, &NoSoil);
+    let mut p = unequal_6x6();
+    p.air_density_kg_per_m3 = 0.0;
+    let c = Chassis::try_from(p).unwrap();
+    assert!(c.axles().iter().any(|a| a.design_travel_m.abs() > 1e-4));
+    let s = axles_steady_state(
+        &c,
+        &run(25.0, 0.0),
+        &Distribution::equal(3).unwrap(),
+        &contact,
+    )
+    .unwrap();
+    // To the file's own imbalance (its loads sum to 0.04 N under the weight).
+    for (a, spec) in s.axles().iter().zip(c.axles()) {
+        assert!(
+            (2.0 * a.wheel.load_n - spec.static_load_n).abs() < 0.05,
+            "{} vs {}",
+            2.0 * a.wheel.load_n,
+            spec.static_load_n
+        );
+    }
+    // A softer tire (140 kPa) moves load between the axles: the vehicle is indeterminate.
+    let soft = common::run(50.0, 25.0, 20.0, 0.0);
+    let soft = RunConfig {
+        inflation_pa: 140e3,
+        ..soft
+    };
+    let s = axles_steady_state(&c, &soft, &Distribution::equal(3).unwrap(), &contact).unwrap();
+    assert!(s.vertical_residual_n(&c).abs() < 1e-6);
+    let moved: f64 = s
+        .axles()
+        .iter()
+        .zip(c.axles())
+        .map(|(a, spec)| (2.0 * a.wheel.load_n - spec.static_load_n).abs())
+        .fold(0.0, f64::max);
+    assert!(moved > 1.0, "moved {moved} N");
+}
+
 #[test]
 fn joint_solve_of_two_axles_reproduces_the_determinate_loads() {
     let c = common::chassis();

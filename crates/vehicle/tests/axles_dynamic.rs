@@ -45,6 +45,37 @@ fn two_axles_run_as_the_two_axle_model() {
     }
 }
 
+#[test]
+fn the_initial_pose_rests_on_rigid_ground() {
+    // Unequal static loads (rest deflections off one line), rigid ground, no rolling
+    // resistance, no air, the reference pressure, V_0 = V_set: nothing moves.
+    let mut p = toml::from_str::<VehicleParams>(TRUCK_6X6).unwrap();
+    for (a, s) in p.axles.iter_mut().zip([11835.0, 16998.1, 10544.2]) {
+        a.static_load_n = s;
+    }
+    p.air_density_kg_per_m3 = 0.0;
+    let c = Chassis::try_from(p).unwrap();
+    let tire = common::TestTire::new(0.0, 5.0);
+    let contact = DirectContact::new(&tire, &common::NoSoil);
+    let run = common::run(50.0, 25.0, 25.0, 0.0);
+    let d = Distribution::equal(3).unwrap();
+    let sim = AxlesSimulation::new(AxlesVehicle::new(c, run, d, &contact).unwrap()).unwrap();
+    let dy = sim.derivative();
+    // Body heave and pitch accelerations, suspension accelerations, to the file's own
+    // imbalance (its loads sum to 0.04 N under the weight: 1e-5 m/s² on 3750 kg). A spring
+    // off its static load by the 150 N an off-line deflection gives would show as 3 m/s².
+    assert!(
+        dy[8].abs() < 1e-4 && dy[10].abs() < 1e-4,
+        "w' {} q' {}",
+        dy[8],
+        dy[10]
+    );
+    for w in 0..6 {
+        let a = dy[vehicle::axles_sim::sigma_dot(w)];
+        assert!(a.abs() < 1e-3, "sigma'' of wheel {w}: {a}");
+    }
+}
+
 /// Dynamic against steady for the 6×6: run to 30 s, average the last 5 s.
 fn six_by_six_case(pct: [f64; 3], grade: f64) {
     let c = Chassis::try_from(toml::from_str::<VehicleParams>(TRUCK_6X6).unwrap()).unwrap();

@@ -13,22 +13,22 @@
 //! three or more they depend on how the body sits on its springs, so they are solved jointly
 //! with the body heave `u` \[m\] (positive down) and pitch `θ` \[rad\] (positive nose up):
 //!
-//! `F_k = (K_k/k_k)(F0_k + m_u,k g cos α) + K_k (u − x_k θ − h_k)` per wheel,
+//! `F_k = (K_k/k_k)(F0_k + m_u,k g cos α) + K_k (u − x_k θ + σ̄_k − h_k)` per wheel,
 //!
 //! where `K_k = k_k k_t/(k_k + k_t)` is the suspension in series with the tire's vertical
-//! stiffness, `F0_k` the suspension preload, `x_k` the axle's position (forward of the CG)
-//! and `h_k = r_k + z0_k` the depth of the axle's ground below the virgin surface (rut plus
-//! its own sinkage). The loads must satisfy
+//! stiffness, `F0_k` the suspension preload, `σ̄_k` the travel at which the spring carries it
+//! ([`crate::AxleSpec::design_travel_m`]), `x_k` the axle's position (forward of the CG) and
+//! `h_k = r_k + z0_k` the depth of the axle's ground below the virgin surface (rut plus its
+//! own sinkage). The loads must satisfy
 //!
 //! * `2 Σ F_k = m_t g cos α` (vertical balance),
 //! * `2 Σ x_k (F_k − m_u,k g cos α) = −(e (m_s g sin α + D) + T_tot)` (pitch about the sprung
 //!   CG: grade, drag and the drive-torque reactions, as in the two-axle loads),
 //!
 //! and the force balance `R(T_tot) = 2 Σ Fx_k − (D + m_t g sin α) = 0` closes the problem.
-//! For a given `T_tot` the loads are iterated: every axle's slip is found by torque
-//! inversion at its load and history; the sinkages are linearised in the load
-//! (`z0_k(F) ≈ z0_k + c_k (F − F_k)`, `c_k` the secant of the iterations); the balances are
-//! then linear in `(u, θ)` and give the next loads, until they change by less than
+//! For a given `T_tot` the load map runs: every axle's slip by torque inversion at its load
+//! and history, the sinkages and ruts that follow, the balances (linear in `(u, θ)`) and the
+//! loads they give. Newton's method on `map(F) − F` (finite-difference Jacobian) solves it to
 //! [`LOAD_TOL_N`]. `R(T_tot)` is bracketed and solved as in the two-axle solver.
 //!
 //! A load below 10 N is an outcome, [`AxlesSteadyError::AxleLifted`], not an error.
@@ -59,8 +59,9 @@ use crate::params::{Chassis, RunConfig};
 pub const LOAD_TOL_N: f64 = 1e-3;
 
 /// A load residual below this fraction of the mean wheel load that has stopped falling is
-/// converged (see [`LOAD_TOL_N`]).
-const LOAD_STALL_REL: f64 = 1e-5;
+/// converged (see [`LOAD_TOL_N`]): near a saturating axle (slips above 0.7) the residual
+/// settles at 0.1–0.7 N, in the direction the balances leave free, without falling further.
+const LOAD_STALL_REL: f64 = 1e-4;
 
 /// Iterations of the load iteration before it is reported as not converging.
 const MAX_LOAD_ITER: usize = 50;
@@ -111,7 +112,8 @@ pub struct AxlesSteady {
     axles: [AxleSteady; MAX_AXLES],
     len: usize,
     /// Body heave `u` \[m\] (positive down): the depth of the body's axle line at the CG
-    /// relative to the tire centres' rest height on rigid ground (see the module docs).
+    /// below its design position, undeformed tires on the virgin surface with every spring at
+    /// its design travel (at rest on rigid ground it is about the tire deflection).
     pub heave_m: f64,
     /// Body pitch `θ` \[rad\] (positive nose up).
     pub pitch_rad: f64,
@@ -374,7 +376,8 @@ fn axle_consts(chassis: &Chassis, kt: f64, ca: f64) -> [AxleConst; MAX_AXLES] {
         *c = AxleConst {
             x: a.position_m,
             k_series,
-            base: k_series / k * (a.preload_n + unsprung),
+            // The spring carries F0 at its design travel σ̄ (0 for two axles).
+            base: k_series / k * (a.preload_n + unsprung) + k_series * a.design_travel_m,
             unsprung,
         };
     }
@@ -484,7 +487,8 @@ impl Default for Carry {
 /// the balances then give.
 #[derive(Debug, Clone, Copy)]
 struct Mapped {
-    wheels: [Option<Wheel>; MAX_AXLES],
+    /// The wheels (entries beyond `N` repeat the first).
+    wheels: [Wheel; MAX_AXLES],
     surface: [f64; MAX_AXLES],
     next: [f64; MAX_AXLES],
     u: f64,
@@ -492,7 +496,7 @@ struct Mapped {
 }
 
 /// Load step of the finite-difference Jacobian \[N\].
-const JACOBIAN_STEP_N: f64 = 1.0;
+const JACOBIAN_STEP_N: f64 = 0.25;
 
 #[derive(Debug, Clone, Copy)]
 struct JPoint {
@@ -611,7 +615,7 @@ impl<'a> Joint<'a> {
         warm: &mut [Warm; MAX_AXLES],
     ) -> Result<Result<Mapped, Infeasible>, AxlesSteadyError> {
         let shares = self.dist.shares();
-        let mut wheels = [None; MAX_AXLES];
+        let mut wheels: Option<[Wheel; MAX_AXLES]> = None;
         let mut surface = [0.0; MAX_AXLES];
         let (mut rut, mut s0) = (0.0, 0.0_f64);
         let w = self.consts.map(|c| c.k_series);
@@ -642,8 +646,18 @@ impl<'a> Joint<'a> {
             q[k] = con.base - con.k_series * (rut + z0);
             rut += z0;
             s0 = s0.max(wheel.sol.query.slip.max(0.0));
-            wheels[k] = Some(wheel);
+            match wheels.as_mut() {
+                Some(w) => w[k] = wheel,
+                None => wheels = Some([wheel; MAX_AXLES]),
+            }
         }
+        let Some(wheels) = wheels else {
+            return Err(AxlesSteadyError::InvalidInput {
+                field: "axles",
+                value: self.n as f64,
+                range: "2 to 5",
+            });
+        };
         let (u, theta) = self.pose(t, &w, &q);
         let mut next = [0.0; MAX_AXLES];
         for k in 0..self.n {
@@ -656,6 +670,18 @@ impl<'a> Joint<'a> {
             u,
             theta,
         }))
+    }
+
+    /// The loads the balances give at torque `t` on rigid ground (no sinkage, no rut): the
+    /// load iteration's first start.
+    fn rigid_ground_loads(&self, t: f64, carry: &mut Carry) {
+        let w = self.consts.map(|c| c.k_series);
+        let q = self.consts.map(|c| c.base);
+        let (u, theta) = self.pose(t, &w, &q);
+        for k in 0..self.n {
+            carry.loads[k] = q[k] + w[k] * (u - self.consts[k].x * theta);
+        }
+        carry.started = true;
     }
 
     /// `G(F) = L(F) − max(F, 10 N)` of a mapped point.
@@ -672,24 +698,45 @@ impl<'a> Joint<'a> {
     fn eval(&self, t: f64, carry: &mut Carry) -> Result<JEval, AxlesSteadyError> {
         let n = self.n;
         if !carry.started {
-            // Rigid ground: no sinkage.
-            let w = self.consts.map(|c| c.k_series);
-            let q = self.consts.map(|c| c.base);
-            let (u, theta) = self.pose(t, &w, &q);
-            for k in 0..n {
-                carry.loads[k] = q[k] + w[k] * (u - self.consts[k].x * theta);
-            }
-            carry.started = true;
+            self.rigid_ground_loads(t, carry);
         }
         let mut change = f64::INFINITY;
         let mut previous_norm = f64::INFINITY;
         let mut lifted_before: Option<usize> = None;
-        for iteration in 0..MAX_LOAD_ITER {
+        // An axle saturating at loads that are not yet the solution (the last torque's, or a
+        // Newton step too long) is not the outcome: the step is halved back towards the last
+        // loads that mapped, or the iteration restarts from the rigid-ground loads.
+        let mut last_good: Option<[f64; MAX_AXLES]> = None;
+        let mut retries = 0;
+        let mut restarted = false;
+        let mut saturated = None;
+        let mut best: Option<(f64, Mapped, [f64; MAX_AXLES])> = None;
+        let mut from: Option<([f64; MAX_AXLES], [f64; MAX_AXLES], f64, u32)> = None;
+        for _ in 0..MAX_LOAD_ITER {
             let loads = carry.loads;
             let m = match self.map(t, &loads, &mut carry.warm)? {
                 Ok(m) => m,
-                Err(why) => return Ok(JEval::Infeasible(why)),
+                Err(why) => {
+                    saturated = Some(why);
+                    match last_good {
+                        Some(good) if retries < 4 => {
+                            retries += 1;
+                            for k in 0..n {
+                                carry.loads[k] = 0.5 * (loads[k] + good[k]);
+                            }
+                        }
+                        None if !restarted => {
+                            restarted = true;
+                            self.rigid_ground_loads(t, carry);
+                        }
+                        _ => return Ok(JEval::Infeasible(why)),
+                    }
+                    continue;
+                }
             };
+            // The budget of halvings is per evaluation: a solution at the saturation edge
+            // would otherwise bounce between the two for ever.
+            last_good = Some(loads);
             let g = self.load_residual(&loads, &m);
             change = g[..n].iter().fold(0.0, |a, v| f64::max(a, v.abs()));
             let lifted = (0..n).find(|&k| m.next[k] < MIN_LOAD_N && loads[k] <= MIN_LOAD_N);
@@ -702,32 +749,27 @@ impl<'a> Joint<'a> {
                 }));
             }
             lifted_before = lifted;
-            // Near a saturating axle the slip, and with it the sinkage, is so sensitive to
-            // the load that the tire model's own tolerances leave the map noisy at the
-            // 0.01 N level: after a few steps, a residual below 1e-5 of the mean wheel load
-            // that stopped falling is converged too.
-            let stalled = iteration >= 8
-                && change <= LOAD_STALL_REL * self.half_weight / n as f64
-                && change > 0.5 * previous_norm;
-            if change <= LOAD_TOL_N || stalled {
-                if let Some(k) = (0..n).find(|&k| m.next[k] < MIN_LOAD_N) {
-                    return Ok(JEval::Infeasible(Infeasible::Lifted {
-                        axle: k + 1,
-                        load: m.next[k],
-                    }));
+            if change <= LOAD_TOL_N {
+                return Ok(self.finish(t, &m, &mut carry.loads, &loads));
+            }
+            if best
+                .as_ref()
+                .is_none_or(|b: &(f64, Mapped, [f64; MAX_AXLES])| change < b.0)
+            {
+                best = Some((change, m, loads));
+            }
+            // Backtracking: a Newton step that made the residual larger is halved (up to four
+            // times) from where it started.
+            if let Some((base, dx, base_change, halvings)) = from {
+                if change > base_change && halvings < 4 {
+                    let f = 0.5_f64.powi(halvings as i32 + 1);
+                    for k in 0..n {
+                        carry.loads[k] = base[k] + f * dx[k];
+                    }
+                    from = Some((base, dx, base_change, halvings + 1));
+                    continue;
                 }
-                // Every axle was solved by the map (n ≥ 2); the first fills the unused entries.
-                let Some(first) = m.wheels[0] else { break };
-                let wheels = m.wheels.map(|w| w.unwrap_or(first));
-                let pull: f64 = wheels[..n].iter().map(|wh| wh.sol.drawbar_pull_n).sum();
-                return Ok(JEval::Feasible(JPoint {
-                    t,
-                    residual: 2.0 * pull - self.resistance,
-                    wheels,
-                    surface: m.surface,
-                    u: m.u,
-                    theta: m.theta,
-                }));
+                from = None;
             }
             if carry.jacobian.is_none() || change > 0.5 * previous_norm {
                 carry.jacobian = Some(self.jacobian(t, &loads, &g, carry)?);
@@ -737,21 +779,70 @@ impl<'a> Joint<'a> {
                 .jacobian
                 .and_then(|j| j.lu().solve(&SVector::<f64, MAX_AXLES>::from(g)))
                 .map(|x| -x);
+            let mut base = loads;
+            for v in &mut base[..n] {
+                *v = v.max(MIN_LOAD_N);
+            }
             match step {
                 Some(dx) if dx.iter().all(|v| v.is_finite()) => {
+                    let mut d = [0.0; MAX_AXLES];
+                    d[..n].copy_from_slice(&dx.as_slice()[..n]);
                     for k in 0..n {
-                        carry.loads[k] = loads[k].max(MIN_LOAD_N) + dx[k];
+                        carry.loads[k] = base[k] + d[k];
                     }
+                    from = Some((base, d, change, 0u32));
                 }
                 // A singular Jacobian: a plain fixed-point step.
                 _ => carry.loads[..n].copy_from_slice(&m.next[..n]),
             }
+        }
+        // Near a saturating axle the slip, and with it the sinkage, is so sensitive to the
+        // load that the map is noisy and strongly curved: the best iterate is converged when
+        // its residual is below 1e-4 of the mean wheel load.
+        if let Some((residual, m, loads)) = best
+            && residual <= LOAD_STALL_REL * self.half_weight / n as f64
+        {
+            return Ok(self.finish(t, &m, &mut carry.loads, &loads));
+        }
+        // Iterates on both sides of a saturation that never settle: the solution is at the
+        // edge, and the axle saturates there.
+        if let Some(why) = saturated {
+            return Ok(JEval::Infeasible(why));
         }
         Err(AxlesSteadyError::LoadsNoConvergence {
             distribution: self.dist,
             torque_total_nm: t,
             iterations: MAX_LOAD_ITER,
             change_n: change,
+        })
+    }
+
+    /// The result of a converged load iteration: the wheels mapped at `loads`, or the lifted
+    /// axle; the loads are kept for the next evaluation.
+    fn finish(
+        &self,
+        t: f64,
+        m: &Mapped,
+        carry_loads: &mut [f64; MAX_AXLES],
+        loads: &[f64; MAX_AXLES],
+    ) -> JEval {
+        let n = self.n;
+        *carry_loads = *loads;
+        if let Some(k) = (0..n).find(|&k| m.next[k] < MIN_LOAD_N) {
+            return JEval::Infeasible(Infeasible::Lifted {
+                axle: k + 1,
+                load: m.next[k],
+            });
+        }
+        let wheels = m.wheels;
+        let pull: f64 = wheels[..n].iter().map(|wh| wh.sol.drawbar_pull_n).sum();
+        JEval::Feasible(JPoint {
+            t,
+            residual: 2.0 * pull - self.resistance,
+            wheels,
+            surface: m.surface,
+            u: m.u,
+            theta: m.theta,
         })
     }
 
@@ -766,16 +857,20 @@ impl<'a> Joint<'a> {
     ) -> Result<Jacobian, AxlesSteadyError> {
         let mut jac = -Jacobian::identity();
         for j in 0..self.n {
-            let mut probe = *loads;
-            probe[j] = loads[j].max(MIN_LOAD_N) + JACOBIAN_STEP_N;
-            let mut warm = carry.warm;
-            let Ok(m) = self.map(t, &probe, &mut warm)? else {
-                // Saturated at the probe: keep −I in this column (a fixed-point direction).
-                continue;
-            };
-            let gp = self.load_residual(&probe, &m);
-            for i in 0..self.n {
-                jac[(i, j)] = (gp[i] - g[i]) / JACOBIAN_STEP_N;
+            // A step up, or down where the step up saturates an axle; where both do, −I
+            // stays in this column (a fixed-point direction).
+            for step in [JACOBIAN_STEP_N, -JACOBIAN_STEP_N] {
+                let mut probe = *loads;
+                probe[j] = loads[j].max(MIN_LOAD_N) + step;
+                let mut warm = carry.warm;
+                let Ok(m) = self.map(t, &probe, &mut warm)? else {
+                    continue;
+                };
+                let gp = self.load_residual(&probe, &m);
+                for i in 0..self.n {
+                    jac[(i, j)] = (gp[i] - g[i]) / step;
+                }
+                break;
             }
         }
         Ok(jac)
@@ -1028,6 +1123,9 @@ pub struct OptimalDistribution {
     /// Steady solves of the search (two axles: the points of the split sweep, without the
     /// golden-section refinement's).
     pub evaluations: usize,
+    /// Solves of the search that failed numerically (not as an outcome); each counted as
+    /// infinitely expensive.
+    pub failed_solves: usize,
     /// Two axles: the split sweep it came from.
     pub two_axle: Option<OptimalSplit>,
 }
@@ -1055,6 +1153,7 @@ pub fn optimal_distribution(
             at_equal,
             power_saved_vs_equal_w: saved,
             evaluations: opt.grid.len(),
+            failed_solves: 0,
             two_axle: Some(opt),
         });
     }
@@ -1075,6 +1174,7 @@ pub fn optimal_distribution(
         }
     }
     let mut evaluations = 0;
+    let mut failed_solves = 0;
     let mut best: Option<AxlesSteady> = None;
     let mut cost = |shares: &[f64]| -> Result<f64, AxlesSteadyError> {
         let d = Distribution::from_shares(shares)?;
@@ -1087,6 +1187,11 @@ pub fn optimal_distribution(
                 Ok(s.power_w)
             }
             Err(e) if e.is_infeasible() => Ok(f64::INFINITY),
+            // A numerical failure at one point of the search costs that point, not the search.
+            Err(e) if e.kind() == "no_convergence" => {
+                failed_solves += 1;
+                Ok(f64::INFINITY)
+            }
             Err(e) => Err(e),
         }
     };
@@ -1110,6 +1215,7 @@ pub fn optimal_distribution(
         at_equal,
         power_saved_vs_equal_w: saved,
         evaluations: evaluations + 1,
+        failed_solves,
         two_axle: None,
     })
 }
@@ -1132,7 +1238,7 @@ fn project(y: &[f64]) -> ([f64; MAX_AXLES], f64) {
     let mut d = [0.0; MAX_AXLES];
     let mut dist2 = 0.0;
     for i in 0..n {
-        d[i] = (y[i] - tau).max(0.0);
+        d[i] = (y[i] - tau).clamp(0.0, 1.0);
         dist2 += (d[i] - y[i]) * (d[i] - y[i]);
     }
     (d, dist2.sqrt())
