@@ -150,15 +150,7 @@ impl<'a> AxlesVehicle<'a> {
         }
         let r_u = contact.radius_m();
         check_spacing(chassis.axles(), r_u)?;
-        if chassis.h_cg <= r_u {
-            return Err(ParamError::OutOfRange {
-                field: "cg_height_m",
-                value: chassis.h_cg,
-                range: "above the wheel radius R_u (e = h_cg - R_u > 0)",
-            }
-            .into());
-        }
-        let e = chassis.h_cg - r_u;
+        let e = chassis.cg_above(r_u)?;
         let hb = 0.5 * chassis.track;
         let mut attach = [Vector3::zeros(); MAX_WHEELS];
         let mut preload = [0.0; MAX_WHEELS];
@@ -175,8 +167,6 @@ impl<'a> AxlesVehicle<'a> {
                 m_u[w] = a.unsprung_mass_kg;
             }
         }
-        let (sa, ca) = run.slope_rad.sin_cos();
-        let g = chassis.g;
         Ok(Self {
             kt: chassis.tire_stiffness_n_per_m(run.inflation_pa),
             r_u,
@@ -187,13 +177,9 @@ impl<'a> AxlesVehicle<'a> {
             design_travel,
             spring,
             m_u,
-            g_e: Vector3::new(-g * sa, 0.0, g * ca),
-            f_hi: 5.0 * chassis.m_t * g,
-            pi: PiSpeedController {
-                kp: chassis.kp,
-                ki: chassis.ki,
-                t_max: chassis.t_max,
-            },
+            g_e: chassis.gravity_on_slope(run.slope_rad),
+            f_hi: 5.0 * chassis.m_t * chassis.g,
+            pi: chassis.speed_controller(),
             target_speed: run.target_speed,
             distribution,
             chassis,

@@ -148,15 +148,8 @@ impl<'a> Vehicle<'a> {
                 range: "the same undeformed radius on all four wheels",
             });
         }
-        if chassis.h_cg <= r_u {
-            return Err(ParamError::OutOfRange {
-                field: "cg_height_m",
-                value: chassis.h_cg,
-                range: "above the wheel radius R_u (e = h_cg - R_u > 0)",
-            });
-        }
+        let e = chassis.cg_above(r_u)?;
         let split = TorqueSplit::from_rear_pct(run.split_rear * 100.0)?;
-        let e = chassis.h_cg - r_u;
         let (a, b, hb) = (chassis.a, chassis.b, 0.5 * chassis.track);
         let attach = [
             Vector3::new(a, -hb, e),
@@ -167,8 +160,6 @@ impl<'a> Vehicle<'a> {
         let (pf, pr) = (chassis.preload_n(true), chassis.preload_n(false));
         let sf = (chassis.k[0], chassis.c[0]);
         let sr = (chassis.k[1], chassis.c[1]);
-        let (sa, ca) = run.slope_rad.sin_cos();
-        let g = chassis.g;
         Ok(Self {
             kt: chassis.tire_stiffness_n_per_m(run.inflation_pa),
             r_u,
@@ -176,13 +167,9 @@ impl<'a> Vehicle<'a> {
             attach,
             preload: [pf, pf, pr, pr],
             spring: [sf, sf, sr, sr],
-            g_e: Vector3::new(-g * sa, 0.0, g * ca),
-            f_hi: 5.0 * chassis.m_t * g,
-            pi: PiSpeedController {
-                kp: chassis.kp,
-                ki: chassis.ki,
-                t_max: chassis.t_max,
-            },
+            g_e: chassis.gravity_on_slope(run.slope_rad),
+            f_hi: 5.0 * chassis.m_t * chassis.g,
+            pi: chassis.speed_controller(),
             target_speed: run.target_speed,
             split,
             chassis,

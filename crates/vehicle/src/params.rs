@@ -217,6 +217,34 @@ impl Chassis {
         self.hitch_height
     }
 
+    /// The speed controller of V-9 with this chassis's gains and limit.
+    pub(crate) fn speed_controller(&self) -> crate::control::PiSpeedController {
+        crate::control::PiSpeedController {
+            kp: self.kp,
+            ki: self.ki,
+            t_max: self.t_max,
+        }
+    }
+
+    /// Gravity in the earth frame on a slope of `slope_rad` \[rad\] (`X` uphill) \[m/s²\].
+    pub(crate) fn gravity_on_slope(&self, slope_rad: f64) -> nalgebra::Vector3<f64> {
+        let (sa, ca) = slope_rad.sin_cos();
+        nalgebra::Vector3::new(-self.g * sa, 0.0, self.g * ca)
+    }
+
+    /// `e = h_cg − R_u` \[m\] for wheels of radius `r_u`, or the error when the sprung CG is not
+    /// above the wheel centres.
+    pub(crate) fn cg_above(&self, r_u: f64) -> Result<f64, ParamError> {
+        if self.h_cg <= r_u {
+            return Err(ParamError::OutOfRange {
+                field: "cg_height_m",
+                value: self.h_cg,
+                range: "above the wheel radius R_u (e = h_cg - R_u > 0)",
+            });
+        }
+        Ok(self.h_cg - r_u)
+    }
+
     /// The axles, front to back (2 to 5).
     pub fn axles(&self) -> &[Axle] {
         &self.axles
