@@ -110,7 +110,8 @@ fn bench_mobility(c: &mut Criterion) {
 }
 
 /// The joint steady state of the illustrative 6×6 at equal shares on the same sand and
-/// wheel, and its optimal distribution (Nelder–Mead from four starts).
+/// wheel, its mobility (the unit of a map's distribution group), and its optimal
+/// distribution (Nelder–Mead from four starts).
 fn bench_axles(c: &mut Criterion) {
     let soil = sand(9.81);
     let tire = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
@@ -120,6 +121,9 @@ fn bench_axles(c: &mut Criterion) {
     let contact = DirectContact::new(&tire, &soil);
     c.bench_function("steady_state_6x6_sand_kphi_g_equal", |b| {
         b.iter(|| vehicle::axles_steady_state(&chassis, &run, &equal, &contact).unwrap())
+    });
+    c.bench_function("mobility_6x6_sand_kphi_g_equal", |b| {
+        b.iter(|| vehicle::axles_mobility(&chassis, &run, &equal, &contact).unwrap())
     });
     let mut group = c.benchmark_group("optimum");
     group.sample_size(10);

@@ -66,5 +66,6 @@ pub use steady::{
 };
 pub use steady::{
     AxleSteady, AxlesSteady, AxlesSteadyError, DistributionSearch, LOAD_TOL_N, Method,
-    OptimalDistribution, axles_steady_state, axles_steady_state_joint, optimal_distribution,
+    OptimalDistribution, axles_mobility, axles_mobility_joint, axles_steady_state,
+    axles_steady_state_joint, optimal_distribution,
 };

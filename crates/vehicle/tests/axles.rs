@@ -1,6 +1,7 @@
 //! Vehicles with N axles: the `[[axle]]` tables and their named errors, the joint steady
 //! state (balances, its reduction to the two-axle loads, rigid-ground static loads, the pass
-//! histories along the axles) and the optimal distribution against a 5 % grid.
+//! histories along the axles), the optimal distribution against a 5 % grid, and the traction
+//! reserve with the hitch load in the joint loads.
 #![allow(clippy::unwrap_used)] // tests
 
 mod common;
@@ -9,8 +10,9 @@ use common::{NoSoil, TestTire};
 use tire::DirectContact;
 use vehicle::{
     AxleError, AxleParams, AxlesSteady, AxlesSteadyError, Chassis, ChassisError, Distribution,
-    DistributionError, DistributionSearch, Method, RunConfig, VehicleParams, axles_steady_state,
-    axles_steady_state_joint, optimal_distribution, optimal_split,
+    DistributionError, DistributionSearch, HITCH_TOL_N, Method, RunConfig, TractionLimit,
+    VehicleParams, axles_mobility, axles_mobility_joint, axles_steady_state,
+    axles_steady_state_joint, mobility, optimal_distribution, optimal_split,
 };
 
 const TRUCK_6X6: &str = include_str!("../../../data/vehicles/truck_6x6.toml");
@@ -173,6 +175,12 @@ fn distributions_must_fit_the_vehicle_and_sum_to_100() {
 /// The balances every steady state must satisfy, from the chassis alone: vertical, pitch
 /// about the sprung CG and longitudinal; the wheel torque balances; `P = 2 Σ T ω`.
 fn check_balances(c: &Chassis, s: &AxlesSteady) {
+    check_balances_with_hitch(c, s, 0.0, 0.0);
+}
+
+/// [`check_balances`] with a drawbar load `f_h` \[N\] pulling back at `arm` \[m\] above the
+/// axle line: it joins the resistance and its moment the pitch balance.
+fn check_balances_with_hitch(c: &Chassis, s: &AxlesSteady, f_h: f64, arm: f64) {
     let (sa, ca) = s.slope_rad.sin_cos();
     let g = c.gravity();
     let w = c.total_mass_kg() * g;
@@ -185,10 +193,10 @@ fn check_balances(c: &Chassis, s: &AxlesSteady) {
         .zip(c.axles())
         .map(|(a, spec)| 2.0 * spec.position_m * (a.wheel.load_n - spec.unsprung_mass_kg * g * ca))
         .sum();
-    let want = -(e * (c.sprung_mass_kg() * g * sa + s.drag_n) + s.torque_total_nm);
+    let want = -(e * (c.sprung_mass_kg() * g * sa + s.drag_n) + arm * f_h + s.torque_total_nm);
     assert!((moment - want).abs() < 1e-6 * w, "pitch {moment} vs {want}");
     let pull: f64 = s.axles().iter().map(|a| 2.0 * a.wheel.drawbar_pull_n).sum();
-    let resist = s.drag_n + w * sa;
+    let resist = s.drag_n + w * sa + f_h;
     assert!((pull - resist).abs() < 0.01, "ΣFx {pull} vs {resist}");
     let mut power = 0.0;
     for a in s.axles() {
@@ -397,4 +405,175 @@ fn optimal_distribution_of_two_axles_is_the_optimal_split() {
         split.optimum.power_w.to_bits()
     );
     assert!((opt.optimum.distribution.shares()[1] - split.split_rear_pct / 100.0).abs() < 1e-15);
+}
+
+fn with_hitch(text: &str, hitch_height_m: Option<f64>) -> Chassis {
+    let mut p = params(text);
+    p.hitch_height_m = hitch_height_m;
+    Chassis::try_from(p).unwrap()
+}
+
+/// The joint loads carry the hitch load as the two-axle loads do: on the SUV, the joint
+/// search gives the two-axle search's maximum, limit and reserve, with the hitch at the axle
+/// height and well above it.
+#[test]
+fn joint_reserve_of_two_axles_reproduces_the_two_axle_reserve() {
+    let wheel = common::rigid_wheel();
+    let sand = common::sand_kphi_g();
+    let contact = DirectContact::new(&wheel, &sand);
+    let suv = common::SUV_TABLE4;
+    for (hitch, grade, rear_pct) in [(None, 0.0, 50.0), (Some(1.2), 0.1, 70.0)] {
+        let c = with_hitch(suv, hitch);
+        let d = Distribution::from_pct(&[100.0 - rear_pct, rear_pct], 2).unwrap();
+        let r = common::run(rear_pct, 25.0, 20.0, grade);
+        let two = mobility(&c, &r, &contact).unwrap();
+        let joint = axles_mobility_joint(&c, &r, &d, &contact).unwrap();
+        let via = axles_mobility(&c, &r, &d, &contact).unwrap();
+        assert_eq!(
+            via.reserve.reserve_n.to_bits(),
+            two.reserve.reserve_n.to_bits()
+        );
+        assert_eq!(joint.goes(), two.goes());
+        assert_eq!(joint.limit, two.limit);
+        assert_eq!(joint.reserve.limit, two.reserve.limit);
+        let scale = two.reserve.reserve_n.abs().max(100.0);
+        assert!(
+            (joint.max_residual_n - two.max_residual_n).abs() < 1e-4 * scale,
+            "R* {} vs {}",
+            joint.max_residual_n,
+            two.max_residual_n
+        );
+        assert!(
+            (joint.reserve.reserve_n - two.reserve.reserve_n).abs() < 1e-4 * scale,
+            "reserve {} vs {}",
+            joint.reserve.reserve_n,
+            two.reserve.reserve_n
+        );
+        let (a, b) = (&joint.reserve.at_max, &two.reserve.at_max);
+        assert!(
+            (a.axles()[0].wheel.load_n - b.front.load_n).abs() < 0.05,
+            "front load"
+        );
+        assert!(
+            (a.axles()[1].wheel.load_n - b.rear.load_n).abs() < 0.05,
+            "rear load"
+        );
+        eprintln!(
+            "hitch {hitch:?}, grade {grade}: reserve {:.3} N joint vs {:.3} N two-axle ({})",
+            joint.reserve.reserve_n, two.reserve.reserve_n, two.reserve.limit
+        );
+    }
+}
+
+/// A 6×6 on the sand: it goes exactly when `R* ≥ 0`, its steady state is the steady solver's,
+/// the operating point at the reserve balances every force and moment with the reserve on the
+/// hitch, a hitch at the axle height gives the reserve `R*` at once, a higher one moves load
+/// to the rear axles, and the reserve falls as the grade rises.
+#[test]
+fn six_by_six_reserve_closes_the_balances_with_its_load_on_the_hitch() {
+    let wheel = common::rigid_wheel();
+    let sand = common::sand_kphi_g();
+    let contact = DirectContact::new(&wheel, &sand);
+    let r_u = 0.4;
+    let equal = Distribution::equal(3).unwrap();
+    let rear = Distribution::from_pct(&[20.0, 30.0, 50.0], 3).unwrap();
+    for d in [equal, rear] {
+        let mut last_reserve = f64::INFINITY;
+        for grade in [0.0, 0.1, 0.2] {
+            let r = run(25.0, grade);
+            let low = with_hitch(TRUCK_6X6, None);
+            let m = axles_mobility(&low, &r, &d, &contact).unwrap();
+            assert_eq!(m.goes(), m.max_residual_n >= 0.0);
+            assert_eq!(m.reserve.iterations, 1);
+            assert_eq!(m.reserve.reserve_n.to_bits(), m.max_residual_n.to_bits());
+            match axles_steady_state(&low, &r, &d, &contact) {
+                Ok(s) => {
+                    let got = m.steady.unwrap();
+                    assert!((got.power_w / s.power_w - 1.0).abs() < 1e-6, "power");
+                    check_balances(&low, &got);
+                }
+                Err(e) => assert!(!m.goes(), "steady solver: {e}"),
+            }
+            if !m.goes() {
+                continue;
+            }
+            let at = &m.reserve.at_max;
+            assert!(
+                at.residual_n.abs() <= HITCH_TOL_N,
+                "residual {}",
+                at.residual_n
+            );
+            check_balances_with_hitch(&low, at, m.reserve.reserve_n, 0.0);
+            assert!(
+                m.reserve.reserve_n < last_reserve,
+                "reserve rises with the grade"
+            );
+            last_reserve = m.reserve.reserve_n;
+
+            let h = 1.2;
+            let high = with_hitch(TRUCK_6X6, Some(h));
+            let mh = axles_mobility(&high, &r, &d, &contact).unwrap();
+            assert_eq!(mh.goes(), m.goes());
+            let at_h = &mh.reserve.at_max;
+            assert!(
+                at_h.residual_n.abs() <= HITCH_TOL_N,
+                "{d} at {grade}: residual {} N at the reserve {} N ({}, {} evaluations)",
+                at_h.residual_n,
+                mh.reserve.reserve_n,
+                mh.reserve.limit,
+                mh.reserve.iterations
+            );
+            check_balances_with_hitch(&high, at_h, mh.reserve.reserve_n, h - r_u);
+            // A load on a higher hitch pitches the nose up: a larger share on the rear axle.
+            let rear_share = |s: &AxlesSteady| {
+                let loads: Vec<f64> = s.axles().iter().map(|a| a.wheel.load_n).collect();
+                loads[2] / loads.iter().sum::<f64>()
+            };
+            assert!(
+                rear_share(at_h) > rear_share(at),
+                "the hitch moves load to the rear"
+            );
+            eprintln!(
+                "{d} at {grade}: R* {:.1} N ({}), reserve with a {h} m hitch {:.1} N ({}, {} \
+                 evaluations)",
+                m.reserve.reserve_n,
+                m.reserve.limit,
+                mh.reserve.reserve_n,
+                mh.reserve.limit,
+                mh.reserve.iterations
+            );
+        }
+    }
+}
+
+/// An axle that saturates first bounds the reserve, and it is named by its number: on the
+/// test tire (pull linear in the slip) with all the torque on the middle axle, the maximum
+/// is where that axle reaches `s_max`, and it is the pull the tire law gives there.
+#[test]
+fn a_saturating_axle_is_named_in_the_limit() {
+    let tire = TestTire::new(0.05, 0.5);
+    let contact = DirectContact::new(&tire, &NoSoil);
+    let c = chassis(TRUCK_6X6);
+    let d = Distribution::from_pct(&[0.0, 100.0, 0.0], 3).unwrap();
+    let m = axles_mobility(&c, &run(25.0, 0.0), &d, &contact).unwrap();
+    assert_eq!(m.limit, TractionLimit::Slip(vehicle::Axle::Numbered(2)));
+    let at = &m.reserve.at_max;
+    let s_max = c.failure_slip();
+    let slip = at.axles()[1].wheel.slip;
+    assert!(slip <= s_max && s_max - slip < 1e-5, "slip {slip}");
+    let pull: f64 = at
+        .axles()
+        .iter()
+        .map(|a| 2.0 * (-0.05 + 0.5 * a.wheel.slip) * a.wheel.load_n)
+        .sum();
+    let want = pull - at.drag_n;
+    assert!(
+        (m.max_residual_n - want).abs() < 1e-6 * want.abs(),
+        "{} vs {want}",
+        m.max_residual_n
+    );
+    // The towed axles roll at the slip of zero torque.
+    for k in [0, 2] {
+        assert!(at.axles()[k].wheel.slip.abs() < 1e-9);
+    }
 }

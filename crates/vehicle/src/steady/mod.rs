@@ -46,7 +46,8 @@ mod reserve;
 
 pub use multi::{
     AxleSteady, AxlesSteady, AxlesSteadyError, DistributionSearch, LOAD_TOL_N, Method,
-    OptimalDistribution, axles_steady_state, axles_steady_state_joint, optimal_distribution,
+    OptimalDistribution, axles_mobility, axles_mobility_joint, axles_steady_state,
+    axles_steady_state_joint, optimal_distribution,
 };
 pub use reserve::{HITCH_TOL_N, Mobility, TractionLimit, TractionReserve, mobility};
 

@@ -44,9 +44,11 @@ use terrain::PassHistory;
 use tire::Contact;
 use tire::roots::{RootError, brent};
 
+use super::reserve::{Balance, Probe, impl_sample, mobility_of};
 use super::{
-    Axle, Inversion, Inverter, MAX_BRACKET_STEPS, MAX_BRENT_ITER, OptimalSplit, SplitSearch,
-    SteadyError, SteadyState, TORQUE_TOL_NM, Warm, Wheel, WheelSteady, optimal_split, steady_state,
+    Axle, Inversion, Inverter, MAX_BRACKET_STEPS, MAX_BRENT_ITER, Mobility, OptimalSplit,
+    SplitSearch, SteadyError, SteadyState, TORQUE_TOL_NM, TractionLimit, TractionReserve, Warm,
+    Wheel, WheelSteady, mobility, optimal_split, steady_state,
 };
 use crate::axles::{AxleError, Distribution, DistributionError, MAX_AXLES, check_spacing};
 use crate::load::MIN_LOAD_N;
@@ -63,8 +65,10 @@ pub const LOAD_TOL_N: f64 = 1e-3;
 /// settles at 0.1–0.7 N, in the direction the balances leave free, without falling further.
 const LOAD_STALL_REL: f64 = 1e-4;
 
-/// Iterations of the load iteration before it is reported as not converging.
-const MAX_LOAD_ITER: usize = 50;
+/// Iterations of the load iteration before it is reported as not converging. Near a
+/// saturating axle under a hitch load the finite-difference Newton steps on the noisy map
+/// converge only linearly, and take more than 50 iterations.
+const MAX_LOAD_ITER: usize = 200;
 
 /// Which solver produced a steady state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -314,11 +318,7 @@ pub fn axles_steady_state(
 ) -> Result<AxlesSteady, AxlesSteadyError> {
     check_fit(chassis, distribution, contact)?;
     if chassis.axle_count() == 2 {
-        let cfg = RunConfig {
-            split_rear: distribution.shares()[1],
-            ..*run
-        };
-        let s = steady_state(chassis, &cfg, contact)?;
+        let s = steady_state(chassis, &two_axle(run, distribution), contact)?;
         return Ok(from_two_axle(chassis, run, distribution, contact, &s));
     }
     axles_steady_state_joint(chassis, run, distribution, contact)
@@ -335,6 +335,63 @@ pub fn axles_steady_state_joint(
 ) -> Result<AxlesSteady, AxlesSteadyError> {
     check_fit(chassis, distribution, contact)?;
     Joint::new(chassis, run, distribution, contact)?.solve()
+}
+
+/// Whether `distribution` goes, its steady state and its traction reserve (as
+/// [`super::mobility`] for a split): the maximum of `R(T_tot)` over the feasible torques and
+/// the largest extra drawbar load the vehicle sustains, pulling back at the hitch height
+/// (the vehicle file's, else the axle height `R_u`). The hitch load joins the resistance and
+/// its moment `(h_h − R_u) F_h` enters the pitch balance of the joint loads, so it moves load
+/// towards the rear axles. Two axles take the two-axle search unchanged; more take the joint
+/// loads ([`axles_mobility_joint`]). Errors as for [`super::mobility`]: bad input, a
+/// numerical failure, and the outcomes that leave no feasible torque at all.
+pub fn axles_mobility(
+    chassis: &Chassis,
+    run: &RunConfig,
+    distribution: &Distribution,
+    contact: &dyn Contact,
+) -> Result<Mobility<AxlesSteady>, AxlesSteadyError> {
+    check_fit(chassis, distribution, contact)?;
+    if chassis.axle_count() == 2 {
+        let m = mobility(chassis, &two_axle(run, distribution), contact)?;
+        let convert = |s: &SteadyState| from_two_axle(chassis, run, distribution, contact, s);
+        return Ok(Mobility {
+            steady: m.steady.as_ref().map(convert),
+            max_residual_n: m.max_residual_n,
+            limit: m.limit,
+            reserve: TractionReserve {
+                reserve_n: m.reserve.reserve_n,
+                limit: m.reserve.limit,
+                hitch_height_m: m.reserve.hitch_height_m,
+                at_max: convert(&m.reserve.at_max),
+                iterations: m.reserve.iterations,
+            },
+        });
+    }
+    axles_mobility_joint(chassis, run, distribution, contact)
+}
+
+/// [`axles_mobility`] on the joint loads for any number of axles; for two it reproduces the
+/// two-axle search (a test checks it).
+pub fn axles_mobility_joint(
+    chassis: &Chassis,
+    run: &RunConfig,
+    distribution: &Distribution,
+    contact: &dyn Contact,
+) -> Result<Mobility<AxlesSteady>, AxlesSteadyError> {
+    check_fit(chassis, distribution, contact)?;
+    let mut joint = Joint::new(chassis, run, distribution, contact)?;
+    let r_u = contact.radius_m();
+    let hitch_height_m = chassis.hitch_height_m().unwrap_or(r_u);
+    mobility_of(&mut joint, hitch_height_m, r_u, &mut Carry::default())
+}
+
+/// The two-axle run of a two-axle distribution: its rear share as the split.
+fn two_axle(run: &RunConfig, distribution: &Distribution) -> RunConfig {
+    RunConfig {
+        split_rear: distribution.shares()[1],
+        ..*run
+    }
 }
 
 fn check_fit(
@@ -451,10 +508,16 @@ struct Joint<'a> {
     drag: f64,
     /// `m_t g cos α / 2` \[N\]: what the loads of one side carry.
     half_weight: f64,
-    /// `e (m_s g sin α + D)` \[N m\].
+    /// `e (m_s g sin α + D) + (h_h − R_u) F_h` \[N m\]: the pitch moment about the axle line
+    /// of grade, drag and the hitch load.
     hub: f64,
-    /// `D + m_t g sin α` \[N\].
+    /// `D + m_t g sin α + F_h` \[N\].
     resistance: f64,
+    /// `hub` and `resistance` without a hitch load.
+    hub_free: f64,
+    resistance_free: f64,
+    /// Extra drawbar load `F_h` \[N\] (0 but for the traction reserve).
+    hitch_force: f64,
     t_max: f64,
 }
 
@@ -579,6 +642,9 @@ impl<'a> Joint<'a> {
             half_weight: 0.5 * m_t * g * ca,
             hub: e * (chassis.sprung_mass_kg() * g * sa + drag),
             resistance: drag + m_t * g * sa,
+            hub_free: e * (chassis.sprung_mass_kg() * g * sa + drag),
+            resistance_free: drag + m_t * g * sa,
+            hitch_force: 0.0,
             t_max: chassis.max_torque_nm(),
         })
     }
@@ -710,14 +776,27 @@ impl<'a> Joint<'a> {
         let mut retries = 0;
         let mut restarted = false;
         let mut saturated = None;
+        let mut no_contact = None;
         let mut best: Option<(f64, Mapped, [f64; MAX_AXLES])> = None;
         let mut from: Option<([f64; MAX_AXLES], [f64; MAX_AXLES], f64, u32)> = None;
         for _ in 0..MAX_LOAD_ITER {
             let loads = carry.loads;
-            let m = match self.map(t, &loads, &mut carry.warm)? {
+            // A tire model that finds no contact at an iterate's load (a wheel buried under a
+            // load far from the solution) is treated as a saturating iterate: an outcome only
+            // if it persists.
+            let bad = match self.map(t, &loads, &mut carry.warm) {
+                Ok(Ok(m)) => Ok(m),
+                Ok(Err(why)) => Err(Ok(why)),
+                Err(
+                    e @ AxlesSteadyError::Solve(
+                        SteadyError::Contact { .. } | SteadyError::NoSlipRoot { .. },
+                    ),
+                ) => Err(Err(e)),
+                Err(e) => return Err(e),
+            };
+            let m = match bad {
                 Ok(m) => m,
                 Err(why) => {
-                    saturated = Some(why);
                     match last_good {
                         Some(good) if retries < 4 => {
                             retries += 1;
@@ -725,11 +804,26 @@ impl<'a> Joint<'a> {
                                 carry.loads[k] = 0.5 * (loads[k] + good[k]);
                             }
                         }
-                        None if !restarted => {
+                        // Once per evaluation, whether or not loads mapped before: the
+                        // iterates may have come from another torque's loads, far from here.
+                        _ if !restarted => {
                             restarted = true;
+                            retries = 0;
+                            last_good = None;
+                            from = None;
+                            carry.jacobian = None;
                             self.rigid_ground_loads(t, carry);
                         }
-                        _ => return Ok(JEval::Infeasible(why)),
+                        _ => {
+                            return match why {
+                                Ok(why) => Ok(JEval::Infeasible(why)),
+                                Err(e) => Err(e),
+                            };
+                        }
+                    }
+                    match why {
+                        Ok(why) => saturated = Some(why),
+                        Err(e) => no_contact = Some(e),
                     }
                     continue;
                 }
@@ -764,7 +858,7 @@ impl<'a> Joint<'a> {
                 if change > base_change && halvings < 4 {
                     let f = 0.5_f64.powi(halvings as i32 + 1);
                     for k in 0..n {
-                        carry.loads[k] = base[k] + f * dx[k];
+                        carry.loads[k] = (base[k] + f * dx[k]).min(self.half_weight);
                     }
                     from = Some((base, dx, base_change, halvings + 1));
                     continue;
@@ -787,8 +881,9 @@ impl<'a> Joint<'a> {
                 Some(dx) if dx.iter().all(|v| v.is_finite()) => {
                     let mut d = [0.0; MAX_AXLES];
                     d[..n].copy_from_slice(&dx.as_slice()[..n]);
+                    // No wheel of a solution carries more than the loads of its side together.
                     for k in 0..n {
-                        carry.loads[k] = base[k] + d[k];
+                        carry.loads[k] = (base[k] + d[k]).min(self.half_weight);
                     }
                     from = Some((base, d, change, 0u32));
                 }
@@ -808,6 +903,9 @@ impl<'a> Joint<'a> {
         // edge, and the axle saturates there.
         if let Some(why) = saturated {
             return Ok(JEval::Infeasible(why));
+        }
+        if let Some(e) = no_contact {
+            return Err(e);
         }
         Err(AxlesSteadyError::LoadsNoConvergence {
             distribution: self.dist,
@@ -1082,6 +1180,77 @@ impl<'a> Joint<'a> {
             useful_power_w: self.resistance * self.v,
             residual_n: p.residual,
         }
+    }
+}
+
+impl_sample!(JPoint);
+
+impl Balance for Joint<'_> {
+    type Point = JPoint;
+    type Carry = Carry;
+    type State = AxlesSteady;
+    type Error = AxlesSteadyError;
+
+    fn start(&self, carry: &mut Carry) -> Result<JPoint, AxlesSteadyError> {
+        match self.eval(0.0, carry)? {
+            JEval::Feasible(p) => Ok(p),
+            JEval::Infeasible(why) => Err(self.infeasible(0.0, f64::NAN, why)),
+        }
+    }
+
+    fn probe(&self, t: f64, carry: &mut Carry) -> Result<Probe<JPoint>, AxlesSteadyError> {
+        match self.eval(t, carry) {
+            Ok(JEval::Feasible(p)) => Ok(Probe::Feasible(p)),
+            Ok(JEval::Infeasible(Infeasible::Saturated { axle, .. })) => Ok(Probe::Bound(
+                TractionLimit::Slip(Axle::Numbered(axle as u8)),
+            )),
+            Ok(JEval::Infeasible(Infeasible::Lifted { .. })) => {
+                Ok(Probe::Bound(TractionLimit::WheelLift))
+            }
+            Err(AxlesSteadyError::Solve(
+                SteadyError::Contact { axle, .. } | SteadyError::NoSlipRoot { axle, .. },
+            )) => Ok(Probe::Bound(TractionLimit::TireFailure(axle))),
+            Err(e) => Err(e),
+        }
+    }
+
+    fn cap(&self) -> (f64, TractionLimit) {
+        // A lifting axle is found by the load solve itself, as a bound of the probes.
+        (self.t_max, TractionLimit::TorqueCap)
+    }
+
+    fn hitch_force(&self) -> f64 {
+        self.hitch_force
+    }
+
+    fn set_hitch(&mut self, force: f64, arm: f64) {
+        self.hitch_force = force;
+        self.hub = self.hub_free + arm * force;
+        self.resistance = self.resistance_free + force;
+    }
+
+    fn needs_braking(&self, residual_n: f64) -> AxlesSteadyError {
+        AxlesSteadyError::NeedsBraking {
+            distribution: self.dist,
+            residual_n,
+        }
+    }
+
+    fn is_infeasible(e: &AxlesSteadyError) -> bool {
+        e.is_infeasible()
+    }
+
+    fn refine(
+        &self,
+        lo: JPoint,
+        hi: JPoint,
+        carry: &mut Carry,
+    ) -> Result<AxlesSteady, AxlesSteadyError> {
+        Joint::refine(self, lo, hi, carry)
+    }
+
+    fn state(&self, p: &JPoint) -> AxlesSteady {
+        Joint::state(self, p)
     }
 }
 

@@ -63,8 +63,8 @@ pub enum TractionLimit {
     Slip(Axle),
     /// The maximum is at the driveline's torque limit `T_max` (`torque_cap`).
     TorqueCap,
-    /// The maximum is where a front wheel load falls to 10 N under the drive-torque reaction
-    /// (`wheel_lift`).
+    /// The maximum is where a wheel load falls to 10 N (`wheel_lift`): with two axles the
+    /// front under the drive-torque reaction, with more any axle the joint loads lift.
     WheelLift,
     /// The maximum is where the tire model finds no contact for this axle, for example a
     /// buried wheel (`tire_failure`).
@@ -111,9 +111,10 @@ impl std::fmt::Display for TractionLimit {
     }
 }
 
-/// The traction reserve of one split.
+/// The traction reserve of one split (or, with `S = `[`AxlesSteady`](crate::AxlesSteady), of one torque
+/// distribution over N axles).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TractionReserve {
+pub struct TractionReserve<S = SteadyState> {
     /// The largest extra drawbar load the split sustains `R*` \[N\]; negative when even
     /// without one the wheels cannot balance drag and grade (the deficit).
     pub reserve_n: f64,
@@ -124,26 +125,27 @@ pub struct TractionReserve {
     /// The operating point at the maximum with the load `reserve_n` on the hitch: its
     /// `useful_power_w` includes the drawbar power and its `residual_n` is the balance with
     /// that load (zero to [`HITCH_TOL_N`]).
-    pub at_max: SteadyState,
+    pub at_max: S,
     /// Evaluations of `max_T R(T; F_h)` (1 with the hitch at the axle height, or when the
     /// split does not go).
     pub iterations: u32,
 }
 
-/// Whether a split goes, its steady state and its traction reserve.
+/// Whether a split (or, with `S = `[`AxlesSteady`](crate::AxlesSteady), a distribution) goes, its steady state
+/// and its traction reserve.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Mobility {
+pub struct Mobility<S = SteadyState> {
     /// The steady state with no extra load; `Some` exactly when `R* ≥ 0`.
-    pub steady: Option<SteadyState>,
+    pub steady: Option<S>,
     /// The maximum of `R` with no extra load `max_T R(T)` \[N\] (its sign decides `go`).
     pub max_residual_n: f64,
     /// What bounds that maximum (for a split that does not go, its binding limit).
     pub limit: TractionLimit,
     /// The traction reserve.
-    pub reserve: TractionReserve,
+    pub reserve: TractionReserve<S>,
 }
 
-impl Mobility {
+impl<S> Mobility<S> {
     /// Whether the split has a steady state within the slip limit and the torque cap.
     pub fn goes(&self) -> bool {
         self.steady.is_some()
@@ -204,15 +206,72 @@ pub fn mobility(
     contact: &dyn Contact,
 ) -> Result<Mobility, SteadyError> {
     let mut problem = Problem::new(chassis, run, contact)?;
-    let r_u = contact.radius_m();
-    let hitch_height_m = chassis.hitch_height_m().unwrap_or(r_u);
-    let arm = hitch_height_m - r_u;
+    let hitch_height_m = chassis.hitch_height_m().unwrap_or(contact.radius_m());
     let mut warm = [Warm::default(); 2];
+    mobility_of(&mut problem, hitch_height_m, contact.radius_m(), &mut warm)
+}
 
-    let m0 = problem.maximum(&mut warm)?;
-    let max_residual_n = m0.best.residual;
+/// What the search for the maximum of `R(T_tot)` and for the traction reserve needs of a
+/// steady-state problem: the two-axle one (statically determinate loads) and the N-axle one
+/// (loads solved jointly) both provide it, so that both are searched by the same steps.
+pub(super) trait Balance {
+    /// One evaluation of `R` with the wheels it solved.
+    type Point: Sample;
+    /// What evaluations carry to the next one (warm starts).
+    type Carry;
+    /// The operating point reported.
+    type State;
+    /// Outcomes and errors.
+    type Error: From<tire::roots::RootError>;
+
+    /// `R(0)`; an error when the wheels fail already without torque.
+    fn start(&self, carry: &mut Self::Carry) -> Result<Self::Point, Self::Error>;
+    /// `R` at torque `t`, with the limits that end the feasible torques as values.
+    fn probe(&self, t: f64, carry: &mut Self::Carry) -> Result<Probe<Self::Point>, Self::Error>;
+    /// The upper end of the torque search \[N m\] and the limit it is.
+    fn cap(&self) -> (f64, TractionLimit);
+    /// The drawbar load on the hitch `F_h` \[N\].
+    fn hitch_force(&self) -> f64;
+    /// Applies the drawbar load `force` \[N\] at `arm` \[m\] above the axle line.
+    fn set_hitch(&mut self, force: f64, arm: f64);
+    /// The outcome of an unloaded vehicle pushed forward without torque (`R(0) > 0`).
+    fn needs_braking(&self, residual_n: f64) -> Self::Error;
+    /// Whether `e` is a physical outcome (no feasible torque) rather than a failure.
+    fn is_infeasible(e: &Self::Error) -> bool;
+    /// The root of `R` between the feasible `lo` (`R < 0`) and `hi` (`R ≥ 0`).
+    fn refine(
+        &self,
+        lo: Self::Point,
+        hi: Self::Point,
+        carry: &mut Self::Carry,
+    ) -> Result<Self::State, Self::Error>;
+    /// The operating point of an evaluation.
+    fn state(&self, p: &Self::Point) -> Self::State;
+}
+
+/// The torque and the force balance of one evaluation of `R`.
+pub(super) trait Sample: Copy {
+    /// `T_tot` \[N m\].
+    fn torque(&self) -> f64;
+    /// `R(T_tot)` \[N\].
+    fn residual(&self) -> f64;
+    /// Adds `by` \[N\] to the residual (the balance under another hitch load).
+    fn shift_residual(&mut self, by: f64);
+}
+
+/// Whether the problem `b` goes, its steady state and its traction reserve with the hitch at
+/// `hitch_height_m` \[m\] and the axle line at `r_u` \[m\] (module docs).
+pub(super) fn mobility_of<B: Balance>(
+    b: &mut B,
+    hitch_height_m: f64,
+    r_u: f64,
+    carry: &mut B::Carry,
+) -> Result<Mobility<B::State>, B::Error> {
+    let arm = hitch_height_m - r_u;
+    let m0 = maximum(b, carry)?;
+    let max_residual_n = m0.best.residual();
     let steady = if max_residual_n >= 0.0 {
-        Some(problem.first_root(&m0, &mut warm)?)
+        Some(first_root(b, &m0, carry)?)
     } else {
         None
     };
@@ -225,15 +284,15 @@ pub fn mobility(
         // the unloaded vehicle (a deficit is not a load on the hitch).
         (max_residual_n, m0.best, m0.limit, 1)
     } else {
-        problem.hitch_root(arm, &m0, &mut warm)?
+        hitch_root(b, arm, &m0, carry)?
     };
     // The operating point carries the load it was solved with; its residual is the balance
     // with the final load.
-    let solved_with = problem.hitch_force;
-    problem.set_hitch(force, arm);
+    let solved_with = b.hitch_force();
+    b.set_hitch(force, arm);
     let mut at = at;
-    at.residual -= force - solved_with;
-    let at_max = problem.state(&at);
+    at.shift_residual(-(force - solved_with));
+    let at_max = b.state(&at);
     Ok(Mobility {
         steady,
         max_residual_n,
@@ -251,126 +310,126 @@ pub fn mobility(
 /// One evaluation of `g(F) = max_T R(T; F)`: the load, `g` (`−∞` when the wheels have no
 /// feasible torque under that load), and the maximum's point and limit.
 #[derive(Clone, Copy)]
-struct HitchPoint {
+struct HitchPoint<P> {
     force: f64,
     g: f64,
-    at: Option<(Point, TractionLimit)>,
+    at: Option<(P, TractionLimit)>,
 }
 
-impl Problem<'_> {
-    fn hitch_point(
-        &mut self,
-        force: f64,
-        arm: f64,
-        warm: &mut [Warm; 2],
-    ) -> Result<HitchPoint, SteadyError> {
-        self.set_hitch(force, arm);
-        match self.maximum(warm) {
-            Ok(m) => Ok(HitchPoint {
-                force,
-                g: m.best.residual,
-                at: Some((m.best, m.limit)),
-            }),
-            Err(e) if e.is_infeasible() => Ok(HitchPoint {
-                force,
-                g: f64::NEG_INFINITY,
-                at: None,
-            }),
-            Err(e) => Err(e),
-        }
+fn hitch_point<B: Balance>(
+    b: &mut B,
+    force: f64,
+    arm: f64,
+    carry: &mut B::Carry,
+) -> Result<HitchPoint<B::Point>, B::Error> {
+    b.set_hitch(force, arm);
+    match maximum(b, carry) {
+        Ok(m) => Ok(HitchPoint {
+            force,
+            g: m.best.residual(),
+            at: Some((m.best, m.limit)),
+        }),
+        Err(e) if B::is_infeasible(&e) => Ok(HitchPoint {
+            force,
+            g: f64::NEG_INFINITY,
+            at: None,
+        }),
+        Err(e) => Err(e),
     }
+}
 
-    /// The traction reserve of a split that goes (`g(0) = R* > 0`, `m0`) with the hitch `arm`
-    /// \[m\] above the axle line: the root `F* > 0` of `g(F) = max_T R(T; F)` (the load
-    /// itself, less or more pull from the load it moves to the rear). From `F = 0` and
-    /// `F = R*` (the answer without transfer), secant steps forward until `g ≤ 0` (a load the
-    /// wheels cannot take at all counts as `g = −∞`), then regula falsi (Illinois) on the
-    /// bracket, to [`HITCH_TOL_N`]. Returns the load, the point at the maximum it was solved
-    /// with, what bounds that maximum, and the evaluations of `g`.
-    fn hitch_root(
-        &mut self,
-        arm: f64,
-        m0: &Maximum,
-        warm: &mut [Warm; 2],
-    ) -> Result<(f64, Point, TractionLimit, u32), SteadyError> {
-        debug_assert!(m0.best.residual > 0.0);
-        let done = |p: HitchPoint, n: u32| p.at.map(|(point, limit)| (p.force, point, limit, n));
-        let mut a = HitchPoint {
-            force: 0.0,
-            g: m0.best.residual,
-            at: Some((m0.best, m0.limit)),
-        };
-        let mut b = self.hitch_point(m0.best.residual, arm, warm)?;
-        let mut n = 2;
-        let fail = |width: f64| {
-            SteadyError::Root(tire::roots::RootError::NoConvergence {
-                iterations: MAX_HITCH_ITER,
-                width,
-            })
-        };
-        // Secant steps (at most four times the last step, at least doubling the load when
-        // the secant does not point forward) until g falls to zero or below.
-        while b.g > 0.0 {
-            if b.g <= HITCH_TOL_N {
-                return done(b, n).ok_or_else(|| fail(b.g));
-            }
-            let last = b.force - a.force;
-            let secant = -b.g * last / (b.g - a.g);
-            let step = if secant.is_finite() && secant > 0.0 {
-                secant.min(4.0 * last.abs() + 1.0)
-            } else {
-                b.force.abs().max(1.0)
-            };
-            let c = self.hitch_point(b.force + step, arm, warm)?;
-            n += 1;
-            if n > MAX_HITCH_ITER {
-                return Err(fail(c.g.abs()));
-            }
-            (a, b) = (b, c);
+/// The traction reserve of a problem that goes (`g(0) = R* > 0`, `m0`) with the hitch `arm`
+/// \[m\] above the axle line: the root `F* > 0` of `g(F) = max_T R(T; F)` (the load itself,
+/// less or more pull from the load it moves to the rear). From `F = 0` and `F = R*` (the
+/// answer without transfer), secant steps forward until `g ≤ 0` (a load the wheels cannot
+/// take at all counts as `g = −∞`), then regula falsi (Illinois) on the bracket, to
+/// [`HITCH_TOL_N`]. Returns the load, the point at the maximum it was solved with, what
+/// bounds that maximum, and the evaluations of `g`.
+fn hitch_root<B: Balance>(
+    b: &mut B,
+    arm: f64,
+    m0: &Maximum<B::Point>,
+    carry: &mut B::Carry,
+) -> Result<(f64, B::Point, TractionLimit, u32), B::Error> {
+    debug_assert!(m0.best.residual() > 0.0);
+    let done =
+        |p: HitchPoint<B::Point>, n: u32| p.at.map(|(point, limit)| (p.force, point, limit, n));
+    let mut lower = HitchPoint {
+        force: 0.0,
+        g: m0.best.residual(),
+        at: Some((m0.best, m0.limit)),
+    };
+    let mut upper = hitch_point(b, m0.best.residual(), arm, carry)?;
+    let mut n = 2;
+    let fail = |width: f64| -> B::Error {
+        tire::roots::RootError::NoConvergence {
+            iterations: MAX_HITCH_ITER,
+            width,
         }
-        // Illinois on the bracket: g(lo) > 0 ≥ g(hi); an end kept twice has its value halved.
-        let (mut lo, mut hi) = (a, b);
-        let (mut g_lo, mut g_hi) = (lo.g, hi.g);
-        let mut kept_hi_last = None;
-        loop {
-            if lo.g.abs() <= HITCH_TOL_N {
-                return done(lo, n).ok_or_else(|| fail(lo.g));
+        .into()
+    };
+    // Secant steps (at most four times the last step, at least doubling the load when the
+    // secant does not point forward) until g falls to zero or below.
+    while upper.g > 0.0 {
+        if upper.g <= HITCH_TOL_N {
+            return done(upper, n).ok_or_else(|| fail(upper.g));
+        }
+        let last = upper.force - lower.force;
+        let secant = -upper.g * last / (upper.g - lower.g);
+        let step = if secant.is_finite() && secant > 0.0 {
+            secant.min(4.0 * last.abs() + 1.0)
+        } else {
+            upper.force.abs().max(1.0)
+        };
+        let c = hitch_point(b, upper.force + step, arm, carry)?;
+        n += 1;
+        if n > MAX_HITCH_ITER {
+            return Err(fail(c.g.abs()));
+        }
+        (lower, upper) = (upper, c);
+    }
+    // Illinois on the bracket: g(lo) > 0 ≥ g(hi); an end kept twice has its value halved.
+    let (mut lo, mut hi) = (lower, upper);
+    let (mut g_lo, mut g_hi) = (lo.g, hi.g);
+    let mut kept_hi_last = None;
+    loop {
+        if lo.g.abs() <= HITCH_TOL_N {
+            return done(lo, n).ok_or_else(|| fail(lo.g));
+        }
+        if hi.g.abs() <= HITCH_TOL_N
+            && let Some(r) = done(hi, n)
+        {
+            return Ok(r);
+        }
+        let width = (hi.force - lo.force).abs();
+        if width <= 1e-9 * (1.0 + lo.force.abs()) {
+            // The root is pinned to rounding: the end that goes.
+            return done(lo, n).ok_or_else(|| fail(width));
+        }
+        let x = if g_hi.is_finite() {
+            lo.force + (hi.force - lo.force) * g_lo / (g_lo - g_hi)
+        } else {
+            0.5 * (lo.force + hi.force)
+        };
+        let c = hitch_point(b, x, arm, carry)?;
+        n += 1;
+        if n > MAX_HITCH_ITER {
+            return Err(fail(width));
+        }
+        if c.g > 0.0 {
+            lo = c;
+            g_lo = c.g;
+            if kept_hi_last == Some(true) {
+                g_hi *= 0.5;
             }
-            if hi.g.abs() <= HITCH_TOL_N
-                && let Some(r) = done(hi, n)
-            {
-                return Ok(r);
+            kept_hi_last = Some(true);
+        } else {
+            hi = c;
+            g_hi = c.g;
+            if kept_hi_last == Some(false) {
+                g_lo *= 0.5;
             }
-            let width = (hi.force - lo.force).abs();
-            if width <= 1e-9 * (1.0 + lo.force.abs()) {
-                // The root is pinned to rounding: the end that goes.
-                return done(lo, n).ok_or_else(|| fail(width));
-            }
-            let x = if g_hi.is_finite() {
-                lo.force + (hi.force - lo.force) * g_lo / (g_lo - g_hi)
-            } else {
-                0.5 * (lo.force + hi.force)
-            };
-            let c = self.hitch_point(x, arm, warm)?;
-            n += 1;
-            if n > MAX_HITCH_ITER {
-                return Err(fail(width));
-            }
-            if c.g > 0.0 {
-                lo = c;
-                g_lo = c.g;
-                if kept_hi_last == Some(true) {
-                    g_hi *= 0.5;
-                }
-                kept_hi_last = Some(true);
-            } else {
-                hi = c;
-                g_hi = c.g;
-                if kept_hi_last == Some(false) {
-                    g_lo *= 0.5;
-                }
-                kept_hi_last = Some(false);
-            }
+            kept_hi_last = Some(false);
         }
     }
 }
@@ -378,25 +437,258 @@ impl Problem<'_> {
 /// A probe of `R` at one torque: a feasible point, or the limit that makes it infeasible.
 // Short-lived stack values; boxing would allocate on every probe.
 #[allow(clippy::large_enum_variant)]
-enum Probe {
-    Feasible(Point),
+pub(super) enum Probe<P> {
+    /// The wheels balance their torques at this point.
+    Feasible(P),
+    /// This limit ends the feasible torques here.
     Bound(TractionLimit),
 }
 
 /// The maximum of `R` over the feasible torques and the samples that located it.
-struct Maximum {
+struct Maximum<P> {
     /// The best point found.
-    best: Point,
+    best: P,
     /// What bounds it ([`TractionLimit::PeakPull`] inside the range).
     limit: TractionLimit,
     /// `R` at `0, T_edge/SAMPLES, …, T_edge` (the first `n`).
-    samples: [Point; SAMPLES + 1],
+    samples: [P; SAMPLES + 1],
     n: usize,
 }
 
-impl Problem<'_> {
-    /// `R` at torque `t`, with the limits that end the feasible torques as values.
-    fn probe(&self, t: f64, warm: &mut [Warm; 2]) -> Result<Probe, SteadyError> {
+/// The last feasible point below the infeasible torque `t_hi` (bounded by `limit`), from the
+/// feasible `lo`, by bisection to `tol` \[N m\] (or to 5 % of the edge's torque when that is
+/// finer, but never below [`EDGE_TOL_NM`]): the point, the smallest infeasible torque found
+/// and its limit.
+fn feasible_edge<B: Balance>(
+    b: &B,
+    mut lo: B::Point,
+    mut t_hi: f64,
+    mut limit: TractionLimit,
+    tol: f64,
+    carry: &mut B::Carry,
+) -> Result<(B::Point, f64, TractionLimit), B::Error> {
+    // A small feasible range is resolved to 5 % of itself, whatever `tol` asks.
+    while t_hi - lo.torque() > EDGE_TOL_NM.max(tol.min(0.05 * lo.torque())) {
+        let mid = 0.5 * (lo.torque() + t_hi);
+        match b.probe(mid, carry)? {
+            Probe::Feasible(p) => lo = p,
+            Probe::Bound(l) => {
+                t_hi = mid;
+                limit = l;
+            }
+        }
+    }
+    Ok((lo, t_hi, limit))
+}
+
+/// The maximum of `R` over the feasible torques (module docs, steps 1–3). The edge is first
+/// bisected to [`COARSE_EDGE_REL`]` · T_cap`, and to [`EDGE_TOL_NM`] only when the maximum
+/// lies at it.
+fn maximum<B: Balance>(b: &B, carry: &mut B::Carry) -> Result<Maximum<B::Point>, B::Error> {
+    let first = b.start(carry)?;
+    // With a pushing hitch load (a deficit), `R(0) > 0` is only a value of `g`.
+    // Exact comparison: no load is exactly zero.
+    #[allow(clippy::float_cmp)]
+    let unloaded = b.hitch_force() == 0.0;
+    if first.residual() > 0.0 && unloaded {
+        return Err(b.needs_braking(first.residual()));
+    }
+    let (t_cap, cap_limit) = b.cap();
+    let coarse = COARSE_EDGE_REL * t_cap;
+    // The edge, and the infeasible torque above it (none when the cap is feasible).
+    let (mut edge, mut above, mut edge_limit) = match b.probe(t_cap, carry)? {
+        Probe::Feasible(p) => (p, None, cap_limit),
+        Probe::Bound(l) => {
+            let (p, t, l) = feasible_edge(b, first, t_cap, l, coarse, carry)?;
+            (p, Some(t), l)
+        }
+    };
+    let mut samples = [first; SAMPLES + 1];
+    let mut n = SAMPLES + 1;
+    let t_edge = edge.torque();
+    for k in 1..SAMPLES {
+        let t = t_edge * k as f64 / SAMPLES as f64;
+        match b.probe(t, carry)? {
+            Probe::Feasible(p) => samples[k] = p,
+            Probe::Bound(l) => {
+                // Feasibility is not monotone here: the feasible torques end inside this
+                // step, at the edge between the last sample and this torque.
+                let (p, t, l) = feasible_edge(b, samples[k - 1], t, l, coarse, carry)?;
+                (edge, above, edge_limit) = (p, Some(t), l);
+                n = k + 1;
+                break;
+            }
+        }
+    }
+    samples[n - 1] = edge;
+    // The first of equal largest samples.
+    let mut k = 0;
+    for (i, p) in samples.iter().enumerate().take(n) {
+        if p.residual() > samples[k].residual() {
+            k = i;
+        }
+    }
+    if k == n - 1 {
+        // The largest sample is the edge. Refine the edge (unless it is the cap), then look
+        // for a peak inside the last step: `R` may rise from the sample below, peak and fall
+        // to the edge.
+        let (exact, limit) = match above {
+            Some(t_above) => {
+                let (p, _, l) = feasible_edge(b, edge, t_above, edge_limit, EDGE_TOL_NM, carry)?;
+                (p, l)
+            }
+            None => (edge, edge_limit),
+        };
+        let start = if exact.residual() >= edge.residual() {
+            exact
+        } else {
+            edge
+        };
+        samples[n - 1] = exact;
+        let below = if n >= 2 { samples[n - 2].torque() } else { 0.0 };
+        let best = if exact.torque() > below {
+            golden_max(b, below, exact.torque(), start, t_edge, carry)?
+        } else {
+            start
+        };
+        // Exact comparison: the golden search returns `start` when nothing beat it.
+        #[allow(clippy::float_cmp)]
+        let at_edge = best.torque() == exact.torque();
+        return Ok(Maximum {
+            best,
+            limit: if at_edge {
+                limit
+            } else {
+                TractionLimit::PeakPull
+            },
+            samples,
+            n,
+        });
+    }
+    let lo = if k == 0 { samples[0] } else { samples[k - 1] };
+    let best = golden_max(
+        b,
+        lo.torque(),
+        samples[k + 1].torque(),
+        samples[k],
+        t_edge,
+        carry,
+    )?;
+    Ok(Maximum {
+        best,
+        limit: TractionLimit::PeakPull,
+        samples,
+        n,
+    })
+}
+
+/// Golden-section search for the maximum of `R` on `[a, b]`, which holds the sample `best`
+/// (the largest so far), down to a width of [`MAX_WIDTH_REL`]` · t_edge`. Returns the
+/// largest point evaluated; an infeasible probe counts as `−∞`.
+fn golden_max<B: Balance>(
+    problem: &B,
+    mut a: f64,
+    mut b: f64,
+    mut best: B::Point,
+    t_edge: f64,
+    carry: &mut B::Carry,
+) -> Result<B::Point, B::Error> {
+    let inv_phi = 0.5 * (5f64.sqrt() - 1.0);
+    let width = (MAX_WIDTH_REL * t_edge).max(TORQUE_TOL_NM);
+    let mut value = |t: f64, best: &mut B::Point| -> Result<f64, B::Error> {
+        Ok(match problem.probe(t, carry)? {
+            Probe::Feasible(p) => {
+                if p.residual() > best.residual() {
+                    *best = p;
+                }
+                p.residual()
+            }
+            Probe::Bound(_) => f64::NEG_INFINITY,
+        })
+    };
+    let mut x1 = b - inv_phi * (b - a);
+    let mut x2 = a + inv_phi * (b - a);
+    let mut f1 = value(x1, &mut best)?;
+    let mut f2 = value(x2, &mut best)?;
+    while b - a > width {
+        if f1 >= f2 {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - inv_phi * (b - a);
+            f1 = value(x1, &mut best)?;
+        } else {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + inv_phi * (b - a);
+            f2 = value(x2, &mut best)?;
+        }
+    }
+    Ok(best)
+}
+
+/// The first root of `R` above `T_tot = 0` when the maximum `m.best` is `≥ 0`: bracketed by
+/// the first sample with `R ≥ 0` (or the maximum, when every sample is below zero) and the
+/// sample before it, then refined as in [`super::steady_state`].
+fn first_root<B: Balance>(
+    b: &B,
+    m: &Maximum<B::Point>,
+    carry: &mut B::Carry,
+) -> Result<B::State, B::Error> {
+    let samples = &m.samples[..m.n];
+    if samples[0].residual() >= 0.0 {
+        return Ok(b.state(&samples[0]));
+    }
+    let (lo, hi) = match samples.iter().position(|p| p.residual() >= 0.0) {
+        Some(j) => (samples[j - 1], samples[j]),
+        None => {
+            let below = samples
+                .iter()
+                .rev()
+                .find(|p| p.torque() < m.best.torque())
+                .copied()
+                .unwrap_or(samples[0]);
+            (below, m.best)
+        }
+    };
+    b.refine(lo, hi, carry)
+}
+
+/// [`Sample`] for an evaluation type with the fields `t` and `residual`.
+macro_rules! impl_sample {
+    ($point:ty) => {
+        impl $crate::steady::reserve::Sample for $point {
+            fn torque(&self) -> f64 {
+                self.t
+            }
+            fn residual(&self) -> f64 {
+                self.residual
+            }
+            fn shift_residual(&mut self, by: f64) {
+                self.residual += by;
+            }
+        }
+    };
+}
+pub(super) use impl_sample;
+
+impl_sample!(Point);
+
+impl Balance for Problem<'_> {
+    type Point = Point;
+    type Carry = [Warm; 2];
+    type State = SteadyState;
+    type Error = SteadyError;
+
+    fn start(&self, warm: &mut [Warm; 2]) -> Result<Point, SteadyError> {
+        match self.eval(0.0, warm)? {
+            Eval::Feasible(p) => Ok(p),
+            Eval::Saturated(s) => Err(self.failed_traction(0.0, f64::NAN, s)),
+        }
+    }
+
+    fn probe(&self, t: f64, warm: &mut [Warm; 2]) -> Result<Probe<Point>, SteadyError> {
         match self.eval(t, warm) {
             Ok(Eval::Feasible(p)) => Ok(Probe::Feasible(p)),
             Ok(Eval::Saturated(s)) => Ok(Probe::Bound(TractionLimit::Slip(s.axle))),
@@ -408,203 +700,44 @@ impl Problem<'_> {
         }
     }
 
-    /// The last feasible point below the infeasible torque `t_hi` (bounded by `limit`),
-    /// from the feasible `lo`, by bisection to `tol` \[N m\] (or to 5 % of the edge's torque
-    /// when that is finer, but never below [`EDGE_TOL_NM`]): the point, the smallest
-    /// infeasible torque found and its limit.
-    fn feasible_edge(
-        &self,
-        mut lo: Point,
-        mut t_hi: f64,
-        mut limit: TractionLimit,
-        tol: f64,
-        warm: &mut [Warm; 2],
-    ) -> Result<(Point, f64, TractionLimit), SteadyError> {
-        // A small feasible range is resolved to 5 % of itself, whatever `tol` asks.
-        while t_hi - lo.t > EDGE_TOL_NM.max(tol.min(0.05 * lo.t)) {
-            let mid = 0.5 * (lo.t + t_hi);
-            match self.probe(mid, warm)? {
-                Probe::Feasible(p) => lo = p,
-                Probe::Bound(l) => {
-                    t_hi = mid;
-                    limit = l;
-                }
-            }
-        }
-        Ok((lo, t_hi, limit))
-    }
-
-    /// The maximum of `R` over the feasible torques (module docs, steps 1–3). The edge is
-    /// first bisected to [`COARSE_EDGE_REL`]` · T_cap`, and to [`EDGE_TOL_NM`] only when the
-    /// maximum lies at it.
-    fn maximum(&self, warm: &mut [Warm; 2]) -> Result<Maximum, SteadyError> {
-        let first = match self.eval(0.0, warm)? {
-            Eval::Feasible(p) => p,
-            Eval::Saturated(s) => return Err(self.failed_traction(0.0, f64::NAN, s)),
-        };
-        // With a pushing hitch load (a deficit), `R(0) > 0` is only a value of `g`.
-        // Exact comparison: no load is exactly zero.
-        #[allow(clippy::float_cmp)]
-        let unloaded = self.hitch_force == 0.0;
-        if first.residual > 0.0 && unloaded {
-            return Err(SteadyError::NeedsBraking {
-                split_rear_pct: self.pct(),
-                residual_n: first.residual,
-            });
-        }
-        let cap_limit = if self.cap_is_t_max {
+    fn cap(&self) -> (f64, TractionLimit) {
+        let limit = if self.cap_is_t_max {
             TractionLimit::TorqueCap
         } else {
             TractionLimit::WheelLift
         };
-        let coarse = COARSE_EDGE_REL * self.t_cap;
-        // The edge, and the infeasible torque above it (none when the cap is feasible).
-        let (mut edge, mut above, mut edge_limit) = match self.probe(self.t_cap, warm)? {
-            Probe::Feasible(p) => (p, None, cap_limit),
-            Probe::Bound(l) => {
-                let (p, t, l) = self.feasible_edge(first, self.t_cap, l, coarse, warm)?;
-                (p, Some(t), l)
-            }
-        };
-        let mut samples = [first; SAMPLES + 1];
-        let mut n = SAMPLES + 1;
-        let t_edge = edge.t;
-        for k in 1..SAMPLES {
-            let t = t_edge * k as f64 / SAMPLES as f64;
-            match self.probe(t, warm)? {
-                Probe::Feasible(p) => samples[k] = p,
-                Probe::Bound(l) => {
-                    // Feasibility is not monotone here: the feasible torques end inside this
-                    // step, at the edge between the last sample and this torque.
-                    let (p, t, l) = self.feasible_edge(samples[k - 1], t, l, coarse, warm)?;
-                    (edge, above, edge_limit) = (p, Some(t), l);
-                    n = k + 1;
-                    break;
-                }
-            }
-        }
-        samples[n - 1] = edge;
-        // The first of equal largest samples.
-        let mut k = 0;
-        for (i, p) in samples.iter().enumerate().take(n) {
-            if p.residual > samples[k].residual {
-                k = i;
-            }
-        }
-        if k == n - 1 {
-            // The largest sample is the edge. Refine the edge (unless it is the cap), then
-            // look for a peak inside the last step: `R` may rise from the sample below,
-            // peak and fall to the edge.
-            let (exact, limit) = match above {
-                Some(t_above) => {
-                    let (p, _, l) =
-                        self.feasible_edge(edge, t_above, edge_limit, EDGE_TOL_NM, warm)?;
-                    (p, l)
-                }
-                None => (edge, edge_limit),
-            };
-            let start = if exact.residual >= edge.residual {
-                exact
-            } else {
-                edge
-            };
-            samples[n - 1] = exact;
-            let below = if n >= 2 { samples[n - 2].t } else { 0.0 };
-            let best = if exact.t > below {
-                self.golden_max(below, exact.t, start, t_edge, warm)?
-            } else {
-                start
-            };
-            // Exact comparison: the golden search returns `start` when nothing beat it.
-            #[allow(clippy::float_cmp)]
-            let at_edge = best.t == exact.t;
-            return Ok(Maximum {
-                best,
-                limit: if at_edge {
-                    limit
-                } else {
-                    TractionLimit::PeakPull
-                },
-                samples,
-                n,
-            });
-        }
-        let lo = if k == 0 { samples[0] } else { samples[k - 1] };
-        let best = self.golden_max(lo.t, samples[k + 1].t, samples[k], t_edge, warm)?;
-        Ok(Maximum {
-            best,
-            limit: TractionLimit::PeakPull,
-            samples,
-            n,
-        })
+        (self.t_cap, limit)
     }
 
-    /// Golden-section search for the maximum of `R` on `[a, b]`, which holds the sample
-    /// `best` (the largest so far), down to a width of [`MAX_WIDTH_REL`]` · t_edge`. Returns
-    /// the largest point evaluated; an infeasible probe counts as `−∞`.
-    fn golden_max(
+    fn hitch_force(&self) -> f64 {
+        self.hitch_force
+    }
+
+    fn set_hitch(&mut self, force: f64, arm: f64) {
+        Problem::set_hitch(self, force, arm);
+    }
+
+    fn needs_braking(&self, residual_n: f64) -> SteadyError {
+        SteadyError::NeedsBraking {
+            split_rear_pct: self.pct(),
+            residual_n,
+        }
+    }
+
+    fn is_infeasible(e: &SteadyError) -> bool {
+        e.is_infeasible()
+    }
+
+    fn refine(
         &self,
-        mut a: f64,
-        mut b: f64,
-        mut best: Point,
-        t_edge: f64,
+        lo: Point,
+        hi: Point,
         warm: &mut [Warm; 2],
-    ) -> Result<Point, SteadyError> {
-        let inv_phi = 0.5 * (5f64.sqrt() - 1.0);
-        let width = (MAX_WIDTH_REL * t_edge).max(TORQUE_TOL_NM);
-        let mut value = |t: f64, best: &mut Point| -> Result<f64, SteadyError> {
-            Ok(match self.probe(t, warm)? {
-                Probe::Feasible(p) => {
-                    if p.residual > best.residual {
-                        *best = p;
-                    }
-                    p.residual
-                }
-                Probe::Bound(_) => f64::NEG_INFINITY,
-            })
-        };
-        let mut x1 = b - inv_phi * (b - a);
-        let mut x2 = a + inv_phi * (b - a);
-        let mut f1 = value(x1, &mut best)?;
-        let mut f2 = value(x2, &mut best)?;
-        while b - a > width {
-            if f1 >= f2 {
-                b = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = b - inv_phi * (b - a);
-                f1 = value(x1, &mut best)?;
-            } else {
-                a = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = a + inv_phi * (b - a);
-                f2 = value(x2, &mut best)?;
-            }
-        }
-        Ok(best)
+    ) -> Result<SteadyState, SteadyError> {
+        Problem::refine(self, lo, hi, warm)
     }
 
-    /// The first root of `R` above `T_tot = 0` when the maximum `m.best` is `≥ 0`: bracketed
-    /// by the first sample with `R ≥ 0` (or the maximum, when every sample is below zero) and
-    /// the sample before it, then refined as in [`super::steady_state`].
-    fn first_root(&self, m: &Maximum, warm: &mut [Warm; 2]) -> Result<SteadyState, SteadyError> {
-        let samples = &m.samples[..m.n];
-        if samples[0].residual >= 0.0 {
-            return Ok(self.state(&samples[0]));
-        }
-        let (lo, hi) = match samples.iter().position(|p| p.residual >= 0.0) {
-            Some(j) => (samples[j - 1], samples[j]),
-            None => {
-                let below = samples
-                    .iter()
-                    .rev()
-                    .find(|p| p.t < m.best.t)
-                    .copied()
-                    .unwrap_or(samples[0]);
-                (below, m.best)
-            }
-        };
-        self.refine(lo, hi, warm)
+    fn state(&self, p: &Point) -> SteadyState {
+        Problem::state(self, p)
     }
 }
