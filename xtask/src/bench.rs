@@ -32,7 +32,7 @@ struct BenchRow {
     target: Target,
 }
 
-const BENCHES: [BenchRow; 10] = [
+const BENCHES: [BenchRow; 13] = [
     BenchRow {
         id: "contact_solve/rigid_dry_sand_7kN_s0.2_cold",
         label: "rigid wheel, dry sand, 7 kN, s = 0.2, cold",
@@ -81,6 +81,21 @@ const BENCHES: [BenchRow; 10] = [
     BenchRow {
         id: "mobility_fig10_sand_kphi_g_split50",
         label: "one mobility solve: go, steady state, reserve (Fig. 10 case)",
+        target: Target::AtMostNs(f64::INFINITY),
+    },
+    BenchRow {
+        id: "steady_state_6x6_sand_kphi_g_equal",
+        label: "one 6x6 joint steady state, equal shares",
+        target: Target::AtMostNs(f64::INFINITY),
+    },
+    BenchRow {
+        id: "mobility_6x6_sand_kphi_g_equal",
+        label: "one 6x6 mobility solve, equal shares",
+        target: Target::AtMostNs(f64::INFINITY),
+    },
+    BenchRow {
+        id: "optimum/optimal_distribution_6x6_sand_kphi_g",
+        label: "6x6 optimal distribution (Nelder-Mead, four starts)",
         target: Target::AtMostNs(f64::INFINITY),
     },
 ];

@@ -33,6 +33,24 @@ step_pct = 20.0
 tol_pct = 1.0
 "#;
 
+const AXLES: &str = r#"# Source: test map of crates/experiments/tests/map.rs.
+description = "axles: the SUV, a 6x6 and an 8x8 on sand and loam"
+vehicles = ["suv_table4", "truck_6x6", "truck_8x8"]
+tire = "p265_70r17"
+soils = ["dry_sand_kphi_g", "moist_loam"]
+grade_pct = [0.0, 10.0, 20.0, 30.0]
+speed_kmh = [25.0]
+inflation_kpa = [240.0]
+
+[splits]
+policy = "fixed"
+fixed_pct = [50.0]
+
+[distributions]
+truck_6x6 = [[33.4, 33.3, 33.3], [20.0, 30.0, 50.0]]
+truck_8x8 = [[25.0, 25.0, 25.0, 25.0], [15.0, 20.0, 30.0, 35.0]]
+"#;
+
 /// A data folder `<dir>/data` with `soils/`, `tires/`, `vehicles/` and the shipped `files`
 /// (paths relative to `data/`) copied into it.
 fn own_data(dir: &Path, files: &[&str]) -> PathBuf {
@@ -682,4 +700,181 @@ fn a_grid_below_the_gradeability_is_extended_by_doubling() {
 
 fn temp_dir(label: &str) -> PathBuf {
     common::temp_dir("map", label)
+}
+
+/// Vehicles with three or more axles in a map: each listed distribution is a group; their
+/// points follow the definitions (go exactly when the reserve is `≥ 0`, balanced steady
+/// states within `s_max`, the reserve falling with the grade, the gradeability between a
+/// grade that goes and one that does not), and the two-axle vehicle beside them gives the
+/// rows it gives alone.
+#[test]
+fn vehicles_with_more_axles_follow_the_definitions() {
+    let dir = temp_dir("axles");
+    let spec = load_map(
+        &map_file(&dir, "axles", AXLES),
+        &data_dir(),
+        &Registry::builtin(),
+    )
+    .unwrap()
+    .spec;
+    assert_eq!(spec.max_axles(), 4);
+    let groups = spec.groups();
+    let policies: Vec<&str> = groups.iter().map(|g| g.policy.as_str()).collect();
+    let mut want = vec!["fixed"; 2];
+    want.extend(["distribution"; 8]);
+    assert_eq!(policies, want);
+    let alone = MapSpec {
+        vehicles: spec.vehicles[..1].to_vec(),
+        ..spec.clone()
+    };
+    let cache = ContactCache::default();
+    let mut bracketed = 0;
+    for group in &groups {
+        let r = evaluate_group(&spec, group, &cache).unwrap();
+        let chassis = &spec.vehicles[group.vehicle].chassis;
+        let n = chassis.axle_count();
+        if n == 2 {
+            let solo = evaluate_group(&alone, &alone.groups()[group.id as usize], &cache).unwrap();
+            assert_eq!(r, solo, "the SUV's rows depend on the vehicles beside it");
+            continue;
+        }
+        let d = group.policy.distribution().unwrap();
+        assert_eq!(d.len(), n);
+        for p in &r.points {
+            let a = &p.assessment;
+            assert_eq!(a.goes(), a.status == "go");
+            assert!(a.steady.is_none(), "no two-axle state for {n} axles");
+            let res = a.reserve.expect("a reserve at every grade of these soils");
+            assert_eq!(
+                a.goes(),
+                res.reserve_n >= 0.0,
+                "grade {}: {a:?}",
+                p.grade_pct
+            );
+            assert!(res.split_rear_pct.is_none());
+            if let Some(st) = &a.axles {
+                assert_eq!(st.axles().len(), n);
+                assert!(st.residual_n.abs() < 1e-2, "{}", st.residual_n);
+                assert!(
+                    st.axles()
+                        .iter()
+                        .all(|x| x.wheel.slip <= chassis.failure_slip())
+                );
+                assert_eq!(st.distribution, d);
+            }
+        }
+        let reserves: Vec<f64> = r
+            .points
+            .iter()
+            .filter_map(|p| p.assessment.reserve.map(|x| x.reserve_n))
+            .collect();
+        assert!(reserves.windows(2).all(|w| w[1] < w[0]), "{reserves:?}");
+        let g = &r.gradeability;
+        eprintln!(
+            "{} {d}: gradeability {:?} ({}), reserves {reserves:.0?}",
+            spec.vehicles[group.vehicle].name, g.gradeability_pct, g.status
+        );
+        if g.status == "bracketed" {
+            bracketed += 1;
+            let grade = g.gradeability_pct.unwrap();
+            assert!(assess(&spec, group, grade - 0.1, &cache).unwrap().goes());
+            assert!(!assess(&spec, group, grade + 0.1, &cache).unwrap().goes());
+        }
+    }
+    assert!(bracketed >= 4, "only {bracketed} groups bracketed");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The dataset of a map with more axles: the axle count, the fixed distribution and a
+/// column per axle, null beyond each vehicle's axles; bad `[distributions]` are named errors
+/// that leave nothing.
+#[test]
+fn map_tables_of_more_axles_have_a_column_per_axle() {
+    let dir = temp_dir("axles-table");
+    let data = data_dir();
+    let map = map_file(&dir, "axles", AXLES);
+    let out = dir.join("out");
+    let o = exe(&["map", s(&map), "--data", s(&data), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let points = union(&out, "points", "point_id");
+    assert_eq!(points.height(), 10 * 4);
+    let axles: Vec<u32> = points
+        .column("axles")
+        .unwrap()
+        .u32()
+        .unwrap()
+        .into_no_null_iter()
+        .collect();
+    let col = |name: &str| -> Vec<Option<f64>> {
+        points.column(name).unwrap().f64().unwrap().iter().collect()
+    };
+    let (load3, load4, slip1, d1) = (
+        col("load_3_n"),
+        col("load_4_n"),
+        col("slip_1"),
+        col("fixed_distribution_1_pct"),
+    );
+    let status: Vec<String> = points
+        .column("status")
+        .unwrap()
+        .str()
+        .unwrap()
+        .iter()
+        .map(|v| v.unwrap().to_owned())
+        .collect();
+    for k in 0..points.height() {
+        let goes = status[k] == "go";
+        assert_eq!(slip1[k].is_some(), goes, "row {k}");
+        assert_eq!(load3[k].is_some(), goes && axles[k] >= 3, "row {k}");
+        assert_eq!(load4[k].is_some(), goes && axles[k] >= 4, "row {k}");
+        assert_eq!(d1[k].is_some(), axles[k] >= 3, "row {k}");
+    }
+    let o = exe(&["map-check", s(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stdout));
+
+    for (name, edit, want) in [
+        (
+            "nodist",
+            AXLES.replace(
+                "truck_8x8 = [[25.0, 25.0, 25.0, 25.0], [15.0, 20.0, 30.0, 35.0]]\n",
+                "",
+            ),
+            "truck_8x8` has 4 axles",
+        ),
+        (
+            "sum",
+            AXLES.replace("[20.0, 30.0, 50.0]", "[20.0, 30.0, 40.0]"),
+            "distributions.truck_6x6",
+        ),
+        (
+            "length",
+            AXLES.replace("[20.0, 30.0, 50.0]", "[50.0, 50.0]"),
+            "distribution 2 of 2",
+        ),
+        (
+            "twice",
+            AXLES.replace("[20.0, 30.0, 50.0]", "[33.4, 33.3, 33.3]"),
+            "distributions 1 and 2 are the same",
+        ),
+        (
+            "suv",
+            AXLES.replace(
+                "[distributions]\n",
+                "[distributions]\nsuv_table4 = [[50.0, 50.0]]\n",
+            ),
+            "its torque split comes from [splits]",
+        ),
+    ] {
+        let bad = map_file(&dir, name, &edit);
+        let out = dir.join(format!("out-{name}"));
+        let o = exe(&["map", s(&bad), "--data", s(&data), "--out", s(&out)]);
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        let err = text(&o.stderr);
+        assert!(
+            err.contains(&format!("{name}.toml")) && err.contains(want),
+            "{name}: {err}"
+        );
+        assert!(!out.exists(), "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

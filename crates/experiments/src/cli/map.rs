@@ -207,12 +207,33 @@ fn nums(df: &polars::prelude::DataFrame, c: &str) -> anyhow::Result<Vec<Option<f
         .collect())
 }
 
-/// `policy` and `fixed_split_pct` as one label: `optimal` or `split50`.
-fn policy_label(policy: &str, split: Option<f64>) -> String {
-    match split {
-        Some(s) => format!("split{s}"),
-        None => policy.to_owned(),
+/// Each row's `policy`, `fixed_split_pct` and fixed distribution as one label: `optimal`,
+/// `split50` or `dist20-30-50` (the distribution columns are there when the map has a
+/// vehicle with three or more axles).
+fn policy_labels(df: &polars::prelude::DataFrame) -> anyhow::Result<Vec<String>> {
+    let policy = strs(df, "policy")?;
+    let split = nums(df, "fixed_split_pct")?;
+    let mut shares: Vec<Vec<Option<f64>>> = Vec::new();
+    for k in 1..=vehicle::MAX_AXLES {
+        let name = format!("fixed_distribution_{k}_pct");
+        if df.column(&name).is_ok() {
+            shares.push(nums(df, &name)?);
+        }
     }
+    Ok((0..df.height())
+        .map(|i| {
+            let dist: Vec<String> = shares
+                .iter()
+                .filter_map(|c| c[i])
+                .map(|p| format!("{p:.1}").trim_end_matches(".0").to_owned())
+                .collect();
+            match split[i] {
+                Some(s) => format!("split{s}"),
+                None if !dist.is_empty() => format!("dist{}", dist.join("-")),
+                None => policy[i].clone(),
+            }
+        })
+        .collect())
 }
 
 fn sorted_unique(v: impl Iterator<Item = f64>) -> Vec<f64> {
@@ -243,24 +264,19 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
     // (vehicle, soil, policy) → inflation → ((speed, grade) → (status, power)).
     type Cells = BTreeMap<(u64, u64), (usize, Option<f64>)>;
     let mut figures: BTreeMap<(String, String, String), BTreeMap<u64, Cells>> = BTreeMap::new();
-    let (veh, soil, pol) = (
+    let (veh, soil, labels) = (
         strs(&points, "vehicle")?,
         strs(&points, "soil")?,
-        strs(&points, "policy")?,
+        policy_labels(&points)?,
     );
-    let (split, infl, speed, grade) = (
-        nums(&points, "fixed_split_pct")?,
+    let (infl, speed, grade) = (
         nums(&points, "inflation_kpa")?,
         nums(&points, "speed_kmh")?,
         nums(&points, "grade_pct")?,
     );
     let (status, power) = (strs(&points, "status")?, nums(&points, "power_w")?);
     for k in 0..points.height() {
-        let key = (
-            veh[k].clone(),
-            soil[k].clone(),
-            policy_label(&pol[k], split[k]),
-        );
+        let key = (veh[k].clone(), soil[k].clone(), labels[k].clone());
         let cat = STATUSES
             .iter()
             .position(|s| *s == status[k])
@@ -350,13 +366,12 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
     // Gradeability: (vehicle, policy) → soil → inflation → (speed, grade).
     type Lines = BTreeMap<u64, Vec<(f64, f64)>>;
     let mut g_figs: BTreeMap<(String, String), BTreeMap<String, Lines>> = BTreeMap::new();
-    let (veh, soil, pol) = (
+    let (veh, soil, labels) = (
         strs(&grades, "vehicle")?,
         strs(&grades, "soil")?,
-        strs(&grades, "policy")?,
+        policy_labels(&grades)?,
     );
-    let (split, infl, speed, value) = (
-        nums(&grades, "fixed_split_pct")?,
+    let (infl, speed, value) = (
         nums(&grades, "inflation_kpa")?,
         nums(&grades, "speed_kmh")?,
         nums(&grades, "gradeability_pct")?,
@@ -366,7 +381,7 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
             continue;
         };
         g_figs
-            .entry((veh[k].clone(), policy_label(&pol[k], split[k])))
+            .entry((veh[k].clone(), labels[k].clone()))
             .or_default()
             .entry(soil[k].clone())
             .or_default()

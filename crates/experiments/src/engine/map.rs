@@ -20,7 +20,8 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 use vehicle::{
-    Chassis, Mobility, RunConfig, RunParams, SteadyError, SteadyState, mobility, steady_state,
+    AxlesSteady, AxlesSteadyError, Chassis, Distribution, Mobility, RunConfig, RunParams,
+    SteadyError, SteadyState, axles_mobility, mobility, steady_state,
 };
 
 use super::models::{Soil, TireFile};
@@ -33,7 +34,8 @@ pub const GRADEABILITY_WIDTH_PCT: f64 = 0.05;
 /// The steepest grade a map evaluates \[%\] (`tan α ≤ 1`, the vehicle model's range).
 pub const MAX_GRADE_PCT: f64 = 100.0;
 
-/// How a point's torque split is chosen.
+/// How a two-axle point's torque split is chosen (a vehicle with more axles runs the
+/// distributions listed for it, [`MapVehicle::distributions`]).
 #[derive(Debug, Clone, PartialEq)]
 pub enum SplitPolicy {
     /// Each split of the list is its own group (rear-axle share \[%\]).
@@ -66,6 +68,9 @@ pub struct MapVehicle {
     pub name: String,
     /// The validated chassis.
     pub chassis: Chassis,
+    /// With three or more axles, the torque distributions to evaluate, each its own group
+    /// (the map's split policy is for two axles); empty for two axles.
+    pub distributions: Vec<Distribution>,
 }
 
 /// A validated map: what to evaluate.
@@ -111,6 +116,8 @@ pub struct Group {
 pub enum GroupPolicy {
     /// This split \[%\].
     Fixed(f64),
+    /// This distribution over three or more axles.
+    Distribution(Distribution),
     /// [`SplitPolicy::Optimal`] with this grid step and tolerance \[%\].
     Optimal {
         /// Grid step \[%\].
@@ -121,11 +128,12 @@ pub enum GroupPolicy {
 }
 
 impl GroupPolicy {
-    /// `fixed` or `optimal`.
+    /// `fixed`, `optimal` or `distribution`.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Fixed(_) => "fixed",
             Self::Optimal { .. } => "optimal",
+            Self::Distribution(_) => "distribution",
         }
     }
 
@@ -133,7 +141,15 @@ impl GroupPolicy {
     pub fn fixed_split_pct(self) -> Option<f64> {
         match self {
             Self::Fixed(s) => Some(s),
-            Self::Optimal { .. } => None,
+            Self::Optimal { .. } | Self::Distribution(_) => None,
+        }
+    }
+
+    /// The fixed distribution, if any.
+    pub fn distribution(self) -> Option<Distribution> {
+        match self {
+            Self::Distribution(d) => Some(d),
+            Self::Fixed(_) | Self::Optimal { .. } => None,
         }
     }
 }
@@ -141,14 +157,23 @@ impl GroupPolicy {
 impl MapSpec {
     /// The groups, in id order.
     pub fn groups(&self) -> Vec<Group> {
-        let policies: Vec<GroupPolicy> = match &self.policy {
+        let splits: Vec<GroupPolicy> = match &self.policy {
             SplitPolicy::Fixed(v) => v.iter().copied().map(GroupPolicy::Fixed).collect(),
             &SplitPolicy::Optimal { step_pct, tol_pct } => {
                 vec![GroupPolicy::Optimal { step_pct, tol_pct }]
             }
         };
         let mut out = Vec::new();
-        for vehicle in 0..self.vehicles.len() {
+        for (vehicle, v) in self.vehicles.iter().enumerate() {
+            let policies: Vec<GroupPolicy> = if v.chassis.axle_count() == 2 {
+                splits.clone()
+            } else {
+                v.distributions
+                    .iter()
+                    .copied()
+                    .map(GroupPolicy::Distribution)
+                    .collect()
+            };
             for soil in 0..self.soils.len() {
                 for inflation in 0..self.inflations_kpa.len() {
                     for speed in 0..self.speeds_kmh.len() {
@@ -167,6 +192,15 @@ impl MapSpec {
             }
         }
         out
+    }
+
+    /// The most axles of a vehicle of the map.
+    pub fn max_axles(&self) -> usize {
+        self.vehicles
+            .iter()
+            .map(|v| v.chassis.axle_count())
+            .max()
+            .unwrap_or(2)
     }
 
     /// Number of points.
@@ -196,8 +230,11 @@ pub struct Assessment {
     /// `no_equilibrium`, `needs_braking`, or `no_convergence` (a numerical failure of the
     /// solver, recorded at its point).
     pub status: &'static str,
-    /// The split used for power \[%\] and its steady state (when the point goes).
+    /// The split used for power \[%\] and its steady state (when a two-axle point goes).
     pub steady: Option<(f64, SteadyState)>,
+    /// The steady state of the group's distribution (when a point of three or more axles
+    /// goes).
+    pub axles: Option<AxlesSteady>,
     /// The traction reserve `R*` \[N\] and the split \[%\] attaining it, the torque at the
     /// maximum \[N m\] and what bounds it; `None` when no split has a feasible torque at all.
     pub reserve: Option<ReserveAt>,
@@ -208,8 +245,8 @@ pub struct Assessment {
 pub struct ReserveAt {
     /// `R*` \[N\].
     pub reserve_n: f64,
-    /// The split attaining it \[%\].
-    pub split_rear_pct: f64,
+    /// The split attaining it \[%\] (`None` for a distribution over three or more axles).
+    pub split_rear_pct: Option<f64>,
     /// `T_tot` at the maximum \[N m\].
     pub torque_total_nm: f64,
     /// What bounds it (`slip_limit`, `torque_cap`, `wheel_lift`, `tire_failure`,
@@ -220,7 +257,25 @@ pub struct ReserveAt {
 impl Assessment {
     /// Whether the point goes.
     pub fn goes(&self) -> bool {
-        self.steady.is_some()
+        self.steady.is_some() || self.axles.is_some()
+    }
+
+    /// Driveline power at the steady state \[W\], when the point goes.
+    pub fn power_w(&self) -> Option<f64> {
+        match (&self.steady, &self.axles) {
+            (Some((_, s)), _) => Some(s.power_w),
+            (None, Some(a)) => Some(a.power_w),
+            (None, None) => None,
+        }
+    }
+
+    /// Total drive torque at the steady state \[N m\], when the point goes.
+    pub fn torque_total_nm(&self) -> Option<f64> {
+        match (&self.steady, &self.axles) {
+            (Some((_, s)), _) => Some(s.torque_total_nm),
+            (None, Some(a)) => Some(a.torque_total_nm),
+            (None, None) => None,
+        }
     }
 }
 
@@ -386,6 +441,50 @@ impl<'a> Evaluator<'a> {
             GroupPolicy::Optimal { step_pct, tol_pct } => {
                 self.optimal(grade_pct, step_pct, tol_pct, with_power)
             }
+            GroupPolicy::Distribution(d) => self.distribution(&d, grade_pct),
+        }
+    }
+
+    /// One distribution over three or more axles at one grade: the joint loads' mobility.
+    fn distribution(&self, d: &Distribution, grade_pct: f64) -> Result<Assessment, EngineError> {
+        let cfg = self.config(0.0, grade_pct)?;
+        let none = |status| Assessment {
+            status,
+            steady: None,
+            axles: None,
+            reserve: None,
+        };
+        match axles_mobility(self.chassis, &cfg, d, &self.contact.table) {
+            Ok(m) => Ok(Assessment {
+                status: if m.goes() { "go" } else { m.limit.status() },
+                steady: None,
+                axles: m.steady,
+                reserve: Some(ReserveAt {
+                    reserve_n: m.reserve.reserve_n,
+                    split_rear_pct: None,
+                    torque_total_nm: m.reserve.at_max.torque_total_nm,
+                    limit: m.reserve.limit.as_str(),
+                }),
+            }),
+            Err(AxlesSteadyError::Solve(e)) if e.is_infeasible() => Ok(none(outcome_status(&e))),
+            Err(e) if e.is_infeasible() => Ok(none(match e {
+                AxlesSteadyError::FailedTraction { .. } => "slip_limit",
+                AxlesSteadyError::TorqueLimit { .. } => "torque_cap",
+                AxlesSteadyError::AxleLifted { .. } => "wheel_lift",
+                _ => "needs_braking",
+            })),
+            // A numerical failure is recorded at its point, not fatal to the map.
+            Err(
+                AxlesSteadyError::Root(_)
+                | AxlesSteadyError::LoadsNoConvergence { .. }
+                | AxlesSteadyError::Solve(SteadyError::Root(_)),
+            ) => Ok(none("no_convergence")),
+            Err(e) => Err(EngineError::RunDistribution {
+                scenario: self.spec.name.clone(),
+                soil: self.spec.soils[self.group.soil].name.clone(),
+                distribution: *d,
+                message: format!("grade {grade_pct} %: {e}"),
+            }),
         }
     }
 
@@ -476,6 +575,7 @@ impl<'a> Evaluator<'a> {
         Ok(Assessment {
             status,
             steady,
+            axles: None,
             reserve: reserve_at,
         })
     }
@@ -596,7 +696,7 @@ fn outcome_status(e: &SteadyError) -> &'static str {
 fn reserve_of(split_pct: f64, r: &Result<Mobility, &'static str>) -> Option<ReserveAt> {
     r.as_ref().ok().map(|m| ReserveAt {
         reserve_n: m.reserve.reserve_n,
-        split_rear_pct: split_pct,
+        split_rear_pct: Some(split_pct),
         torque_total_nm: m.reserve.at_max.torque_total_nm,
         limit: m.reserve.limit.as_str(),
     })
@@ -608,11 +708,13 @@ fn single(split_pct: f64, r: &Result<Mobility, &'static str>) -> Assessment {
         Ok(m) => Assessment {
             status: if m.goes() { "go" } else { m.limit.status() },
             steady: m.steady.map(|s| (split_pct, s)),
+            axles: None,
             reserve: reserve_of(split_pct, r),
         },
         Err(status) => Assessment {
             status,
             steady: None,
+            axles: None,
             reserve: None,
         },
     }

@@ -64,6 +64,19 @@ pub enum EngineError {
         /// The vehicle model's error message.
         message: String,
     },
+    /// A steady solve of a torque distribution over three or more axles failed with an
+    /// error (not an outcome).
+    #[error("scenario {scenario}, soil {soil}, distribution {distribution}: {message}")]
+    RunDistribution {
+        /// Scenario (or map) name.
+        scenario: String,
+        /// Soil name.
+        soil: String,
+        /// The distribution.
+        distribution: vehicle::Distribution,
+        /// The vehicle model's error message.
+        message: String,
+    },
 }
 
 /// The contact of a vehicle's wheels on one soil: the tire bound to that soil and tabulated

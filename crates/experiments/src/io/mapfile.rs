@@ -18,16 +18,27 @@
 //! policy = "optimal"    # or "fixed", with fixed_pct = [50.0, 70.0]
 //! step_pct = 10.0       # optimal: the grid of the search
 //! tol_pct = 0.5         # optimal: the golden-section tolerance
+//!
+//! [distributions]       # for each vehicle with three or more axles
+//! truck_6x6 = [[33.4, 33.3, 33.3], [20.0, 30.0, 50.0]]   # % per axle, front to back
 //! ```
+//!
+//! The split policy is a two-axle one. A vehicle with three or more axles runs the torque
+//! distributions listed for it in `[distributions]`, each its own group (at least one, each
+//! entry in [0, 100] %, summing to 100, no duplicates); `optimize-split` finds a point's
+//! minimum-power distribution.
 //!
 //! Grades are `100 tan α` in `[0, 100]` %: a downhill point would need braking, which the
 //! vehicle's controller does not do. Every grid must hold at least one value, without
 //! duplicates.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
+
+use vehicle::Distribution;
 
 use crate::engine::map::{MAX_GRADE_PCT, MapSpec, MapVehicle, SplitPolicy};
 use crate::io::params::{ParamsError, file_stem, line_of_key, parse_params, read_params_file};
@@ -169,6 +180,10 @@ pub struct MapParams {
     pub method: MapMethod,
     /// The split policy.
     pub splits: MapSplitsParams,
+    /// The torque distributions \[% per axle, front to back\] of each vehicle with three or
+    /// more axles, by vehicle file stem.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub distributions: BTreeMap<String, Vec<Vec<f64>>>,
 }
 
 /// A loaded map: the spec and what it was read from.
@@ -387,22 +402,76 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
     };
     let mut vehicles = Vec::new();
     let mut vehicle_files = Vec::new();
+    let dp = Some("distributions");
+    if let Some(stem) = params
+        .distributions
+        .keys()
+        .find(|k| !params.vehicles.contains(k))
+    {
+        return Err(f.bad(
+            dp,
+            stem,
+            format!("`{stem}` is not one of the map's vehicles"),
+        ));
+    }
     for v in &params.vehicles {
         let (vf, chassis) = load_vehicle(&file("vehicles", "vehicles", v)?)?;
-        if chassis.axle_count() != 2 {
-            return Err(f.bad(
-                None,
-                "vehicles",
-                format!(
-                    "`{v}` has {} axles; a map runs two-axle vehicles (its policies are torque \
-                     splits, its reserve the two-axle traction reserve)",
-                    chassis.axle_count()
-                ),
-            ));
-        }
+        let n = chassis.axle_count();
+        let listed = params.distributions.get(v);
+        let distributions = match (n, listed) {
+            (2, None) => Vec::new(),
+            (2, Some(_)) => {
+                return Err(f.bad(
+                    dp,
+                    v,
+                    format!("`{v}` has two axles: its torque split comes from [splits]"),
+                ));
+            }
+            (_, None) => {
+                return Err(f.bad(
+                    None,
+                    "vehicles",
+                    format!(
+                        "`{v}` has {n} axles: list its torque distributions in [distributions] \
+                         (`{v} = [[...], ...]`, {n} entries in % front to back, summing to \
+                         100); [splits] is for two axles"
+                    ),
+                ));
+            }
+            (_, Some(list)) => {
+                if list.is_empty() {
+                    return Err(f.bad(dp, v, "give at least one distribution".into()));
+                }
+                let mut out: Vec<Distribution> = Vec::with_capacity(list.len());
+                for (i, pct) in list.iter().enumerate() {
+                    let d = Distribution::from_pct(pct, n).map_err(|e| {
+                        f.bad(
+                            dp,
+                            v,
+                            format!("distribution {} of {}: {e}", i + 1, list.len()),
+                        )
+                    })?;
+                    if let Some(j) = out.iter().position(|o| {
+                        o.shares()
+                            .iter()
+                            .zip(d.shares())
+                            .all(|(a, b)| (a - b).abs() < 1e-11)
+                    }) {
+                        return Err(f.bad(
+                            dp,
+                            v,
+                            format!("distributions {} and {} are the same", j + 1, i + 1),
+                        ));
+                    }
+                    out.push(d);
+                }
+                out
+            }
+        };
         vehicles.push(MapVehicle {
             name: vf.name.clone(),
             chassis,
+            distributions,
         });
         vehicle_files.push(vf);
     }
@@ -412,14 +481,15 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
         .iter()
         .map(|s| Ok(registry.load_soil(&file("soils", "soils", s)?)?))
         .collect::<Result<Vec<_>, MapError>>()?;
-    let n_groups = vehicles.len()
-        * soils.len()
-        * inflations_kpa.len()
-        * speeds_kmh.len()
-        * match &policy {
-            SplitPolicy::Fixed(v) => v.len(),
-            SplitPolicy::Optimal { .. } => 1,
-        };
+    let per_vehicle: usize = vehicles
+        .iter()
+        .map(|v| match (&policy, v.distributions.len()) {
+            (_, k) if k > 0 => k,
+            (SplitPolicy::Fixed(s), _) => s.len(),
+            (SplitPolicy::Optimal { .. }, _) => 1,
+        })
+        .sum();
+    let n_groups = per_vehicle * soils.len() * inflations_kpa.len() * speeds_kmh.len();
     let n_points = n_groups.saturating_mul(grades_pct.len());
     // The manifest lists every point id: 2 million keep it near 20 MB.
     if n_points > 2_000_000 {

@@ -29,6 +29,8 @@ use std::path::{Path, PathBuf};
 use polars::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use vehicle::{MAX_AXLES, WheelSteady};
+
 use crate::engine::map::{GradeabilityRow, Group, GroupResult, MapSpec, PointRow, shard_groups};
 use crate::io::files::{self, FileError};
 use crate::io::mapfile::MapFile;
@@ -349,9 +351,50 @@ fn with_names(table: Table, spec: &MapSpec, groups: &[&Group]) -> Table {
         )
 }
 
-/// The columns of a row's group settings: speed, inflation and split policy.
+/// Per-axle column names, axle `k` (1-based) at index `k − 1`.
+const DISTRIBUTION_COLS: [&str; MAX_AXLES] = [
+    "fixed_distribution_1_pct",
+    "fixed_distribution_2_pct",
+    "fixed_distribution_3_pct",
+    "fixed_distribution_4_pct",
+    "fixed_distribution_5_pct",
+];
+const SLIP_COLS: [&str; MAX_AXLES] = ["slip_1", "slip_2", "slip_3", "slip_4", "slip_5"];
+const SINKAGE_COLS: [&str; MAX_AXLES] = [
+    "sinkage_1_m",
+    "sinkage_2_m",
+    "sinkage_3_m",
+    "sinkage_4_m",
+    "sinkage_5_m",
+];
+const PULL_COLS: [&str; MAX_AXLES] = [
+    "drawbar_pull_1_n",
+    "drawbar_pull_2_n",
+    "drawbar_pull_3_n",
+    "drawbar_pull_4_n",
+    "drawbar_pull_5_n",
+];
+const LOAD_COLS: [&str; MAX_AXLES] = ["load_1_n", "load_2_n", "load_3_n", "load_4_n", "load_5_n"];
+
+/// One wheel of axle `k` (0-based) at a point's steady state: from the distribution's
+/// steady state, or for two axles axle 1 the front and axle 2 the rear.
+fn axle_wheel(r: &PointRow, k: usize) -> Option<WheelSteady> {
+    let a = &r.assessment;
+    match (&a.steady, &a.axles) {
+        (Some((_, s)), _) => match k {
+            0 => Some(s.front),
+            1 => Some(s.rear),
+            _ => None,
+        },
+        (None, Some(x)) => x.axles().get(k).map(|a| a.wheel),
+        (None, None) => None,
+    }
+}
+
+/// The columns of a row's group settings: speed, inflation and split policy; in a map with
+/// a vehicle of three or more axles also the axle count and the fixed distribution.
 fn with_settings(table: Table, spec: &MapSpec, groups: &[&Group]) -> Table {
-    table
+    let table = table
         .f64_all(
             "speed_kmh",
             "km/h",
@@ -379,7 +422,61 @@ fn with_settings(table: Table, spec: &MapSpec, groups: &[&Group]) -> Table {
                 .iter()
                 .map(|g| opt(g.policy.fixed_split_pct()))
                 .collect(),
-        )
+        );
+    let max_axles = spec.max_axles();
+    if max_axles <= 2 {
+        return table;
+    }
+    let mut table = table.u32(
+        "axles",
+        "-",
+        groups
+            .iter()
+            .map(|g| spec.vehicles[g.vehicle].chassis.axle_count() as u32)
+            .collect(),
+    );
+    for (k, name) in DISTRIBUTION_COLS.iter().enumerate().take(max_axles) {
+        table = table.f64(
+            name,
+            "%",
+            groups
+                .iter()
+                .map(|g| {
+                    g.policy
+                        .distribution()
+                        .and_then(|d| d.shares().get(k).map(|s| 100.0 * s))
+                })
+                .collect(),
+        );
+    }
+    table
+}
+
+/// The per-axle steady-state columns of a map with a vehicle of three or more axles.
+fn with_axle_columns(mut table: Table, spec: &MapSpec, rows: &[&PointRow]) -> Table {
+    let max_axles = spec.max_axles();
+    if max_axles <= 2 {
+        return table;
+    }
+    type Of = fn(&WheelSteady) -> f64;
+    let fields: [(&[&'static str; MAX_AXLES], &'static str, Of); 4] = [
+        (&SLIP_COLS, "-", |w| w.slip),
+        (&SINKAGE_COLS, "m", |w| w.sinkage_m),
+        (&PULL_COLS, "N", |w| w.drawbar_pull_n),
+        (&LOAD_COLS, "N", |w| w.load_n),
+    ];
+    for (names, unit, of) in fields {
+        for (k, name) in names.iter().enumerate().take(max_axles) {
+            table = table.f64(
+                name,
+                unit,
+                rows.iter()
+                    .map(|r| opt(axle_wheel(r, k).map(|w| of(&w))))
+                    .collect(),
+            );
+        }
+    }
+    table
 }
 
 /// The points table (without the `soil` partition key).
@@ -396,7 +493,7 @@ pub fn points_table(spec: &MapSpec, rows: &[&PointRow]) -> Table {
         "%",
         rows.iter().map(|r| r.grade_pct).collect(),
     );
-    with_settings(named, spec, &groups)
+    let table = with_settings(named, spec, &groups)
         .str(
             "status",
             rows.iter()
@@ -408,11 +505,11 @@ pub fn points_table(spec: &MapSpec, rows: &[&PointRow]) -> Table {
             "%",
             col(&|r| r.assessment.steady.as_ref().map(|x| x.0)),
         )
-        .f64("power_w", "W", col(&|r| s(r).map(|x| x.power_w)))
+        .f64("power_w", "W", col(&|r| r.assessment.power_w()))
         .f64(
             "torque_total_nm",
             "N*m",
-            col(&|r| s(r).map(|x| x.torque_total_nm)),
+            col(&|r| r.assessment.torque_total_nm()),
         )
         .f64("slip_front", "-", col(&|r| s(r).map(|x| x.front.slip)))
         .f64("slip_rear", "-", col(&|r| s(r).map(|x| x.rear.slip)))
@@ -442,7 +539,7 @@ pub fn points_table(spec: &MapSpec, rows: &[&PointRow]) -> Table {
         .f64(
             "reserve_split_rear_pct",
             "%",
-            col(&|r| res(r).map(|x| x.split_rear_pct)),
+            col(&|r| res(r).and_then(|x| x.split_rear_pct)),
         )
         .f64(
             "reserve_torque_nm",
@@ -454,7 +551,8 @@ pub fn points_table(spec: &MapSpec, rows: &[&PointRow]) -> Table {
             rows.iter()
                 .map(|r| res(r).map_or("none", |x| x.limit).to_owned())
                 .collect(),
-        )
+        );
+    with_axle_columns(table, spec, rows)
 }
 
 /// The gradeability table (without the `soil` partition key).
@@ -477,7 +575,7 @@ pub fn gradeability_table(spec: &MapSpec, rows: &[&GradeabilityRow]) -> Table {
         .f64(
             "split_rear_pct",
             "%",
-            col(&|r| r.reserve_at.map(|x| x.split_rear_pct)),
+            col(&|r| r.reserve_at.and_then(|x| x.split_rear_pct)),
         )
         .f64(
             "reserve_n",
