@@ -35,7 +35,7 @@ tol_pct = 1.0
 
 const AXLES: &str = r#"# Source: test map of crates/experiments/tests/map.rs.
 description = "axles: the SUV, a 6x6 and an 8x8 on sand and loam"
-vehicles = ["suv_table4", "truck_6x6", "truck_8x8"]
+vehicles = ["truck_6x6", "suv_table4", "truck_8x8"]
 tire = "p265_70r17"
 soils = ["dry_sand_kphi_g", "moist_loam"]
 grade_pct = [0.0, 10.0, 20.0, 30.0]
@@ -720,11 +720,13 @@ fn vehicles_with_more_axles_follow_the_definitions() {
     assert_eq!(spec.max_axles(), 4);
     let groups = spec.groups();
     let policies: Vec<&str> = groups.iter().map(|g| g.policy.as_str()).collect();
-    let mut want = vec!["fixed"; 2];
-    want.extend(["distribution"; 8]);
+    let mut want = vec!["distribution"; 4];
+    want.extend(["fixed"; 2]);
+    want.extend(["distribution"; 4]);
     assert_eq!(policies, want);
+    // The SUV alone: its groups are 0 and 1 there, 4 and 5 here.
     let alone = MapSpec {
-        vehicles: spec.vehicles[..1].to_vec(),
+        vehicles: spec.vehicles[1..2].to_vec(),
         ..spec.clone()
     };
     let cache = ContactCache::default();
@@ -734,8 +736,33 @@ fn vehicles_with_more_axles_follow_the_definitions() {
         let chassis = &spec.vehicles[group.vehicle].chassis;
         let n = chassis.axle_count();
         if n == 2 {
-            let solo = evaluate_group(&alone, &alone.groups()[group.id as usize], &cache).unwrap();
-            assert_eq!(r, solo, "the SUV's rows depend on the vehicles beside it");
+            let solo =
+                evaluate_group(&alone, &alone.groups()[group.id as usize - 4], &cache).unwrap();
+            assert_eq!(r.points.len(), solo.points.len());
+            for (a, b) in r.points.iter().zip(&solo.points) {
+                assert_eq!(a.grade_pct.to_bits(), b.grade_pct.to_bits());
+                assert_eq!(
+                    a.assessment, b.assessment,
+                    "the SUV's rows depend on the vehicles beside it"
+                );
+            }
+            let (ga, gb) = (&r.gradeability, &solo.gradeability);
+            assert_eq!(
+                (
+                    ga.status,
+                    ga.gradeability_pct,
+                    ga.bracket_pct,
+                    ga.limit,
+                    ga.reserve_at
+                ),
+                (
+                    gb.status,
+                    gb.gradeability_pct,
+                    gb.bracket_pct,
+                    gb.limit,
+                    gb.reserve_at
+                )
+            );
             continue;
         }
         let d = group.policy.distribution().unwrap();

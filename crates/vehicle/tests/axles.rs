@@ -407,6 +407,16 @@ fn optimal_distribution_of_two_axles_is_the_optimal_split() {
     assert!((opt.optimum.distribution.shares()[1] - split.split_rear_pct / 100.0).abs() < 1e-15);
 }
 
+/// A limit as its name and the number of the axle it concerns (front 1, rear 2).
+fn limit_of(l: TractionLimit) -> (&'static str, Option<u8>) {
+    let number = l.axle().map(|a| match a {
+        vehicle::Axle::Front => 1,
+        vehicle::Axle::Rear => 2,
+        vehicle::Axle::Numbered(k) => k,
+    });
+    (l.as_str(), number)
+}
+
 fn with_hitch(text: &str, hitch_height_m: Option<f64>) -> Chassis {
     let mut p = params(text);
     p.hitch_height_m = hitch_height_m;
@@ -434,8 +444,8 @@ fn joint_reserve_of_two_axles_reproduces_the_two_axle_reserve() {
             two.reserve.reserve_n.to_bits()
         );
         assert_eq!(joint.goes(), two.goes());
-        assert_eq!(joint.limit, two.limit);
-        assert_eq!(joint.reserve.limit, two.reserve.limit);
+        assert_eq!(limit_of(joint.limit), limit_of(two.limit));
+        assert_eq!(limit_of(joint.reserve.limit), limit_of(two.reserve.limit));
         let scale = two.reserve.reserve_n.abs().max(100.0);
         assert!(
             (joint.max_residual_n - two.max_residual_n).abs() < 1e-4 * scale,

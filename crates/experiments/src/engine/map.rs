@@ -471,7 +471,9 @@ impl<'a> Evaluator<'a> {
                 AxlesSteadyError::FailedTraction { .. } => "slip_limit",
                 AxlesSteadyError::TorqueLimit { .. } => "torque_cap",
                 AxlesSteadyError::AxleLifted { .. } => "wheel_lift",
-                _ => "needs_braking",
+                AxlesSteadyError::NeedsBraking { .. } => "needs_braking",
+                // No other outcome leaves a distribution no feasible torque.
+                _ => "tire_failure",
             })),
             // A numerical failure is recorded at its point, not fatal to the map.
             Err(

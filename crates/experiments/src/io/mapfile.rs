@@ -476,6 +476,16 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
         vehicle_files.push(vf);
     }
     let tire = registry.load_tire(&file("tire", "tires", &params.tire)?)?;
+    // Wheels of neighbouring axles must not overlap on this tire.
+    for v in &vehicles {
+        if let Err(e) = vehicle::axles::check_spacing(v.chassis.axles(), tire.radius_m()) {
+            return Err(f.bad(
+                None,
+                "tire",
+                format!("vehicle `{}` on this tire: {e}", v.name),
+            ));
+        }
+    }
     let soils = params
         .soils
         .iter()

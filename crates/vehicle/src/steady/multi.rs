@@ -125,7 +125,8 @@ pub struct AxlesSteady {
     pub power_w: f64,
     /// Soil power `2 Σ T_s,k ω_k` \[W\].
     pub soil_power_w: f64,
-    /// Useful power `(D + m_t g sin α) V` \[W\].
+    /// Useful power `(D + m_t g sin α) V` \[W\]; at a traction reserve
+    /// ([`axles_mobility`]) it includes the drawbar power `F_h V`.
     pub useful_power_w: f64,
     /// Force-balance residual `R(T_tot)` \[N\].
     pub residual_n: f64,
@@ -807,12 +808,18 @@ impl<'a> Joint<'a> {
                         // Once per evaluation, whether or not loads mapped before: the
                         // iterates may have come from another torque's loads, far from here.
                         _ if !restarted => {
+                            // What the iterates before the restart met is forgotten: only
+                            // a bad iterate after it can be the outcome.
                             restarted = true;
                             retries = 0;
                             last_good = None;
                             from = None;
+                            saturated = None;
+                            no_contact = None;
+                            lifted_before = None;
                             carry.jacobian = None;
                             self.rigid_ground_loads(t, carry);
+                            continue;
                         }
                         _ => {
                             return match why {
@@ -961,8 +968,15 @@ impl<'a> Joint<'a> {
                 let mut probe = *loads;
                 probe[j] = loads[j].max(MIN_LOAD_N) + step;
                 let mut warm = carry.warm;
-                let Ok(m) = self.map(t, &probe, &mut warm)? else {
-                    continue;
+                // A probe that saturates an axle or finds no contact leaves the column to
+                // the other step, as the iteration treats such iterates.
+                let m = match self.map(t, &probe, &mut warm) {
+                    Ok(Ok(m)) => m,
+                    Ok(Err(_))
+                    | Err(AxlesSteadyError::Solve(
+                        SteadyError::Contact { .. } | SteadyError::NoSlipRoot { .. },
+                    )) => continue,
+                    Err(e) => return Err(e),
                 };
                 let gp = self.load_residual(&probe, &m);
                 for i in 0..self.n {
