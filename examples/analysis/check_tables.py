@@ -52,6 +52,23 @@ def check(path: Path) -> int:
     expected = CONTRACT.get(path.stem) or (VEHICLE_SWEEP if path.stem.endswith("_sweep") else None)
     if expected is not None and df.columns[: len(expected)] != expected:
         fail(f"{path.name}: columns {df.columns[:len(expected)]} differ from the contract {expected}")
+    # A scenario run of a vehicle with three or more axles (`<scenario>_axles`): per-axle
+    # columns for each of its axles, and the axle torques summing to the total.
+    if path.stem.endswith("_axles"):
+        head = ["scenario", "soil", "method", "axles"]
+        if df.columns[:4] != head:
+            fail(f"{path.name}: columns {df.columns[:4]} differ from the contract {head}")
+        n = int(df["axles"].max())
+        per_axle = ["distribution_{}_pct", "slip_{}", "load_{}_n", "drawbar_pull_{}_n",
+                    "sinkage_{}_m", "torque_{}_nm", "peak_torque_{}_nm"]
+        for k in range(1, n + 1):
+            for c in per_axle:
+                if c.format(k) not in df.columns:
+                    fail(f"{path.name}: no column {c.format(k)} for axle {k} of {n}")
+        ok_rows = df.filter(pl.col("power_kw").is_not_null())
+        total = sum(ok_rows[f"torque_{k}_nm"] for k in range(1, n + 1))
+        if ((total - ok_rows["torque_total_nm"]).abs() > 1e-6 * ok_rows["torque_total_nm"].abs()).any():
+            fail(f"{path.name}: the axle torques do not sum to torque_total_nm")
     for name, dtype in df.schema.items():
         if dtype.is_float():
             if df[name].is_nan().any():

@@ -400,6 +400,32 @@ fn cases() -> Vec<Case> {
             &["distribution_pct", "one entry per axle: 3 entries"],
         ),
         c(
+            "time-history splits for a three-axle vehicle",
+            Kind::Scenario,
+            "c_axles4.toml",
+            sc6.replace(
+                "time_history = true",
+                "time_history = true\ntime_history_splits_pct = [50.0]",
+            ),
+            "ScenarioOutOfRange",
+            &[
+                "outputs.time_history_splits_pct",
+                "absent (or empty) for this 3-axle vehicle",
+                ":21",
+            ],
+        ),
+        c(
+            "a time history without splits for a two-axle vehicle",
+            Kind::Scenario,
+            "c_axles5.toml",
+            sc.replace("time_history = false", "time_history = true"),
+            "ScenarioOutOfRange",
+            &[
+                "outputs.time_history_splits_pct",
+                "at least one split when time_history = true",
+            ],
+        ),
+        c(
             "distribution for a two-axle vehicle",
             Kind::Scenario,
             "c_axles3.toml",

@@ -662,3 +662,104 @@ fn a_bekker_soil_runs_through_wheel_and_a_scenario() {
 fn temp_dir(label: &str) -> PathBuf {
     common::temp_dir("cli", label)
 }
+
+fn u32s(df: &DataFrame, name: &str) -> Vec<u32> {
+    let ca = df.column(name).unwrap().u32().unwrap();
+    (0..ca.len()).map(|i| ca.get(i).unwrap()).collect()
+}
+
+/// `run` on the shipped 6×6 scenario: at its distribution on each soil, the run to its
+/// outcome beside the joint steady state (powers within 1 %, each axle's torque its share of
+/// the total), and the time history of every axle; `sweep` refuses the vehicle by name.
+#[test]
+fn run_of_a_six_by_six_runs_its_distribution_to_the_outcome_and_the_steady_state() {
+    let dir = temp_dir("axles");
+    let out = dir.join("out");
+    let scenario = data_dir().join("scenarios/axles_6x6.toml");
+    let o = exe(&["run", s(&scenario), "--out", s(&out)]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    let (df, kv) = read_parquet(&out.join("axles_6x6_axles.parquet"));
+    assert_eq!(get(&kv, "tractive.command"), "run");
+    let soils = strs(&df, "soil");
+    let methods = strs(&df, "method");
+    assert_eq!(df.height(), 4, "{df}");
+    assert!(u32s(&df, "axles").iter().all(|&n| n == 3));
+    assert!(strs(&df, "status").iter().all(|v| v == "steady"), "{df}");
+    let pct = [20.0, 30.0, 50.0];
+    let power = f64s(&df, "power_kw");
+    let total = f64s(&df, "torque_total_nm");
+    let speed = f64s(&df, "speed_kmh");
+    for i in 0..df.height() {
+        assert!((speed[i] - 25.0).abs() < 0.1, "speed {}", speed[i]);
+        let mut sum = 0.0;
+        for (k, p) in pct.iter().enumerate() {
+            let share = f64s(&df, &format!("distribution_{}_pct", k + 1))[i];
+            assert!((share - p).abs() < 1e-9);
+            let t = f64s(&df, &format!("torque_{}_nm", k + 1))[i];
+            assert!(
+                (t - p / 100.0 * total[i]).abs() <= 1e-6 * total[i],
+                "row {i} axle {}: {t} of {}",
+                k + 1,
+                total[i]
+            );
+            sum += t;
+        }
+        assert!((sum - total[i]).abs() <= 1e-6 * total[i]);
+    }
+    // The dynamic row of each soil against its steady row (V-15 T9's 1 %), and the loads
+    // of each axle within 1.5 %.
+    for soil in ["dry_sand_kphi_g", "moist_loam"] {
+        let row = |m: &str| {
+            (0..df.height())
+                .find(|&i| soils[i] == soil && methods[i] == m)
+                .unwrap()
+        };
+        let (d, st) = (row("dynamic"), row("steady_state"));
+        assert!(d < st, "the dynamic row comes first");
+        assert!(
+            (power[d] / power[st] - 1.0).abs() <= 0.01,
+            "{soil}: {} vs {} kW",
+            power[d],
+            power[st]
+        );
+        for k in 1..=3 {
+            let load = f64s(&df, &format!("load_{k}_n"));
+            assert!((load[d] / load[st] - 1.0).abs() <= 0.015, "{soil} load {k}");
+            let peak = df
+                .column(&format!("peak_torque_{k}_nm"))
+                .unwrap()
+                .f64()
+                .unwrap();
+            assert!(peak.get(d).unwrap() >= f64s(&df, &format!("torque_{k}_nm"))[d]);
+            assert!(peak.get(st).is_none(), "no peak for a steady solve");
+        }
+    }
+    // The time history: every axle, 0 … 15 s at 100 Hz, each axle's torque its share.
+    let (h, _) = read_parquet(&out.join("axles_6x6_history.parquet"));
+    assert!(
+        h.column("torque_4_nm").is_err(),
+        "three axles, three torques"
+    );
+    let hs = strs(&h, "soil");
+    let t = f64s(&h, "t_s");
+    let t3 = f64s(&h, "torque_3_nm");
+    let t1 = f64s(&h, "torque_1_nm");
+    for soil in ["dry_sand_kphi_g", "moist_loam"] {
+        let mine: Vec<usize> = (0..h.height()).filter(|&i| hs[i] == soil).collect();
+        assert_eq!(mine.len(), 1501, "{soil}");
+        assert!(t[mine[0]].abs() < 1e-12 && (t[*mine.last().unwrap()] - 15.0).abs() < 1e-9);
+        for &i in &mine {
+            assert!((t3[i] * 0.2 - t1[i] * 0.5).abs() <= 1e-9 * t3[i].abs().max(1.0));
+        }
+    }
+    assert!(strs(&h, "status").iter().all(|v| v == "steady"));
+    // `sweep` sweeps a two-axle split: it names the vehicle and points at `run`.
+    let o = exe(&["sweep", s(&scenario), "--out", s(&out)]);
+    assert_eq!(code(&o), 2);
+    let err = text(&o.stderr);
+    assert!(
+        err.contains("truck_6x6 has 3 axles") && err.contains("`run`"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

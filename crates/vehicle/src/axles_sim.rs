@@ -16,9 +16,10 @@
 //! the exact one of the axle spacing at any speed history. The soil of axle `k` has seen
 //! `n_p = k − 1` passes.
 //!
-//! The two-axle [`crate::Simulation`] remains the model of the shipped scenarios and of
-//! [`crate::run_to_outcome`]; this one shares its force and body equations (the same code),
-//! and for two axles computes the same derivatives.
+//! The two-axle [`crate::Simulation`] remains the model of two-axle scenarios; this one
+//! shares its force and body equations (the same code), and for two axles computes the same
+//! derivatives. [`crate::run_axles_to_outcome`] runs it to its outcome with the two-axle
+//! model's detection.
 
 use nalgebra::{SVector, Vector3};
 use terrain::PassHistory;
@@ -89,6 +90,14 @@ impl AxlesEvaluation {
         self.wheels()
             .iter()
             .map(|w| w.drive_torque_nm * w.omega_rad_per_s)
+            .sum()
+    }
+
+    /// Soil power `Σ T_s ω` \[W\].
+    pub fn soil_power_w(&self) -> f64 {
+        self.wheels()
+            .iter()
+            .map(|w| w.soil_torque_nm * w.omega_rad_per_s)
             .sum()
     }
 }
@@ -196,6 +205,11 @@ impl<'a> AxlesVehicle<'a> {
     /// The torque distribution.
     pub fn distribution(&self) -> &Distribution {
         &self.distribution
+    }
+
+    /// The run settings.
+    pub fn run_config(&self) -> &RunConfig {
+        &self.run
     }
 
     /// State derivative at `(t, y)` into `dy`, with the rut maps (index `2 (k − 1) + side`

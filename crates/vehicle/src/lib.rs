@@ -52,7 +52,10 @@ pub use control::{PiSpeedController, TorqueSplit};
 pub use error::{LoadSolveError, ParamError, VehicleError};
 pub use load::{LOAD_TOL_M, MIN_LOAD_N, WheelHint};
 pub use model::{Evaluation, Vehicle, WheelState};
-pub use outcome::{Observer, RunOutcome, Status, SteadyCriteria, WindowMeans, run_to_outcome};
+pub use outcome::{
+    AxlesObserver, AxlesRunOutcome, AxlesWindowMeans, Observer, RunOutcome, Status, SteadyCriteria,
+    WheelMeans, WindowMeans, run_axles_to_outcome, run_to_outcome,
+};
 pub use params::{
     Chassis, ChassisError, CruiseControlParams, LateralParams, RunConfig, RunParams, VehicleParams,
 };

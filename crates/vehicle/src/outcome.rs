@@ -1,7 +1,10 @@
-//! Running to an outcome: steady-state detection (V-12.3) and failure statuses (V-12.4).
+//! Running to an outcome: steady-state detection (V-12.3) and failure statuses (V-12.4), for
+//! the two-axle [`Simulation`] and the N-axle [`AxlesSimulation`] alike (one detection).
 
+use crate::axles::MAX_AXLES;
+use crate::axles_sim::{AxlesEvaluation, AxlesSimulation, AxlesState, MAX_WHEELS};
 use crate::error::VehicleError;
-use crate::model::Evaluation;
+use crate::model::{Evaluation, WheelState};
 use crate::sim::Simulation;
 use crate::state::{self as ix, State};
 
@@ -86,9 +89,13 @@ pub trait Observer {
 
 impl Observer for () {}
 
-/// Means over a window of samples. Per-wheel arrays are in FL, FR, RL, RR order.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct WindowMeans {
+/// Means over a window of samples, for `W` wheel slots. Per-wheel arrays are in wheel order
+/// `1L, 1R, 2L, …` (wheel `2 (k − 1) + side` of axle `k`): FL, FR, RL, RR for two axles
+/// ([`WindowMeans`]). The slots of wheels a vehicle does not have are 0 ([`AxlesWindowMeans`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelMeans<const W: usize> {
+    /// Number of axles.
+    pub axles: usize,
     /// Window start and end times \[s\].
     pub window_s: (f64, f64),
     /// Body-x speed `u` \[m/s\].
@@ -102,33 +109,108 @@ pub struct WindowMeans {
     /// Aerodynamic drag \[N\].
     pub drag_n: f64,
     /// Drive torques `T_d` \[N m\].
-    pub drive_torque_nm: [f64; 4],
+    pub drive_torque_nm: [f64; W],
     /// Soil torques `T_s` \[N m\].
-    pub soil_torque_nm: [f64; 4],
+    pub soil_torque_nm: [f64; W],
     /// Wheel spins `ω` \[rad/s\].
-    pub omega_rad_per_s: [f64; 4],
+    pub omega_rad_per_s: [f64; W],
     /// Slips `s` [-].
-    pub slip: [f64; 4],
+    pub slip: [f64; W],
     /// Loads `F_z` \[N\].
-    pub load_n: [f64; 4],
+    pub load_n: [f64; W],
     /// Drawbar pulls `F_x` \[N\].
-    pub drawbar_pull_n: [f64; 4],
-    /// Sinkages `z0` \[m\].
-    pub sinkage_m: [f64; 4],
-    /// Previous-pass slip `s0` given to each wheel's soil [-] (0 for the front wheels).
-    pub previous_slip: [f64; 4],
+    pub drawbar_pull_n: [f64; W],
+    /// Sinkages `z0` \[m\] (below the surface the wheel rolls on).
+    pub sinkage_m: [f64; W],
+    /// Previous-pass slip `s0` given to each wheel's soil [-] (0 for the first axle).
+    pub previous_slip: [f64; W],
+}
+
+/// The means of a two-axle run ([`run_to_outcome`]).
+pub type WindowMeans = WheelMeans<4>;
+
+/// The means of a run of a vehicle with up to [`MAX_AXLES`] axles ([`run_axles_to_outcome`]).
+pub type AxlesWindowMeans = WheelMeans<MAX_WHEELS>;
+
+impl<const W: usize> Default for WheelMeans<W> {
+    fn default() -> Self {
+        Self {
+            axles: W / 2,
+            window_s: (0.0, 0.0),
+            speed_m_per_s: 0.0,
+            torque_total_nm: 0.0,
+            drive_power_w: 0.0,
+            soil_power_w: 0.0,
+            drag_n: 0.0,
+            drive_torque_nm: [0.0; W],
+            soil_torque_nm: [0.0; W],
+            omega_rad_per_s: [0.0; W],
+            slip: [0.0; W],
+            load_n: [0.0; W],
+            drawbar_pull_n: [0.0; W],
+            sinkage_m: [0.0; W],
+            previous_slip: [0.0; W],
+        }
+    }
+}
+
+impl<const W: usize> WheelMeans<W> {
+    /// Left/right mean of a per-wheel quantity at axle `k` (0-based, front first).
+    pub fn axle_mean(q: &[f64; W], k: usize) -> f64 {
+        0.5 * (q[2 * k] + q[2 * k + 1])
+    }
+
+    /// The drive torque of axle `k` (0-based), both wheels \[N m\].
+    pub fn axle_torque_nm(&self, k: usize) -> f64 {
+        self.drive_torque_nm[2 * k] + self.drive_torque_nm[2 * k + 1]
+    }
 }
 
 impl WindowMeans {
     /// Left/right mean of a per-wheel quantity: `(front, rear)`.
     pub fn axle_means(q: &[f64; 4]) -> (f64, f64) {
-        (0.5 * (q[0] + q[1]), 0.5 * (q[2] + q[3]))
+        (Self::axle_mean(q, 0), Self::axle_mean(q, 1))
     }
 
     /// Slip difference between the axles `Δs = |s_front − s_rear|` [-] (V-11.3).
     pub fn slip_difference(&self) -> f64 {
         let (f, r) = Self::axle_means(&self.slip);
         (f - r).abs()
+    }
+}
+
+/// Receives the 100 Hz samples of a run of a vehicle with N axles
+/// ([`run_axles_to_outcome`]). The unit type `()` ignores them.
+pub trait AxlesObserver {
+    /// Called at every sample time `t_s` \[s\] with the state and the forces there.
+    fn sample(&mut self, t_s: f64, state: &AxlesState, evaluation: &AxlesEvaluation) {
+        let _ = (t_s, state, evaluation);
+    }
+}
+
+impl AxlesObserver for () {}
+
+impl From<&AxlesWindowMeans> for WindowMeans {
+    /// The two-axle means: the first two axles' wheels (FL, FR, RL, RR).
+    fn from(m: &AxlesWindowMeans) -> Self {
+        let four = |q: &[f64; MAX_WHEELS]| [q[0], q[1], q[2], q[3]];
+        Self {
+            axles: 2,
+            window_s: m.window_s,
+            speed_m_per_s: m.speed_m_per_s,
+            torque_total_nm: m.torque_total_nm,
+            drive_power_w: m.drive_power_w,
+            soil_power_w: m.soil_power_w,
+            drag_n: m.drag_n,
+            drive_torque_nm: four(&m.drive_torque_nm),
+            soil_torque_nm: four(&m.soil_torque_nm),
+            omega_rad_per_s: four(&m.omega_rad_per_s),
+            slip: four(&m.slip),
+            load_n: four(&m.load_n),
+            drawbar_pull_n: four(&m.drawbar_pull_n),
+            sinkage_m: four(&m.sinkage_m),
+            previous_slip: four(&m.previous_slip),
+        }
     }
 }
 
@@ -147,6 +229,24 @@ pub struct RunOutcome {
     pub failure: Option<VehicleError>,
 }
 
+/// The result of [`run_axles_to_outcome`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxlesRunOutcome {
+    /// How the run ended.
+    pub status: Status,
+    /// Time at which it ended \[s\].
+    pub t_end_s: f64,
+    /// Means over the steady window (or the last window before the end).
+    pub means: AxlesWindowMeans,
+    /// Peak drive torque of each axle over the run \[N m\], front first (0 beyond the
+    /// vehicle's axles).
+    pub peak_axle_torque_nm: [f64; MAX_AXLES],
+    /// The error behind a [`Status::TireFailure`].
+    pub failure: Option<VehicleError>,
+}
+
+/// One sample of a run: the scalars and every wheel's quantities (the first `n` of
+/// [`MAX_WHEELS`] entries used).
 #[derive(Debug, Clone, Copy, Default)]
 struct Sample {
     t: f64,
@@ -155,57 +255,62 @@ struct Sample {
     p_drive: f64,
     p_soil: f64,
     drag: f64,
-    td: [f64; 4],
-    ts: [f64; 4],
-    omega: [f64; 4],
-    slip: [f64; 4],
-    fz: [f64; 4],
-    fx: [f64; 4],
-    z0: [f64; 4],
-    s0: [f64; 4],
+    td: [f64; MAX_WHEELS],
+    ts: [f64; MAX_WHEELS],
+    omega: [f64; MAX_WHEELS],
+    slip: [f64; MAX_WHEELS],
+    fz: [f64; MAX_WHEELS],
+    fx: [f64; MAX_WHEELS],
+    z0: [f64; MAX_WHEELS],
+    s0: [f64; MAX_WHEELS],
 }
 
 impl Sample {
-    fn of(t: f64, y: &State, e: &Evaluation) -> Self {
-        let w = &e.wheels;
-        Self {
+    /// The scalars as given; the per-wheel entries from `wheels`.
+    fn of(t: f64, u: f64, scalars: [f64; 4], wheels: &[WheelState]) -> Self {
+        let [t_tot, p_drive, p_soil, drag] = scalars;
+        let mut s = Self {
             t,
-            u: y[ix::U],
-            t_tot: e.torque_total_nm,
-            p_drive: e.drive_power_w(),
-            p_soil: e.soil_power_w(),
-            drag: e.drag_n,
-            td: w.map(|w| w.drive_torque_nm),
-            ts: w.map(|w| w.soil_torque_nm),
-            omega: w.map(|w| w.omega_rad_per_s),
-            slip: w.map(|w| w.slip),
-            fz: w.map(|w| w.load_n),
-            fx: w.map(|w| w.drawbar_pull_n),
-            z0: w.map(|w| w.sinkage_m),
-            s0: w.map(|w| {
-                if w.history.n_passes > 0 {
-                    w.history.previous_slip
-                } else {
-                    0.0
-                }
-            }),
+            u,
+            t_tot,
+            p_drive,
+            p_soil,
+            drag,
+            ..Self::default()
+        };
+        for (i, w) in wheels.iter().enumerate() {
+            s.td[i] = w.drive_torque_nm;
+            s.ts[i] = w.soil_torque_nm;
+            s.omega[i] = w.omega_rad_per_s;
+            s.slip[i] = w.slip;
+            s.fz[i] = w.load_n;
+            s.fx[i] = w.drawbar_pull_n;
+            s.z0[i] = w.sinkage_m;
+            s.s0[i] = if w.history.n_passes > 0 {
+                w.history.previous_slip
+            } else {
+                0.0
+            };
         }
+        s
     }
 }
 
-/// Fixed-capacity ring of the last window's samples.
+/// Fixed-capacity ring of the last window's samples of `wheels` wheels.
 struct Window {
     buf: Vec<Sample>,
     head: usize,
     len: usize,
+    wheels: usize,
 }
 
 impl Window {
-    fn new(cap: usize) -> Self {
+    fn new(cap: usize, wheels: usize) -> Self {
         Self {
             buf: vec![Sample::default(); cap.max(1)],
             head: 0,
             len: 0,
+            wheels,
         }
     }
     fn push(&mut self, s: Sample) {
@@ -230,11 +335,12 @@ impl Window {
             return false;
         }
         let n = self.len as f64;
+        let nw = self.wheels;
         let mut t_min = f64::INFINITY;
         let mut t_max = f64::NEG_INFINITY;
         let mut t_sum = 0.0;
-        let mut s_min = [f64::INFINITY; 4];
-        let mut s_max = [f64::NEG_INFINITY; 4];
+        let mut s_min = [f64::INFINITY; MAX_WHEELS];
+        let mut s_max = [f64::NEG_INFINITY; MAX_WHEELS];
         for s in self.iter() {
             if (s.u - v_set).abs() > c.speed_tol_m_per_s {
                 return false;
@@ -242,22 +348,26 @@ impl Window {
             t_min = t_min.min(s.t_tot);
             t_max = t_max.max(s.t_tot);
             t_sum += s.t_tot;
-            for i in 0..4 {
+            for i in 0..nw {
                 s_min[i] = s_min[i].min(s.slip[i]);
                 s_max[i] = s_max[i].max(s.slip[i]);
             }
         }
         t_max - t_min <= c.torque_rel_tol * (t_sum / n) + c.torque_abs_tol_nm
-            && (0..4).all(|i| s_max[i] - s_min[i] <= c.slip_band)
+            && (0..nw).all(|i| s_max[i] - s_min[i] <= c.slip_band)
     }
-    fn means(&self) -> WindowMeans {
-        let mut m = WindowMeans::default();
+    fn means(&self) -> AxlesWindowMeans {
+        let mut m = AxlesWindowMeans {
+            axles: self.wheels / 2,
+            ..AxlesWindowMeans::default()
+        };
         if self.len == 0 {
             return m;
         }
         let n = self.len as f64;
-        let add4 = |acc: &mut [f64; 4], v: &[f64; 4]| {
-            for i in 0..4 {
+        let nw = self.wheels;
+        let add = |acc: &mut [f64; MAX_WHEELS], v: &[f64; MAX_WHEELS]| {
+            for i in 0..nw {
                 acc[i] += v[i] / n;
             }
         };
@@ -273,89 +383,180 @@ impl Window {
             m.drive_power_w += s.p_drive / n;
             m.soil_power_w += s.p_soil / n;
             m.drag_n += s.drag / n;
-            add4(&mut m.drive_torque_nm, &s.td);
-            add4(&mut m.soil_torque_nm, &s.ts);
-            add4(&mut m.omega_rad_per_s, &s.omega);
-            add4(&mut m.slip, &s.slip);
-            add4(&mut m.load_n, &s.fz);
-            add4(&mut m.drawbar_pull_n, &s.fx);
-            add4(&mut m.sinkage_m, &s.z0);
-            add4(&mut m.previous_slip, &s.s0);
+            add(&mut m.drive_torque_nm, &s.td);
+            add(&mut m.soil_torque_nm, &s.ts);
+            add(&mut m.omega_rad_per_s, &s.omega);
+            add(&mut m.slip, &s.slip);
+            add(&mut m.load_n, &s.fz);
+            add(&mut m.drawbar_pull_n, &s.fx);
+            add(&mut m.sinkage_m, &s.z0);
+            add(&mut m.previous_slip, &s.s0);
         }
         m.window_s = (first, last);
         m
     }
 }
 
-/// Runs `sim` until a steady window is found, a failure occurs or `t_end` is reached
-/// (V-12.3, V-12.4), sampling every `criteria.sample_interval_s` into `observer`.
-///
-/// Physical outcomes (including a failed load solve, `tire_failure`) are returned as a
-/// [`RunOutcome`]; a non-finite state is an `Err` ([`VehicleError::NonFinite`]).
-pub fn run_to_outcome<O: Observer + ?Sized>(
-    sim: &mut Simulation<'_>,
+/// What the outcome detection reads from a running simulation of either model, at its
+/// current state.
+trait Run {
+    /// The run settings: `(dt [s], t_end [s], V_set [m/s], s_max [-])`.
+    fn settings(&self) -> (f64, f64, f64, f64);
+    /// Simulated time \[s\].
+    fn time(&self) -> f64;
+    /// Body-x speed `u` \[m/s\].
+    fn speed(&self) -> f64;
+    /// The wheels at the current state, front axle first.
+    fn wheels(&self) -> &[WheelState];
+    /// Whether wheel `w`'s axle receives drive torque.
+    fn driven(&self, w: usize) -> bool;
+    /// `[T_tot, Σ T_d ω, Σ T_s ω, drag]` at the current state.
+    fn scalars(&self) -> [f64; 4];
+    /// One integration step.
+    fn step(&mut self) -> Result<(), VehicleError>;
+}
+
+impl Run for Simulation<'_> {
+    fn settings(&self) -> (f64, f64, f64, f64) {
+        let v = self.vehicle();
+        let run = v.run_config();
+        (
+            run.dt,
+            run.t_end,
+            v.target_speed(),
+            v.chassis().failure_slip(),
+        )
+    }
+    fn time(&self) -> f64 {
+        Simulation::time(self)
+    }
+    fn speed(&self) -> f64 {
+        self.state()[ix::U]
+    }
+    fn wheels(&self) -> &[WheelState] {
+        &self.evaluation().wheels
+    }
+    fn driven(&self, w: usize) -> bool {
+        self.vehicle().split().drives(w < 2)
+    }
+    fn scalars(&self) -> [f64; 4] {
+        let e = self.evaluation();
+        [
+            e.torque_total_nm,
+            e.drive_power_w(),
+            e.soil_power_w(),
+            e.drag_n,
+        ]
+    }
+    fn step(&mut self) -> Result<(), VehicleError> {
+        Simulation::step(self)
+    }
+}
+
+impl Run for AxlesSimulation<'_> {
+    fn settings(&self) -> (f64, f64, f64, f64) {
+        let v = self.vehicle();
+        let run = v.run_config();
+        (
+            run.dt,
+            run.t_end,
+            run.target_speed,
+            v.chassis().failure_slip(),
+        )
+    }
+    fn time(&self) -> f64 {
+        AxlesSimulation::time(self)
+    }
+    fn speed(&self) -> f64 {
+        self.state()[ix::U]
+    }
+    fn wheels(&self) -> &[WheelState] {
+        self.evaluation().wheels()
+    }
+    fn driven(&self, w: usize) -> bool {
+        self.vehicle().distribution().shares()[w / 2] > 0.0
+    }
+    fn scalars(&self) -> [f64; 4] {
+        let e = self.evaluation();
+        [
+            e.torque_total_nm,
+            e.drive_power_w(),
+            e.soil_power_w(),
+            e.drag_n,
+        ]
+    }
+    fn step(&mut self) -> Result<(), VehicleError> {
+        AxlesSimulation::step(self)
+    }
+}
+
+/// How a run ended, for either model.
+struct Ended {
+    status: Status,
+    t_end_s: f64,
+    means: AxlesWindowMeans,
+    peak: [f64; MAX_AXLES],
+    failure: Option<VehicleError>,
+}
+
+/// The detection of V-12.3 and V-12.4 over any number of wheels: `observe` sees the run at
+/// every sample time.
+fn run_core<R: Run>(
+    sim: &mut R,
     criteria: &SteadyCriteria,
-    observer: &mut O,
-) -> Result<RunOutcome, VehicleError> {
-    let dt = sim.vehicle().run_config().dt;
-    let t_end = sim.vehicle().run_config().t_end;
-    let split = sim.vehicle().split();
-    let s_max = sim.vehicle().chassis().failure_slip();
-    let driven = [
-        split.drives(true),
-        split.drives(true),
-        split.drives(false),
-        split.drives(false),
-    ];
+    mut observe: impl FnMut(&R),
+) -> Result<Ended, VehicleError> {
+    let (dt, t_end, v_set, s_max) = sim.settings();
+    let n_wheels = sim.wheels().len();
     let every = ((criteria.sample_interval_s / dt).round() as u64).max(1);
     let sample_dt = every as f64 * dt;
     let window_len = (criteria.window_s / sample_dt).round() as usize + 1;
-    let mut window = Window::new(window_len);
-    let mut above_since: [Option<f64>; 4] = [None; 4];
-    let mut peak = (0.0f64, 0.0f64);
+    let mut window = Window::new(window_len, n_wheels);
+    let mut above_since: [Option<f64>; MAX_WHEELS] = [None; MAX_WHEELS];
+    let mut peak = [0.0f64; MAX_AXLES];
     let mut n_step: u64 = 0;
-    let finish = |status, sim: &Simulation<'_>, window: &Window, peak, failure| RunOutcome {
+    let finish = |status, sim: &R, window: &Window, peak, failure| Ended {
         status,
         t_end_s: sim.time(),
         means: window.means(),
-        peak_axle_torque_nm: peak,
+        peak,
         failure,
     };
     loop {
         let t = sim.time();
-        let e = sim.evaluation();
-        let td = e.wheels.map(|w| w.drive_torque_nm);
-        peak.0 = peak.0.max(td[0] + td[1]);
-        peak.1 = peak.1.max(td[2] + td[3]);
+        {
+            let w = sim.wheels();
+            for (k, p) in peak.iter_mut().enumerate().take(n_wheels / 2) {
+                *p = p.max(w[2 * k].drive_torque_nm + w[2 * k + 1].drive_torque_nm);
+            }
+        }
         if n_step.is_multiple_of(every) {
-            observer.sample(t, sim.state(), e);
-            window.push(Sample::of(t, sim.state(), e));
-            let v_set = sim.vehicle().target_speed();
+            observe(sim);
+            window.push(Sample::of(t, sim.speed(), sim.scalars(), sim.wheels()));
             if t >= criteria.earliest_end_s - 0.5 * dt && window.steady(criteria, v_set) {
                 return Ok(finish(Status::Steady, sim, &window, peak, None));
             }
         }
         // V-12.4: traction failure of a driven wheel.
-        for i in 0..4 {
-            let s = e.wheels[i].slip;
-            if !driven[i] {
+        for (i, since_slot) in above_since.iter_mut().enumerate().take(n_wheels) {
+            if !sim.driven(i) {
                 continue;
             }
+            let s = sim.wheels()[i].slip;
             if s > criteria.slip_limit {
                 return Ok(finish(Status::FailedTraction, sim, &window, peak, None));
             }
             if s > s_max {
-                let since = *above_since[i].get_or_insert(t);
+                let since = *since_slot.get_or_insert(t);
                 if t - since >= criteria.traction_time_s - 0.5 * dt {
                     return Ok(finish(Status::FailedTraction, sim, &window, peak, None));
                 }
             } else {
-                above_since[i] = None;
+                *since_slot = None;
             }
         }
         if t >= t_end - 0.5 * dt {
-            let u = sim.state()[ix::U];
-            let status = if u < sim.vehicle().target_speed() - criteria.speed_deficit_m_per_s {
+            let status = if sim.speed() < v_set - criteria.speed_deficit_m_per_s {
                 Status::FailedSpeed
             } else {
                 Status::NotSteady
@@ -371,4 +572,47 @@ pub fn run_to_outcome<O: Observer + ?Sized>(
         }
         n_step += 1;
     }
+}
+
+/// Runs `sim` until a steady window is found, a failure occurs or `t_end` is reached
+/// (V-12.3, V-12.4), sampling every `criteria.sample_interval_s` into `observer`.
+///
+/// Physical outcomes (including a failed load solve, `tire_failure`) are returned as a
+/// [`RunOutcome`]; a non-finite state is an `Err` ([`VehicleError::NonFinite`]).
+pub fn run_to_outcome<O: Observer + ?Sized>(
+    sim: &mut Simulation<'_>,
+    criteria: &SteadyCriteria,
+    observer: &mut O,
+) -> Result<RunOutcome, VehicleError> {
+    let end = run_core(sim, criteria, |s: &Simulation<'_>| {
+        observer.sample(s.time(), s.state(), s.evaluation());
+    })?;
+    Ok(RunOutcome {
+        status: end.status,
+        t_end_s: end.t_end_s,
+        means: WindowMeans::from(&end.means),
+        peak_axle_torque_nm: (end.peak[0], end.peak[1]),
+        failure: end.failure,
+    })
+}
+
+/// [`run_to_outcome`] for a vehicle with N axles: the same steady window (speed band, total
+/// torque band, and the slip band on every wheel) and failure statuses (a wheel of a driven
+/// axle above `s_max` for 1 s or above 0.9; the speed short at `t_end`; a failed load
+/// solve), sampling every `criteria.sample_interval_s` into `observer`.
+pub fn run_axles_to_outcome<O: AxlesObserver + ?Sized>(
+    sim: &mut AxlesSimulation<'_>,
+    criteria: &SteadyCriteria,
+    observer: &mut O,
+) -> Result<AxlesRunOutcome, VehicleError> {
+    let end = run_core(sim, criteria, |s: &AxlesSimulation<'_>| {
+        observer.sample(s.time(), s.state(), s.evaluation());
+    })?;
+    Ok(AxlesRunOutcome {
+        status: end.status,
+        t_end_s: end.t_end_s,
+        means: end.means,
+        peak_axle_torque_nm: end.peak,
+        failure: end.failure,
+    })
 }

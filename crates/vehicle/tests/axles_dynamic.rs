@@ -7,8 +7,9 @@ mod common;
 
 use tire::DirectContact;
 use vehicle::{
-    AxlesSimulation, AxlesVehicle, Chassis, Distribution, Simulation, Vehicle, VehicleParams,
-    axles_steady_state,
+    AxlesSimulation, AxlesVehicle, AxlesWindowMeans, Chassis, Distribution, Simulation, Status,
+    SteadyCriteria, Vehicle, VehicleParams, WindowMeans, axles_steady_state, run_axles_to_outcome,
+    run_to_outcome,
 };
 
 const TRUCK_6X6: &str = include_str!("../../../data/vehicles/truck_6x6.toml");
@@ -76,7 +77,8 @@ fn the_initial_pose_rests_on_rigid_ground() {
     }
 }
 
-/// Dynamic against steady for the 6×6: run to 30 s, average the last 5 s.
+/// Dynamic against steady for the 6×6: the run to its outcome (V-12.3's steady window over
+/// all six wheels) against the joint steady state.
 fn six_by_six_case(pct: [f64; 3], grade: f64) {
     let c = Chassis::try_from(toml::from_str::<VehicleParams>(TRUCK_6X6).unwrap()).unwrap();
     let wheel = common::rigid_wheel();
@@ -86,43 +88,36 @@ fn six_by_six_case(pct: [f64; 3], grade: f64) {
     let d = Distribution::from_pct(&pct, 3).unwrap();
     let st = axles_steady_state(&c, &run, &d, &contact).unwrap();
     let mut sim = AxlesSimulation::new(AxlesVehicle::new(c, run, d, &contact).unwrap()).unwrap();
-    let (t_end, window) = (30.0, 5.0);
-    let (mut n, mut power) = (0usize, 0.0);
-    let mut load = [0.0; 6];
-    let mut slip = [0.0; 6];
-    while sim.time() < t_end - 1e-9 {
-        sim.step().unwrap();
-        if sim.time() > t_end - window {
-            let e = sim.evaluation();
-            n += 1;
-            power += e.drive_power_w();
-            for (w, wheel) in e.wheels().iter().enumerate() {
-                load[w] += wheel.load_n;
-                slip[w] += wheel.slip;
-            }
-        }
-    }
-    let nf = n as f64;
-    let power = power / nf;
-    let speed = sim.state()[6];
+    let out = run_axles_to_outcome(&mut sim, &SteadyCriteria::default(), &mut ()).unwrap();
+    assert_eq!(out.status, Status::Steady, "{out:?}");
+    let m = &out.means;
+    assert_eq!(m.axles, 3);
     eprintln!(
-        "6x6 {pct:?} grade {grade}: P {:.1} / {:.1} W, u {speed:.4} m/s",
-        power, st.power_w
+        "6x6 {pct:?} grade {grade}: steady at {:.2} s, P {:.1} / {:.1} W, u {:.4} m/s",
+        out.t_end_s, m.drive_power_w, st.power_w, m.speed_m_per_s
     );
-    assert!((speed - run.target_speed).abs() < 0.01 * run.target_speed);
-    assert!((power / st.power_w - 1.0).abs() <= 0.01, "power");
+    assert!((m.speed_m_per_s - run.target_speed).abs() < 0.01 * run.target_speed);
+    assert!((m.drive_power_w / st.power_w - 1.0).abs() <= 0.01, "power");
+    assert!(
+        (m.torque_total_nm / st.torque_total_nm - 1.0).abs() <= 0.01,
+        "torque {} vs {}",
+        m.torque_total_nm,
+        st.torque_total_nm
+    );
     let e = sim.evaluation();
     let mut s0 = 0.0_f64;
     for (k, a) in st.axles().iter().enumerate() {
         let (fz, s) = (
-            0.5 * (load[2 * k] + load[2 * k + 1]) / nf,
-            0.5 * (slip[2 * k] + slip[2 * k + 1]) / nf,
+            AxlesWindowMeans::axle_mean(&m.load_n, k),
+            AxlesWindowMeans::axle_mean(&m.slip, k),
         );
         eprintln!(
-            "  axle {}: Fz {fz:.1} / {:.1} N, s {s:.4} / {:.4}",
+            "  axle {}: Fz {fz:.1} / {:.1} N, s {s:.4} / {:.4}, T {:.1} N m, peak {:.1} N m",
             k + 1,
             a.wheel.load_n,
-            a.wheel.slip
+            a.wheel.slip,
+            m.axle_torque_nm(k),
+            out.peak_axle_torque_nm[k]
         );
         assert!(
             (fz / a.wheel.load_n - 1.0).abs() <= 0.015,
@@ -130,7 +125,14 @@ fn six_by_six_case(pct: [f64; 3], grade: f64) {
             k + 1
         );
         assert!((s - a.wheel.slip).abs() <= 0.005, "slip of axle {}", k + 1);
-        // The pass histories along the axles, read back from the running vehicle.
+        // Each axle's torque is its share of the total, and its peak bounds its mean.
+        let share = pct[k] / 100.0;
+        assert!(
+            (m.axle_torque_nm(k) - share * m.torque_total_nm).abs() <= 1e-6 * m.torque_total_nm
+        );
+        assert!(out.peak_axle_torque_nm[k] >= m.axle_torque_nm(k));
+        // The pass histories along the axles, read back from the running vehicle and from
+        // the window's means.
         for w in [2 * k, 2 * k + 1] {
             let h = e.wheels()[w].history;
             assert_eq!(h.n_passes as usize, k, "n_p of wheel {w}");
@@ -140,9 +142,60 @@ fn six_by_six_case(pct: [f64; 3], grade: f64) {
                     "s0 of wheel {w}: {} vs {s0}",
                     h.previous_slip
                 );
+                assert!(
+                    (m.previous_slip[w] - s0).abs() < 0.01,
+                    "mean s0 of wheel {w}"
+                );
+            } else {
+                assert!(
+                    m.previous_slip[w].abs() < 1e-15,
+                    "the first axle is on virgin soil"
+                );
             }
         }
         s0 = s0.max(s.max(0.0));
+    }
+    assert!(out.peak_axle_torque_nm[3..].iter().all(|p| *p == 0.0));
+}
+
+/// Two axles run to the same outcome in either model: the same status, at the same time, and
+/// window means equal to the rounding the two initial poses differ by.
+#[test]
+fn two_axles_run_to_the_two_axle_outcome() {
+    let c = common::chassis();
+    let wheel = common::rigid_wheel();
+    let sand = common::sand_kphi_g();
+    let contact = DirectContact::new(&wheel, &sand);
+    for split in [0.0, 70.0] {
+        let run = common::run(split, 25.0, 20.0, 0.05);
+        let criteria = SteadyCriteria::default();
+        let mut two =
+            Simulation::new(Vehicle::new(c.clone(), run, [&contact; 4]).unwrap()).unwrap();
+        let a = run_to_outcome(&mut two, &criteria, &mut ()).unwrap();
+        let d = Distribution::two_axle(split / 100.0).unwrap();
+        let mut n =
+            AxlesSimulation::new(AxlesVehicle::new(c.clone(), run, d, &contact).unwrap()).unwrap();
+        let b = run_axles_to_outcome(&mut n, &criteria, &mut ()).unwrap();
+        eprintln!(
+            "split {split}: {:?} at {} s / {:?} at {} s",
+            a.status, a.t_end_s, b.status, b.t_end_s
+        );
+        assert_eq!(a.status, b.status);
+        assert!((a.t_end_s - b.t_end_s).abs() < 1e-9);
+        let close = |x: f64, y: f64| (x - y).abs() <= 1e-6 * x.abs().max(1.0);
+        let bm = WindowMeans::from(&b.means);
+        assert!(close(a.means.drive_power_w, bm.drive_power_w));
+        assert!(close(a.means.torque_total_nm, bm.torque_total_nm));
+        for i in 0..4 {
+            assert!(close(a.means.load_n[i], bm.load_n[i]), "load {i}");
+            assert!((a.means.slip[i] - bm.slip[i]).abs() < 1e-7, "slip {i}");
+        }
+        assert!(close(a.peak_axle_torque_nm.0, b.peak_axle_torque_nm[0]));
+        assert!(close(a.peak_axle_torque_nm.1, b.peak_axle_torque_nm[1]));
+        // An undriven axle: its torque is zero, and it cannot fail traction.
+        if split == 0.0 {
+            assert!(b.peak_axle_torque_nm[1].abs() < 1e-12);
+        }
     }
 }
 

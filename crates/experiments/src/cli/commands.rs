@@ -12,6 +12,7 @@ use anyhow::{Context as _, anyhow};
 use terrain::PassHistory;
 use tire::{ContactError, ContactQuery, TireChoice, TireModel};
 
+use crate::engine::axles::AxlesCase;
 use crate::engine::models::{Soil, TireSpec};
 use crate::engine::slip::{Tire, TireSize};
 use crate::engine::vehicle::{
@@ -217,8 +218,8 @@ fn scenario_soils(registry: &Registry, s: &Scenario) -> Result<Vec<Soil>, Params
 
 /// One scenario command's inputs: the scenario, its soils (through the registry), where its
 /// data live, its grid, and the contacts its cases share.
-struct Job {
-    scenario: Scenario,
+pub(super) struct Job {
+    pub(super) scenario: Scenario,
     soils: Vec<Soil>,
     data_dir: PathBuf,
     grid: Grid,
@@ -232,16 +233,6 @@ impl Job {
         data_dir: PathBuf,
         grid: Grid,
     ) -> anyhow::Result<Self> {
-        let axles = scenario.chassis.axle_count();
-        if axles != 2 {
-            return Err(anyhow!(InvalidInput(format!(
-                "scenario {}: vehicle {} has {axles} axles; `run` and `sweep` simulate the \
-                 torque-split sweeps of two-axle vehicles. `optimize-split` gives a vehicle \
-                 with more axles its optimal distribution and the steady state at the \
-                 scenario's distribution_pct",
-                scenario.name, scenario.vehicle.name
-            ))));
-        }
         let soils = scenario_soils(registry, &scenario)?;
         Ok(Self {
             scenario,
@@ -250,6 +241,16 @@ impl Job {
             grid,
             contacts: ContactCache::default(),
         })
+    }
+
+    /// The engine's cases of a vehicle with three or more axles: the scenario at its
+    /// distribution on each of its soils (none for a two-axle vehicle).
+    pub(super) fn axles_cases(&self) -> Result<Vec<AxlesCase>, EngineError> {
+        let mut cases = Vec::new();
+        for soil in &self.soils {
+            cases.extend(self.scenario.axles_case(soil, &self.contacts)?);
+        }
+        Ok(cases)
     }
 
     /// The engine's cases: the scenario on each of its soils.
@@ -280,7 +281,7 @@ fn prepare_out(out: &Path) -> anyhow::Result<()> {
 }
 
 /// What a scenario command writes: the tables' metadata and where they go.
-struct Writer<'a> {
+pub(super) struct Writer<'a> {
     scenario: &'a Scenario,
     job: &'a Job,
     out: PathBuf,
@@ -310,7 +311,7 @@ impl Writer<'_> {
     }
 
     /// Writes the table and the plot of `<scenario>_<suffix>` and prints the paths.
-    fn write(
+    pub(super) fn write(
         &self,
         suffix: &str,
         table: &crate::io::table::Table,
@@ -428,7 +429,9 @@ fn trace_plot(s: &Scenario, traces: &[Trace]) -> PlotSpec {
 }
 
 /// `run SCENARIO.toml`: the scenario's split sweep (`outputs.sweep`) and time histories
-/// (`outputs.time_history`), with the figures' engine.
+/// (`outputs.time_history`), with the figures' engine. A vehicle with three or more axles
+/// runs at the scenario's `distribution_pct` instead: its run to the outcome beside its
+/// steady state, and its time history.
 pub fn run_scenario(
     registry: &Registry,
     path: &Path,
@@ -460,6 +463,11 @@ pub fn run_scenario(
         extra: Vec::new(),
     };
     let pool = pool(o.jobs)?;
+    if s.distribution.is_some() {
+        super::axles::run(&job, &w, &pool, sweep_wanted, history_wanted)?;
+        println!("done in {:.1} s", start.elapsed().as_secs_f64());
+        return Ok(ExitCode::SUCCESS);
+    }
     let cases = pool.install(|| job.cases())?;
     if sweep_wanted {
         let sweep = pool.install(|| run_sweeps(&cases, &()))?;
@@ -534,6 +542,16 @@ pub fn sweep(
             sp.stop_pct = g.stop_pct();
             sp.step_pct = g.step_pct();
         }
+    }
+    let axles = s.chassis.axle_count();
+    if axles != 2 {
+        return Err(anyhow!(InvalidInput(format!(
+            "scenario {}: vehicle {} has {axles} axles; `sweep` sweeps the torque split of a \
+             two-axle vehicle. `run` runs this vehicle at the scenario's distribution_pct \
+             (to its outcome and as a steady state), and `optimize-split` gives its optimal \
+             distribution",
+            s.name, s.vehicle.name
+        ))));
     }
     let job = Job::new(registry, s, data_dir, Grid::Full)?;
     let s = &job.scenario;

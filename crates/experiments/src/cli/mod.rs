@@ -27,6 +27,7 @@
 //! feasible split, or an I/O error), 2 invalid input (bad arguments, invalid parameter or
 //! scenario files; clap's usage errors also exit 2).
 
+mod axles;
 mod calibrate;
 mod commands;
 mod map;

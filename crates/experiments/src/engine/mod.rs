@@ -8,12 +8,15 @@
 //! * [`vehicle`]: the tabulated contact of a tire on a soil ([`vehicle::ContactCache`]),
 //!   torque-split sweeps run dynamically and by the steady-state solver, the optimum split,
 //!   time histories; typed row statuses;
+//! * [`axles`]: scenario runs of vehicles with three or more axles at their torque
+//!   distribution (the run to its outcome beside the joint steady state, time histories);
 //! * here: the grids ([`Grid`], [`SplitGrid`]) and the progress hook ([`Progress`]).
 //!
 //! The engine needs neither polars nor plotters: a crate that depends on `experiments` with
 //! `default-features = false` gets the engine and the parameter files (`crate::io`'s
 //! `params`, `registry` and `scenario`) without them.
 
+pub mod axles;
 pub mod map;
 pub mod models;
 pub mod slip;

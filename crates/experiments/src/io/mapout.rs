@@ -35,6 +35,7 @@ use crate::engine::map::{GradeabilityRow, Group, GroupResult, MapSpec, PointRow,
 use crate::io::files::{self, FileError};
 use crate::io::mapfile::MapFile;
 use crate::io::table::{Table, TableError};
+use crate::io::tables::{LOAD_COLS, PULL_COLS, SINKAGE_COLS, SLIP_COLS, with_per_axle};
 
 /// The manifest's format tag.
 pub const MANIFEST_FORMAT: &str = "tractive-map-1";
@@ -351,7 +352,7 @@ fn with_names(table: Table, spec: &MapSpec, groups: &[&Group]) -> Table {
         )
 }
 
-/// Per-axle column names, axle `k` (1-based) at index `k − 1`.
+/// Per-axle column names of the map, axle `k` (1-based) at index `k − 1`.
 const DISTRIBUTION_COLS: [&str; MAX_AXLES] = [
     "fixed_distribution_1_pct",
     "fixed_distribution_2_pct",
@@ -359,22 +360,6 @@ const DISTRIBUTION_COLS: [&str; MAX_AXLES] = [
     "fixed_distribution_4_pct",
     "fixed_distribution_5_pct",
 ];
-const SLIP_COLS: [&str; MAX_AXLES] = ["slip_1", "slip_2", "slip_3", "slip_4", "slip_5"];
-const SINKAGE_COLS: [&str; MAX_AXLES] = [
-    "sinkage_1_m",
-    "sinkage_2_m",
-    "sinkage_3_m",
-    "sinkage_4_m",
-    "sinkage_5_m",
-];
-const PULL_COLS: [&str; MAX_AXLES] = [
-    "drawbar_pull_1_n",
-    "drawbar_pull_2_n",
-    "drawbar_pull_3_n",
-    "drawbar_pull_4_n",
-    "drawbar_pull_5_n",
-];
-const LOAD_COLS: [&str; MAX_AXLES] = ["load_1_n", "load_2_n", "load_3_n", "load_4_n", "load_5_n"];
 
 /// One wheel of axle `k` (0-based) at a point's steady state: from the distribution's
 /// steady state, or for two axles axle 1 the front and axle 2 the rear.
@@ -453,7 +438,7 @@ fn with_settings(table: Table, spec: &MapSpec, groups: &[&Group]) -> Table {
 }
 
 /// The per-axle steady-state columns of a map with a vehicle of three or more axles.
-fn with_axle_columns(mut table: Table, spec: &MapSpec, rows: &[&PointRow]) -> Table {
+fn with_axle_columns(table: Table, spec: &MapSpec, rows: &[&PointRow]) -> Table {
     let max_axles = spec.max_axles();
     if max_axles <= 2 {
         return table;
@@ -465,18 +450,9 @@ fn with_axle_columns(mut table: Table, spec: &MapSpec, rows: &[&PointRow]) -> Ta
         (&PULL_COLS, "N", |w| w.drawbar_pull_n),
         (&LOAD_COLS, "N", |w| w.load_n),
     ];
-    for (names, unit, of) in fields {
-        for (k, name) in names.iter().enumerate().take(max_axles) {
-            table = table.f64(
-                name,
-                unit,
-                rows.iter()
-                    .map(|r| opt(axle_wheel(r, k).map(|w| of(&w))))
-                    .collect(),
-            );
-        }
-    }
-    table
+    with_per_axle(table, max_axles, &fields, rows, |r, k, of| {
+        opt(axle_wheel(r, k).map(|w| of(&w)))
+    })
 }
 
 /// The points table (without the `soil` partition key).

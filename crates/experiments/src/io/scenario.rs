@@ -40,6 +40,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use vehicle::{Chassis, Distribution, DistributionError, RunConfig, RunParams, VehicleParams};
 
+use crate::engine::axles::AxlesCase;
 use crate::engine::models::{Soil, TireFile};
 use crate::engine::vehicle::{ContactCache, EngineError, VehicleCase};
 use crate::engine::{Grid, SplitGrid};
@@ -123,11 +124,15 @@ pub struct SplitsParams {
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputsParams {
-    /// Sweep rows (dynamic and steady state) for every split.
+    /// Sweep rows (dynamic and steady state) for every split; for a vehicle with three or
+    /// more axles, the two rows at `distribution_pct`.
     pub sweep: bool,
-    /// 100 Hz time histories of the runs at `time_history_splits_pct`.
+    /// 100 Hz time histories of the runs at `time_history_splits_pct` (for a vehicle with
+    /// three or more axles, of the run at `distribution_pct`).
     pub time_history: bool,
-    /// Splits \[%\] with a time history, each in [0, 100].
+    /// Splits \[%\] with a time history, each in [0, 100]: at least one when `time_history`
+    /// is set for a two-axle vehicle; absent or empty for one with more axles.
+    #[serde(default)]
     pub time_history_splits_pct: Vec<f64>,
     /// Recorded duration of a time history \[s\], in (0, t_end].
     pub time_history_duration_s: f64,
@@ -187,8 +192,9 @@ pub struct ScenarioParams {
     /// two-axle one (which sweeps `[splits]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub distribution_pct: Option<Vec<f64>>,
-    /// The outputs of `run` (absent: the sweep only). A vehicle with three or more axles
-    /// has no sweep; its scenario leaves the table out.
+    /// The outputs of `run` (absent: the sweep only). For a vehicle with three or more axles
+    /// `sweep` is the run to its outcome and the steady state at `distribution_pct`, and the
+    /// time history runs at `distribution_pct` (`time_history_splits_pct` stays empty).
     #[serde(default)]
     pub outputs: OutputsParams,
     /// CG override; absent = the vehicle file's CG.
@@ -287,6 +293,28 @@ impl Scenario {
             },
             trace_duration_s: o.time_history_duration_s,
         })
+    }
+
+    /// The engine's case of a vehicle with three or more axles on `soil`: the scenario's
+    /// chassis, run settings and distribution, and the tabulated contact of its tire on the
+    /// soil from `cache`. `None` for a two-axle vehicle (which runs [`Self::case`]).
+    pub fn axles_case(
+        &self,
+        soil: &Soil,
+        cache: &ContactCache,
+    ) -> Result<Option<AxlesCase>, EngineError> {
+        let Some(distribution) = self.distribution else {
+            return Ok(None);
+        };
+        Ok(Some(AxlesCase {
+            scenario: self.name.clone(),
+            soil: soil.name.clone(),
+            chassis: self.chassis.clone(),
+            run: self.run_params(),
+            distribution,
+            contact: cache.get(soil, &self.tire, self.inflation_pa())?,
+            trace_duration_s: self.params.outputs.time_history_duration_s,
+        }))
     }
 
     /// The validated run settings at split `split_rear_pct` \[%\].
@@ -590,7 +618,20 @@ fn axle_layout(
             2.0,
             "a [splits] table for a two-axle vehicle".into(),
         )),
-        (None, 2) => Ok(None),
+        (None, 2) => {
+            let o = &params.outputs;
+            if o.time_history && o.time_history_splits_pct.is_empty() {
+                return Err(ScenarioError::OutOfRange {
+                    path: path.to_owned(),
+                    line: line_of_key(text, Some("outputs"), "time_history")
+                        .or_else(|| line_of_key(text, None, "outputs")),
+                    field: "outputs.time_history_splits_pct".into(),
+                    value: 0.0,
+                    range: "at least one split when time_history = true".into(),
+                });
+            }
+            Ok(None)
+        }
         (Some(pct), 2) => Err(err(
             "distribution_pct",
             pct.len() as f64,
@@ -613,6 +654,19 @@ fn axle_layout(
                          distribution_pct"
                     ),
                 ));
+            }
+            let histories = &params.outputs.time_history_splits_pct;
+            if !histories.is_empty() {
+                return Err(ScenarioError::OutOfRange {
+                    path: path.to_owned(),
+                    line: line_of_key(text, Some("outputs"), "time_history_splits_pct"),
+                    field: "outputs.time_history_splits_pct".into(),
+                    value: histories.len() as f64,
+                    range: format!(
+                        "absent (or empty) for this {n}-axle vehicle, whose time history runs \
+                         at distribution_pct"
+                    ),
+                });
             }
             Distribution::from_pct(pct, n)
                 .map(Some)

@@ -1,9 +1,69 @@
 //! The engine's results as tables: the output contract of every table the commands write
 //! (columns, units, nulls for failed points, never NaN).
 
+use vehicle::MAX_AXLES;
+
+use crate::engine::axles::{AxleSample, AxleValues, AxlesTrace, DistributionRow};
 use crate::engine::slip::SweepRow;
 use crate::engine::vehicle::{SplitRow, SplitValues, Trace, TraceSample, drive_name};
 use crate::io::table::Table;
+
+/// Per-axle column names, axle `k` (1-based) at index `k − 1`.
+pub(crate) const SLIP_COLS: [&str; MAX_AXLES] = ["slip_1", "slip_2", "slip_3", "slip_4", "slip_5"];
+pub(crate) const SINKAGE_COLS: [&str; MAX_AXLES] = [
+    "sinkage_1_m",
+    "sinkage_2_m",
+    "sinkage_3_m",
+    "sinkage_4_m",
+    "sinkage_5_m",
+];
+pub(crate) const PULL_COLS: [&str; MAX_AXLES] = [
+    "drawbar_pull_1_n",
+    "drawbar_pull_2_n",
+    "drawbar_pull_3_n",
+    "drawbar_pull_4_n",
+    "drawbar_pull_5_n",
+];
+pub(crate) const LOAD_COLS: [&str; MAX_AXLES] =
+    ["load_1_n", "load_2_n", "load_3_n", "load_4_n", "load_5_n"];
+const TORQUE_COLS: [&str; MAX_AXLES] = [
+    "torque_1_nm",
+    "torque_2_nm",
+    "torque_3_nm",
+    "torque_4_nm",
+    "torque_5_nm",
+];
+const PEAK_TORQUE_COLS: [&str; MAX_AXLES] = [
+    "peak_torque_1_nm",
+    "peak_torque_2_nm",
+    "peak_torque_3_nm",
+    "peak_torque_4_nm",
+    "peak_torque_5_nm",
+];
+const DISTRIBUTION_COLS: [&str; MAX_AXLES] = [
+    "distribution_1_pct",
+    "distribution_2_pct",
+    "distribution_3_pct",
+    "distribution_4_pct",
+    "distribution_5_pct",
+];
+
+/// `table` with per-axle columns: for each field `(names, unit, of)` and each axle `k < n`
+/// (0-based), the column `names[k]` of `value(row, k, of)` over `rows`.
+pub(crate) fn with_per_axle<R, F: Copy>(
+    mut table: Table,
+    n: usize,
+    fields: &[(&[&'static str; MAX_AXLES], &'static str, F)],
+    rows: &[R],
+    value: impl Fn(&R, usize, F) -> Option<f64>,
+) -> Table {
+    for &(names, unit, of) in fields {
+        for (k, name) in names.iter().enumerate().take(n) {
+            table = table.f64(name, unit, rows.iter().map(|r| value(r, k, of)).collect());
+        }
+    }
+    table
+}
 
 /// The slip-sweep table of the output contract (the crate docs), one row per point, in
 /// `rows` order.
@@ -153,4 +213,119 @@ pub fn trace_table(traces: &[Trace]) -> Table {
                 .map(|(t, _)| t.status.as_str().to_owned())
                 .collect(),
         )
+}
+
+/// The distribution table of a scenario of a vehicle with three or more axles (one row per
+/// soil and method, dynamic then steady state): `scenario`, `soil`, `method`, `axles`,
+/// `distribution_k_pct`, `status`, `power_kw`, `torque_total_nm`, `speed_kmh`, then per axle
+/// `k` (1-based, front first) `slip_k`, `load_k_n`, `drawbar_pull_k_n`, `sinkage_k_m` and
+/// `torque_k_nm` (left/right means, the torque of both wheels), then `run_end_s` and
+/// `peak_torque_k_nm` (dynamic rows only). Rows without an operating point are null. All rows
+/// have the axle count of the first.
+pub fn distribution_table(rows: &[DistributionRow]) -> Table {
+    let n = rows.first().map_or(0, |r| r.distribution.len());
+    let mut table = Table::new()
+        .str(
+            "scenario",
+            rows.iter().map(|r| r.scenario.clone()).collect(),
+        )
+        .str("soil", rows.iter().map(|r| r.soil.clone()).collect())
+        .str(
+            "method",
+            rows.iter().map(|r| r.method.as_str().to_owned()).collect(),
+        )
+        .u32(
+            "axles",
+            "-",
+            rows.iter().map(|r| r.distribution.len() as u32).collect(),
+        );
+    for (k, name) in DISTRIBUTION_COLS.iter().enumerate().take(n) {
+        table = table.f64(
+            name,
+            "%",
+            rows.iter()
+                .map(|r| r.distribution.shares().get(k).map(|s| 100.0 * s))
+                .collect(),
+        );
+    }
+    let scalar = |f: fn(&crate::engine::axles::DistributionValues) -> f64| -> Vec<Option<f64>> {
+        rows.iter().map(|r| r.values.as_ref().map(f)).collect()
+    };
+    table = table
+        .str("status", rows.iter().map(|r| r.status.to_owned()).collect())
+        .f64("power_kw", "kW", scalar(|v| v.power_kw))
+        .f64("torque_total_nm", "N*m", scalar(|v| v.torque_total_nm))
+        .f64("speed_kmh", "km/h", scalar(|v| v.speed_kmh));
+    type Of = fn(&AxleValues) -> f64;
+    let fields: [(&[&'static str; MAX_AXLES], &'static str, Of); 5] = [
+        (&SLIP_COLS, "-", |a| a.slip),
+        (&LOAD_COLS, "N", |a| a.load_n),
+        (&PULL_COLS, "N", |a| a.drawbar_pull_n),
+        (&SINKAGE_COLS, "m", |a| a.sinkage_m),
+        (&TORQUE_COLS, "N*m", |a| a.torque_nm),
+    ];
+    table = with_per_axle(table, n, &fields, rows, |r, k, of| {
+        r.values.as_ref().and_then(|v| v.axles.get(k)).map(of)
+    });
+    table = table.f64("run_end_s", "s", rows.iter().map(|r| r.run_end_s).collect());
+    for (k, name) in PEAK_TORQUE_COLS.iter().enumerate().take(n) {
+        table = table.f64(
+            name,
+            "N*m",
+            rows.iter()
+                .map(|r| {
+                    r.peak_axle_torque_nm
+                        .as_ref()
+                        .and_then(|p| p.get(k).copied())
+                })
+                .collect(),
+        );
+    }
+    table
+}
+
+/// The time-history table of a vehicle with three or more axles: `scenario`, `soil`,
+/// `axles`, `t_s`, `speed_kmh`, then per axle `k` `torque_k_nm`, `load_k_n`, `slip_k` and
+/// `sinkage_k_m`, then `status`. All traces have the axle count of the first.
+pub fn axles_trace_table(traces: &[AxlesTrace]) -> Table {
+    let n = traces.first().map_or(0, |t| t.distribution.len());
+    let rows: Vec<(&AxlesTrace, &crate::engine::axles::AxlesTraceSample)> = traces
+        .iter()
+        .flat_map(|t| t.samples.iter().map(move |s| (t, s)))
+        .collect();
+    let table = Table::new()
+        .str(
+            "scenario",
+            rows.iter().map(|(t, _)| t.scenario.clone()).collect(),
+        )
+        .str("soil", rows.iter().map(|(t, _)| t.soil.clone()).collect())
+        .u32(
+            "axles",
+            "-",
+            rows.iter()
+                .map(|(t, _)| t.distribution.len() as u32)
+                .collect(),
+        )
+        .f64_all("t_s", "s", rows.iter().map(|(_, s)| s.t_s).collect())
+        .f64_all(
+            "speed_kmh",
+            "km/h",
+            rows.iter().map(|(_, s)| s.speed_kmh).collect(),
+        );
+    type Of = fn(&AxleSample) -> f64;
+    let fields: [(&[&'static str; MAX_AXLES], &'static str, Of); 4] = [
+        (&TORQUE_COLS, "N*m", |a| a.torque_nm),
+        (&LOAD_COLS, "N", |a| a.load_n),
+        (&SLIP_COLS, "-", |a| a.slip),
+        (&SINKAGE_COLS, "m", |a| a.sinkage_m),
+    ];
+    let table = with_per_axle(table, n, &fields, &rows, |(_, s), k, of| {
+        Some(of(&s.axles[k]))
+    });
+    table.str(
+        "status",
+        rows.iter()
+            .map(|(t, _)| t.status.as_str().to_owned())
+            .collect(),
+    )
 }
