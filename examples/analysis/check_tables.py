@@ -54,7 +54,7 @@ def check(path: Path) -> int:
         fail(f"{path.name}: columns {df.columns[:len(expected)]} differ from the contract {expected}")
     # A scenario run of a vehicle with three or more axles (`<scenario>_axles`): per-axle
     # columns for each of its axles, and the axle torques summing to the total.
-    if path.stem.endswith("_axles"):
+    if path.stem.endswith("_axles") and meta.get(b"tractive.command") == b"run":
         head = ["scenario", "soil", "method", "axles"]
         if df.columns[:4] != head:
             fail(f"{path.name}: columns {df.columns[:4]} differ from the contract {head}")

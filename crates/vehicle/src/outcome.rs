@@ -190,27 +190,26 @@ pub trait AxlesObserver {
 
 impl AxlesObserver for () {}
 
-impl From<&AxlesWindowMeans> for WindowMeans {
-    /// The two-axle means: the first two axles' wheels (FL, FR, RL, RR).
-    fn from(m: &AxlesWindowMeans) -> Self {
-        let four = |q: &[f64; MAX_WHEELS]| [q[0], q[1], q[2], q[3]];
-        Self {
-            axles: 2,
-            window_s: m.window_s,
-            speed_m_per_s: m.speed_m_per_s,
-            torque_total_nm: m.torque_total_nm,
-            drive_power_w: m.drive_power_w,
-            soil_power_w: m.soil_power_w,
-            drag_n: m.drag_n,
-            drive_torque_nm: four(&m.drive_torque_nm),
-            soil_torque_nm: four(&m.soil_torque_nm),
-            omega_rad_per_s: four(&m.omega_rad_per_s),
-            slip: four(&m.slip),
-            load_n: four(&m.load_n),
-            drawbar_pull_n: four(&m.drawbar_pull_n),
-            sinkage_m: four(&m.sinkage_m),
-            previous_slip: four(&m.previous_slip),
-        }
+/// The two-axle means of a run of a two-axle vehicle: its four wheels (FL, FR, RL, RR).
+fn two_axle_means(m: &AxlesWindowMeans) -> WindowMeans {
+    debug_assert_eq!(m.axles, 2);
+    let four = |q: &[f64; MAX_WHEELS]| [q[0], q[1], q[2], q[3]];
+    WindowMeans {
+        axles: 2,
+        window_s: m.window_s,
+        speed_m_per_s: m.speed_m_per_s,
+        torque_total_nm: m.torque_total_nm,
+        drive_power_w: m.drive_power_w,
+        soil_power_w: m.soil_power_w,
+        drag_n: m.drag_n,
+        drive_torque_nm: four(&m.drive_torque_nm),
+        soil_torque_nm: four(&m.soil_torque_nm),
+        omega_rad_per_s: four(&m.omega_rad_per_s),
+        slip: four(&m.slip),
+        load_n: four(&m.load_n),
+        drawbar_pull_n: four(&m.drawbar_pull_n),
+        sinkage_m: four(&m.sinkage_m),
+        previous_slip: four(&m.previous_slip),
     }
 }
 
@@ -590,7 +589,7 @@ pub fn run_to_outcome<O: Observer + ?Sized>(
     Ok(RunOutcome {
         status: end.status,
         t_end_s: end.t_end_s,
-        means: WindowMeans::from(&end.means),
+        means: two_axle_means(&end.means),
         peak_axle_torque_nm: (end.peak[0], end.peak[1]),
         failure: end.failure,
     })

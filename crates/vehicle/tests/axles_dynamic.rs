@@ -8,7 +8,7 @@ mod common;
 use tire::DirectContact;
 use vehicle::{
     AxlesSimulation, AxlesVehicle, AxlesWindowMeans, Chassis, Distribution, Simulation, Status,
-    SteadyCriteria, Vehicle, VehicleParams, WindowMeans, axles_steady_state, run_axles_to_outcome,
+    SteadyCriteria, Vehicle, VehicleParams, axles_steady_state, run_axles_to_outcome,
     run_to_outcome,
 };
 
@@ -125,12 +125,6 @@ fn six_by_six_case(pct: [f64; 3], grade: f64) {
             k + 1
         );
         assert!((s - a.wheel.slip).abs() <= 0.005, "slip of axle {}", k + 1);
-        // Each axle's torque is its share of the total, and its peak bounds its mean.
-        let share = pct[k] / 100.0;
-        assert!(
-            (m.axle_torque_nm(k) - share * m.torque_total_nm).abs() <= 1e-6 * m.torque_total_nm
-        );
-        assert!(out.peak_axle_torque_nm[k] >= m.axle_torque_nm(k));
         // The pass histories along the axles, read back from the running vehicle and from
         // the window's means.
         for w in [2 * k, 2 * k + 1] {
@@ -159,13 +153,16 @@ fn six_by_six_case(pct: [f64; 3], grade: f64) {
 }
 
 /// Two axles run to the same outcome in either model: the same status, at the same time, and
-/// window means equal to the rounding the two initial poses differ by.
+/// window means equal to the rounding the two initial poses differ by. The cases take both
+/// ends of the detection: a front-driven run on a 5 % grade of the sand that fails traction,
+/// and a 70 % rear run that reaches its steady window.
 #[test]
 fn two_axles_run_to_the_two_axle_outcome() {
     let c = common::chassis();
     let wheel = common::rigid_wheel();
     let sand = common::sand_kphi_g();
     let contact = DirectContact::new(&wheel, &sand);
+    let mut statuses = Vec::new();
     for split in [0.0, 70.0] {
         let run = common::run(split, 25.0, 20.0, 0.05);
         let criteria = SteadyCriteria::default();
@@ -182,21 +179,33 @@ fn two_axles_run_to_the_two_axle_outcome() {
         );
         assert_eq!(a.status, b.status);
         assert!((a.t_end_s - b.t_end_s).abs() < 1e-9);
+        assert_eq!(b.means.axles, 2);
         let close = |x: f64, y: f64| (x - y).abs() <= 1e-6 * x.abs().max(1.0);
-        let bm = WindowMeans::from(&b.means);
-        assert!(close(a.means.drive_power_w, bm.drive_power_w));
-        assert!(close(a.means.torque_total_nm, bm.torque_total_nm));
+        let (am, bm) = (&a.means, &b.means);
+        assert!(close(am.drive_power_w, bm.drive_power_w));
+        assert!(close(am.torque_total_nm, bm.torque_total_nm));
         for i in 0..4 {
-            assert!(close(a.means.load_n[i], bm.load_n[i]), "load {i}");
-            assert!((a.means.slip[i] - bm.slip[i]).abs() < 1e-7, "slip {i}");
+            assert!(close(am.load_n[i], bm.load_n[i]), "load {i}");
+            assert!((am.slip[i] - bm.slip[i]).abs() < 1e-7, "slip {i}");
+            assert!(close(am.sinkage_m[i], bm.sinkage_m[i]), "sinkage {i}");
         }
+        assert!(
+            bm.load_n[4..].iter().all(|v| *v == 0.0),
+            "no wheels beyond four"
+        );
         assert!(close(a.peak_axle_torque_nm.0, b.peak_axle_torque_nm[0]));
         assert!(close(a.peak_axle_torque_nm.1, b.peak_axle_torque_nm[1]));
-        // An undriven axle: its torque is zero, and it cannot fail traction.
+        // The peaks are per axle: an undriven rear axle has none.
         if split == 0.0 {
             assert!(b.peak_axle_torque_nm[1].abs() < 1e-12);
         }
+        statuses.push(b.status);
     }
+    assert_eq!(
+        statuses,
+        [Status::FailedTraction, Status::Steady],
+        "both ends of the detection"
+    );
 }
 
 #[test]

@@ -205,8 +205,9 @@ pub fn steady_distribution_row(c: &AxlesCase) -> Result<DistributionRow, EngineE
     let r = axles_steady_state(&c.chassis, &cfg, &c.distribution, &c.contact.table);
     let status = match &r {
         Ok(_) => Status::Steady.as_str(),
-        // Bad input is an error; every other answer (a physical outcome, or a solve that did
-        // not converge, `no_convergence`) is the row's status, as for two axles.
+        // Bad input is an error (as in the maps; the scenario loader has checked it, so it is
+        // a defect here); every other answer, a physical outcome or a solve that did not
+        // converge (`no_convergence`), is the row's status.
         Err(
             e @ (AxlesSteadyError::InvalidInput { .. }
             | AxlesSteadyError::Distribution(_)

@@ -217,9 +217,10 @@ pub fn trace_table(traces: &[Trace]) -> Table {
 
 /// The distribution table of a scenario of a vehicle with three or more axles (one row per
 /// soil and method, dynamic then steady state): `scenario`, `soil`, `method`, `axles`,
-/// `distribution_k_pct`, `status`, `power_kw`, `torque_total_nm`, `speed_kmh`, then per axle
-/// `k` (1-based, front first) `slip_k`, `load_k_n`, `drawbar_pull_k_n`, `sinkage_k_m` and
-/// `torque_k_nm` (left/right means, the torque of both wheels), then `run_end_s` and
+/// `distribution_k_pct`, `status`, `power_kw`, `torque_total_nm`, `speed_kmh`, then per
+/// quantity and axle `k` (1-based, front first) `slip_1 … slip_N`, `load_k_n`,
+/// `drawbar_pull_k_n`, `sinkage_k_m` and `torque_k_nm` (left/right means, the torque of both
+/// wheels), then `run_end_s` and
 /// `peak_torque_k_nm` (dynamic rows only). Rows without an operating point are null. All rows
 /// have the axle count of the first.
 pub fn distribution_table(rows: &[DistributionRow]) -> Table {
