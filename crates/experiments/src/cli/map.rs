@@ -12,7 +12,8 @@ use crate::engine::vehicle::ContactCache;
 use crate::io::default_data_dir;
 use crate::io::mapfile::{load_map, map_data_dir};
 use crate::io::mapout::{
-    FolderState, Manifest, check_folder, check_map, publish_manifest, write_shard,
+    FolderState, Manifest, check_folder, check_map, preflight, remove_all_staging,
+    remove_stale_staging, write_shard,
 };
 use crate::io::registry::Registry;
 
@@ -85,17 +86,36 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
     });
     let Shard { index, count } = a.shard;
     let manifest = Manifest::new(&map, count);
-    // Before anything is written: a folder of another map is refused, a complete shard is
-    // skipped.
-    if let FolderState::Complete(marker) = check_folder(&out, &manifest, index)? {
+    // Before anything is written: a folder of another map is refused.
+    let state = check_folder(&out, &manifest, index)?;
+    // What killed runs left in the staging folder (this shard's, and dead processes' of
+    // this host) goes first.
+    for p in remove_stale_staging(&out, index, count)? {
         println!(
-            "map {}: shard {index}/{count} is complete ({} points in {}), skipped",
-            map.spec.name,
-            marker.points,
-            out.display()
+            "removed the staging folder of a killed run: {}",
+            p.display()
         );
-        return Ok(ExitCode::SUCCESS);
     }
+    match state {
+        FolderState::Complete(marker) => {
+            println!(
+                "map {}: shard {index}/{count} is complete ({} points in {}, verified), skipped",
+                map.spec.name,
+                marker.points,
+                out.display()
+            );
+            return Ok(ExitCode::SUCCESS);
+        }
+        FolderState::Invalid(problem) => {
+            println!(
+                "map {}: shard {index}/{count}: {problem}: computing it again",
+                map.spec.name
+            );
+        }
+        FolderState::Open => {}
+    }
+    // Before computing: a writable folder with room for the output.
+    preflight(&out, &map.spec, &manifest, index)?;
     let groups = shard_groups(manifest.groups, index, count);
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
@@ -109,8 +129,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
     let t0 = Instant::now();
     let results = pool.install(|| run_groups(&map.spec, &groups, &cache))?;
     let seconds = t0.elapsed().as_secs_f64();
-    // Only a computed shard publishes the manifest: a run that fails leaves nothing.
-    publish_manifest(&out, &manifest, index)?;
+    // Only a computed shard publishes the manifest, its parts and last its marker.
     let marker = write_shard(&out, &map, &manifest, index, &results)?;
     let n_go = results
         .iter()
@@ -126,16 +145,26 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
         marker.points as f64 / seconds.max(1e-9) / threads as f64,
     );
     for f in &marker.files {
-        println!("  wrote {}", out.join(f).display());
+        println!("  wrote {}", out.join(&f.path).display());
     }
     Ok(ExitCode::SUCCESS)
 }
 
-/// `tractive map-check DIR`: exit 0 when every point of the manifest is there once, 1 when
-/// a point is missing or duplicated (or a part file of another N is there).
-pub fn map_check(dir: &Path) -> anyhow::Result<ExitCode> {
+/// `tractive map-check DIR [--repair]`: exit 0 when every point of the manifest is there
+/// once and every marker verifies, 1 when a point is missing or duplicated, a part is
+/// unreadable or differs from its marker, or a file that is not a part is in the tables'
+/// folders (each named). `repair` first removes every staging folder (of killed runs; only
+/// while no shard of the map runs).
+pub fn map_check(dir: &Path, repair: bool) -> anyhow::Result<ExitCode> {
     if !dir.is_dir() {
         return Err(InvalidInput(format!("{}: no such folder", dir.display())).into());
+    }
+    if repair {
+        // Refuses a folder that is not a map (or of another format) before removing anything.
+        check_map(dir)?;
+        for p in remove_all_staging(dir)? {
+            println!("removed {}", p.display());
+        }
     }
     let r = check_map(dir)?;
     let list = |ids: &[u32]| {
@@ -151,6 +180,14 @@ pub fn map_check(dir: &Path) -> anyhow::Result<ExitCode> {
         r.complete_shards,
         r.shards
     );
+    if r.staging_files > 0 {
+        println!(
+            "  {} files in {}/ of a running or killed shard (no reader takes them; \
+             `map-check --repair` removes them when no shard runs)",
+            r.staging_files,
+            dir.join(crate::io::mapout::STAGING).display()
+        );
+    }
     if r.ok() {
         println!("  every point exactly once");
         return Ok(ExitCode::SUCCESS);
@@ -172,6 +209,18 @@ pub fn map_check(dir: &Path) -> anyhow::Result<ExitCode> {
     }
     for f in &r.foreign_files {
         println!("  part file of another shard count: {}", f.display());
+    }
+    for (f, problem) in &r.unreadable_files {
+        println!("  unreadable part file: {}: {problem}", f.display());
+    }
+    for f in &r.stray_files {
+        println!(
+            "  not a part file (a hive reader would take it or fail on it): {}",
+            f.display()
+        );
+    }
+    for problem in &r.bad_markers {
+        println!("  shard marker does not verify: {problem}");
     }
     Ok(ExitCode::from(1))
 }

@@ -19,7 +19,7 @@
 //! tractive optimize-split SCENARIO.toml [--soil STEM] [--data DIR]
 //! tractive validate FILE... [--data DIR]
 //! tractive map MAP.toml [--out DIR] [--shard I/N] [--jobs N] [--data DIR]
-//! tractive map-check DIR
+//! tractive map-check DIR [--repair]
 //! tractive map-plot DIR
 //! ```
 //!
@@ -236,10 +236,13 @@ enum Command {
         data: Option<PathBuf>,
     },
     /// Check a map's output folder against its manifest: exit 1 on a missing or duplicate
-    /// point.
+    /// point, or a part file that is unreadable, differs from its marker or is no part.
     MapCheck {
         /// The map's output folder.
         dir: PathBuf,
+        /// First remove the staging files of killed runs (only while no shard runs).
+        #[arg(long)]
+        repair: bool,
     },
     /// Plot a map's output folder: go/no-go and power heat maps over grade x speed, and the
     /// gradeability against speed, into DIR/plots/.
@@ -368,7 +371,7 @@ fn dispatch(command: Command, registry: &Registry) -> anyhow::Result<ExitCode> {
                 data,
             },
         ),
-        Command::MapCheck { dir } => map::map_check(&dir),
+        Command::MapCheck { dir, repair } => map::map_check(&dir, repair),
         Command::MapPlot { dir } => map::map_plot(&dir),
     }
 }

@@ -19,6 +19,56 @@ pub struct FileError {
     pub source: std::io::Error,
 }
 
+/// A writer that keeps the first I/O error of the writer it wraps.
+///
+/// Encoders that write through a writer (polars' Parquet writer) report a failed write as
+/// their own error ("Invalid thrift: transport error"), without the path or the cause; the
+/// caller takes the kept error ([`KeepError::take_error`]) and reports it with its path.
+#[derive(Debug)]
+pub struct KeepError<W> {
+    inner: W,
+    error: Option<std::io::Error>,
+}
+
+impl<W> KeepError<W> {
+    /// Wraps `inner`.
+    pub fn new(inner: W) -> Self {
+        Self { inner, error: None }
+    }
+
+    /// The wrapped writer.
+    pub fn into_inner(self) -> W {
+        self.inner
+    }
+
+    /// The first I/O error a write or flush returned, if any.
+    pub fn take_error(&mut self) -> Option<std::io::Error> {
+        self.error.take()
+    }
+
+    fn keep<T>(&mut self, r: std::io::Result<T>) -> std::io::Result<T> {
+        r.map_err(|e| {
+            let copy = std::io::Error::new(e.kind(), e.to_string());
+            if self.error.is_none() {
+                self.error = Some(e);
+            }
+            copy
+        })
+    }
+}
+
+impl<W: std::io::Write> std::io::Write for KeepError<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let r = self.inner.write(buf);
+        self.keep(r)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        let r = self.inner.flush();
+        self.keep(r)
+    }
+}
+
 /// A temporary path next to `path` whose name keeps `path`'s extension (image encoders pick
 /// the format from it).
 pub fn temp_path(path: &Path) -> PathBuf {

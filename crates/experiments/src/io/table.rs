@@ -277,9 +277,31 @@ impl Table {
 
     /// Writes the table to `path` as Parquet, atomically, with unit field metadata, the
     /// `units` entry and the caller's file-level `metadata` entries (in the given order).
+    /// An I/O error (a full disk, say) is reported with the path, not as the encoder's
+    /// "transport error".
     pub fn write_parquet(
         &self,
         path: &Path,
+        metadata: &[(String, String)],
+    ) -> Result<(), TableError> {
+        write_atomically(path, |file| {
+            let mut out = files::KeepError::new(file);
+            self.write_parquet_to(&mut out, metadata)
+                .map_err(|e| match out.take_error() {
+                    Some(source) => TableError::Io {
+                        path: path.to_owned(),
+                        source,
+                    },
+                    None => e,
+                })
+        })
+    }
+
+    /// Writes the table as Parquet into `writer` (as [`Table::write_parquet`], without the
+    /// file handling): for callers that stage, count or checksum the bytes themselves.
+    pub fn write_parquet_to(
+        &self,
+        writer: impl std::io::Write,
         metadata: &[(String, String)],
     ) -> Result<(), TableError> {
         let mut df = self.to_dataframe()?;
@@ -308,16 +330,14 @@ impl Table {
         }
         kv.push((UNITS_KEY.to_owned(), self.units_json()));
         kv.extend(metadata.iter().cloned());
-        write_atomically(path, |file| {
-            ParquetWriter::new(file)
-                .with_statistics(StatisticsOptions::default())
-                // Serial column encoding: the bytes must not depend on thread scheduling.
-                .set_parallel(false)
-                .with_key_value_metadata(Some(KeyValueMetadata::from_static(kv)))
-                .finish(&mut df)
-                .map(|_| ())
-                .map_err(TableError::from)
-        })
+        ParquetWriter::new(writer)
+            .with_statistics(StatisticsOptions::default())
+            // Serial column encoding: the bytes must not depend on thread scheduling.
+            .set_parallel(false)
+            .with_key_value_metadata(Some(KeyValueMetadata::from_static(kv)))
+            .finish(&mut df)
+            .map(|_| ())
+            .map_err(TableError::from)
     }
 }
 
