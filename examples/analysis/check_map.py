@@ -2,9 +2,13 @@
 """Check the dataset that `tractive map` wrote, as a Python user reads it, and compare runs.
 
 For each DIR, both tables (`points`, `gradeability`) are read as hive-partitioned Parquet
-datasets twice, with polars (`scan_parquet(..., hive_partitioning=True)`) and with
-pyarrow (`pyarrow.dataset`, converted to pandas), and checked:
+datasets twice, as deploy/README.md documents it: with polars
+(`pl.scan_parquet(DIR + "/points", hive_partitioning=True)`) and with pyarrow
+(`pyarrow.dataset.dataset(DIR + "/points", partitioning="hive")`, converted to pandas), and
+checked:
 
+- every file in a table's folder is a part, `soil=<id>/part-<I>-of-<N>.parquet` (anything
+  else, a staging file say, is one a reader would take or fail on);
 - both readers see the same rows (count, and the same `point_id`s resp. `group_id`s);
 - `point_id` is unique and equals the union of the manifest's `shard_points` (and, if the
   manifest has `shard_groups`, `group_id` is unique and equals their union);
@@ -16,11 +20,15 @@ With more than one DIR, the tables of DIR2... are compared with DIR's after sort
 row, floats bit for bit (NaN equals NaN with the same bits, 0.0 differs from -0.0). The first
 differing row is printed. Exit status 1 on any failure, 0 otherwise.
 
-Usage: check_map.py DIR [DIR2 ...]
+With `--readable`, only the files and the two readers are checked (the same rows, whatever
+is there): for a folder whose shards are not all in, such as one a shard was killed in.
+
+Usage: check_map.py [--readable] DIR [DIR2 ...]
 """
 from __future__ import annotations
 
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -72,13 +80,43 @@ def check_units(table: str, files: list[Path], keys: list[str]) -> None:
             )
 
 
+PART = re.compile(r"soil=[^/]+/part-[0-9]+-of-[0-9]+\.parquet")
+
+
+def check_files(table_dir: Path) -> None:
+    """Every file under a table's folder is a part file (hidden ones included)."""
+    for f in sorted(table_dir.rglob("*")):
+        if f.is_file() and not PART.fullmatch(f.relative_to(table_dir).as_posix()):
+            raise CheckError(f"{f}: not a part file, in a folder that hive readers list")
+
+
 def read_polars(table_dir: Path) -> pl.DataFrame:
-    return pl.scan_parquet(f"{table_dir}/**/*.parquet", hive_partitioning=True).collect()
+    return pl.scan_parquet(str(table_dir), hive_partitioning=True).collect()
 
 
 def read_pandas(table_dir: Path) -> pd.DataFrame:
-    dataset = ds.dataset(str(table_dir), format="parquet", partitioning="hive")
+    dataset = ds.dataset(str(table_dir), partitioning="hive")
     return dataset.to_table().to_pandas()
+
+
+def check_readable(out: Path) -> None:
+    """The files of each table are parts, and polars and pyarrow read the same rows."""
+    for table, id_col in TABLES.items():
+        table_dir = out / table
+        if not table_dir.is_dir():
+            print(f"{table_dir}: no folder yet")
+            continue
+        check_files(table_dir)
+        if not any(table_dir.rglob("*.parquet")):
+            print(f"{table_dir}: no part yet")
+            continue
+        df, pdf = read_polars(table_dir), read_pandas(table_dir)
+        pl_ids = sorted(df[id_col].to_list())
+        pd_ids = sorted(int(v) for v in pdf[id_col].tolist())
+        if pl_ids != pd_ids:
+            raise CheckError(f"{table}: polars reads {len(pl_ids)} rows, pyarrow {len(pd_ids)}, "
+                             f"or other {id_col}s")
+        print(f"{table_dir}: {df.height} rows, polars = pyarrow")
 
 
 def check_dir(out: Path) -> tuple[dict, dict[str, pl.DataFrame]]:
@@ -110,6 +148,7 @@ def check_dir(out: Path) -> tuple[dict, dict[str, pl.DataFrame]]:
     frames: dict[str, pl.DataFrame] = {}
     for table, id_col in TABLES.items():
         table_dir = out / table
+        check_files(table_dir)
         files = sorted(table_dir.rglob("*.parquet"))
         if not files:
             raise CheckError(f"{table_dir}: no Parquet files")
@@ -250,10 +289,23 @@ def compare(base: Path, run0: tuple, other: Path, run: tuple) -> list[str]:
 
 
 def main() -> int:
-    if len(sys.argv) < 2:
-        print("usage: check_map.py DIR [DIR2 ...]", file=sys.stderr)
+    args = sys.argv[1:]
+    readable_only = bool(args) and args[0] == "--readable"
+    if readable_only:
+        args = args[1:]
+    if not args:
+        print("usage: check_map.py [--readable] DIR [DIR2 ...]", file=sys.stderr)
         return 2
-    dirs = [Path(a) for a in sys.argv[1:]]
+    dirs = [Path(a) for a in args]
+    if readable_only:
+        failed = False
+        for d in dirs:
+            try:
+                check_readable(d)
+            except CheckError as e:
+                print(f"check_map: {d}: {e}", file=sys.stderr)
+                failed = True
+        return 1 if failed else 0
     checked = []
     failed = False
     for d in dirs:
