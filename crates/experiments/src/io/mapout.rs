@@ -1661,4 +1661,40 @@ fixed_pct = [50.0]
         ));
         let _ = std::fs::remove_dir_all(&root);
     }
+
+    /// Stale staging: a run of shard 0 of 2 removes every staging folder of shard 0, and of
+    /// other shards only those of a process of this host that is gone; a live process's and
+    /// another host's stay.
+    #[test]
+    fn a_run_removes_only_stale_staging() {
+        let dir = temp("stale");
+        let host = host_name();
+        let me = std::process::id();
+        let run = |shard: &str, run: &str| {
+            let p = dir.join(STAGING).join(shard).join(run);
+            std::fs::create_dir_all(&p).unwrap();
+            std::fs::write(p.join("part.tmp"), "x").unwrap();
+            p
+        };
+        let own_shard = run("0-of-2", &format!("{me}-1@{host}"));
+        let dead = run("1-of-2", &format!("{}-1@{host}", u32::MAX));
+        let live = run("1-of-2", &format!("{me}-2@{host}"));
+        let elsewhere = run("1-of-2", &format!("{}-3@another-host", u32::MAX));
+        let removed = remove_stale_staging(&dir, 0, 2).unwrap();
+        let mut want = vec![own_shard, dead];
+        if !Path::new("/proc/self").exists() {
+            // Without /proc no process counts as gone.
+            want.pop();
+        }
+        want.sort();
+        assert_eq!(removed, want);
+        assert!(live.exists() && elsewhere.exists());
+        assert_eq!(staging_files(&dir), 2);
+        let all = remove_all_staging(&dir).unwrap();
+        let mut kept = vec![live, elsewhere];
+        kept.sort();
+        assert_eq!(all, kept);
+        assert_eq!(staging_files(&dir), 0);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
