@@ -1,7 +1,8 @@
 //! The `experiments` command line: every subcommand on a small case, its exit
 //! codes (0 success, 1 run failure, 2 invalid input), `validate` on broken files, `wheel`
-//! against the library, Arrow IPC output read back, and stale temporary files of a killed run
-//! removed.
+//! against the library, Arrow IPC output read back, stale temporary files of a killed run
+//! removed, `--jobs` bounds, a closed standard output, and the default folders taken from
+//! the current directory.
 #![allow(missing_docs, clippy::unwrap_used)] // test code
 
 mod common;
@@ -10,7 +11,7 @@ use common::{EXE, code, data_dir, exe, s, text};
 
 use std::fs::File;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output, Stdio};
 
 use experiments::engine::vehicle::ContactCache;
 use experiments::params::{load_soil, load_tire};
@@ -765,4 +766,273 @@ fn run_of_a_six_by_six_runs_its_distribution_to_the_outcome_and_the_steady_state
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A map of two points: the SUV on the dry sand (k'phi g) at 0 and 10 %, 25 km/h, 50/50.
+const TINY_MAP: &str = r#"# Source: test map of crates/experiments/tests/cli.rs.
+description = "tiny: the SUV on dry sand"
+vehicles = ["suv_table4"]
+tire = "p265_70r17"
+soils = ["dry_sand_kphi_g"]
+grade_pct = [0.0, 10.0]
+speed_kmh = [25.0]
+inflation_kpa = [240.0]
+
+[splits]
+policy = "fixed"
+fixed_pct = [50.0]
+"#;
+
+/// Runs `tractive args` with a standard output that has no reader: the read end of its
+/// pipe is closed before the program starts, so its first write fails with `EPIPE`, as
+/// under `tractive … | head -1` once `head` has exited. Closing it before the spawn (rather
+/// than after) makes that certain whatever the timing.
+fn exe_closed_stdout(args: &[&str]) -> Output {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    Command::new(EXE)
+        .args(args)
+        .stdout(writer)
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap()
+}
+
+/// Every command finishes its work and exits with its usual code when its standard output
+/// is closed: no panic ("failed printing to stdout: Broken pipe", exit 101), the outputs
+/// written (a map's shard complete, as a scheduler must see it), and an invalid input still
+/// exit 2.
+#[test]
+fn a_closed_stdout_is_not_a_failure_on_any_command() {
+    let dir = temp_dir("epipe");
+    let scenario = tiny_scenario(&dir);
+    let map = dir.join("tiny_map.toml");
+    std::fs::write(&map, TINY_MAP).unwrap();
+    let data = data_dir();
+    let (figs, run, sweep, maps, cal) = (
+        dir.join("figures"),
+        dir.join("run"),
+        dir.join("sweep"),
+        dir.join("map"),
+        dir.join("cal"),
+    );
+    let soil = data.join("soils/dry_sand.toml");
+    let tire = data.join("tires/p265_70r17.toml");
+    let calibration = data.join("calibrations/bendix_f2_21.toml");
+    let broken = dir.join("broken.toml");
+    std::fs::write(&broken, "this is not = = toml").unwrap();
+    let cases: Vec<(Vec<&str>, i32, Option<PathBuf>)> = vec![
+        (vec!["list"], 0, None),
+        (
+            vec![
+                "wheel",
+                "--soil",
+                s(&soil),
+                "--tire",
+                s(&tire),
+                "--load",
+                "7000",
+                "--slip",
+                "0.2",
+            ],
+            0,
+            None,
+        ),
+        (vec!["validate", s(&soil), s(&tire)], 0, None),
+        (vec!["validate", s(&broken)], 2, None),
+        (
+            vec![
+                "figures",
+                "--only",
+                "fig01",
+                "--quick",
+                "--out",
+                s(&figs),
+                "--data",
+                s(&data),
+            ],
+            0,
+            Some(figs.join("fig01.parquet")),
+        ),
+        (
+            vec![
+                "run",
+                s(&scenario),
+                "--quick",
+                "--out",
+                s(&run),
+                "--data",
+                s(&data),
+            ],
+            0,
+            Some(run.join("tiny_history.parquet")),
+        ),
+        (
+            vec![
+                "sweep",
+                s(&scenario),
+                "--split",
+                "50:50:5",
+                "--out",
+                s(&sweep),
+                "--data",
+                s(&data),
+            ],
+            0,
+            Some(sweep.join("tiny_sweep.parquet")),
+        ),
+        (
+            vec!["optimize-split", s(&scenario), "--data", s(&data)],
+            0,
+            None,
+        ),
+        (
+            vec!["map", s(&map), "--data", s(&data), "--out", s(&maps)],
+            0,
+            Some(maps.join("manifest.json")),
+        ),
+        (vec!["map-check", s(&maps)], 0, None),
+        (vec!["map-plot", s(&maps)], 0, Some(maps.join("plots"))),
+        (
+            vec!["calibrate", s(&calibration), "--out", s(&cal)],
+            0,
+            Some(cal.join("report.md")),
+        ),
+    ];
+    for (args, expected, written) in &cases {
+        let o = exe_closed_stdout(args);
+        let err = text(&o.stderr);
+        assert!(
+            !err.contains("panicked") && !err.contains("Broken pipe"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(code(&o), *expected, "{args:?}: {err}");
+        if let Some(p) = written {
+            assert!(p.exists(), "{args:?}: {} not written; {err}", p.display());
+        }
+    }
+    // The shard written with nobody reading is complete: a second run skips it.
+    let o = exe(&["map", s(&map), "--data", s(&data), "--out", s(&maps)]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    assert!(text(&o.stdout).contains("skipped"), "{}", text(&o.stdout));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `--jobs` takes 1 to 4 × the CPUs on every command that has it; 0, 100000 or a word is a
+/// usage error (exit 2) that names the option and the range, before any file is read or
+/// any thread spawned (the input files here do not exist: their error would come first if
+/// the count were only checked later).
+#[test]
+fn jobs_outside_one_to_four_per_cpu_is_a_named_usage_error() {
+    let cpus = std::thread::available_parallelism().unwrap().get();
+    let max = 4 * cpus;
+    let dir = temp_dir("jobs");
+    let missing = dir.join("missing.toml");
+    let out = dir.join("out");
+    let too_many = (max + 1).to_string();
+    for jobs in ["0", "100000", too_many.as_str(), "two"] {
+        let commands: [Vec<&str>; 4] = [
+            vec!["figures", "--only", "fig99"],
+            vec!["run", s(&missing)],
+            vec!["sweep", s(&missing)],
+            vec!["map", s(&missing)],
+        ];
+        for mut args in commands {
+            args.extend(["--out", s(&out), "--jobs", jobs]);
+            let o = exe(&args);
+            let err = text(&o.stderr);
+            assert_eq!(code(&o), 2, "{args:?}: {err}");
+            assert!(
+                err.contains("--jobs") && err.contains(&format!("from 1 to {max}")),
+                "{args:?}: {err}"
+            );
+            assert!(!out.exists(), "{args:?}: wrote {}", out.display());
+        }
+    }
+    // The bounds themselves are valid, and the help states the range.
+    for jobs in ["1", &max.to_string()] {
+        let o = exe(&[
+            "figures",
+            "--only",
+            "fig01",
+            "--quick",
+            "--jobs",
+            jobs,
+            "--out",
+            s(&out),
+            "--data",
+            s(&data_dir()),
+        ]);
+        assert_eq!(code(&o), 0, "--jobs {jobs}: {}", text(&o.stderr));
+    }
+    for command in ["figures", "run", "sweep", "map"] {
+        let help = text(&exe(&[command, "--help"]).stdout);
+        assert!(help.contains("1 to 4 × the CPUs"), "{command}: {help}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Copies the top-level files of `from` into `to` (created).
+fn copy_files(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_file() {
+            std::fs::copy(&p, to.join(p.file_name().unwrap())).unwrap();
+        }
+    }
+}
+
+/// Without `--data` and `--out` the commands read `data/` and write below `target/` of the
+/// directory they run in, not folders fixed when the binary was compiled; without a `data/`
+/// there, the error names the folder it looked for.
+#[test]
+fn default_folders_are_those_of_the_current_directory() {
+    let dir = temp_dir("cwd");
+    for sub in ["soils", "tires", "vehicles"] {
+        copy_files(&data_dir().join(sub), &dir.join("data").join(sub));
+    }
+    std::fs::create_dir_all(dir.join("maps")).unwrap();
+    std::fs::write(dir.join("maps/tiny.toml"), TINY_MAP).unwrap();
+    let in_dir = |cwd: &Path, args: &[&str]| {
+        Command::new(EXE)
+            .current_dir(cwd)
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let o = in_dir(&dir, &["figures", "--only", "fig01", "--quick"]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    let (_, kv) = read_parquet(&dir.join("target/figures/fig01.parquet"));
+    assert!(
+        get(&kv, "tractive.parameter_files").contains("data/soils/"),
+        "{kv:?}"
+    );
+    let o = in_dir(&dir, &["map", "maps/tiny.toml"]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    assert!(dir.join("target/maps/tiny/manifest.json").is_file());
+
+    // A folder without data/: the default is named, relative and as the absolute path.
+    let empty = temp_dir("cwd-empty");
+    let o = in_dir(&empty, &["figures", "--only", "fig01", "--quick"]);
+    assert_eq!(code(&o), 2, "{}", text(&o.stderr));
+    let err = text(&o.stderr);
+    let full = empty.join("data");
+    assert!(
+        err.contains("`data`") && err.contains(s(&full)) && err.contains("--data"),
+        "{err}"
+    );
+    assert!(
+        !empty.join("target").exists(),
+        "wrote into {}",
+        empty.display()
+    );
+    // A scenario outside a data folder looks for its vehicle in the default one: named too.
+    let scenario = tiny_scenario(&dir);
+    let o = in_dir(&empty, &["run", s(&scenario), "--quick"]);
+    assert_eq!(code(&o), 2, "{}", text(&o.stderr));
+    let err = text(&o.stderr);
+    assert!(err.contains(s(&full)) && err.contains("tiny.toml"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&empty);
 }

@@ -32,7 +32,7 @@ pub(super) fn run(
                 || "no operating point".to_owned(),
                 |v| format!("{:.3} kW", v.power_kw),
             );
-            println!(
+            outln!(
                 "  {} {} at {}: {}, {power}",
                 r.soil,
                 r.method.as_str(),
@@ -49,7 +49,7 @@ pub(super) fn run(
             &trace_plot(s, &traces),
         )?;
         for t in &traces {
-            println!(
+            outln!(
                 "  {} at {}: {} samples, {}",
                 t.soil,
                 t.distribution,

@@ -18,14 +18,14 @@ pub fn calibrate(registry: &Registry, file: &Path, out: Option<&Path>) -> anyhow
         .map_err(|e| InvalidInput(format!("{}: {e}", file.display())))?;
     let out = out.map_or_else(
         || {
-            crate::io::workspace_target()
+            crate::io::default_target_dir()
                 .join("calibrations")
                 .join(&cf.name)
         },
         Path::to_path_buf,
     );
     let written = write_outputs(&cf, &cal, &out)?;
-    println!("calibration {}: {}", cf.name, cal.verdict());
+    outln!("calibration {}: {}", cf.name, cal.verdict());
     for e in cal
         .estimates
         .iter()
@@ -34,19 +34,23 @@ pub fn calibrate(registry: &Registry, file: &Path, out: Option<&Path>) -> anyhow
         let se = e
             .std_error
             .map_or_else(|| "— (held)".to_owned(), |v| format!("{v:.3e}"));
-        println!(
+        outln!(
             "  {:<22} {:>14.6e} ± {:<12} {:<10} identifiable: {}",
-            e.parameter, e.value, se, e.unit, e.identifiable
+            e.parameter,
+            e.value,
+            se,
+            e.unit,
+            e.identifiable
         );
     }
     for w in &cal.warnings {
-        println!("  warning: {w}");
+        outln!("  warning: {w}");
     }
     if let Err(why) = soil_file_text(&cf, &cal) {
-        println!("  {why}");
+        outln!("  {why}");
     }
     for p in written {
-        println!("wrote {}", p.display());
+        outln!("wrote {}", p.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -126,9 +126,15 @@ pub struct FiguresArgs {
 
 /// `figures`: the paper's figures (the `experiments::run` pipeline).
 pub fn figures(registry: &Registry, a: &FiguresArgs) -> anyhow::Result<ExitCode> {
+    // An unknown figure id first: it is named whatever the data folder.
+    crate::figures::run::select(&a.only)?;
+    let data_dir = a.data.clone().unwrap_or_else(default_data_dir);
+    if !data_dir.is_dir() {
+        return Err(InvalidInput(no_data_folder(&data_dir, a.data.is_some())).into());
+    }
     let cfg = RunConfig {
         registry: registry.clone(),
-        data_dir: a.data.clone().unwrap_or_else(default_data_dir),
+        data_dir,
         out_dir: a.out.clone().unwrap_or_else(default_out_dir),
         only: a.only.clone(),
         quick: a.quick,
@@ -145,16 +151,19 @@ pub fn figures(registry: &Registry, a: &FiguresArgs) -> anyhow::Result<ExitCode>
         )
     })?;
     for f in &summary.figures {
-        println!(
+        outln!(
             "{}: {} rows, report {}/{} checks match the paper",
-            f.id, f.rows, f.matched.0, f.matched.1
+            f.id,
+            f.rows,
+            f.matched.0,
+            f.matched.1
         );
         for p in f.tables.iter().chain([&f.paths.png, &f.paths.svg]) {
-            println!("  wrote {}", p.display());
+            outln!("  wrote {}", p.display());
         }
     }
-    println!("wrote {}", summary.report.display());
-    println!("done in {:.1} s", start.elapsed().as_secs_f64());
+    outln!("wrote {}", summary.report.display());
+    outln!("done in {:.1} s", start.elapsed().as_secs_f64());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -171,9 +180,32 @@ pub struct Output {
     pub data: Option<PathBuf>,
 }
 
+/// Why a data folder cannot be used: it is not a folder. Names the folder as given and, when
+/// relative, as found from the current directory, and says whether it was `--data` or the
+/// default.
+fn no_data_folder(dir: &Path, given: bool) -> String {
+    let full = if dir.is_relative() {
+        std::env::current_dir()
+            .map(|cwd| format!(" ({})", cwd.join(dir).display()))
+            .unwrap_or_default()
+    } else {
+        String::new()
+    };
+    let what = if given {
+        "the data folder of --data"
+    } else {
+        "the default data folder, relative to the current directory,"
+    };
+    format!(
+        "{what} `{}`{full} is not a folder; the soils/, tires/ and vehicles/ files are read \
+         from it (pass --data DIR)",
+        dir.display()
+    )
+}
+
 /// The data directory of a file: `--data`, else the parent of its `scenarios/` (or
-/// `soils/`, `tires/`, `vehicles/`) folder when it lives in one that has siblings, else the
-/// workspace's `data/`.
+/// `soils/`, `tires/`, `vehicles/`) folder when it lives in one that has siblings, else
+/// `data` in the current directory.
 fn data_dir_for(file: &Path, data: Option<&Path>) -> PathBuf {
     if let Some(d) = data {
         return d.to_owned();
@@ -196,7 +228,18 @@ fn load(
     data: Option<&Path>,
 ) -> anyhow::Result<(Scenario, PathBuf)> {
     let data_dir = data_dir_for(path, data);
-    let s = load_scenario_with(path, &data_dir, registry)?;
+    let s = load_scenario_with(path, &data_dir, registry).map_err(|e| {
+        // A file the scenario names is missing because the data folder is: say so first.
+        let missing_data = matches!(&e, ScenarioError::MissingFile { missing, .. }
+            if missing.starts_with(&data_dir))
+            && !data_dir.is_dir();
+        let e = anyhow!(e);
+        if missing_data {
+            e.context(no_data_folder(&data_dir, data.is_some()))
+        } else {
+            e
+        }
+    })?;
     Ok((s, data_dir))
 }
 
@@ -265,7 +308,8 @@ impl Job {
 fn pool(jobs: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
     let mut b = rayon::ThreadPoolBuilder::new();
     if let Some(j) = jobs {
-        b = b.num_threads(j.max(1));
+        // `--jobs` is 1 to `max_jobs()` (its parser): no clamp here.
+        b = b.num_threads(j);
     }
     b.build().context("building the thread pool")
 }
@@ -275,7 +319,7 @@ fn prepare_out(out: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(out)
         .with_context(|| format!("creating the output folder {}", out.display()))?;
     for p in remove_stale_temps(out)? {
-        eprintln!("removed stale temporary file {}", p.display());
+        errln!("removed stale temporary file {}", p.display());
     }
     Ok(())
 }
@@ -324,9 +368,9 @@ impl Writer<'_> {
         let png = self.out.join(format!("{stem}.png"));
         let svg = self.out.join(format!("{stem}.svg"));
         render(plot, &png, &svg)?;
-        println!("{stem}: {} rows", table.n_rows());
+        outln!("{stem}: {} rows", table.n_rows());
         for p in written.iter().chain([&png, &svg]) {
-            println!("  wrote {}", p.display());
+            outln!("  wrote {}", p.display());
         }
         Ok(())
     }
@@ -342,7 +386,7 @@ fn print_sweep(sweep: &SweepResult, s: &Scenario) {
                 .map(|r| format!("{:.0} %: {}", r.split_rear_pct, r.status))
                 .collect::<Vec<_>>()
                 .join(", ");
-            println!("  {soil} {}: {line}", m.as_str());
+            outln!("  {soil} {}: {line}", m.as_str());
         }
         match sweep
             .optima
@@ -350,12 +394,12 @@ fn print_sweep(sweep: &SweepResult, s: &Scenario) {
             .find(|o| o.scenario == s.name && &o.soil == soil)
             .map(|o| &o.result)
         {
-            Some(Ok(o)) => println!(
+            Some(Ok(o)) => outln!(
                 "  {soil} optimum (steady state): {:.1} % rear, {:.3} kW",
                 o.split_rear_pct,
                 o.optimum.power_w / 1e3
             ),
-            Some(Err(e)) => println!("  {soil} optimum: none ({}: {e})", e.kind()),
+            Some(Err(e)) => outln!("  {soil} optimum: none ({}: {e})", e.kind()),
             None => {}
         }
     }
@@ -465,7 +509,7 @@ pub fn run_scenario(
     let pool = pool(o.jobs)?;
     if s.distribution.is_some() {
         super::axles::run(&job, &w, &pool, sweep_wanted, history_wanted)?;
-        println!("done in {:.1} s", start.elapsed().as_secs_f64());
+        outln!("done in {:.1} s", start.elapsed().as_secs_f64());
         return Ok(ExitCode::SUCCESS);
     }
     let cases = pool.install(|| job.cases())?;
@@ -477,7 +521,7 @@ pub fn run_scenario(
         let traces = pool.install(|| run_traces(&cases, &()))?;
         w.write("history", &trace_table(&traces), &trace_plot(s, &traces))?;
         for t in &traces {
-            println!(
+            outln!(
                 "  {} {:.0} %: {} samples, {}",
                 t.soil,
                 t.split_rear_pct,
@@ -486,7 +530,7 @@ pub fn run_scenario(
             );
         }
     }
-    println!("done in {:.1} s", start.elapsed().as_secs_f64());
+    outln!("done in {:.1} s", start.elapsed().as_secs_f64());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -573,7 +617,7 @@ pub fn sweep(
     let cases = pool.install(|| job.cases())?;
     let sweep = pool.install(|| run_sweeps(&cases, &()))?;
     sweep_outputs(&w, &sweep)?;
-    println!("done in {:.1} s", start.elapsed().as_secs_f64());
+    outln!("done in {:.1} s", start.elapsed().as_secs_f64());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -597,7 +641,7 @@ pub fn optimize_split(
     if let Some(d) = s.distribution {
         return optimize_distribution(&s, &soils, &contacts, &d);
     }
-    println!(
+    outln!(
         "{:<12} {:<18} {:>22} {:>10} {:>14} {:>13} {:>29}",
         "scenario",
         "soil",
@@ -611,7 +655,7 @@ pub fn optimize_split(
     for soil in &soils {
         let case = s.case(soil, &contacts, Grid::Full)?;
         match case.optimal_split()? {
-            Ok(o) => println!(
+            Ok(o) => outln!(
                 "{:<12} {:<18} {:>22.3} {:>10.4} {:>14} {:>13} {:>29.0}",
                 s.name,
                 soil.name,
@@ -644,9 +688,10 @@ fn no_optimum<E: std::error::Error + Send + Sync + 'static>(
     failed: &mut Vec<String>,
 ) -> anyhow::Result<()> {
     if outcome {
-        eprintln!(
+        errln!(
             "error: scenario {}, soil {}: no feasible {what} ({kind}): {e}",
-            s.name, soil.name
+            s.name,
+            soil.name
         );
         failed.push(soil.name.clone());
         return Ok(());
@@ -681,7 +726,7 @@ fn optimize_distribution(
         let parts: Vec<String> = d.pct().map(|p| format!("{p:.1}")).collect();
         parts.join("/")
     };
-    println!(
+    outln!(
         "{:<12} {:<18} {:>22} {:>10} {:>24} {:>16} {:>14}",
         "scenario",
         "soil",
@@ -706,7 +751,7 @@ fn optimize_distribution(
                     ),
                     Err(e) => (e.kind().to_owned(), "n/a".to_owned()),
                 };
-                println!(
+                outln!(
                     "{:<12} {:<18} {:>22} {:>10.4} {:>24} {:>16} {:>14}",
                     s.name,
                     soil.name,
@@ -838,7 +883,7 @@ pub fn wheel(registry: &Registry, a: &WheelArgs) -> anyhow::Result<ExitCode> {
             soil_sample_band(dir, model.as_ref(), &query, n, a.seed)?
         );
     }
-    print!("{text}");
+    outln!("{}", text.strip_suffix('\n').unwrap_or(&text));
     Ok(ExitCode::SUCCESS)
 }
 
@@ -1030,14 +1075,14 @@ pub fn validate(
     let mut invalid = 0;
     for f in files {
         match validate_one(registry, f, data) {
-            Ok(kind) => println!("ok: {} ({})", f.display(), kind.as_str()),
+            Ok(kind) => outln!("ok: {} ({})", f.display(), kind.as_str()),
             Err(e) => {
                 invalid += 1;
-                eprintln!("error: {}", message(&e));
+                errln!("error: {}", message(&e));
             }
         }
     }
-    println!("{} of {} files valid", files.len() - invalid, files.len());
+    outln!("{} of {} files valid", files.len() - invalid, files.len());
     Ok(if invalid == 0 {
         ExitCode::SUCCESS
     } else {

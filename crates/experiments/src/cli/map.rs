@@ -88,7 +88,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
     // Before anything is written: a folder of another map is refused, a complete shard is
     // skipped.
     if let FolderState::Complete(marker) = check_folder(&out, &manifest, index)? {
-        println!(
+        outln!(
             "map {}: shard {index}/{count} is complete ({} points in {}), skipped",
             map.spec.name,
             marker.points,
@@ -117,7 +117,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
         .flat_map(|g| &g.points)
         .filter(|p| p.assessment.goes())
         .count();
-    println!(
+    outln!(
         "map {}: shard {index}/{count}: {} points ({n_go} go) in {} groups, {seconds:.1} s on \
          {threads} threads ({:.1} points/s per thread)",
         map.spec.name,
@@ -126,7 +126,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
         marker.points as f64 / seconds.max(1e-9) / threads as f64,
     );
     for f in &marker.files {
-        println!("  wrote {}", out.join(f).display());
+        outln!("  wrote {}", out.join(f).display());
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -143,7 +143,7 @@ pub fn map_check(dir: &Path) -> anyhow::Result<ExitCode> {
         let more = if ids.len() > 10 { ", …" } else { "" };
         format!("{} ({}{more})", ids.len(), head.join(", "))
     };
-    println!(
+    outln!(
         "{}: {} of {} points, {}/{} shards complete",
         dir.display(),
         r.found_points,
@@ -152,26 +152,26 @@ pub fn map_check(dir: &Path) -> anyhow::Result<ExitCode> {
         r.shards
     );
     if r.ok() {
-        println!("  every point exactly once");
+        outln!("  every point exactly once");
         return Ok(ExitCode::SUCCESS);
     }
     if !r.missing_points.is_empty() {
-        println!("  missing points: {}", list(&r.missing_points));
+        outln!("  missing points: {}", list(&r.missing_points));
     }
     if !r.duplicate_points.is_empty() {
-        println!("  duplicate points: {}", list(&r.duplicate_points));
+        outln!("  duplicate points: {}", list(&r.duplicate_points));
     }
     if !r.unknown_points.is_empty() {
-        println!("  points not in the manifest: {}", list(&r.unknown_points));
+        outln!("  points not in the manifest: {}", list(&r.unknown_points));
     }
     if !r.bad_groups.is_empty() {
-        println!(
+        outln!(
             "  groups without exactly one gradeability row: {}",
             list(&r.bad_groups)
         );
     }
     for f in &r.foreign_files {
-        println!("  part file of another shard count: {}", f.display());
+        outln!("  part file of another shard count: {}", f.display());
     }
     Ok(ExitCode::from(1))
 }
@@ -426,7 +426,7 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
         written.extend([png, svg]);
     }
     for p in &written {
-        println!("wrote {}", p.display());
+        outln!("wrote {}", p.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -26,6 +26,36 @@
 //! Exit codes: 0 success, 1 run failure (a physical outcome such as a buried wheel or no
 //! feasible split, or an I/O error), 2 invalid input (bad arguments, invalid parameter or
 //! scenario files; clap's usage errors also exit 2).
+//!
+//! Folders: `--data` defaults to `data` and `--out` to a folder below `target` (`figures`,
+//! `maps/<name>`, `calibrations/<name>`), both in the current directory
+//! ([`crate::io::default_data_dir`], [`crate::io::default_target_dir`]).
+//!
+//! `--jobs N` takes 1 to [`max_jobs`] worker threads (4 × the CPUs this process may use);
+//! anything else is a usage error (exit 2) before any work.
+//!
+//! Standard output is a report of work done, not the work: when its reader goes away (a
+//! closed pipe, `tractive map … | head -1`) the command stops printing, finishes its work
+//! and exits with the code it would have had. Any other failure to write standard output
+//! (a full disk under a redirection) is reported on standard error once the work is done,
+//! with exit code 1. A closed standard error is ignored the same way.
+
+/// Prints one line to standard output through [`print_line`]: a closed standard output
+/// stops the printing, never the command (see the module docs).
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::cli::print_line(format_args!($($arg)*))
+    };
+}
+
+/// Prints one line to standard error, ignoring a failure to write it (a closed standard
+/// error has no other place to report to): unlike `eprintln!`, never panics.
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+    }};
+}
 
 mod axles;
 mod calibrate;
@@ -34,9 +64,11 @@ mod map;
 
 pub use commands::{InvalidInput, exit_code, message, parse_split_grid};
 
-use std::process::ExitCode;
-
+use std::io::Write as _;
 use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::io::registry::Registry;
 use crate::io::table::TableFormat;
@@ -102,16 +134,18 @@ enum Command {
         /// Only these figures (repeatable), e.g. `--only fig04`.
         #[arg(long, value_name = "ID", num_args = 1..)]
         only: Vec<String>,
-        /// Output directory [default: target/figures].
+        /// Output directory [default: target/figures in the current directory].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Coarser slip grids (for CI).
         #[arg(long)]
         quick: bool,
-        /// Worker threads [default: one per core]. Outputs do not depend on it.
-        #[arg(long, value_name = "N")]
+        /// Worker threads, 1 to 4 × the CPUs [default: one per CPU]. Outputs do not depend
+        /// on it.
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
         jobs: Option<usize>,
-        /// Data directory with `soils/` and `tires/` [default: the workspace's data/].
+        /// Data directory with `soils/` and `tires/` [default: data in the current
+        /// directory].
         #[arg(long, value_name = "DIR")]
         data: Option<PathBuf>,
         /// Table file format.
@@ -124,7 +158,7 @@ enum Command {
     Run {
         /// The scenario file (`data/scenarios/*.toml` format).
         scenario: PathBuf,
-        /// Output directory [default: target/figures].
+        /// Output directory [default: target/figures in the current directory].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Table file format.
@@ -133,11 +167,12 @@ enum Command {
         /// Only the scenario's `quick_pct` splits.
         #[arg(long)]
         quick: bool,
-        /// Worker threads [default: one per core]. Outputs do not depend on it.
-        #[arg(long, value_name = "N")]
+        /// Worker threads, 1 to 4 × the CPUs [default: one per CPU]. Outputs do not depend
+        /// on it.
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
         jobs: Option<usize>,
         /// Data directory with `soils/`, `tires/`, `vehicles/` [default: the parent of the
-        /// scenario's `scenarios/` folder, else the workspace's data/].
+        /// scenario's `scenarios/` folder, else data in the current directory].
         #[arg(long, value_name = "DIR")]
         data: Option<PathBuf>,
     },
@@ -178,7 +213,7 @@ enum Command {
     Calibrate {
         /// The calibration file (`data/calibrations/*.toml` format).
         file: PathBuf,
-        /// Output folder [default: target/calibrations/<name>].
+        /// Output folder [default: target/calibrations/<name> in the current directory].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
@@ -190,14 +225,15 @@ enum Command {
         /// `[splits]`].
         #[arg(long, value_name = "START:STOP:STEP")]
         split: Option<String>,
-        /// Output directory [default: target/figures].
+        /// Output directory [default: target/figures in the current directory].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Table file format.
         #[arg(long, value_enum, default_value_t = Format::Parquet)]
         format: Format,
-        /// Worker threads [default: one per core]. Outputs do not depend on it.
-        #[arg(long, value_name = "N")]
+        /// Worker threads, 1 to 4 × the CPUs [default: one per CPU]. Outputs do not depend
+        /// on it.
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
         jobs: Option<usize>,
         /// Data directory [default: as for `run`].
         #[arg(long, value_name = "DIR")]
@@ -220,18 +256,20 @@ enum Command {
     Map {
         /// The map file (`data/maps/*.toml` format).
         map: PathBuf,
-        /// Output folder, shared by all shards [default: target/maps/<map stem>].
+        /// Output folder, shared by all shards [default: target/maps/<map stem> in the current
+        /// directory].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// This process's shard: I of N, 0 <= I < N. A shard whose output is complete is
         /// skipped.
         #[arg(long, value_name = "I/N", default_value = "0/1")]
         shard: map::Shard,
-        /// Worker threads [default: one per core]. Outputs do not depend on it.
-        #[arg(long, value_name = "N")]
+        /// Worker threads, 1 to 4 × the CPUs [default: one per CPU]. Outputs do not depend
+        /// on it.
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
         jobs: Option<usize>,
         /// Data directory with `soils/`, `tires/`, `vehicles/` [default: the parent of the
-        /// map's `maps/` folder, else the workspace's data/].
+        /// map's `maps/` folder, else data in the current directory].
         #[arg(long, value_name = "DIR")]
         data: Option<PathBuf>,
     },
@@ -263,7 +301,7 @@ fn dispatch(command: Command, registry: &Registry) -> anyhow::Result<ExitCode> {
     match command {
         Command::List => {
             for f in crate::figures::registry() {
-                println!("{}  {}", f.id(), f.title());
+                outln!("{}  {}", f.id(), f.title());
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -373,6 +411,76 @@ fn dispatch(command: Command, registry: &Registry) -> anyhow::Result<ExitCode> {
     }
 }
 
+/// The largest `--jobs`: four worker threads per CPU this process may use
+/// ([`std::thread::available_parallelism`], which counts the CPUs of its affinity mask and
+/// cgroup quota, taken as 1 when unknown). More threads than that only share the same CPUs
+/// (the outputs do not depend on the count), and a mistyped count such as 100000 would spawn
+/// threads for minutes before the first result.
+pub fn max_jobs() -> usize {
+    std::thread::available_parallelism()
+        .map_or(1, std::num::NonZeroUsize::get)
+        .saturating_mul(4)
+}
+
+/// A `--jobs` value that is not a whole number from 1 to [`max_jobs`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "`{text}` worker threads: expected a whole number from 1 to {max} (4 × the {cpus} CPUs \
+     available)"
+)]
+pub struct JobsError {
+    /// The value as given.
+    pub text: String,
+    /// The largest valid count, [`max_jobs`].
+    pub max: usize,
+    /// The CPUs this process may use.
+    pub cpus: usize,
+}
+
+/// Parses `--jobs`: a whole number of worker threads from 1 to [`max_jobs`]. The one parser
+/// of every command's `--jobs`.
+pub fn parse_jobs(text: &str) -> Result<usize, JobsError> {
+    let max = max_jobs();
+    let bad = || JobsError {
+        text: text.to_owned(),
+        max,
+        cpus: max / 4,
+    };
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=max).contains(&n) => Ok(n),
+        _ => Err(bad()),
+    }
+}
+
+/// Set once standard output could not be written (its reader went away, or another error):
+/// nothing more is printed to it.
+static STDOUT_DONE: AtomicBool = AtomicBool::new(false);
+
+/// The first error writing standard output other than a closed pipe, reported at the end.
+static STDOUT_ERROR: Mutex<Option<std::io::Error>> = Mutex::new(None);
+
+/// Writes `line` and a newline to standard output. A closed pipe (`EPIPE`: the reader went
+/// away) stops the printing and is not an error; any other write error stops it too and is
+/// reported when the command ends (exit code 1). Never panics, unlike `println!`. The
+/// commands print through the `outln!` macro of this module.
+pub fn print_line(line: std::fmt::Arguments<'_>) {
+    if STDOUT_DONE.load(Ordering::Relaxed) {
+        return;
+    }
+    let mut out = std::io::stdout().lock();
+    let written = out
+        .write_fmt(line)
+        .and_then(|()| out.write_all(b"\n"))
+        .and_then(|()| out.flush());
+    if let Err(e) = written {
+        STDOUT_DONE.store(true, Ordering::Relaxed);
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            let mut first = STDOUT_ERROR.lock().unwrap_or_else(|p| p.into_inner());
+            first.get_or_insert(e);
+        }
+    }
+}
+
 /// Runs the command line with the arguments of the process and the soil kinds of
 /// `registry`; returns the exit code (see the module docs).
 pub fn main_with(registry: Registry) -> ExitCode {
@@ -387,11 +495,23 @@ where
 {
     // clap prints usage errors itself and exits with 2; `--help` and `--version` exit 0.
     let args = Cli::parse_from(args);
-    match dispatch(args.command, &registry) {
+    STDOUT_DONE.store(false, Ordering::Relaxed);
+    let code = match dispatch(args.command, &registry) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {}", message(&e));
+            errln!("error: {}", message(&e));
             ExitCode::from(exit_code(&e))
         }
+    };
+    let stdout_error = STDOUT_ERROR
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .take();
+    match stdout_error {
+        Some(e) if code == ExitCode::SUCCESS => {
+            errln!("error: writing to standard output: {e}");
+            ExitCode::from(1)
+        }
+        _ => code,
     }
 }

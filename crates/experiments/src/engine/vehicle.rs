@@ -713,7 +713,7 @@ pub fn run_traces(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::default_data_dir;
+    use crate::io::checkout_data_dir;
     use crate::io::params::{load_soil, load_tire};
 
     /// The cache shares a table between equal inputs however they were obtained (the same
@@ -721,7 +721,7 @@ mod tests {
     /// (a soil built in code under a file's name).
     #[test]
     fn the_contact_cache_keys_on_what_the_table_depends_on() {
-        let data = default_data_dir();
+        let data = checkout_data_dir();
         let tire = load_tire(&data.join("tires/p265_70r17.toml")).unwrap();
         let soil = load_soil(&data.join("soils/dry_sand.toml")).unwrap();
         let again = load_soil(&data.join("soils/dry_sand.toml")).unwrap();

@@ -110,7 +110,7 @@ pub fn table_metadata(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::default_data_dir;
+    use crate::io::checkout_data_dir;
     use crate::io::params::load_soil;
     use crate::io::scenario::{load_scenario, scenario_path};
 
@@ -125,7 +125,7 @@ mod tests {
     /// vehicle file, not only with the soils and the tire.
     #[test]
     fn hash_covers_scenario_and_vehicle() {
-        let data = default_data_dir();
+        let data = checkout_data_dir();
         let s = load_scenario(&scenario_path(&data, "fig10"), &data).expect("fig10");
         let soils: Vec<Soil> = s
             .soil_paths

@@ -17,7 +17,9 @@
 //! * [`metadata`]: the file-level metadata of a table (inputs and their parameter hash);
 //! * [`plot`]: plotters panels with the embedded DejaVu Sans font.
 
-use std::path::{Path, PathBuf};
+#[cfg(test)]
+use std::path::Path;
+use std::path::PathBuf;
 
 pub mod calibfile;
 pub mod files;
@@ -39,26 +41,28 @@ pub mod table;
 #[cfg(feature = "outputs")]
 pub mod tables;
 
-/// The workspace root (this crate lives in `crates/experiments`, known at compile time).
-fn workspace_root() -> PathBuf {
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-    manifest
-        .ancestors()
-        .nth(2)
-        .map_or_else(|| manifest.join("../.."), Path::to_path_buf)
-}
-
-/// The workspace's data directory.
+/// The default data folder of every command: `data` in the current directory (`--data`
+/// overrides it). A relative path, never one fixed when this crate was compiled, so that a
+/// user crate's binary reads the data of the folder it runs in.
 pub fn default_data_dir() -> PathBuf {
-    workspace_root().join("data")
+    PathBuf::from("data")
 }
 
-/// The workspace's `target/` folder (default outputs of calibrations).
-pub fn workspace_target() -> PathBuf {
-    workspace_root().join("target")
+/// The default parent of every output folder: `target` in the current directory (the
+/// figures go to `target/figures`, a map to `target/maps/<name>`, a calibration to
+/// `target/calibrations/<name>`; `--out` overrides each).
+pub fn default_target_dir() -> PathBuf {
+    PathBuf::from("target")
 }
 
-/// The default output folder of the figures (`target/figures`).
+/// The default output folder of the figures, `target/figures` in the current directory.
 pub fn default_out_dir() -> PathBuf {
-    workspace_root().join("target").join("figures")
+    default_target_dir().join("figures")
+}
+
+/// The data folder of this checkout (`data/` two levels above this crate), for tests only:
+/// they run in the crate's folder, where the default `data` does not exist.
+#[cfg(test)]
+pub(crate) fn checkout_data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data")
 }
