@@ -91,14 +91,14 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
     // What killed runs left in the staging folder (this shard's, and dead processes' of
     // this host) goes first.
     for p in remove_stale_staging(&out, index, count)? {
-        println!(
+        outln!(
             "removed the staging folder of a killed run: {}",
             p.display()
         );
     }
     match state {
         FolderState::Complete(marker) => {
-            println!(
+            outln!(
                 "map {}: shard {index}/{count} is complete ({} points in {}, verified), skipped",
                 map.spec.name,
                 marker.points,
@@ -107,7 +107,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
             return Ok(ExitCode::SUCCESS);
         }
         FolderState::Invalid(problem) => {
-            println!(
+            outln!(
                 "map {}: shard {index}/{count}: {problem}: computing it again",
                 map.spec.name
             );
@@ -136,7 +136,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
         .flat_map(|g| &g.points)
         .filter(|p| p.assessment.goes())
         .count();
-    println!(
+    outln!(
         "map {}: shard {index}/{count}: {} points ({n_go} go) in {} groups, {seconds:.1} s on \
          {threads} threads ({:.1} points/s per thread)",
         map.spec.name,
@@ -145,7 +145,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
         marker.points as f64 / seconds.max(1e-9) / threads as f64,
     );
     for f in &marker.files {
-        println!("  wrote {}", out.join(&f.path).display());
+        outln!("  wrote {}", out.join(&f.path).display());
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -163,7 +163,7 @@ pub fn map_check(dir: &Path, repair: bool) -> anyhow::Result<ExitCode> {
         // Refuses a folder that is not a map (or of another format) before removing anything.
         check_map(dir)?;
         for p in remove_all_staging(dir)? {
-            println!("removed {}", p.display());
+            outln!("removed {}", p.display());
         }
     }
     let r = check_map(dir)?;
@@ -172,7 +172,7 @@ pub fn map_check(dir: &Path, repair: bool) -> anyhow::Result<ExitCode> {
         let more = if ids.len() > 10 { ", …" } else { "" };
         format!("{} ({}{more})", ids.len(), head.join(", "))
     };
-    println!(
+    outln!(
         "{}: {} of {} points, {}/{} shards complete",
         dir.display(),
         r.found_points,
@@ -181,7 +181,7 @@ pub fn map_check(dir: &Path, repair: bool) -> anyhow::Result<ExitCode> {
         r.shards
     );
     if r.staging_files > 0 {
-        println!(
+        outln!(
             "  {} files in {}/ of a running or killed shard (no reader takes them; \
              `map-check --repair` removes them when no shard runs)",
             r.staging_files,
@@ -189,38 +189,38 @@ pub fn map_check(dir: &Path, repair: bool) -> anyhow::Result<ExitCode> {
         );
     }
     if r.ok() {
-        println!("  every point exactly once");
+        outln!("  every point exactly once");
         return Ok(ExitCode::SUCCESS);
     }
     if !r.missing_points.is_empty() {
-        println!("  missing points: {}", list(&r.missing_points));
+        outln!("  missing points: {}", list(&r.missing_points));
     }
     if !r.duplicate_points.is_empty() {
-        println!("  duplicate points: {}", list(&r.duplicate_points));
+        outln!("  duplicate points: {}", list(&r.duplicate_points));
     }
     if !r.unknown_points.is_empty() {
-        println!("  points not in the manifest: {}", list(&r.unknown_points));
+        outln!("  points not in the manifest: {}", list(&r.unknown_points));
     }
     if !r.bad_groups.is_empty() {
-        println!(
+        outln!(
             "  groups without exactly one gradeability row: {}",
             list(&r.bad_groups)
         );
     }
     for f in &r.foreign_files {
-        println!("  part file of another shard count: {}", f.display());
+        outln!("  part file of another shard count: {}", f.display());
     }
     for (f, problem) in &r.unreadable_files {
-        println!("  unreadable part file: {}: {problem}", f.display());
+        outln!("  unreadable part file: {}: {problem}", f.display());
     }
     for f in &r.stray_files {
-        println!(
+        outln!(
             "  not a part file (a hive reader would take it or fail on it): {}",
             f.display()
         );
     }
     for problem in &r.bad_markers {
-        println!("  shard marker does not verify: {problem}");
+        outln!("  shard marker does not verify: {problem}");
     }
     Ok(ExitCode::from(1))
 }
@@ -475,7 +475,7 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
         written.extend([png, svg]);
     }
     for p in &written {
-        println!("wrote {}", p.display());
+        outln!("wrote {}", p.display());
     }
     Ok(ExitCode::SUCCESS)
 }
