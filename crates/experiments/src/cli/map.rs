@@ -248,10 +248,7 @@ fn sorted_unique(v: impl Iterator<Item = f64>) -> Vec<f64> {
 /// per vehicle and policy with a panel per soil, into `DIR/plots/`.
 pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
     use crate::io::mapout::read_union;
-    use crate::io::plot::{
-        Fill, HeatPanel, HeatSpec, Panel, PlotSpec, Series, render, render_heat,
-    };
-    use std::collections::BTreeMap;
+    use crate::io::plot::{render, render_heat};
 
     if !dir.is_dir() {
         return Err(InvalidInput(format!("{}: no such folder", dir.display())).into());
@@ -260,21 +257,55 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
     let grades = read_union(dir, "gradeability")?;
     let out = dir.join("plots");
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let mut written = Vec::new();
+    for figure in map_plot_specs(&points, &grades)? {
+        let (MapFigure::Heat(stem, _) | MapFigure::Lines(stem, _)) = &figure;
+        let (png, svg) = (
+            out.join(format!("{stem}.png")),
+            out.join(format!("{stem}.svg")),
+        );
+        match &figure {
+            MapFigure::Heat(_, spec) => render_heat(spec, &png, &svg)?,
+            MapFigure::Lines(_, spec) => render(spec, &png, &svg)?,
+        }
+        written.extend([png, svg]);
+    }
+    for p in &written {
+        println!("wrote {}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A figure of `map-plot` with its file stem: heat maps, or lines.
+#[derive(Debug)]
+enum MapFigure {
+    Heat(String, crate::io::plot::HeatSpec),
+    Lines(String, crate::io::plot::PlotSpec),
+}
+
+/// The figures of `map-plot` from a map's points and gradeability tables.
+fn map_plot_specs(
+    points: &polars::prelude::DataFrame,
+    grades: &polars::prelude::DataFrame,
+) -> anyhow::Result<Vec<MapFigure>> {
+    use crate::io::plot::{Fill, HeatPanel, HeatSpec, Panel, PlotSpec, Series};
+    use std::collections::BTreeMap;
+    let mut written = Vec::new();
 
     // (vehicle, soil, policy) → inflation → ((speed, grade) → (status, power)).
     type Cells = BTreeMap<(u64, u64), (usize, Option<f64>)>;
     let mut figures: BTreeMap<(String, String, String), BTreeMap<u64, Cells>> = BTreeMap::new();
     let (veh, soil, labels) = (
-        strs(&points, "vehicle")?,
-        strs(&points, "soil")?,
-        policy_labels(&points)?,
+        strs(points, "vehicle")?,
+        strs(points, "soil")?,
+        policy_labels(points)?,
     );
     let (infl, speed, grade) = (
-        nums(&points, "inflation_kpa")?,
-        nums(&points, "speed_kmh")?,
-        nums(&points, "grade_pct")?,
+        nums(points, "inflation_kpa")?,
+        nums(points, "speed_kmh")?,
+        nums(points, "grade_pct")?,
     );
-    let (status, power) = (strs(&points, "status")?, nums(&points, "power_w")?);
+    let (status, power) = (strs(points, "status")?, nums(points, "power_w")?);
     for k in 0..points.height() {
         let key = (veh[k].clone(), soil[k].clone(), labels[k].clone());
         let cat = STATUSES
@@ -289,7 +320,6 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
             .or_default()
             .insert((bits(speed[k]), bits(grade[k])), (cat, power[k]));
     }
-    let mut written = Vec::new();
     for ((vehicle, soil, policy), by_inflation) in &figures {
         let mut status_panels = Vec::new();
         let mut power_panels = Vec::new();
@@ -331,12 +361,7 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
             panels: status_panels,
             fill: Fill::Categories(STATUSES.iter().map(|s| (*s).to_owned()).collect()),
         };
-        let (png, svg) = (
-            out.join(format!("{stem}_status.png")),
-            out.join(format!("{stem}_status.svg")),
-        );
-        render_heat(&status, &png, &svg)?;
-        written.extend([png, svg]);
+        written.push(MapFigure::Heat(format!("{stem}_status"), status));
         let power = HeatSpec {
             title: format!("{vehicle} on {soil} ({policy}): steady power"),
             cols,
@@ -355,26 +380,21 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
                 label: "power [kW]".into(),
             },
         };
-        let (png, svg) = (
-            out.join(format!("{stem}_power.png")),
-            out.join(format!("{stem}_power.svg")),
-        );
-        render_heat(&power, &png, &svg)?;
-        written.extend([png, svg]);
+        written.push(MapFigure::Heat(format!("{stem}_power"), power));
     }
 
     // Gradeability: (vehicle, policy) → soil → inflation → (speed, grade).
     type Lines = BTreeMap<u64, Vec<(f64, f64)>>;
     let mut g_figs: BTreeMap<(String, String), BTreeMap<String, Lines>> = BTreeMap::new();
     let (veh, soil, labels) = (
-        strs(&grades, "vehicle")?,
-        strs(&grades, "soil")?,
-        policy_labels(&grades)?,
+        strs(grades, "vehicle")?,
+        strs(grades, "soil")?,
+        policy_labels(grades)?,
     );
     let (infl, speed, value) = (
-        nums(&grades, "inflation_kpa")?,
-        nums(&grades, "speed_kmh")?,
-        nums(&grades, "gradeability_pct")?,
+        nums(grades, "inflation_kpa")?,
+        nums(grades, "speed_kmh")?,
+        nums(grades, "gradeability_pct")?,
     );
     for k in 0..grades.height() {
         let (Some(v), Some(s)) = (value[k], speed[k]) else {
@@ -417,16 +437,102 @@ pub fn map_plot(dir: &Path) -> anyhow::Result<ExitCode> {
             cols: panels.len().min(2),
             panels,
         };
-        let stem = format!("{vehicle}_{policy}_gradeability");
-        let (png, svg) = (
-            out.join(format!("{stem}.png")),
-            out.join(format!("{stem}.svg")),
-        );
-        render(&spec, &png, &svg)?;
-        written.extend([png, svg]);
+        written.push(MapFigure::Lines(
+            format!("{vehicle}_{policy}_gradeability"),
+            spec,
+        ));
     }
-    for p in &written {
-        println!("wrote {}", p.display());
+    Ok(written)
+}
+
+#[cfg(test)]
+mod map_plot_tests {
+    use super::{MapFigure, map_plot_specs};
+    use crate::io::plot::{heat_layout, layout, lint};
+    use polars::prelude::{Column, DataFrame};
+
+    /// A map of one vehicle on two soils at two inflations: speeds 5 to 40 km/h, grades 0 to
+    /// 30 %, a go region below a speed-dependent grade and the limits beyond it.
+    fn tables() -> (DataFrame, DataFrame) {
+        let mut p: (Vec<&str>, Vec<&str>, Vec<f64>, Vec<f64>, Vec<f64>) = Default::default();
+        let (mut status, mut power) = (Vec::new(), Vec::new());
+        let mut g: (Vec<&str>, Vec<f64>, Vec<f64>, Vec<f64>) = Default::default();
+        for soil in ["dry_sand_kphi_g", "moist_loam"] {
+            for inflation in [160.0, 240.0] {
+                for k in 1..=8 {
+                    let speed = 5.0 * f64::from(k);
+                    let limit = 28.0 - 0.4 * speed - inflation / 40.0;
+                    for j in 0..=6 {
+                        let grade = 5.0 * f64::from(j);
+                        p.0.push("suv_table4");
+                        p.1.push(soil);
+                        p.2.push(inflation);
+                        p.3.push(speed);
+                        p.4.push(grade);
+                        let go = grade <= limit;
+                        status.push(if go {
+                            "go"
+                        } else if j % 2 == 0 {
+                            "slip_limit"
+                        } else {
+                            "torque_cap"
+                        });
+                        power.push(go.then_some(1e3 * (10.0 + speed + 2.0 * grade)));
+                    }
+                    g.0.push(soil);
+                    g.1.push(inflation);
+                    g.2.push(speed);
+                    g.3.push(limit.max(0.0));
+                }
+            }
+        }
+        let n = p.0.len();
+        let points = DataFrame::new(
+            n,
+            vec![
+                Column::new("vehicle".into(), p.0.as_slice()),
+                Column::new("soil".into(), p.1.as_slice()),
+                Column::new("policy".into(), vec!["optimal"; n].as_slice()),
+                Column::new("fixed_split_pct".into(), vec![None::<f64>; n]),
+                Column::new("inflation_kpa".into(), p.2.as_slice()),
+                Column::new("speed_kmh".into(), p.3.as_slice()),
+                Column::new("grade_pct".into(), p.4.as_slice()),
+                Column::new("status".into(), status.as_slice()),
+                Column::new("power_w".into(), power),
+            ],
+        )
+        .expect("points");
+        let m = g.0.len();
+        let grades = DataFrame::new(
+            m,
+            vec![
+                Column::new("vehicle".into(), vec!["suv_table4"; m].as_slice()),
+                Column::new("soil".into(), g.0.as_slice()),
+                Column::new("policy".into(), vec!["optimal"; m].as_slice()),
+                Column::new("fixed_split_pct".into(), vec![None::<f64>; m]),
+                Column::new("inflation_kpa".into(), g.1.as_slice()),
+                Column::new("speed_kmh".into(), g.2.as_slice()),
+                Column::new("gradeability_pct".into(), g.3.as_slice()),
+            ],
+        )
+        .expect("gradeability");
+        (points, grades)
     }
-    Ok(ExitCode::SUCCESS)
+
+    #[test]
+    fn every_map_plot_passes_the_plot_lint() {
+        let (points, grades) = tables();
+        let figures = map_plot_specs(&points, &grades).expect("specs");
+        // Status and power of two soils, and one gradeability figure.
+        assert_eq!(figures.len(), 5);
+        let mut defects = Vec::new();
+        for f in &figures {
+            let (stem, l) = match f {
+                MapFigure::Heat(stem, spec) => (stem, heat_layout(spec)),
+                MapFigure::Lines(stem, spec) => (stem, layout(spec)),
+            };
+            defects.extend(lint(&l).iter().map(|d| format!("{stem}: {d}")));
+        }
+        assert!(defects.is_empty(), "{}", defects.join("\n"));
+    }
 }

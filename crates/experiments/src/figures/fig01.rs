@@ -95,12 +95,12 @@ impl Figure for Fig01 {
             };
             let normal: fn(&StressSample) -> f64 = |x| x.normal_stress_pa;
             let shear: fn(&StressSample) -> f64 = |x| x.shear_stress_pa;
-            for (tag, what, f) in [
-                ("(a)", "normal stress [kPa]", normal),
-                ("(b)", "shear stress [kPa]", shear),
+            for (what, f) in [
+                ("normal stress [kPa]", normal),
+                ("shear stress [kPa]", shear),
             ] {
                 panels.push(Panel {
-                    title: format!("{tag} {}", p.soil),
+                    title: p.soil.clone(),
                     x_label: "θ [deg]".into(),
                     y_label: what.into(),
                     series: vec![Series {

@@ -292,7 +292,7 @@ fn panels(shape: &TireShape, sol: &ContactSolution) -> Vec<Panel> {
     vec![
         Panel {
             title: format!(
-                "(a) at rest on a hard surface, δ = {:.1} mm",
+                "at rest on a hard surface, δ = {:.1} mm",
                 shape.deflection_m * 1e3
             ),
             x_label: "x [mm] (forward)".into(),
@@ -301,7 +301,7 @@ fn panels(shape: &TireShape, sol: &ContactSolution) -> Vec<Panel> {
         },
         Panel {
             title: format!(
-                "(b) driven on {LOAM}, s = {SLIP}, z0 = {:.1} mm",
+                "driven on {LOAM}, s = {SLIP}, z0 = {:.1} mm",
                 sol.sinkage_m * 1e3
             ),
             x_label: "x [mm] (forward)".into(),

@@ -26,13 +26,13 @@ pub static FIG04: SlipFigure = SlipFigure {
     },
     panels: &[
         SlipPanel {
-            title: "(a) {soil}",
+            title: "{soil}",
             y_label: "Fx [kN]",
             quantity: Quantity::DrawbarPull,
             series: SeriesOf::Loads(CASE),
         },
         SlipPanel {
-            title: "(b) {soil}",
+            title: "{soil}",
             y_label: "T [kN m]",
             quantity: Quantity::Torque,
             series: SeriesOf::Loads(CASE),

@@ -45,7 +45,7 @@ pub static FIG05: SlipFigure = SlipFigure {
     },
     panels: &[
         SlipPanel {
-            title: "(a) {soil}, Fz = 7000 N",
+            title: "{soil}, Fz = 7000 N",
             y_label: "Fx [kN]",
             quantity: Quantity::DrawbarPull,
             series: SeriesOf::Cases {
@@ -54,7 +54,7 @@ pub static FIG05: SlipFigure = SlipFigure {
             },
         },
         SlipPanel {
-            title: "(b) {soil}, Fz = 7000 N",
+            title: "{soil}, Fz = 7000 N",
             y_label: "sinkage below the rut [mm]",
             quantity: Quantity::Sinkage,
             series: SeriesOf::Cases {

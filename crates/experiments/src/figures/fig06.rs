@@ -50,7 +50,7 @@ pub static FIG06: SlipFigure = SlipFigure {
     slips: SLIPS,
     panels: &[
         SlipPanel {
-            title: "(a) {soil}, Fz = 7000 N",
+            title: "{soil}, Fz = 7000 N",
             y_label: "tractive efficiency [-]",
             quantity: Quantity::DrivingEfficiency,
             series: SeriesOf::Cases {
@@ -59,7 +59,7 @@ pub static FIG06: SlipFigure = SlipFigure {
             },
         },
         SlipPanel {
-            title: "(b) {soil}, nominal tire",
+            title: "{soil}, nominal tire",
             y_label: "tractive efficiency [-]",
             quantity: Quantity::DrivingEfficiency,
             series: SeriesOf::Cases {

@@ -45,7 +45,7 @@ pub static FIG07: SlipFigure = SlipFigure {
     slips: fig06::SLIPS,
     panels: &[
         SlipPanel {
-            title: "(a) {soil}, flexible tire, Fz = 7000 N",
+            title: "{soil}, flexible tire, Fz = 7000 N",
             y_label: "tractive efficiency [-]",
             quantity: Quantity::DrivingEfficiency,
             series: SeriesOf::Cases {
@@ -54,7 +54,7 @@ pub static FIG07: SlipFigure = SlipFigure {
             },
         },
         SlipPanel {
-            title: "(b) {soil}, flexible tire, nominal size and pressure",
+            title: "{soil}, flexible tire, nominal size and pressure",
             y_label: "tractive efficiency [-]",
             quantity: Quantity::DrivingEfficiency,
             series: SeriesOf::Cases {

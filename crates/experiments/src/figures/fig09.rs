@@ -41,7 +41,7 @@ impl Figure for Fig09 {
                     .collect::<Vec<_>>()
             };
             panels.push(Panel {
-                title: format!("(a) {soil}"),
+                title: soil.clone(),
                 x_label: "time [s]".into(),
                 y_label: "speed [km/h]".into(),
                 series: series(|s| s.speed_kmh, ""),
@@ -49,7 +49,7 @@ impl Figure for Fig09 {
             let mut torques = series(|s| s.torque_front_axle_nm / 1e3, " front");
             torques.extend(series(|s| s.torque_rear_axle_nm / 1e3, " rear"));
             panels.push(Panel {
-                title: format!("(b) {soil}"),
+                title: soil.clone(),
                 x_label: "time [s]".into(),
                 y_label: "axle torque [kN m]".into(),
                 series: torques,

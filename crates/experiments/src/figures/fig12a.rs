@@ -55,7 +55,7 @@ impl Figure for Fig12a {
                 });
             }
             panels.push(Panel {
-                title: format!("(a) {soil}"),
+                title: soil.clone(),
                 x_label: "time [s]".into(),
                 y_label: "wheel load Fz [kN]".into(),
                 series,

@@ -288,7 +288,7 @@ impl Figure for FigAxles {
             }
             share_panels.push(Panel {
                 title: format!("optimal shares, {soil_name}"),
-                x_label: "axle, front to back".into(),
+                x_label: "axle number, front to back [-]".into(),
                 y_label: "share of the drive torque [%]".into(),
                 series: share_series,
             });
@@ -316,27 +316,21 @@ impl Figure for FigAxles {
             rows: 2,
             cols: 2,
             panels: vec![
+                sand_shares,
+                loam_shares,
                 Panel {
-                    title: format!("(a) {}", sand_shares.title),
-                    ..sand_shares
-                },
-                Panel {
-                    title: format!("(b) {}", loam_shares.title),
-                    ..loam_shares
-                },
-                Panel {
-                    title: "(c) minimum power against the number of axles".into(),
-                    x_label: "axles".into(),
+                    title: "minimum power against the number of axles".into(),
+                    x_label: "number of axles [-]".into(),
                     y_label: "power [kW]".into(),
                     series: power_series,
                 },
                 Panel {
                     title: format!(
-                        "(d) {}: power over the shares (corners: one axle alone)",
-                        MAP_CASE.0
+                        "{} on {}: power over the torque shares (axle 1 alone at (0, 0), axle 2 at (1, 0), axle 3 at the top)",
+                        MAP_CASE.0, MAP_CASE.1
                     ),
-                    x_label: "axle 1 at (0, 0), axle 2 at (1, 0), axle 3 at the top".into(),
-                    y_label: "-".into(),
+                    x_label: "share of axle 2 + half the share of axle 3 [-]".into(),
+                    y_label: "share of axle 3 × √3/2 [-]".into(),
                     series: map_series,
                 },
             ],

@@ -199,15 +199,16 @@ impl Figure for FigCalibration {
                 } else {
                     &mut shear_panel
                 };
+                // One entity per method: its data as markers, its fit as a line, one hue.
                 if c.kind != "plate" || c.test.ends_with("test_1") {
                     panel.push(Series {
-                        label: format!("{method} data"),
+                        label: method.to_owned(),
                         points: measured.iter().map(|(x, y)| (x * 1e3, y * 1e-3)).collect(),
                         markers: true,
-                        line: true,
+                        line: false,
                     });
                     panel.push(Series {
-                        label: format!("{method} fit"),
+                        label: method.to_owned(),
                         points: model.iter().map(|(x, y)| (x * 1e3, y * 1e-3)).collect(),
                         markers: false,
                         line: true,
@@ -285,14 +286,15 @@ impl Figure for FigCalibration {
                 "Pa",
                 &measured,
             );
+            let group = stem.trim_start_matches("bendix_");
             bendix_panel.push(Series {
-                label: format!("{} peaks", stem.trim_start_matches("bendix_")),
+                label: group.to_owned(),
                 points: measured.iter().map(|(x, y)| (x * 1e-3, y * 1e-3)).collect(),
                 markers: true,
-                line: true,
+                line: false,
             });
             bendix_panel.push(Series {
-                label: format!("{} fit", stem.trim_start_matches("bendix_")),
+                label: group.to_owned(),
                 points: line.iter().map(|(x, y)| (x * 1e-3, y * 1e-3)).collect(),
                 markers: false,
                 line: true,
@@ -429,17 +431,40 @@ impl Figure for FigCalibration {
             } else {
                 &nominal_eta
             };
+            // (table series, plot entity, markers): a band's two edges are one entity. The
+            // fitted soil has markers, drawn over every line: it coincides with an edge of the
+            // assumption band and would otherwise be hidden under it.
             let sets = [
-                ("fitted soil", nom.clone(), false),
-                ("noise band 2.5 %", band(f, 0.025), false),
-                ("noise band 97.5 %", band(f, 0.975), false),
-                ("assumption band low", envelope(f, false), true),
-                ("assumption band high", envelope(f, true), true),
+                ("fitted soil", nom.clone(), "fitted soil", true),
+                (
+                    "noise band 2.5 %",
+                    band(f, 0.025),
+                    "noise band, 2.5-97.5 %",
+                    false,
+                ),
+                (
+                    "noise band 97.5 %",
+                    band(f, 0.975),
+                    "noise band, 2.5-97.5 %",
+                    false,
+                ),
+                (
+                    "assumption band low",
+                    envelope(f, false),
+                    "assumption band",
+                    false,
+                ),
+                (
+                    "assumption band high",
+                    envelope(f, true),
+                    "assumption band",
+                    false,
+                ),
             ];
-            for (label, pts, markers) in sets {
+            for (label, pts, entity, markers) in sets {
                 rows.push(&format!("wheel_{what}"), WHEEL_SOIL, label, "-", unit, &pts);
                 panel.push(Series {
-                    label: label.into(),
+                    label: entity.into(),
                     points: pts.iter().map(|(x, y)| (*x, y * scale)).collect(),
                     markers,
                     line: true,
@@ -493,31 +518,31 @@ impl Figure for FigCalibration {
             cols: 3,
             panels: vec![
                 Panel {
-                    title: "(a) Cullinan plates (test 1 per method)".into(),
+                    title: "Cullinan plates, test 1 per method (markers: data, lines: fit)".into(),
                     x_label: "sinkage [mm]".into(),
                     y_label: "pressure [kPa]".into(),
                     series: plate_panel,
                 },
                 Panel {
-                    title: "(b) Cullinan shear, 93 kPa".into(),
+                    title: "Cullinan shear at 93 kPa (markers: data, lines: fit)".into(),
                     x_label: "displacement [mm]".into(),
                     y_label: "shear stress [kPa]".into(),
                     series: shear_panel,
                 },
                 Panel {
-                    title: "(c) Bendix shear groups".into(),
+                    title: "Bendix shear groups (markers: peak stress, lines: fit)".into(),
                     x_label: "normal stress [kPa]".into(),
                     y_label: "strength [kPa]".into(),
                     series: bendix_panel,
                 },
                 Panel {
-                    title: "(d) SUV wheel, 7 kN, method 5 sand".into(),
+                    title: "SUV wheel, 7 kN, on method 5 sand".into(),
                     x_label: "slip [-]".into(),
                     y_label: "drawbar pull [kN]".into(),
                     series: wheel_pull,
                 },
                 Panel {
-                    title: "(e) SUV wheel, 7 kN, method 5 sand".into(),
+                    title: "SUV wheel, 7 kN, on method 5 sand".into(),
                     x_label: "slip [-]".into(),
                     y_label: "tractive efficiency [-]".into(),
                     series: wheel_eta,

@@ -120,13 +120,13 @@ pub fn sweep_plot(
             }
         }
         panels.push(Panel {
-            title: format!("(a) {soil}"),
+            title: soil.clone(),
             x_label: "torque to the rear axle [%]".into(),
             y_label: "power [kW]".into(),
             series: power,
         });
         panels.push(Panel {
-            title: format!("(b) {soil}"),
+            title: soil.clone(),
             x_label: "torque to the rear axle [%]".into(),
             y_label: "slip difference [-]".into(),
             series: slip,
