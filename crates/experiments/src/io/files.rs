@@ -178,4 +178,31 @@ mod tests {
         let name = tmp.file_name().and_then(|n| n.to_str()).unwrap_or_default();
         assert_eq!(temp_file_pid(name), Some(std::process::id()));
     }
+
+    /// The writer's own error (kind and message) is kept for the caller, whatever the
+    /// encoder above it makes of the copy it is given.
+    #[test]
+    fn keep_error_keeps_the_writers_first_error() {
+        struct Full;
+        impl std::io::Write for Full {
+            fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+                Err(std::io::Error::new(
+                    std::io::ErrorKind::StorageFull,
+                    "disk full",
+                ))
+            }
+            fn flush(&mut self) -> std::io::Result<()> {
+                Ok(())
+            }
+        }
+        let mut w = KeepError::new(Full);
+        let copy = w.write(b"abc").unwrap_err();
+        assert_eq!(copy.kind(), std::io::ErrorKind::StorageFull);
+        assert!(w.write(b"d").is_err());
+        let kept = w.take_error().unwrap();
+        assert_eq!(kept.kind(), std::io::ErrorKind::StorageFull);
+        assert_eq!(kept.to_string(), "disk full");
+        assert!(w.take_error().is_none());
+        assert!(w.flush().is_ok());
+    }
 }
