@@ -454,9 +454,11 @@ mod map_plot_tests {
     /// A map of one vehicle on two soils at two inflations: speeds 5 to 40 km/h, grades 0 to
     /// 30 %, a go region below a speed-dependent grade and the limits beyond it.
     fn tables() -> (DataFrame, DataFrame) {
-        let mut p: (Vec<&str>, Vec<&str>, Vec<f64>, Vec<f64>, Vec<f64>) = Default::default();
+        let (mut soils, mut inflations, mut speeds, mut grades_pct) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let (mut status, mut power) = (Vec::new(), Vec::new());
-        let mut g: (Vec<&str>, Vec<f64>, Vec<f64>, Vec<f64>) = Default::default();
+        let (mut g_soils, mut g_inflations, mut g_speeds, mut g_values) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for soil in ["dry_sand_kphi_g", "moist_loam"] {
             for inflation in [160.0, 240.0] {
                 for k in 1..=8 {
@@ -464,11 +466,10 @@ mod map_plot_tests {
                     let limit = 28.0 - 0.4 * speed - inflation / 40.0;
                     for j in 0..=6 {
                         let grade = 5.0 * f64::from(j);
-                        p.0.push("suv_table4");
-                        p.1.push(soil);
-                        p.2.push(inflation);
-                        p.3.push(speed);
-                        p.4.push(grade);
+                        soils.push(soil);
+                        inflations.push(inflation);
+                        speeds.push(speed);
+                        grades_pct.push(grade);
                         let go = grade <= limit;
                         status.push(if go {
                             "go"
@@ -479,40 +480,40 @@ mod map_plot_tests {
                         });
                         power.push(go.then_some(1e3 * (10.0 + speed + 2.0 * grade)));
                     }
-                    g.0.push(soil);
-                    g.1.push(inflation);
-                    g.2.push(speed);
-                    g.3.push(limit.max(0.0));
+                    g_soils.push(soil);
+                    g_inflations.push(inflation);
+                    g_speeds.push(speed);
+                    g_values.push(limit.max(0.0));
                 }
             }
         }
-        let n = p.0.len();
+        let n = soils.len();
         let points = DataFrame::new(
             n,
             vec![
-                Column::new("vehicle".into(), p.0.as_slice()),
-                Column::new("soil".into(), p.1.as_slice()),
+                Column::new("vehicle".into(), vec!["suv_table4"; n].as_slice()),
+                Column::new("soil".into(), soils.as_slice()),
                 Column::new("policy".into(), vec!["optimal"; n].as_slice()),
                 Column::new("fixed_split_pct".into(), vec![None::<f64>; n]),
-                Column::new("inflation_kpa".into(), p.2.as_slice()),
-                Column::new("speed_kmh".into(), p.3.as_slice()),
-                Column::new("grade_pct".into(), p.4.as_slice()),
+                Column::new("inflation_kpa".into(), inflations.as_slice()),
+                Column::new("speed_kmh".into(), speeds.as_slice()),
+                Column::new("grade_pct".into(), grades_pct.as_slice()),
                 Column::new("status".into(), status.as_slice()),
                 Column::new("power_w".into(), power),
             ],
         )
         .expect("points");
-        let m = g.0.len();
+        let m = g_soils.len();
         let grades = DataFrame::new(
             m,
             vec![
                 Column::new("vehicle".into(), vec!["suv_table4"; m].as_slice()),
-                Column::new("soil".into(), g.0.as_slice()),
+                Column::new("soil".into(), g_soils.as_slice()),
                 Column::new("policy".into(), vec!["optimal"; m].as_slice()),
                 Column::new("fixed_split_pct".into(), vec![None::<f64>; m]),
-                Column::new("inflation_kpa".into(), g.1.as_slice()),
-                Column::new("speed_kmh".into(), g.2.as_slice()),
-                Column::new("gradeability_pct".into(), g.3.as_slice()),
+                Column::new("inflation_kpa".into(), g_inflations.as_slice()),
+                Column::new("speed_kmh".into(), g_speeds.as_slice()),
+                Column::new("gradeability_pct".into(), g_values.as_slice()),
             ],
         )
         .expect("gradeability");

@@ -266,7 +266,8 @@ impl Quantity {
 /// One panel, drawn once per soil.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlipPanel {
-    /// Title; `{soil}` is replaced by the soil's file stem.
+    /// Title without a panel letter (the plot layer letters the panels); `{soil}` is replaced
+    /// by the soil's file stem.
     pub title: &'static str,
     /// y axis label (the x axis is the slip).
     pub y_label: &'static str,

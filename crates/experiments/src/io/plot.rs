@@ -983,7 +983,7 @@ fn draw_legend<DB: DrawingBackend>(
         [(r.x0, r.y0), (r.x1, r.y1)],
         WHITE.mix(0.9).filled(),
     ))?;
-    root.draw(&Rectangle::new([(r.x0, r.y0), (r.x1, r.y1)], &BLACK))?;
+    root.draw(&Rectangle::new([(r.x0, r.y0), (r.x1, r.y1)], BLACK))?;
     for e in &legend.entries {
         let cy = e.text.y + i32::try_from(LEGEND_SIZE / 2).unwrap_or(6);
         let (x0, x1) = (r.x0 + LEGEND_PAD, r.x0 + LEGEND_PAD + LEGEND_SAMPLE);
