@@ -184,22 +184,22 @@ pub struct Output {
 /// relative, as found from the current directory, and says whether it was `--data` or the
 /// default.
 fn no_data_folder(dir: &Path, given: bool) -> String {
-    let full = if dir.is_relative() {
-        std::env::current_dir()
-            .map(|cwd| format!(" ({})", cwd.join(dir).display()))
-            .unwrap_or_default()
+    let mut whence = Vec::new();
+    if dir.is_relative()
+        && let Ok(cwd) = std::env::current_dir()
+    {
+        whence.push(cwd.join(dir).display().to_string());
+    }
+    whence.push(if given {
+        "from --data".to_owned()
     } else {
-        String::new()
-    };
-    let what = if given {
-        "the data folder of --data"
-    } else {
-        "the default data folder, relative to the current directory,"
-    };
+        "the default of --data, relative to the current directory".to_owned()
+    });
     format!(
-        "{what} `{}`{full} is not a folder; the soils/, tires/ and vehicles/ files are read \
-         from it (pass --data DIR)",
-        dir.display()
+        "the data folder `{}` ({}) is not a folder: the soils/, tires/ and vehicles/ files \
+         are read from it; pass --data DIR",
+        dir.display(),
+        whence.join("; ")
     )
 }
 
