@@ -256,3 +256,132 @@ fn missing_file_is_an_io_error_naming_the_path() {
     assert_eq!(kind(&err), Kind::Io);
     assert!(err.to_string().contains("no_such_soil.toml"));
 }
+
+/// The `[bekker_reece]` table of the dry sand written as an inline table over several lines
+/// (TOML 1.1), with `cohesion_pa` replaced by `line`; and the line of `cohesion_pa` in it.
+fn inline_soil(line: &str) -> (String, usize) {
+    let soil = nominal("soils/dry_sand.toml");
+    let (before, rest) = soil.split_once("[bekker_reece]\n").expect("model table");
+    let (table, after) = rest.split_once("\n[multi_pass]").expect("multi_pass table");
+    let mut text = format!("{before}bekker_reece = {{\n");
+    let mut at = 0;
+    for l in table.lines().filter(|l| !l.trim().is_empty()) {
+        let kv = l.split_once('#').map_or(l, |(kv, _)| kv).trim();
+        let kv = if kv.starts_with("cohesion_pa ") {
+            at = text.lines().count() + 1;
+            line
+        } else {
+            kv
+        };
+        text.push_str(&format!("  {kv},\n"));
+    }
+    text.push_str(&format!("}}\n\n[multi_pass]{after}"));
+    (text, at)
+}
+
+/// An inline model table (`bekker_reece = { … }`) and dotted keys (`bekker_reece.key = …`)
+/// are read like a `[bekker_reece]` table, and a value out of range in them is reported at
+/// the line of its field. (The text scanners that located fields before the toml crate's
+/// spans refused both forms.)
+#[test]
+fn inline_and_dotted_model_tables_report_the_line_of_the_field() {
+    let dir = TempDir::new("params-inline");
+    let (text, line) = inline_soil("cohesion_pa = -5.0");
+    assert!(line > 0);
+    let err = load_soil(&write(dir.path(), "inline.toml", &text)).expect_err("c < 0");
+    assert_eq!(kind(&err), Kind::Range, "{err}");
+    assert_eq!(err.line(), Some(line), "{err}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains(&format!("inline.toml:{line}: [bekker_reece]")),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("cohesion_pa") && msg.contains("[0, 1e6] Pa"),
+        "{msg}"
+    );
+    // The same soil, valid, loads as the table form does.
+    let (valid, _) = inline_soil("cohesion_pa = 1150.0");
+    let inline = load_soil(&write(dir.path(), "dry_sand.toml", &valid)).expect("inline loads");
+    let table = load_soil(&data_dir().join("soils/dry_sand.toml")).expect("shipped");
+    assert_eq!(inline.params, table.params);
+    // A missing key is reported at the inline table's first line.
+    let (without, _) = inline_soil("cohesion_pa = 1150.0");
+    let without = without.replace("  cohesion_pa = 1150.0,\n", "");
+    let open = without
+        .lines()
+        .position(|l| l.starts_with("bekker_reece = {"))
+        .map(|i| i + 1);
+    let err = load_soil(&write(dir.path(), "missing.toml", &without)).expect_err("no c");
+    assert_eq!(kind(&err), Kind::Missing, "{err}");
+    assert_eq!(err.line(), open, "{err}");
+    assert!(err.to_string().contains("cohesion_pa"), "{err}");
+    // Dotted keys.
+    let soil = nominal("soils/dry_sand.toml");
+    let dotted = soil
+        .replace("[bekker_reece]\n", "")
+        .lines()
+        .map(|l| {
+            let plain = !l.starts_with('#') && !l.starts_with("tire_mode") && l.contains(" = ");
+            if plain && !l.starts_with('[') && !soil_is_multi_pass(&soil, l) {
+                format!("bekker_reece.{l}")
+            } else {
+                l.to_owned()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let dotted = set(
+        &dotted,
+        "bekker_reece.friction_angle_deg",
+        "bekker_reece.friction_angle_deg = 95.0",
+    );
+    let line = dotted
+        .lines()
+        .position(|l| l.starts_with("bekker_reece.friction_angle_deg"))
+        .map(|i| i + 1);
+    let err = load_soil(&write(dir.path(), "dotted.toml", &dotted)).expect_err("phi 95");
+    assert_eq!(kind(&err), Kind::Range, "{err}");
+    assert_eq!(err.line(), line, "{err}");
+}
+
+/// Whether `line` of the soil text belongs to its `[multi_pass]` table.
+fn soil_is_multi_pass(soil: &str, line: &str) -> bool {
+    soil.split_once("[multi_pass]")
+        .is_some_and(|(_, table)| table.lines().any(|l| l == line))
+}
+
+/// The tire pair's `[flexible]` table written inline: a value out of range in it is
+/// reported at its line (the old scanner found no `[flexible]` header and gave no line).
+#[test]
+fn an_inline_flexible_table_reports_the_line_of_the_field() {
+    let dir = TempDir::new("params-inline-tire");
+    let tire = nominal("tires/p265_70r17.toml");
+    let (before, table) = tire.split_once("[flexible]\n").expect("flexible table");
+    let fields: Vec<String> = table
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            if l.starts_with("beta ") {
+                "beta = 0.0".to_owned()
+            } else {
+                l.to_owned()
+            }
+        })
+        .collect();
+    // A key of the top level: before the `[rigid]` header.
+    let inline = format!("flexible = {{\n  {}\n}}\n\n[rigid]", fields.join(",\n  "));
+    let text = before.replacen("[rigid]", &inline, 1);
+    let line = text
+        .lines()
+        .position(|l| l.trim_start().starts_with("beta = 0.0"))
+        .map(|i| i + 1);
+    let err = load_tire(&write(dir.path(), "inline_tire.toml", &text)).expect_err("beta 0");
+    assert_eq!(kind(&err), Kind::Range, "{err}");
+    assert_eq!(err.line(), line, "{err}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("[flexible]") && msg.contains("beta") && msg.contains("(0, 100]"),
+        "{msg}"
+    );
+}

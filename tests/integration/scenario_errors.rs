@@ -1,8 +1,12 @@
-//! Bad scenario and vehicle files: each gives a typed error naming the file and the
-//! field (and the line where it can be found); the shipped scenario files all load.
+//! Bad scenario, vehicle and map files: each gives a typed error naming the file and the
+//! field (and the line where it can be found, inside arrays written over several lines
+//! too); the shipped scenario files all load; scenarios and maps find the files they name
+//! beside them first.
 
 use std::path::{Path, PathBuf};
 
+use experiments::io::mapfile::{MapError, load_map};
+use experiments::registry::Registry;
 use experiments::scenario::{ScenarioError, load_scenario, load_vehicle, scenario_path};
 
 use crate::common::{TempDir, data_dir};
@@ -183,4 +187,163 @@ fn bad_vehicle_file_names_the_file_field_and_line() {
         .position(|l| l.starts_with("kp_nm_per_m_per_s"))
         .map(|i| i + 1);
     assert!(msg.contains(&format!(":{}:", line.expect("line"))), "{msg}");
+}
+
+/// The 1-based line of the first line of `text` that starts (after indentation) with
+/// `start`.
+fn line_starting(text: &str, start: &str) -> Option<usize> {
+    text.lines()
+        .position(|l| l.trim_start().starts_with(start))
+        .map(|i| i + 1)
+}
+
+/// A value out of range in an array written over several lines is reported at the line of
+/// its entry, not of the key (the old scanner knew lines of keys only).
+#[test]
+fn an_entry_of_a_multi_line_array_is_reported_at_its_line() {
+    let base = nominal("fig10");
+    let text = set(
+        &base,
+        "quick_pct",
+        "quick_pct = [\n    0.0,\n    50.0,  # the middle\n    150.0,\n]",
+    );
+    let (_, e, _d) = load_bad(&text);
+    match &e {
+        ScenarioError::OutOfRange {
+            field, value, line, ..
+        } => {
+            assert_eq!(field, "splits.quick_pct");
+            assert!((value - 150.0).abs() < 1e-12);
+            assert_eq!(*line, line_starting(&text, "150.0"), "{e}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+/// The example map over the 6x6 and the 8x8 in `dir/maps/<name>.toml`, its distributions
+/// written over several lines and the 8x8's second one `bad`; the map's path.
+fn axles_map(dir: &Path, name: &str, bad: &str) -> PathBuf {
+    let text = format!(
+        "description = \"6x6 and 8x8\"\n\
+         vehicles = [\"truck_6x6\", \"truck_8x8\"]\n\
+         tire = \"p265_70r17\"\n\
+         soils = [\"dry_sand_kphi_g\"]\n\
+         grade_pct = [0.0, 10.0]\n\
+         speed_kmh = [10.0]\n\
+         inflation_kpa = [240.0]\n\
+         \n\
+         [splits]\n\
+         policy = \"optimal\"\n\
+         \n\
+         [distributions]\n\
+         truck_6x6 = [\n\
+         \x20 [33.4, 33.3, 33.3],\n\
+         \x20 [20.0, 30.0, 50.0],\n\
+         ]\n\
+         truck_8x8 = [\n\
+         \x20 [25.0, 25.0, 25.0, 25.0],\n\
+         \x20 {bad},\n\
+         ]\n"
+    );
+    let maps = dir.join("maps");
+    std::fs::create_dir_all(&maps).expect("maps folder");
+    write(&maps, &format!("{name}.toml"), &text)
+}
+
+/// A map's distribution that does not sum to 100 % is reported at its own line, also after
+/// a key whose nested array spans several lines (whose `[` lines the old scanner took for
+/// table headers, losing the line of every later key).
+#[test]
+fn a_map_distribution_is_reported_at_its_line() {
+    let dir = TempDir::new("map-lines");
+    let registry = Registry::builtin();
+    let good = axles_map(dir.path(), "good", "[15.0, 20.0, 30.0, 35.0]");
+    load_map(&good, &data_dir(), &registry).expect("the map loads");
+    let bad = axles_map(dir.path(), "bad", "[15.0, 20.0, 30.0, 30.0]");
+    let text = std::fs::read_to_string(&bad).expect("map text");
+    let e = load_map(&bad, &data_dir(), &registry).expect_err("sum 95 %");
+    match &e {
+        MapError::Field {
+            field,
+            line,
+            problem,
+            ..
+        } => {
+            assert_eq!(field, "distributions.truck_8x8");
+            assert!(problem.contains("distribution 2 of 2"), "{problem}");
+            assert_eq!(
+                *line,
+                line_starting(&text, "[15.0, 20.0, 30.0, 30.0]"),
+                "{e}"
+            );
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+/// A map finds the soil, tire and vehicle files it names beside it first (the `soils/`,
+/// `tires/` and `vehicles/` folders next to its `maps/` folder), then in the data folder,
+/// as a scenario does; a file in neither is named with the map's line.
+#[test]
+fn a_map_resolves_its_files_as_a_scenario_does() {
+    let dir = TempDir::new("map-resolve");
+    let root = dir.path();
+    // Its own soil and vehicle beside it; the tire and the other soil from the data folder.
+    for sub in ["soils", "vehicles", "maps", "scenarios"] {
+        std::fs::create_dir_all(root.join(sub)).expect("folder");
+    }
+    std::fs::copy(
+        data_dir().join("soils/dry_sand.toml"),
+        root.join("soils/own_sand.toml"),
+    )
+    .expect("copy soil");
+    std::fs::copy(
+        data_dir().join("vehicles/suv_table4.toml"),
+        root.join("vehicles/own_suv.toml"),
+    )
+    .expect("copy vehicle");
+    let map = "description = \"own files\"\nvehicles = [\"own_suv\"]\ntire = \"p265_70r17\"\n\
+               soils = [\"own_sand\", \"moist_loam\"]\ngrade_pct = [0.0]\nspeed_kmh = [10.0]\n\
+               inflation_kpa = [240.0]\n\n[splits]\npolicy = \"optimal\"\n";
+    let path = write(&root.join("maps"), "own.toml", map);
+    let file = load_map(&path, &data_dir(), &Registry::builtin()).expect("own files found");
+    let soils: Vec<&Path> = file.spec.soils.iter().map(|s| s.path.as_path()).collect();
+    assert_eq!(soils[0], root.join("soils/own_sand.toml"));
+    assert!(soils[1].starts_with(data_dir()), "{}", soils[1].display());
+    assert_eq!(
+        file.vehicle_files[0].path,
+        root.join("vehicles/own_suv.toml")
+    );
+    assert!(file.spec.tire.path.starts_with(data_dir()));
+    // The scenario beside it finds the same files.
+    let scenario = set(
+        &set(
+            &set(&nominal("fig10"), "soils", "soils = [\"own_sand\"]"),
+            "vehicle",
+            "vehicle = \"own_suv\"",
+        ),
+        "tire",
+        "tire = \"p265_70r17\"",
+    );
+    let sc = write(&root.join("scenarios"), "own.toml", &scenario);
+    let s = load_scenario(&sc, &data_dir()).expect("scenario loads");
+    assert_eq!(s.soil_paths[0], soils[0]);
+    assert_eq!(s.vehicle.path, file.vehicle_files[0].path);
+    // A soil in neither folder: named, with the line of its entry.
+    let missing = map.replace("\"moist_loam\"]", "\n  \"no_such_soil\",\n]");
+    let path = write(&root.join("maps"), "missing.toml", &missing);
+    let e = load_map(&path, &data_dir(), &Registry::builtin()).expect_err("missing soil");
+    match &e {
+        MapError::Field {
+            field,
+            line,
+            problem,
+            ..
+        } => {
+            assert_eq!(field, "soils");
+            assert!(problem.contains("no_such_soil.toml"), "{problem}");
+            assert_eq!(*line, line_starting(&missing, "\"no_such_soil\""), "{e}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
 }

@@ -259,6 +259,7 @@ fn layers(root: &Path, problems: &mut Vec<String>) -> Result<()> {
             let name = f.file_stem().and_then(|n| n.to_str()).unwrap_or("");
             let io_input = *layer == "io"
                 && [
+                    "spans",
                     "params",
                     "registry",
                     "scenario",

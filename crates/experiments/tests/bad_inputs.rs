@@ -126,7 +126,7 @@ fn cases() -> Vec<Case> {
             "s2.toml",
             set(&soil, "friction_angle_deg", "95.0"),
             "OutOfRange",
-            &["friction_angle_deg", "95", "[0, 90) deg"],
+            &["friction_angle_deg", "95", "[0, 90) deg", ":14:"],
         ),
         c(
             "NaN friction angle",
@@ -158,7 +158,7 @@ fn cases() -> Vec<Case> {
             "s6.toml",
             set(&soil, "k2", "1.0"),
             "OutOfRange",
-            &["k2", "[0, 1)", "multi_pass"],
+            &["k2", "[0, 1)", "multi_pass", ":23:"],
         ),
         c(
             "unknown soil key",
@@ -166,7 +166,7 @@ fn cases() -> Vec<Case> {
             "s7.toml",
             soil.replace("[multi_pass]", "[multi_pass]\nk4 = 0.1"),
             "UnknownKey",
-            &["k4"],
+            &["k4", ":22:"],
         ),
         c(
             "missing soil key",
@@ -174,7 +174,7 @@ fn cases() -> Vec<Case> {
             "s8.toml",
             without(&soil, "cohesion_pa"),
             "MissingKey",
-            &["cohesion_pa"],
+            &["cohesion_pa", ":8:", "in `[bekker_reece]`"],
         ),
         c(
             "cohesion as text",
@@ -182,7 +182,7 @@ fn cases() -> Vec<Case> {
             "s9.toml",
             set(&soil, "cohesion_pa", "\"soft\""),
             "Invalid",
-            &["cohesion_pa"],
+            &[":13:", "at key `bekker_reece.cohesion_pa`"],
         ),
         c(
             "unknown tire mode",
@@ -211,7 +211,7 @@ fn cases() -> Vec<Case> {
                 "known kinds",
                 "`[bekker_reece]`",
                 "`[bekker]`",
-                "s21.toml:",
+                "s21.toml:8:",
             ],
         ),
         c(
@@ -222,7 +222,7 @@ fn cases() -> Vec<Case> {
                 "{soil}\n[bekker]\nname = \"x\"\nsinkage_exponent = 0.8\ncohesive_modulus_kn = 1.0\n"
             ),
             "SeveralModels",
-            &["`[bekker_reece]`", "`[bekker]`", "s22.toml:"],
+            &["`[bekker_reece]` and `[bekker]`", "s22.toml:26:"],
         ),
         c(
             "tire mode missing",
@@ -258,7 +258,7 @@ fn cases() -> Vec<Case> {
             "t1.toml",
             set(&tire, "radius_m", "0.0"),
             "OutOfRange",
-            &["radius_m", "(0, 5] m"],
+            &["radius_m", "(0, 5] m", ":7:"],
         ),
         c(
             "NaN width",
@@ -282,7 +282,7 @@ fn cases() -> Vec<Case> {
             "t4.toml",
             set(&tire, "exit_angle_deg", "5.0"),
             "OutOfRange",
-            &["exit_angle_deg", "[-30, 0] deg"],
+            &["exit_angle_deg", "[-30, 0] deg", ":14:"],
         ),
         c(
             "beta zero",
@@ -290,7 +290,7 @@ fn cases() -> Vec<Case> {
             "t5.toml",
             set(&tire, "beta", "0.0"),
             "OutOfRange",
-            &["beta", "(0, 100]", "flexible"],
+            &["beta", "(0, 100]", "flexible", ":18:"],
         ),
         c(
             "deflection past the radius",
@@ -314,7 +314,7 @@ fn cases() -> Vec<Case> {
             "t8.toml",
             tire.replace("[rigid]", "[rigid]\nrebound = 0.1"),
             "UnknownKey",
-            &["rebound"],
+            &["rebound", ":12:"],
         ),
         c(
             "negative sprung mass",

@@ -29,6 +29,12 @@
 //! mode = "rigid"                      # the built-in pair's behaviour [default: rigid]
 //! ```
 //! Paths are relative to the calibration file.
+//!
+//! A data file is a CSV with a header line naming its columns, read with the `csv` crate:
+//! `sinkage_m, pressure_pa` for a plate test, `displacement_m, shear_stress_pa` for a shear
+//! test, `slip` and any of `drawbar_pull_n, torque_nm, sinkage_m` for a wheel test. Every
+//! cell is a finite number; a column of another name, a missing or empty cell, a cell that
+//! is not a finite number are errors naming the CSV file, its line and the column.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -37,13 +43,13 @@ use calibration::{
     BranchTolerance, CalibrationError, NaturalSoil, PlateLaw, PlateTest, Problem, ShearTest,
     SoilParam, WheelChannel, WheelTest,
 };
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
 use tire::{TireChoice, TireModel};
 
 use crate::engine::models::TireSpec;
 use crate::engine::slip::{Tire, TireSize};
-use crate::io::params::{ParamsError, line_of_key, parse_params, read_params_file};
 use crate::io::registry::Registry;
+use crate::io::spans::{Doc, ParamsError, Step, line_suffix, read};
 
 /// Standard gravity [m/s²], for `density_kg_m3`.
 const G: f64 = 9.81;
@@ -64,13 +70,20 @@ pub enum CalibFileError {
         /// What is wrong, naming the field and its valid range.
         message: String,
     },
-    /// A data file: unreadable, empty, wrong columns, a value that is not a number.
-    #[error("{}{}: {message}", path.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+    /// A data file: unreadable, empty, wrong columns, a cell that is not a finite number.
+    #[error(
+        "{}{}: {}{message}",
+        path.display(),
+        line_suffix(*line),
+        column.as_ref().map(|c| format!("{c}: ")).unwrap_or_default()
+    )]
     Csv {
         /// The CSV file.
         path: PathBuf,
         /// 1-based line, when the problem is on one.
         line: Option<usize>,
+        /// The column, when the problem is in one.
+        column: Option<CsvColumn>,
         /// What is wrong.
         message: String,
     },
@@ -162,70 +175,245 @@ pub struct CalibFile {
     pub base_soil: Option<PathBuf>,
 }
 
-/// A CSV of numeric columns: the header names and the values by column.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Csv {
-    /// Column names.
-    pub header: Vec<String>,
-    /// Values, one vector per column.
-    pub columns: Vec<Vec<f64>>,
+/// A column of a CSV file: its 1-based position and its name in the header.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CsvColumn {
+    /// 1-based position in the header.
+    pub number: usize,
+    /// The name in the header (empty when the header has no such column).
+    pub name: String,
 }
 
-impl Csv {
-    /// Reads a CSV of numbers with a header line.
-    pub fn read(path: &Path) -> Result<Self, CalibFileError> {
-        let err = |line: Option<usize>, message: String| CalibFileError::Csv {
-            path: path.to_owned(),
-            line,
-            message,
-        };
-        let text =
-            std::fs::read_to_string(path).map_err(|e| err(None, format!("cannot read: {e}")))?;
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        let (_, head) = lines
-            .next()
-            .ok_or_else(|| err(None, "empty file (no header)".into()))?;
-        let header: Vec<String> = head.split(',').map(|h| h.trim().to_owned()).collect();
-        let mut columns = vec![Vec::new(); header.len()];
-        for (i, line) in lines {
-            let cells: Vec<&str> = line.split(',').collect();
-            if cells.len() != header.len() {
-                return Err(err(
-                    Some(i + 1),
-                    format!("{} fields, the header has {}", cells.len(), header.len()),
-                ));
-            }
-            for (col, cell) in columns.iter_mut().zip(&cells) {
-                let v: f64 = cell
-                    .trim()
-                    .parse()
-                    .map_err(|_| err(Some(i + 1), format!("`{}` is not a number", cell.trim())))?;
-                col.push(v);
-            }
+impl std::fmt::Display for CsvColumn {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.name.is_empty() {
+            write!(f, "column {}", self.number)
+        } else {
+            write!(f, "column {} `{}`", self.number, self.name)
         }
-        if columns.first().is_none_or(Vec::is_empty) {
-            return Err(err(None, "no data rows".into()));
-        }
-        Ok(Self { header, columns })
     }
+}
 
-    /// The column named `name`.
-    pub fn column(&self, path: &Path, name: &str) -> Result<&[f64], CalibFileError> {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .map(|i| self.columns[i].as_slice())
-            .ok_or_else(|| CalibFileError::Csv {
-                path: path.to_owned(),
-                line: Some(1),
-                message: format!(
-                    "no column `{name}` (the header has {})",
-                    self.header.join(", ")
-                ),
-            })
+/// A cell that must hold a finite number (`1e-3`, `-2`); anything else, `nan` and `inf`
+/// included, is refused with the cell's text.
+fn number<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let cell = String::deserialize(d)?;
+    parse_cell(&cell).map_err(serde::de::Error::custom)
+}
+
+/// The number in a cell, or why it holds none.
+fn parse_cell(cell: &str) -> Result<f64, String> {
+    match cell.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(format!("`{cell}` is not a finite number")),
+        Err(_) if cell.is_empty() => Err("the cell is empty: give a number".into()),
+        Err(_) => Err(format!("`{cell}` is not a number")),
+    }
+}
+
+/// [`number`] for a column that a file may leave out; a column that is there has a number
+/// in every row.
+fn optional_number<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    number(d).map(Some)
+}
+
+/// The rows of one kind of data file.
+trait Row: serde::de::DeserializeOwned {
+    /// Columns every file has.
+    const REQUIRED: &'static [&'static str];
+    /// Columns a file may have.
+    const OPTIONAL: &'static [&'static str] = &[];
+}
+
+/// A row of a plate-sinkage test.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlateRow {
+    /// Sinkage `z` \[m\].
+    #[serde(deserialize_with = "number")]
+    sinkage_m: f64,
+    /// Plate pressure `p` \[Pa\].
+    #[serde(deserialize_with = "number")]
+    pressure_pa: f64,
+}
+
+impl Row for PlateRow {
+    const REQUIRED: &'static [&'static str] = &["sinkage_m", "pressure_pa"];
+}
+
+/// A row of a shear test.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShearRow {
+    /// Shear displacement `j` \[m\].
+    #[serde(deserialize_with = "number")]
+    displacement_m: f64,
+    /// Shear stress `τ` \[Pa\].
+    #[serde(deserialize_with = "number")]
+    shear_stress_pa: f64,
+}
+
+impl Row for ShearRow {
+    const REQUIRED: &'static [&'static str] = &["displacement_m", "shear_stress_pa"];
+}
+
+/// A row of a single-wheel test: the slip and the measured channels
+/// ([`WheelChannel::name`]).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WheelRow {
+    /// Slip `i` [-].
+    #[serde(deserialize_with = "number")]
+    slip: f64,
+    /// Drawbar pull \[N\].
+    #[serde(default, deserialize_with = "optional_number")]
+    drawbar_pull_n: Option<f64>,
+    /// Driving torque \[N m\].
+    #[serde(default, deserialize_with = "optional_number")]
+    torque_nm: Option<f64>,
+    /// Sinkage \[m\].
+    #[serde(default, deserialize_with = "optional_number")]
+    sinkage_m: Option<f64>,
+}
+
+impl Row for WheelRow {
+    const REQUIRED: &'static [&'static str] = &["slip"];
+    const OPTIONAL: &'static [&'static str] = &["drawbar_pull_n", "torque_nm", "sinkage_m"];
+}
+
+impl WheelRow {
+    /// The value of `channel`, when the file has its column.
+    fn channel(&self, channel: WheelChannel) -> Option<f64> {
+        match channel {
+            WheelChannel::DrawbarPull => self.drawbar_pull_n,
+            WheelChannel::Torque => self.torque_nm,
+            WheelChannel::Sinkage => self.sinkage_m,
+        }
+    }
+}
+
+/// Reads the data file `path` (a header line, then rows of numbers; blank lines and the
+/// spaces around a cell are ignored) into rows of `R`, after checking its header against
+/// `R`'s columns. Every error names the file, and its line and column where it has them.
+fn read_csv<R: Row>(path: &Path) -> Result<Vec<R>, CalibFileError> {
+    let err = |line: Option<u64>, column: Option<CsvColumn>, message: String| CalibFileError::Csv {
+        path: path.to_owned(),
+        line: line.and_then(|l| usize::try_from(l).ok()),
+        column,
+        message,
+    };
+    let bytes = std::fs::read(path).map_err(|e| err(None, None, format!("cannot read: {e}")))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(bytes.as_slice());
+    let headers = reader
+        .headers()
+        .map_err(|e| csv_error(path, &[], e))?
+        .clone();
+    let header: Vec<String> = headers.iter().map(str::to_owned).collect();
+    if header.iter().all(String::is_empty) {
+        return Err(err(None, None, "empty file (no header)".into()));
+    }
+    let expected: Vec<&str> = R::REQUIRED.iter().chain(R::OPTIONAL).copied().collect();
+    let column = |i: usize| {
+        header.get(i).map(|name| CsvColumn {
+            number: i + 1,
+            name: name.clone(),
+        })
+    };
+    if let Some(name) = R::REQUIRED.iter().find(|n| !header.iter().any(|h| h == *n)) {
+        return Err(err(
+            Some(1),
+            None,
+            format!(
+                "no column `{name}` (the header has {}; expected {})",
+                header.join(", "),
+                expected.join(", ")
+            ),
+        ));
+    }
+    for (i, name) in header.iter().enumerate() {
+        if !expected.contains(&name.as_str()) {
+            return Err(err(
+                Some(1),
+                column(i),
+                format!("unknown column: expected {}", expected.join(", ")),
+            ));
+        }
+        if header[..i].contains(name) {
+            return Err(err(Some(1), column(i), "the column appears twice".into()));
+        }
+    }
+    let mut rows = Vec::new();
+    let mut record = csv::StringRecord::new();
+    while reader
+        .read_record(&mut record)
+        .map_err(|e| csv_error(path, &header, e))?
+    {
+        // The error carries the record's position; a cell's own error (from `number`) has no
+        // field, and is the first cell that holds no number (serde reads them in order).
+        let row = record.deserialize::<R>(Some(&headers)).map_err(|e| {
+            let mut e = csv_error(path, &header, e);
+            if let CalibFileError::Csv { column, .. } = &mut e
+                && column.is_none()
+            {
+                *column = record
+                    .iter()
+                    .position(|c| parse_cell(c).is_err())
+                    .and_then(|i| {
+                        header.get(i).map(|name| CsvColumn {
+                            number: i + 1,
+                            name: name.clone(),
+                        })
+                    });
+            }
+            e
+        })?;
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        return Err(err(None, None, "no data rows".into()));
+    }
+    Ok(rows)
+}
+
+/// The message of a cell's error, without the `csv` crate's prefix.
+fn deserialize_message(e: &csv::DeserializeError) -> String {
+    match e.kind() {
+        csv::DeserializeErrorKind::Message(m) | csv::DeserializeErrorKind::Unsupported(m) => {
+            m.clone()
+        }
+        other => other.to_string(),
+    }
+}
+
+/// A `csv` error of the file `path` whose header is `header`, with its line and column.
+fn csv_error(path: &Path, header: &[String], e: csv::Error) -> CalibFileError {
+    let line = e.position().and_then(|p| usize::try_from(p.line()).ok());
+    let column = |field: u64| {
+        usize::try_from(field).ok().map(|i| CsvColumn {
+            number: i + 1,
+            name: header.get(i).cloned().unwrap_or_default(),
+        })
+    };
+    let (column, message) = match e.kind() {
+        csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => (None, format!("{len} fields, the header has {expected_len}")),
+        csv::ErrorKind::Utf8 { err, .. } => {
+            (column(err.field() as u64), format!("not UTF-8 text: {err}"))
+        }
+        csv::ErrorKind::Deserialize { err, .. } => {
+            (err.field().and_then(column), deserialize_message(err))
+        }
+        csv::ErrorKind::Io(io) => (None, format!("cannot read: {io}")),
+        _ => (None, e.to_string()),
+    };
+    CalibFileError::Csv {
+        path: path.to_owned(),
+        line,
+        column,
+        message,
     }
 }
 
@@ -245,12 +433,25 @@ fn file_key(q: SoilParam, law: PlateLaw) -> (&'static str, f64) {
 
 /// Reads and checks a calibration file; `registry` loads its tires and base soil.
 pub fn load_calibration(registry: &Registry, path: &Path) -> Result<CalibFile, CalibFileError> {
-    let text = read_params_file(path)?;
-    let raw: RawFile = parse_params(path, &text)?;
-    let invalid = |table: Option<&str>, key: &str, message: String| CalibFileError::Invalid {
-        path: path.to_owned(),
-        line: line_of_key(&text, table, key),
-        message,
+    let text = read(path)?;
+    let doc = Doc::parse(path, &text)?;
+    let raw: RawFile = doc.deserialize()?;
+    // The line of `key` at the top level or in `table` (a `[[table]]` test: its entry).
+    let invalid_at = |table: Option<(&str, Option<usize>)>, key: &str, message: String| {
+        let mut steps = Vec::new();
+        if let Some((t, entry)) = table {
+            steps.push(Step::Key(t));
+            steps.extend(entry.map(Step::Index));
+        }
+        steps.push(Step::Key(key));
+        CalibFileError::Invalid {
+            path: path.to_owned(),
+            line: doc.nearest_line(&steps),
+            message,
+        }
+    };
+    let invalid = |table: Option<&str>, key: &str, message: String| {
+        invalid_at(table.map(|t| (t, None)), key, message)
     };
     let dir = path.parent().unwrap_or(Path::new("."));
     let law = match raw.law.as_str() {
@@ -439,8 +640,8 @@ pub fn load_calibration(registry: &Registry, path: &Path) -> Result<CalibFile, C
             ("circular", Some(d), None, None) => d / 2.0,
             ("rectangular", None, Some(w), Some(l)) => w.min(l),
             ("circular", ..) => {
-                return Err(invalid(
-                    Some("plate"),
+                return Err(invalid_at(
+                    Some(("plate", Some(i))),
                     "shape",
                     format!(
                         "[[plate]] #{}: a circular plate needs diameter_m (only)",
@@ -449,8 +650,8 @@ pub fn load_calibration(registry: &Registry, path: &Path) -> Result<CalibFile, C
                 ));
             }
             ("rectangular", ..) => {
-                return Err(invalid(
-                    Some("plate"),
+                return Err(invalid_at(
+                    Some(("plate", Some(i))),
                     "shape",
                     format!(
                         "[[plate]] #{}: a rectangular plate needs width_m and length_m",
@@ -459,8 +660,8 @@ pub fn load_calibration(registry: &Registry, path: &Path) -> Result<CalibFile, C
                 ));
             }
             (other, ..) => {
-                return Err(invalid(
-                    Some("plate"),
+                return Err(invalid_at(
+                    Some(("plate", Some(i))),
                     "shape",
                     format!(
                         "[[plate]] #{}: shape `{other}`: expected `circular` or `rectangular`",
@@ -469,24 +670,22 @@ pub fn load_calibration(registry: &Registry, path: &Path) -> Result<CalibFile, C
                 ));
             }
         };
-        let csv_path = dir.join(&t.csv);
-        let csv = Csv::read(&csv_path)?;
-        let z = csv.column(&csv_path, "sinkage_m")?;
-        let p = csv.column(&csv_path, "pressure_pa")?;
+        let rows: Vec<PlateRow> = read_csv(&dir.join(&t.csv))?;
+        let z: Vec<f64> = rows.iter().map(|r| r.sinkage_m).collect();
+        let p: Vec<f64> = rows.iter().map(|r| r.pressure_pa).collect();
         plates.push(
-            PlateTest::new(&name_of(&t.csv), width, t.start_depth_m, z, p, tol)
+            PlateTest::new(&name_of(&t.csv), width, t.start_depth_m, &z, &p, tol)
                 .map_err(test_err("plate", i))?,
         );
         data_files.push(t.csv.clone());
     }
     let mut shears = Vec::new();
     for (i, t) in raw.shear.iter().enumerate() {
-        let csv_path = dir.join(&t.csv);
-        let csv = Csv::read(&csv_path)?;
-        let j = csv.column(&csv_path, "displacement_m")?;
-        let s = csv.column(&csv_path, "shear_stress_pa")?;
+        let rows: Vec<ShearRow> = read_csv(&dir.join(&t.csv))?;
+        let j: Vec<f64> = rows.iter().map(|r| r.displacement_m).collect();
+        let s: Vec<f64> = rows.iter().map(|r| r.shear_stress_pa).collect();
         shears.push(
-            ShearTest::new(&name_of(&t.csv), t.normal_stress_pa, j, s)
+            ShearTest::new(&name_of(&t.csv), t.normal_stress_pa, &j, &s)
                 .map_err(test_err("shear", i))?,
         );
         data_files.push(t.csv.clone());
@@ -500,13 +699,19 @@ pub fn load_calibration(registry: &Registry, path: &Path) -> Result<CalibFile, C
                 params,
                 TireSize::of(params),
             )
-            .map_err(|e| invalid(Some("wheel"), "tire", format!("[[wheel]] #{}: {e}", i + 1)))?
+            .map_err(|e| {
+                invalid_at(
+                    Some(("wheel", Some(i))),
+                    "tire",
+                    format!("[[wheel]] #{}: {e}", i + 1),
+                )
+            })?
             .into_shared(),
             TireSpec::Model(m) => Arc::clone(m),
         };
-        let csv_path = dir.join(&t.csv);
-        let csv = Csv::read(&csv_path)?;
-        let slip = csv.column(&csv_path, "slip")?.to_vec();
+        let rows: Vec<WheelRow> = read_csv(&dir.join(&t.csv))?;
+        let slip: Vec<f64> = rows.iter().map(|r| r.slip).collect();
+        // A channel whose column is in the file has a value in every row.
         let channels: Vec<(WheelChannel, Vec<f64>)> = [
             WheelChannel::DrawbarPull,
             WheelChannel::Torque,
@@ -514,9 +719,10 @@ pub fn load_calibration(registry: &Registry, path: &Path) -> Result<CalibFile, C
         ]
         .into_iter()
         .filter_map(|ch| {
-            csv.column(&csv_path, ch.name())
-                .ok()
-                .map(|v| (ch, v.to_vec()))
+            rows.iter()
+                .map(|r| r.channel(ch))
+                .collect::<Option<Vec<f64>>>()
+                .map(|v| (ch, v))
         })
         .collect();
         wheels.push(
@@ -549,4 +755,141 @@ pub fn load_calibration(registry: &Registry, path: &Path) -> Result<CalibFile, C
         },
         base_soil: raw.base_soil,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh folder with a calibration file over one plate CSV of text `csv`; the paths
+    /// of the calibration file and of the CSV.
+    fn plate_case(label: &str, csv: &str) -> (PathBuf, PathBuf) {
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos());
+        let dir = std::env::temp_dir().join(format!(
+            "tractive-calibfile-{label}-{}-{nanos}",
+            std::process::id()
+        ));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let data = dir.join("plate.csv");
+        std::fs::write(&data, csv).expect("csv");
+        let file = dir.join("cal.toml");
+        std::fs::write(
+            &file,
+            "name = \"cal\"\nlaw = \"bekker\"\ndensity_kg_m3 = 1500.0\n\n[[plate]]\n\
+             csv = \"plate.csv\"\nshape = \"circular\"\ndiameter_m = 0.15\n",
+        )
+        .expect("calibration file");
+        (file, data)
+    }
+
+    /// Ten rows of a plate test, each cell through `cell`.
+    fn rows(cell: impl Fn(f64) -> String) -> String {
+        (1..=10)
+            .map(|i| {
+                let i = f64::from(i);
+                format!("{},{}", cell(0.001 * i), cell(1000.0 * i))
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
+    fn load(file: &Path) -> Result<CalibFile, CalibFileError> {
+        load_calibration(&Registry::builtin(), file)
+    }
+
+    /// A NaN cell is an error of the CSV at its line and column (it used to reach the fit
+    /// and be reported against the calibration file, with no line).
+    #[test]
+    fn a_nan_cell_names_the_csv_its_line_and_column() {
+        let (file, data) = plate_case("nan", "sinkage_m,pressure_pa\n0.001,1000\n0.002,nan\n");
+        let e = load(&file).expect_err("NaN pressure");
+        match &e {
+            CalibFileError::Csv {
+                path,
+                line,
+                column,
+                message,
+            } => {
+                assert_eq!(path, &data);
+                assert_eq!(*line, Some(3), "{e}");
+                assert_eq!(
+                    column.as_ref().map(|c| (c.number, c.name.as_str())),
+                    Some((2, "pressure_pa")),
+                    "{e}"
+                );
+                assert!(message.contains("`nan` is not a finite number"), "{e}");
+            }
+            other => panic!("unexpected {other:?}"),
+        }
+        let msg = e.to_string();
+        assert!(
+            msg.contains(&format!("{}:3: column 2 `pressure_pa`", data.display())),
+            "{msg}"
+        );
+        // Not a number, with the same location.
+        let (file, _) = plate_case("text", "sinkage_m,pressure_pa\n0.001,1000\nabc,2000\n");
+        let e = load(&file).expect_err("text cell").to_string();
+        assert!(
+            e.contains(":3: column 1 `sinkage_m`: `abc` is not a number"),
+            "{e}"
+        );
+        let _ = std::fs::remove_dir_all(file.parent().expect("dir"));
+    }
+
+    /// A column the test does not read is an error listing the expected columns (it used to
+    /// be dropped without a word).
+    #[test]
+    fn an_unknown_column_is_an_error_listing_the_expected_ones() {
+        let csv = format!(
+            "sinkage_m,pressure_pa,temperature_c\n{}",
+            rows(|v| format!("{v},20"))
+        );
+        let (file, data) = plate_case("unknown", &csv);
+        let e = load(&file).expect_err("unknown column");
+        match &e {
+            CalibFileError::Csv {
+                path, line, column, ..
+            } => {
+                assert_eq!(path, &data);
+                assert_eq!(*line, Some(1));
+                assert_eq!(column.as_ref().map(|c| c.number), Some(3));
+            }
+            other => panic!("unexpected {other:?}"),
+        }
+        let msg = e.to_string();
+        assert!(
+            msg.contains(
+                "column 3 `temperature_c`: unknown column: expected sinkage_m, pressure_pa"
+            ),
+            "{msg}"
+        );
+        let _ = std::fs::remove_dir_all(file.parent().expect("dir"));
+    }
+
+    /// Quoted cells and spaces around cells are read as CSV reads them; a row with a cell
+    /// too many is an error at its line.
+    #[test]
+    fn quoted_cells_are_read_and_short_rows_are_located() {
+        let plain = format!("sinkage_m,pressure_pa\n{}", rows(|v| format!("{v}")));
+        let quoted = format!(
+            "\"sinkage_m\",\"pressure_pa\"\n{}",
+            rows(|v| format!("\"{v}\""))
+        );
+        let spaced = format!("sinkage_m , pressure_pa\n\n{}", rows(|v| format!(" {v} ")));
+        let plates = |csv: &str, label: &str| {
+            let (file, _) = plate_case(label, csv);
+            let p = load(&file).expect(label).problem.plates.remove(0);
+            let _ = std::fs::remove_dir_all(file.parent().expect("dir"));
+            (p.sinkage_m, p.pressure_pa)
+        };
+        let a = plates(&plain, "plain");
+        assert_eq!(a, plates(&quoted, "quoted"));
+        assert_eq!(a, plates(&spaced, "spaced"));
+        let (file, _) = plate_case("ragged", "sinkage_m,pressure_pa\n0.001,1\n0.002,2,3\n");
+        let e = load(&file).expect_err("three fields").to_string();
+        assert!(e.contains("plate.csv:3: 3 fields, the header has 2"), "{e}");
+        let _ = std::fs::remove_dir_all(file.parent().expect("dir"));
+    }
 }

@@ -41,9 +41,9 @@ use sha2::{Digest, Sha256};
 use vehicle::Distribution;
 
 use crate::engine::map::{MAX_GRADE_PCT, MapSpec, MapVehicle, SplitPolicy};
-use crate::io::params::{ParamsError, file_stem, line_of_key, parse_params, read_params_file};
 use crate::io::registry::Registry;
-use crate::io::scenario::{ScenarioError, VehicleFile, load_vehicle};
+use crate::io::scenario::{Resolver, ScenarioError, VehicleFile, load_vehicle};
+use crate::io::spans::{Doc, ParamsError, Step, read, stem};
 
 /// Why a map file could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -202,29 +202,40 @@ pub struct MapFile {
     pub parameters_sha256: String,
 }
 
-/// The data directory of a map file: the parent of its `maps/` folder when that holds a
-/// `soils/` folder, else `fallback`.
+/// The data directory behind a map file: `fallback`. The files beside the map (the
+/// `soils/`, `tires/` and `vehicles/` folders next to its `maps/` folder) need no data
+/// directory of their own: [`load_map`] looks there first, file by file, and then in the
+/// data directory, as a scenario does; a map with its own soils still finds the shipped
+/// vehicles and tires.
 pub fn map_data_dir(path: &Path, fallback: &Path) -> PathBuf {
-    let folder = path.parent();
-    match (
-        folder.and_then(Path::file_name).and_then(|n| n.to_str()),
-        folder.and_then(Path::parent),
-    ) {
-        (Some("maps"), Some(root)) if root.join("soils").is_dir() => root.to_owned(),
-        _ => fallback.to_owned(),
-    }
+    let _ = path;
+    fallback.to_owned()
 }
 
 struct Fields<'a> {
-    path: &'a Path,
-    text: &'a str,
+    doc: &'a Doc<'a>,
 }
 
 impl Fields<'_> {
     fn bad(&self, table: Option<&str>, key: &str, problem: String) -> MapError {
+        self.bad_at(table, key, None, problem)
+    }
+
+    /// An error of the field `key` of `table`, at its element `entry` when given (0-based,
+    /// as written).
+    fn bad_at(
+        &self,
+        table: Option<&str>,
+        key: &str,
+        entry: Option<usize>,
+        problem: String,
+    ) -> MapError {
+        let mut steps: Vec<Step<'_>> = table.map(Step::Key).into_iter().collect();
+        steps.push(Step::Key(key));
+        steps.extend(entry.map(Step::Index));
         MapError::Field {
-            path: self.path.to_owned(),
-            line: line_of_key(self.text, table, key),
+            path: self.doc.path().to_owned(),
+            line: self.doc.nearest_line(&steps),
             field: table.map_or_else(|| key.to_owned(), |t| format!("{t}.{key}")),
             problem,
         }
@@ -275,28 +286,45 @@ impl Fields<'_> {
         if values.len() > 10_000 {
             return Err(self.bad(None, key, format!("{} values: at most 10000", values.len())));
         }
-        if let Some(v) = values.iter().find(|v| !(v.is_finite() && ok(**v))) {
-            return Err(self.bad(
+        // A list's value is reported at its entry; a range's at the range.
+        let entry = |i: usize| matches!(axis, AxisParams::List(_)).then_some(i);
+        if let Some(i) = values.iter().position(|v| !(v.is_finite() && ok(*v))) {
+            return Err(self.bad_at(
                 None,
                 key,
-                format!("value {v} is outside the valid range {range}"),
+                entry(i),
+                format!("value {} is outside the valid range {range}", values[i]),
+            ));
+        }
+        // Two equal values: reported at the later one as written.
+        let mut order: Vec<usize> = (0..values.len()).collect();
+        order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
+        if let Some(w) = order
+            .windows(2)
+            .find(|w| (values[w[1]] - values[w[0]]).abs() < 1e-9)
+        {
+            return Err(self.bad_at(
+                None,
+                key,
+                entry(w[0].max(w[1])),
+                format!("value {} appears twice", values[w[0].min(w[1])]),
             ));
         }
         values.sort_by(f64::total_cmp);
-        if let Some(w) = values.windows(2).find(|w| (w[1] - w[0]).abs() < 1e-9) {
-            return Err(self.bad(None, key, format!("value {} appears twice", w[0])));
-        }
         Ok(values)
     }
 }
 
 /// Loads and validates the map file `path`, with the vehicle, tire and soil files it names
-/// from `data_dir` (`vehicles/`, `tires/`, `soils/`) through `registry`.
+/// through `registry`: from the `vehicles/`, `tires/` and `soils/` folders beside the map's
+/// `maps/` folder when they hold the file, else from `data_dir`, as a scenario finds its
+/// files.
 pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<MapFile, MapError> {
-    let text = read_params_file(path)?;
-    let name = file_stem(path)?;
-    let params: MapParams = parse_params(path, &text)?;
-    let f = Fields { path, text: &text };
+    let text = read(path)?;
+    let name = stem(path)?;
+    let doc = Doc::parse(path, &text)?;
+    let params: MapParams = doc.deserialize()?;
+    let f = Fields { doc: &doc };
     if params.method == MapMethod::Dynamic {
         return Err(f.bad(
             None,
@@ -366,13 +394,16 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
             if list.is_empty() {
                 return Err(bad("policy = \"fixed\" needs at least one split".into()));
             }
-            if let Some(v) = list
+            if let Some(i) = list
                 .iter()
-                .find(|v| !(v.is_finite() && (0.0..=100.0).contains(*v)))
+                .position(|v| !(v.is_finite() && (0.0..=100.0).contains(v)))
             {
-                return Err(bad(format!(
-                    "value {v} is outside the valid range [0, 100] %"
-                )));
+                return Err(f.bad_at(
+                    sp,
+                    "fixed_pct",
+                    Some(i),
+                    format!("value {} is outside the valid range [0, 100] %", list[i]),
+                ));
             }
             let mut sorted = list.clone();
             sorted.sort_by(f64::total_cmp);
@@ -386,19 +417,17 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
         if list.is_empty() {
             return Err(f.bad(None, key, "give at least one".into()));
         }
-        let mut sorted = list.clone();
-        sorted.sort();
-        if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
-            return Err(f.bad(None, key, format!("`{}` appears twice", w[0])));
+        // Reported at the second occurrence as written.
+        if let Some(j) = (1..list.len()).find(|&j| list[..j].contains(&list[j])) {
+            return Err(f.bad_at(None, key, Some(j), format!("`{}` appears twice", list[j])));
         }
     }
-    let file = |key: &str, folder: &str, stem: &str| -> Result<PathBuf, MapError> {
-        let p = data_dir.join(folder).join(format!("{stem}.toml"));
-        if p.is_file() {
-            Ok(p)
-        } else {
-            Err(f.bad(None, key, format!("no file {}", p.display())))
-        }
+    let files = Resolver::new(path, "maps", data_dir);
+    // The file of entry `entry` of the field `key` (or of the field itself).
+    let file = |key: &str, entry: Option<usize>, folder: &str, stem: &str| {
+        files
+            .find(folder, stem)
+            .map_err(|p| f.bad_at(None, key, entry, format!("no file {}", p.display())))
     };
     let mut vehicles = Vec::new();
     let mut vehicle_files = Vec::new();
@@ -414,8 +443,8 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
             format!("`{stem}` is not one of the map's vehicles"),
         ));
     }
-    for v in &params.vehicles {
-        let (vf, chassis) = load_vehicle(&file("vehicles", "vehicles", v)?)?;
+    for (index, v) in params.vehicles.iter().enumerate() {
+        let (vf, chassis) = load_vehicle(&file("vehicles", Some(index), "vehicles", v)?)?;
         let n = chassis.axle_count();
         let listed = params.distributions.get(v);
         let distributions = match (n, listed) {
@@ -445,9 +474,10 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
                 let mut out: Vec<Distribution> = Vec::with_capacity(list.len());
                 for (i, pct) in list.iter().enumerate() {
                     let d = Distribution::from_pct(pct, n).map_err(|e| {
-                        f.bad(
+                        f.bad_at(
                             dp,
                             v,
+                            Some(i),
                             format!("distribution {} of {}: {e}", i + 1, list.len()),
                         )
                     })?;
@@ -457,9 +487,10 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
                             .zip(d.shares())
                             .all(|(a, b)| (a - b).abs() < 1e-11)
                     }) {
-                        return Err(f.bad(
+                        return Err(f.bad_at(
                             dp,
                             v,
+                            Some(i),
                             format!("distributions {} and {} are the same", j + 1, i + 1),
                         ));
                     }
@@ -475,7 +506,7 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
         });
         vehicle_files.push(vf);
     }
-    let tire = registry.load_tire(&file("tire", "tires", &params.tire)?)?;
+    let tire = registry.load_tire(&file("tire", None, "tires", &params.tire)?)?;
     // Wheels of neighbouring axles must not overlap on this tire.
     for v in &vehicles {
         if let Err(e) = vehicle::axles::check_spacing(v.chassis.axles(), tire.radius_m()) {
@@ -489,7 +520,8 @@ pub fn load_map(path: &Path, data_dir: &Path, registry: &Registry) -> Result<Map
     let soils = params
         .soils
         .iter()
-        .map(|s| Ok(registry.load_soil(&file("soils", "soils", s)?)?))
+        .enumerate()
+        .map(|(i, s)| Ok(registry.load_soil(&file("soils", Some(i), "soils", s)?)?))
         .collect::<Result<Vec<_>, MapError>>()?;
     let per_vehicle: usize = vehicles
         .iter()

@@ -3,10 +3,13 @@
 //!
 //! Inputs (always built):
 //! * [`params`]: soil and tire files, errors naming file, line, field and range;
+//! * [`spans`]: every parameter file parsed once with the toml crate's spans, which locate
+//!   its errors (the line of any key, array element or serde error), and [`spans::ParamsError`];
 //! * [`registry`]: which soil and tire kinds a file may name (built-in or a user crate's);
 //! * [`scenario`]: vehicle scenario and vehicle files into [`crate::engine::vehicle::VehicleCase`]s;
 //! * [`mapfile`]: mobility-map files into a [`crate::engine::map::MapSpec`];
-//! * [`calibfile`]: soil-calibration files (measured tests) into a [`calibration::Problem`];
+//! * [`calibfile`]: soil-calibration files (measured tests, their CSVs read with the `csv`
+//!   crate) into a [`calibration::Problem`];
 //! * [`files`]: atomic writes and the removal of temporary files a killed run left.
 //!
 //! Outputs (the default feature `outputs`, which brings polars and plotters):
@@ -25,6 +28,7 @@ pub mod mapfile;
 pub mod params;
 pub mod registry;
 pub mod scenario;
+pub mod spans;
 
 #[cfg(feature = "outputs")]
 pub mod calibout;

@@ -22,7 +22,10 @@
 //! `Arc<dyn SoilModel>` (wrapped in [`terrain::MultiPass`] when the file has a `[multi_pass]`
 //! table), with its name (the file stem), its path and the resolved parameters that enter the
 //! tables' metadata hash. An unknown table is a typed error that lists the known kinds; every
-//! other error names the file, the line, the field and the valid range.
+//! other error names the file, the line, the field and the valid range. A model's table may
+//! also be written inline (`bekker_reece = { … }`) or with dotted keys
+//! (`bekker_reece.cohesion_pa = …`): the file is read with its spans
+//! ([`crate::io::spans`]), so errors point at the line of the field however it is written.
 //!
 //! A tire file names its kind with a top-level `kind` key. Without one (or with
 //! `kind = "rigid_flexible"`) it is the built-in pair, the rigid wheel and the flexible tire
@@ -42,11 +45,11 @@ use terrain::{
     Bekker, BekkerParams, BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams, ParamError,
     SoilModel,
 };
-use tire::{TireChoice, TireModel};
+use tire::{ChanSandu, RigidWheel, TireChoice, TireModel, TireParams};
+use toml::de::DeTable;
 
-use crate::io::params::{
-    PAIR_KIND, ParamsError, Soil, TireFile, TireSpec, key_line, parse, parse_pair, read, stem,
-};
+use crate::engine::models::{PAIR_KIND, Soil, TireFile, TireSpec};
+use crate::io::spans::{Doc, ParamsError, Step, field_steps, read, stem};
 
 /// A soil model that can be built from the parameter table of a soil file.
 ///
@@ -120,83 +123,97 @@ pub trait TireFromParams: TireModel + Sized + 'static {
 
 /// One registered tire kind (object-safe face of a [`TireFromParams`] type).
 trait TireKind: Send + Sync {
-    /// The model and its resolved parameters from the text of its table (line numbers kept).
+    /// The model and its resolved parameters from its table `[kind]` of `doc`.
     fn build(
         &self,
-        path: &Path,
-        text: &str,
+        doc: &Doc<'_>,
         kind: &str,
-        table_text: &str,
     ) -> Result<(Arc<dyn TireModel>, serde_json::Value), ParamsError>;
 }
 
 impl<T: TireFromParams> TireKind for Typed<T> {
     fn build(
         &self,
-        path: &Path,
-        text: &str,
+        doc: &Doc<'_>,
         kind: &str,
-        table_text: &str,
     ) -> Result<(Arc<dyn TireModel>, serde_json::Value), ParamsError> {
-        let params: T::Params = parse_table(path, text, kind, table_text)?;
-        let resolved = record(path, kind, &params)?;
-        let model = T::from_params(params).map_err(|source| {
-            let field = source.field();
-            ParamsError::OutOfRange {
-                path: path.to_owned(),
-                line: key_line(text, Some(kind), field),
-                table: kind.to_owned(),
-                source,
-            }
-        })?;
+        let params: T::Params = parse_table(doc, kind)?;
+        let resolved = record(doc.path(), kind, &params)?;
+        let model = T::from_params(params).map_err(|e| out_of_range(doc, kind, e))?;
         Ok((Arc::new(model), resolved))
     }
 }
 
-/// Parses the masked text of `[table]` (`table_text`, the file's lines kept). A missing key has
-/// no line of its own: it is reported at the table's header.
-fn parse_table<T: DeserializeOwned>(
-    path: &Path,
-    text: &str,
-    table: &str,
-    table_text: &str,
-) -> Result<T, ParamsError> {
-    parse(path, table_text).map_err(|e| match e {
-        ParamsError::MissingKey {
-            path, key, message, ..
-        } => ParamsError::MissingKey {
-            path,
-            line: table_line(text, table),
-            key,
-            message: format!("{message} in `[{table}]`"),
-        },
-        other => other,
-    })
-}
-
-/// A model's parameters must be a `[table]` of the file: inline tables and dotted keys
-/// (`kind = { … }`, `kind.key = …`) are refused with that advice, not misread.
-fn require_table_header(path: &Path, text: &str, table: &str) -> Result<(), ParamsError> {
-    if table_line(text, table).is_some() {
-        return Ok(());
+/// A validation error of a field of `[table]`: a dotted field (`hardpan.depth_m`) lives in
+/// the sub-table `[table.hardpan]`. Its line is the field's, or its table's when the field
+/// is not written (a default).
+fn out_of_range(doc: &Doc<'_>, table: &str, source: ParamError) -> ParamsError {
+    let field = source.field();
+    let table = match field.rsplit_once('.') {
+        Some((sub, _)) => format!("{table}.{sub}"),
+        None => table.to_owned(),
+    };
+    let steps: Vec<Step<'_>> = field_steps(&table)
+        .chain(field_steps(field).last())
+        .collect();
+    ParamsError::OutOfRange {
+        path: doc.path().to_owned(),
+        line: doc.nearest_line(&steps),
+        table,
+        source,
     }
-    Err(ParamsError::Invalid {
-        path: path.to_owned(),
-        line: key_line(text, None, table).or_else(|| dotted_line(text, table)),
-        key: Some(table.to_owned()),
-        message: format!(
-            "write the `{table}` parameters as a `[{table}]` table (one `key = value` per line), \
-             not as an inline table or dotted keys"
-        ),
-    })
 }
 
-/// The first top-level line that starts with `table.` (a dotted key).
-fn dotted_line(text: &str, table: &str) -> Option<usize> {
-    let prefix = format!("{table}.");
-    text.lines()
-        .position(|l| l.trim_start().starts_with(&prefix))
-        .map(|i| i + 1)
+/// Deserialises `[table]` (a table, an inline table or dotted keys). A missing key is
+/// reported at the table (its header, or the opening brace of an inline table).
+fn parse_table<T: DeserializeOwned>(doc: &Doc<'_>, table: &str) -> Result<T, ParamsError> {
+    doc.deserialize_at(&[Step::Key(table)])
+        .map_err(|e| match e {
+            ParamsError::MissingKey {
+                path,
+                line,
+                key,
+                message,
+            } => ParamsError::MissingKey {
+                path,
+                line,
+                key,
+                message: format!("{message} in `[{table}]`"),
+            },
+            other => other,
+        })
+}
+
+/// Parses and validates the built-in pair's file (`kind` left out): its shared fields and
+/// its `[rigid]` and `[flexible]` tables, through [`RigidWheel::from_params`] and
+/// [`ChanSandu::from_params`].
+fn parse_pair(doc: &Doc<'_>) -> Result<TireParams, ParamsError> {
+    let params: TireParams = doc.deserialize_without(&["kind"])?;
+    let top = |field: &str| doc.line(&[Step::Key(field)]);
+    let error = |line, table: &str, source| ParamsError::OutOfRange {
+        path: doc.path().to_owned(),
+        line,
+        table: table.to_owned(),
+        source,
+    };
+    if let Err(e) = ChanSandu::from_params(&params) {
+        // Shared fields live at the top level; the flexible ones are named `flexible.<key>`.
+        let field = e.field();
+        if let Some(key) = field.strip_prefix("flexible.") {
+            let line = doc.nearest_line(&[Step::Key("flexible"), Step::Key(key)]);
+            return Err(error(line, "flexible", e));
+        }
+        if let Some(line) = top(field) {
+            return Err(error(Some(line), "tire", e));
+        }
+    }
+    if let Err(e) = RigidWheel::from_params(&params) {
+        // The shared fields live at the top level, the θ_m law and exit angle in [rigid].
+        let line = top(e.field())
+            .or_else(|| doc.nearest_line(&[Step::Key("rigid"), Step::Key(e.field())]));
+        return Err(error(line, "tire", e));
+    }
+    Ok(params)
 }
 
 /// Whether `name` can be a model kind: a bare TOML key (letters, digits, `_`, `-`), so that
@@ -232,14 +249,12 @@ struct Built {
 
 /// One registered soil kind (object-safe face of a [`SoilFromParams`] type).
 trait SoilKind: Send + Sync {
-    /// Builds the model from the text of its table alone (`table_text`, line numbers kept),
-    /// wrapping it in `MultiPass` when `multi_pass` is given.
+    /// Builds the model from its table `[kind]` of `doc`, wrapping it in `MultiPass` when
+    /// `multi_pass` is given.
     fn build(
         &self,
-        path: &Path,
-        text: &str,
+        doc: &Doc<'_>,
         kind: &str,
-        table_text: &str,
         multi_pass: Option<MultiPassParams>,
     ) -> Result<Built, ParamsError>;
 }
@@ -249,33 +264,17 @@ struct Typed<M>(PhantomData<fn() -> M>);
 impl<M: SoilFromParams> SoilKind for Typed<M> {
     fn build(
         &self,
-        path: &Path,
-        text: &str,
+        doc: &Doc<'_>,
         kind: &str,
-        table_text: &str,
         multi_pass: Option<MultiPassParams>,
     ) -> Result<Built, ParamsError> {
-        let params: M::Params = parse_table(path, text, kind, table_text)?;
-        let resolved = record(path, kind, &params)?;
+        let params: M::Params = parse_table(doc, kind)?;
+        let resolved = record(doc.path(), kind, &params)?;
         let unit_weight_n_per_m3 = M::unit_weight_n_per_m3(&params);
-        // A dotted field (`hardpan.depth_m`) lives in the sub-table `[kind.hardpan]`.
-        let out_of_range = |table: &str, source: ParamError| {
-            let field = source.field();
-            let (table, key) = match field.rsplit_once('.') {
-                Some((sub, key)) => (format!("{table}.{sub}"), key),
-                None => (table.to_owned(), field),
-            };
-            ParamsError::OutOfRange {
-                path: path.to_owned(),
-                line: key_line(text, Some(&table), key),
-                table,
-                source,
-            }
-        };
-        let model = M::from_params(params).map_err(|e| out_of_range(kind, e))?;
+        let model = M::from_params(params).map_err(|e| out_of_range(doc, kind, e))?;
         let model: Arc<dyn SoilModel> = match multi_pass {
             Some(mp) => {
-                Arc::new(MultiPass::new(model, mp).map_err(|e| out_of_range("multi_pass", e))?)
+                Arc::new(MultiPass::new(model, mp).map_err(|e| out_of_range(doc, "multi_pass", e))?)
             }
             None => Arc::new(model),
         };
@@ -379,23 +378,27 @@ impl Registry {
     /// whatever the text.
     pub fn parse_tire(&self, path: &Path, text: &str) -> Result<TireFile, ParamsError> {
         let name = stem(path)?;
-        let top: toml::Table = parse(path, text)?;
-        let kind = match top.get("kind") {
+        let doc = Doc::parse(path, text)?;
+        let kind_line = doc.line(&[Step::Key("kind")]);
+        let kind = match doc.get(&[Step::Key("kind")]) {
             None => PAIR_KIND.to_owned(),
-            Some(toml::Value::String(k)) => k.clone(),
-            Some(other) => {
-                return Err(ParamsError::Invalid {
-                    path: path.to_owned(),
-                    line: key_line(text, None, "kind").or_else(|| table_line(text, "kind")),
-                    key: Some("kind".into()),
-                    message: format!("`kind` is a string naming the tire kind, not {other}"),
-                });
-            }
+            Some((_, value)) => match value.get_ref().as_str() {
+                Some(k) => k.to_owned(),
+                None => {
+                    return Err(ParamsError::Invalid {
+                        path: path.to_owned(),
+                        line: kind_line,
+                        key: Some("kind".into()),
+                        message: format!(
+                            "`kind` is a string naming the tire kind, not {}",
+                            doc.source(value.span())
+                        ),
+                    });
+                }
+            },
         };
-        // The `kind` line is blanked, so that the model's own parsing keeps the file's lines.
-        let without_kind = mask_top_key(text, "kind");
         if kind == PAIR_KIND {
-            let params = parse_pair(path, &without_kind)?;
+            let params = parse_pair(&doc)?;
             return Ok(TireFile {
                 name,
                 path: path.to_owned(),
@@ -407,38 +410,35 @@ impl Registry {
         let Some(builder) = self.tires.get(&kind) else {
             return Err(ParamsError::UnknownTireKind {
                 path: path.to_owned(),
-                line: key_line(text, None, "kind"),
+                line: kind_line,
                 kind,
                 known: self.tire_kinds(),
             });
         };
-        if top.contains_key(&kind) {
-            require_table_header(path, text, &kind)?;
-        }
         // Only `kind` and the model's table may be there.
-        #[derive(serde::Deserialize)]
-        #[serde(deny_unknown_fields)]
-        struct Top {}
-        parse::<Top>(path, &top_level_text(&without_kind))?;
-        if let Some(other) = top.keys().find(|k| *k != "kind" && **k != kind) {
+        if let Some((other, _)) = doc
+            .root()
+            .iter()
+            .find(|(k, _)| *k.get_ref() != "kind" && *k.get_ref() != kind.as_str())
+        {
             return Err(ParamsError::UnknownKey {
                 path: path.to_owned(),
-                line: table_line(text, other),
-                key: other.clone(),
+                line: Some(doc.line_at(other.span().start)),
+                key: other.get_ref().to_string(),
                 message: format!(
                     "a `{kind}` tire file has the key `kind` and the table `[{kind}]` only"
                 ),
             });
         }
-        if !top.contains_key(&kind) {
+        if doc.get(&[Step::Key(&kind)]).is_none() {
             return Err(ParamsError::MissingKey {
                 path: path.to_owned(),
-                line: None,
+                line: kind_line,
                 key: kind.clone(),
                 message: format!("a `{kind}` tire file holds its parameters in `[{kind}]`"),
             });
         }
-        let (model, params) = builder.build(path, text, &kind, &table_text(text, &kind))?;
+        let (model, params) = builder.build(&doc, &kind)?;
         Ok(TireFile {
             name,
             path: path.to_owned(),
@@ -453,10 +453,14 @@ impl Registry {
         self.soils.keys().cloned().collect()
     }
 
-    /// Whether `text` (a TOML document) names a registered soil kind as a table.
+    /// Whether `text` (a TOML document) names a registered soil kind as a top-level key.
     pub fn looks_like_soil(&self, text: &str) -> bool {
-        toml::from_str::<toml::Table>(text)
-            .is_ok_and(|t| t.keys().any(|k| self.soils.contains_key(k)))
+        DeTable::parse(text).is_ok_and(|t| {
+            t.get_ref().keys().any(|k| {
+                let k: &str = k.get_ref();
+                self.soils.contains_key(k)
+            })
+        })
     }
 
     /// Loads and validates a soil file. The soil is named after the file stem.
@@ -468,26 +472,28 @@ impl Registry {
     /// the file in errors. Never panics, whatever the text.
     pub fn parse_soil(&self, path: &Path, text: &str) -> Result<Soil, ParamsError> {
         let name = stem(path)?;
-        let top: toml::Table = parse(path, text)?;
+        let doc = Doc::parse(path, text)?;
         let mut kinds = Vec::new();
-        for (key, value) in &top {
-            if SOIL_KEYS.contains(&key.as_str()) {
+        for (key, value) in doc.root() {
+            let line = Some(doc.line_at(key.span().start));
+            let key: &str = key.get_ref();
+            if SOIL_KEYS.contains(&key) {
                 continue;
             }
             if self.soils.contains_key(key) {
-                kinds.push(key.clone());
-            } else if value.is_table() {
+                kinds.push((key.to_owned(), line));
+            } else if value.get_ref().is_table() {
                 return Err(ParamsError::UnknownKind {
                     path: path.to_owned(),
-                    line: table_line(text, key),
-                    kind: key.clone(),
+                    line,
+                    kind: key.to_owned(),
                     known: self.soil_kinds(),
                 });
             } else {
                 return Err(ParamsError::UnknownKey {
                     path: path.to_owned(),
-                    line: key_line(text, None, key),
-                    key: key.clone(),
+                    line,
+                    key: key.to_owned(),
                     message: format!(
                         "unknown field `{key}`, expected `tire_mode`, `multi_pass` or a model \
                          table ({})",
@@ -496,44 +502,37 @@ impl Registry {
                 });
             }
         }
+        // In the order written, so that the second is the later table of the file.
+        kinds.sort_by_key(|(_, line)| *line);
         let kind = match kinds.as_slice() {
-            [one] => one.clone(),
+            [(one, _)] => one.clone(),
             [] => {
                 return Err(ParamsError::NoModel {
                     path: path.to_owned(),
                     known: self.soil_kinds(),
                 });
             }
-            [first, second, ..] => {
+            [(first, _), (second, line), ..] => {
                 return Err(ParamsError::SeveralModels {
                     path: path.to_owned(),
-                    line: table_line(text, second),
+                    line: *line,
                     first: first.clone(),
                     second: second.clone(),
                 });
             }
         };
-        require_table_header(path, text, &kind)?;
-        if top.contains_key("multi_pass") {
-            require_table_header(path, text, "multi_pass")?;
-        }
         #[derive(serde::Deserialize)]
         #[serde(deny_unknown_fields)]
         struct Mode {
             tire_mode: TireChoice,
         }
-        let Mode { tire_mode } = parse(path, &top_level_text(text))?;
-        let multi_pass = match top.get("multi_pass") {
-            Some(_) => Some(parse_table::<MultiPassParams>(
-                path,
-                text,
-                "multi_pass",
-                &table_text(text, "multi_pass"),
-            )?),
+        let Mode { tire_mode } = doc.deserialize_without(&[kind.as_str(), "multi_pass"])?;
+        let multi_pass = match doc.get(&[Step::Key("multi_pass")]) {
+            Some(_) => Some(parse_table::<MultiPassParams>(&doc, "multi_pass")?),
             None => None,
         };
         let builder = &self.soils[&kind];
-        let built = builder.build(path, text, &kind, &table_text(text, &kind), multi_pass)?;
+        let built = builder.build(&doc, &kind, multi_pass)?;
         let mut params = serde_json::Map::new();
         params.insert(
             "tire_mode".into(),
@@ -572,88 +571,5 @@ impl Registry {
         }
         paths.sort();
         paths.iter().map(|p| self.load_soil(p)).collect()
-    }
-}
-
-/// The header `[table]` of a table: its 1-based line.
-fn table_line(text: &str, table: &str) -> Option<usize> {
-    text.lines()
-        .position(|l| header(l).is_some_and(|h| h == table))
-        .map(|i| i + 1)
-}
-
-/// The table name of a `[table]` header line.
-fn header(line: &str) -> Option<&str> {
-    let l = line.split('#').next().unwrap_or("").trim();
-    let inner = l.strip_prefix('[')?.strip_suffix(']')?;
-    (!inner.starts_with('[')).then(|| inner.trim())
-}
-
-/// The text of `[table]` alone, as a top-level document with the line numbers of the file:
-/// every other line is blanked, the header removed, and sub-table headers `[table.x]`
-/// become `[x]`. Parsing it gives errors at the file's own lines.
-fn table_text(text: &str, table: &str) -> String {
-    let mut inside = false;
-    let prefix = format!("{table}.");
-    text.lines()
-        .map(|line| {
-            if let Some(h) = header(line) {
-                if h == table {
-                    inside = true;
-                    return String::new();
-                }
-                if let Some(sub) = h.strip_prefix(&prefix) {
-                    inside = true;
-                    return format!("[{sub}]");
-                }
-                inside = false;
-                return String::new();
-            }
-            if inside {
-                line.to_owned()
-            } else {
-                String::new()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-/// `text` with the top-level `key = ...` line blanked (line numbers kept).
-fn mask_top_key(text: &str, key: &str) -> String {
-    let line = key_line(text, None, key);
-    text.lines()
-        .enumerate()
-        .map(|(i, l)| if Some(i + 1) == line { "" } else { l })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-/// The top-level keys of a document (every table blanked), line numbers kept.
-fn top_level_text(text: &str) -> String {
-    let mut top = true;
-    text.lines()
-        .map(|line| {
-            if header(line).is_some() {
-                top = false;
-            }
-            if top { line.to_owned() } else { String::new() }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn table_text_keeps_lines_and_drops_other_tables() {
-        let text = "a = 1\n[x]\nb = 2\n[y]\nc = 3\n[x.z]\nd = 4\n";
-        let t = table_text(text, "x");
-        let lines: Vec<&str> = t.lines().collect();
-        assert_eq!(lines, ["", "", "b = 2", "", "", "[z]", "d = 4"]);
-        assert_eq!(top_level_text(text).lines().next(), Some("a = 1"));
-        assert_eq!(table_line(text, "y"), Some(4));
     }
 }

@@ -44,8 +44,8 @@ use crate::engine::axles::AxlesCase;
 use crate::engine::models::{Soil, TireFile};
 use crate::engine::vehicle::{ContactCache, EngineError, VehicleCase};
 use crate::engine::{Grid, SplitGrid};
-use crate::io::params::{ParamsError, file_stem, line_of_key, parse_params, read_params_file};
 use crate::io::registry::Registry;
+use crate::io::spans::{Doc, ParamsError, Step, line_suffix, read, stem};
 
 /// Why a scenario or vehicle file could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -100,10 +100,6 @@ pub enum ScenarioError {
         /// The file that is missing.
         missing: PathBuf,
     },
-}
-
-fn line_suffix(line: Option<usize>) -> String {
-    line.map(|l| format!(":{l}")).unwrap_or_default()
 }
 
 /// The torque splits of a scenario (`[splits]`), rear-axle share in percent.
@@ -336,45 +332,35 @@ impl Scenario {
     }
 }
 
-fn vehicle_field_line(text: &str, field: &str) -> Option<usize> {
-    match field.split_once('.') {
-        Some((table, key)) => line_of_key(text, Some(table), key),
-        None => line_of_key(text, None, field),
-    }
-}
-
-/// The line of a chassis error: its field, or its key in the `axle`-th `[[axle]]` table
-/// (1-based), or that table's header.
-fn chassis_error_line(text: &str, error: &vehicle::ChassisError) -> Option<usize> {
+/// The line of a chassis error: its field (dotted for a table: `cruise_control.kp_…`), or
+/// its key in the `axle`-th `[[axle]]` table (1-based) or that table, or for an error of the
+/// axles as a whole (their count, their balance) the first `[[axle]]` table.
+fn chassis_error_line(doc: &Doc<'_>, error: &vehicle::ChassisError) -> Option<usize> {
     if let Some(field) = error.field() {
-        return vehicle_field_line(text, field);
+        return doc.field_line(&[], field);
     }
     let vehicle::ChassisError::Axles(e) = error else {
         return None;
     };
-    let (axle, key) = e.axle_field()?;
-    let lines: Vec<&str> = text.lines().collect();
-    let header = lines
-        .iter()
-        .enumerate()
-        .filter(|(_, l)| l.trim_start().starts_with("[[axle]]"))
-        .nth(axle - 1)?
-        .0;
-    let in_table = lines[header + 1..]
-        .iter()
-        .take_while(|l| !l.trim_start().starts_with('['))
-        .position(|l| l.split('=').next().map(str::trim) == Some(key) && l.contains('='));
-    Some(in_table.map_or(header + 1, |i| header + 2 + i))
+    match e.axle_field() {
+        Some((axle, key)) => doc.nearest_line(&[
+            Step::Key("axle"),
+            Step::Index(axle.checked_sub(1)?),
+            Step::Key(key),
+        ]),
+        None => doc.line(&[Step::Key("axle")]),
+    }
 }
 
 /// Loads and validates a vehicle file (`data/vehicles/*.toml`).
 pub fn load_vehicle(path: &Path) -> Result<(VehicleFile, Chassis), ScenarioError> {
-    let text = read_params_file(path)?;
-    let name = file_stem(path)?;
-    let params: VehicleParams = parse_params(path, &text)?;
+    let text = read(path)?;
+    let name = stem(path)?;
+    let doc = Doc::parse(path, &text)?;
+    let params: VehicleParams = doc.deserialize()?;
     let chassis = Chassis::try_from(params.clone()).map_err(|source| ScenarioError::Chassis {
         path: path.to_owned(),
-        line: chassis_error_line(&text, &source),
+        line: chassis_error_line(&doc, &source),
         source,
     })?;
     Ok((
@@ -387,16 +373,51 @@ pub fn load_vehicle(path: &Path) -> Result<(VehicleFile, Chassis), ScenarioError
     ))
 }
 
+/// Where the files a scenario or a map names are found: beside the file first, in the
+/// `soils/`, `tires/` and `vehicles/` folders next to the folder that holds it (`scenarios/`
+/// or `maps/`), so that a user crate ships its own files with its scenarios and maps; then
+/// in the data directory.
+pub(crate) struct Resolver<'a> {
+    own_root: Option<&'a Path>,
+    data_dir: &'a Path,
+}
+
+impl<'a> Resolver<'a> {
+    /// The resolver of the file `path`, which lives in a folder named `folder` for its own
+    /// files to be found beside it, with `data_dir` behind.
+    pub(crate) fn new(path: &'a Path, folder: &str, data_dir: &'a Path) -> Self {
+        let own_root = path
+            .parent()
+            .filter(|p| p.file_name().is_some_and(|n| n == folder))
+            .and_then(Path::parent);
+        Self { own_root, data_dir }
+    }
+
+    /// The file `<kind>/<stem>.toml` (`kind`: `soils`, `tires`, `vehicles`): beside, else in
+    /// the data directory; `Err` with the data directory's path when neither exists.
+    pub(crate) fn find(&self, kind: &str, stem: &str) -> Result<PathBuf, PathBuf> {
+        let file = format!("{stem}.toml");
+        match self.own_root.map(|root| root.join(kind).join(&file)) {
+            Some(own) if own.is_file() => Ok(own),
+            _ => {
+                let p = self.data_dir.join(kind).join(&file);
+                if p.is_file() { Ok(p) } else { Err(p) }
+            }
+        }
+    }
+}
+
 struct Checker<'a> {
-    path: &'a Path,
-    text: &'a str,
+    doc: &'a Doc<'a>,
 }
 
 impl Checker<'_> {
+    /// `value` (of the field `key` of `table`, or of its element `index`) must be finite
+    /// and `ok`.
     fn range(
         &self,
         table: Option<&str>,
-        key: &str,
+        (key, index): (&str, Option<usize>),
         value: f64,
         range: &str,
         ok: bool,
@@ -404,26 +425,44 @@ impl Checker<'_> {
         if value.is_finite() && ok {
             return Ok(());
         }
+        let mut steps: Vec<Step<'_>> = table.map(Step::Key).into_iter().collect();
+        steps.push(Step::Key(key));
+        steps.extend(index.map(Step::Index));
         Err(ScenarioError::OutOfRange {
-            path: self.path.to_owned(),
-            line: line_of_key(self.text, table, key),
+            path: self.doc.path().to_owned(),
+            line: self.doc.nearest_line(&steps),
             field: table.map_or_else(|| key.to_owned(), |t| format!("{t}.{key}")),
             value,
             range: range.to_owned(),
         })
     }
 
-    fn file(&self, field: &'static str, path: PathBuf) -> Result<PathBuf, ScenarioError> {
-        if path.is_file() {
-            Ok(path)
-        } else {
-            Err(ScenarioError::MissingFile {
-                path: self.path.to_owned(),
-                line: line_of_key(self.text, None, field),
+    /// The file the field `field` (its element `index`) names, found by `resolver`.
+    fn file(
+        &self,
+        resolver: &Resolver<'_>,
+        (field, index): (&'static str, Option<usize>),
+        stem: &str,
+    ) -> Result<PathBuf, ScenarioError> {
+        let mut steps = vec![Step::Key(field)];
+        steps.extend(index.map(Step::Index));
+        resolver
+            .find(field_folder(field), stem)
+            .map_err(|missing| ScenarioError::MissingFile {
+                path: self.doc.path().to_owned(),
+                line: self.doc.nearest_line(&steps),
                 field,
-                missing: path,
+                missing,
             })
-        }
+    }
+}
+
+/// The folder of the files a field names (`soils` → `soils/`, `tire` → `tires/`, ...).
+fn field_folder(field: &str) -> &'static str {
+    match field {
+        "soils" => "soils",
+        "tire" => "tires",
+        _ => "vehicles",
     }
 }
 
@@ -439,19 +478,20 @@ pub fn load_scenario(path: &Path, data_dir: &Path) -> Result<Scenario, ScenarioE
 }
 
 /// Loads and validates the scenario file `path`, with the vehicle, tire and soil files it
-/// names from the data directory `data_dir` (`soils/`, `tires/`, `vehicles/`); a soil or tire
-/// file in the `soils/` or `tires/` folder beside the scenario's `scenarios/` folder takes
-/// precedence. The tire file is loaded through `registry` (the soils are loaded by the run
-/// that uses them, through the same registry).
+/// names from the data directory `data_dir` (`soils/`, `tires/`, `vehicles/`); a file in the
+/// `soils/`, `tires/` or `vehicles/` folder beside the scenario's `scenarios/` folder takes
+/// precedence (a map resolves its files the same way). The tire file is loaded through
+/// `registry` (the soils are loaded by the run that uses them, through the same registry).
 pub fn load_scenario_with(
     path: &Path,
     data_dir: &Path,
     registry: &Registry,
 ) -> Result<Scenario, ScenarioError> {
-    let text = read_params_file(path)?;
-    let name = file_stem(path)?;
-    let params: ScenarioParams = parse_params(path, &text)?;
-    let c = Checker { path, text: &text };
+    let text = read(path)?;
+    let name = stem(path)?;
+    let doc = Doc::parse(path, &text)?;
+    let params: ScenarioParams = doc.deserialize()?;
+    let c = Checker { doc: &doc };
     let pct = "[0, 100] %";
     // A vehicle with three or more axles has no splits: the default grid, checked below.
     let default_splits = SplitsParams {
@@ -465,7 +505,7 @@ pub fn load_scenario_with(
     let split_grid = SplitGrid::new(s.start_pct, s.stop_pct, s.step_pct).map_err(|e| {
         ScenarioError::OutOfRange {
             path: path.to_owned(),
-            line: line_of_key(&text, sp, e.field),
+            line: doc.nearest_line(&[Step::Key("splits"), Step::Key(e.field)]),
             field: format!("splits.{}", e.field),
             value: e.value,
             range: e.range.to_owned(),
@@ -473,20 +513,26 @@ pub fn load_scenario_with(
     })?;
     c.range(
         sp,
-        "quick_pct",
+        ("quick_pct", None),
         s.quick_pct.len() as f64,
         "at least one split",
         !s.quick_pct.is_empty(),
     )?;
-    for &q in &s.quick_pct {
-        c.range(sp, "quick_pct", q, pct, (0.0..=100.0).contains(&q))?;
+    for (i, &q) in s.quick_pct.iter().enumerate() {
+        c.range(
+            sp,
+            ("quick_pct", Some(i)),
+            q,
+            pct,
+            (0.0..=100.0).contains(&q),
+        )?;
     }
     let o = &params.outputs;
     let op = Some("outputs");
-    for &q in &o.time_history_splits_pct {
+    for (i, &q) in o.time_history_splits_pct.iter().enumerate() {
         c.range(
             op,
-            "time_history_splits_pct",
+            ("time_history_splits_pct", Some(i)),
             q,
             pct,
             (0.0..=100.0).contains(&q),
@@ -494,48 +540,27 @@ pub fn load_scenario_with(
     }
     c.range(
         op,
-        "time_history_duration_s",
+        ("time_history_duration_s", None),
         o.time_history_duration_s,
         "(0, t_end_s] s",
         o.time_history_duration_s > 0.0 && o.time_history_duration_s <= params.t_end_s,
     )?;
     c.range(
         None,
-        "soils",
+        ("soils", None),
         params.soils.len() as f64,
         "at least one soil",
         !params.soils.is_empty(),
     )?;
-    // A soil is looked up beside the scenario first (the `soils/` folder next to its
-    // `scenarios/` folder, so that a user crate can ship its own soils with its scenarios),
-    // then in the data directory.
-    let own_root = path
-        .parent()
-        .filter(|p| p.file_name().is_some_and(|n| n == "scenarios"))
-        .and_then(Path::parent);
-    let own_soils = own_root.map(|root| root.join("soils"));
+    let files = Resolver::new(path, "scenarios", data_dir);
     let soil_paths = params
         .soils
         .iter()
-        .map(|s| {
-            let file = format!("{s}.toml");
-            match own_soils.as_ref().map(|d| d.join(&file)) {
-                Some(own) if own.is_file() => Ok(own),
-                _ => c.file("soils", data_dir.join("soils").join(&file)),
-            }
-        })
+        .enumerate()
+        .map(|(i, s)| c.file(&files, ("soils", Some(i)), s))
         .collect::<Result<Vec<_>, _>>()?;
-    let tire_file = format!("{}.toml", params.tire);
-    let tire_path = match own_root.map(|r| r.join("tires").join(&tire_file)) {
-        Some(own) if own.is_file() => own,
-        _ => c.file("tire", data_dir.join("tires").join(&tire_file))?,
-    };
-    let vehicle_path = c.file(
-        "vehicle",
-        data_dir
-            .join("vehicles")
-            .join(format!("{}.toml", params.vehicle)),
-    )?;
+    let tire_path = c.file(&files, ("tire", None), &params.tire)?;
+    let vehicle_path = c.file(&files, ("vehicle", None), &params.vehicle)?;
     // The run settings, validated by the vehicle model (the split is checked above).
     let run = RunParams {
         split_rear_pct: 50.0,
@@ -548,7 +573,7 @@ pub fn load_scenario_with(
     };
     RunConfig::try_from(run).map_err(|source| ScenarioError::Vehicle {
         path: path.to_owned(),
-        line: line_of_key(&text, None, source.field()),
+        line: doc.line(&[Step::Key(source.field())]),
         source,
     })?;
     let tire = registry.load_tire(&tire_path)?;
@@ -558,8 +583,8 @@ pub fn load_scenario_with(
         Some(cg) => {
             let line = |field: Option<&str>| {
                 field
-                    .and_then(|f| line_of_key(&text, Some("cg"), f))
-                    .or_else(|| line_of_key(&text, Some("cg"), "cg_to_front_axle_m"))
+                    .and_then(|f| doc.line(&[Step::Key("cg"), Step::Key(f)]))
+                    .or_else(|| doc.line(&[Step::Key("cg"), Step::Key("cg_to_front_axle_m")]))
             };
             if !vehicle.params.axles.is_empty() {
                 let source = vehicle::ChassisError::Axles(vehicle::AxleError::Layout(
@@ -582,7 +607,7 @@ pub fn load_scenario_with(
             })?
         }
     };
-    let distribution = axle_layout(path, &text, &params, &chassis)?;
+    let distribution = axle_layout(&doc, &params, &chassis)?;
     Ok(Scenario {
         name,
         path: path.to_owned(),
@@ -599,19 +624,25 @@ pub fn load_scenario_with(
 /// `[splits]` for a two-axle vehicle, `distribution_pct` for more: the validated
 /// distribution, or a named error with the file and line.
 fn axle_layout(
-    path: &Path,
-    text: &str,
+    doc: &Doc<'_>,
     params: &ScenarioParams,
     chassis: &Chassis,
 ) -> Result<Option<Distribution>, ScenarioError> {
+    let path = doc.path();
     let axles = chassis.axle_count();
-    let err = |key: &str, value: f64, range: String| ScenarioError::OutOfRange {
-        path: path.to_owned(),
-        line: line_of_key(text, None, key).or_else(|| line_of_key(text, Some(key), "start_pct")),
-        field: key.to_owned(),
-        value,
-        range,
+    // The line of the key (a `[splits]` table: its header), or of an axle's entry.
+    let err_at = |key: &str, entry: Option<usize>, value: f64, range: String| {
+        let mut steps = vec![Step::Key(key)];
+        steps.extend(entry.map(Step::Index));
+        ScenarioError::OutOfRange {
+            path: path.to_owned(),
+            line: doc.nearest_line(&steps),
+            field: key.to_owned(),
+            value,
+            range,
+        }
     };
+    let err = |key: &str, value: f64, range: String| err_at(key, None, value, range);
     match (&params.distribution_pct, axles) {
         (None, 2) if params.splits.is_none() => Err(err(
             "splits",
@@ -623,8 +654,7 @@ fn axle_layout(
             if o.time_history && o.time_history_splits_pct.is_empty() {
                 return Err(ScenarioError::OutOfRange {
                     path: path.to_owned(),
-                    line: line_of_key(text, Some("outputs"), "time_history")
-                        .or_else(|| line_of_key(text, None, "outputs")),
+                    line: doc.nearest_line(&[Step::Key("outputs"), Step::Key("time_history")]),
                     field: "outputs.time_history_splits_pct".into(),
                     value: 0.0,
                     range: "at least one split when time_history = true".into(),
@@ -659,7 +689,7 @@ fn axle_layout(
             if !histories.is_empty() {
                 return Err(ScenarioError::OutOfRange {
                     path: path.to_owned(),
-                    line: line_of_key(text, Some("outputs"), "time_history_splits_pct"),
+                    line: doc.line(&[Step::Key("outputs"), Step::Key("time_history_splits_pct")]),
                     field: "outputs.time_history_splits_pct".into(),
                     value: histories.len() as f64,
                     range: format!(
@@ -674,8 +704,9 @@ fn axle_layout(
                     DistributionError::Sum { sum } => {
                         err("distribution_pct", sum, "entries summing to 100 %".into())
                     }
-                    DistributionError::Entry { axle, value } => err(
+                    DistributionError::Entry { axle, value } => err_at(
                         "distribution_pct",
+                        axle.checked_sub(1),
                         value,
                         format!("[0, 100] % for each axle (axle {axle})"),
                     ),
