@@ -347,3 +347,55 @@ fn a_map_resolves_its_files_as_a_scenario_does() {
         other => panic!("unexpected {other:?}"),
     }
 }
+
+/// The 6x6's `[[axle]]` tables written as one array of inline tables, one axle a line,
+/// with the front axle's `position_m` set to `front`.
+fn inline_axles(front: f64) -> String {
+    let truck =
+        std::fs::read_to_string(data_dir().join("vehicles/truck_6x6.toml")).expect("vehicle");
+    let (head, axles) = truck.split_once("[[axle]]").expect("axle tables");
+    let entries: Vec<String> = axles
+        .split("[[axle]]")
+        .enumerate()
+        .map(|(i, table)| {
+            let fields: Vec<String> = table
+                .lines()
+                .skip(1)
+                .map(|l| l.split_once('#').map_or(l, |(kv, _)| kv).trim())
+                .filter(|kv| !kv.is_empty())
+                .map(|kv| {
+                    if i == 0 && kv.starts_with("position_m") {
+                        format!("position_m = {front:?}")
+                    } else {
+                        kv.to_owned()
+                    }
+                })
+                .collect();
+            format!("  {{ {} }},", fields.join(", "))
+        })
+        .collect();
+    // A key of the top level: before the first table.
+    let array = format!("axle = [\n{}\n]\n\n[cruise_control]", entries.join("\n"));
+    head.replacen("[cruise_control]", &array, 1)
+}
+
+/// An axle's validation error is reported at the line of its entry when the `[[axle]]`
+/// tables are written as an array of inline tables (the old scanner looked for
+/// `[[axle]]` headers only, and gave no line).
+#[test]
+fn an_axle_of_an_inline_array_is_reported_at_its_line() {
+    let dir = TempDir::new("vehicle-inline-axles");
+    let good = write(dir.path(), "good.toml", &inline_axles(2.0));
+    let (_, chassis) = load_vehicle(&good).expect("the inline axles load");
+    assert_eq!(chassis.axle_count(), 3);
+    let text = inline_axles(-0.5);
+    let path = write(dir.path(), "bad.toml", &text);
+    let e = load_vehicle(&path).expect_err("axle 2 not behind axle 1");
+    match &e {
+        ScenarioError::Chassis { line, source, .. } => {
+            assert!(source.to_string().contains("axle 2"), "{source}");
+            assert_eq!(*line, line_starting(&text, "{ position_m = -0.4"), "{e}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
