@@ -1,9 +1,9 @@
 //! Parameter files as TOML documents with their spans: every soil, tire, vehicle, scenario,
-//! map and calibration file is parsed once by the toml crate into a [`Doc`], which keeps the
-//! byte span of every key, table and array element as written. An error is located from
-//! those spans, never by reading the text again: a serde error through its own span
-//! ([`toml::de::Error::span`]), a validation error after deserialising (a value out of range)
-//! through the path of its field in the document. Inline tables (`bekker_reece = { … }`),
+//! map and calibration file is parsed once by the toml crate (`toml::de::DeTable`) into a
+//! document that keeps the byte span of every key, table and array element as written. An
+//! error is located from those spans, never by reading the text again: a serde error through
+//! its own span ([`toml::de::Error::span`]), a validation error after deserialising (a value
+//! out of range) through the path of its field in the document. Inline tables (`bekker_reece = { … }`),
 //! dotted keys, arrays of tables (`[[axle]]`) and arrays over several lines are located like
 //! `[table]`s and one-line values.
 //!
