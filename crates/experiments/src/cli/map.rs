@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::Context as _;
 
-use crate::engine::map::{run_groups, shard_groups};
+use crate::engine::map::run_groups;
 use crate::engine::vehicle::ContactCache;
 use crate::io::default_data_dir;
 use crate::io::mapfile::{load_map, map_data_dir};
@@ -96,7 +96,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
         );
         return Ok(ExitCode::SUCCESS);
     }
-    let groups = shard_groups(manifest.groups, index, count);
+    let groups = manifest.shard_groups[index].clone();
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(j) = a.jobs {
@@ -117,14 +117,23 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
         .flat_map(|g| &g.points)
         .filter(|p| p.assessment.goes())
         .count();
+    let copied: Vec<_> = results.iter().filter(|g| g.copied_from.is_some()).collect();
+    let copied_points: usize = copied.iter().map(|g| g.points.len()).sum();
     println!(
         "map {}: shard {index}/{count}: {} points ({n_go} go) in {} groups, {seconds:.1} s on \
-         {threads} threads ({:.1} points/s per thread)",
+         {threads} threads ({:.1} computed points/s per thread)",
         map.spec.name,
         marker.points,
         groups.len(),
-        marker.points as f64 / seconds.max(1e-9) / threads as f64,
+        (marker.points - copied_points) as f64 / seconds.max(1e-9) / threads as f64,
     );
+    if !copied.is_empty() {
+        println!(
+            "  {} groups ({copied_points} points) copied rather than computed: the inflation \
+             changes nothing for two axles on a rigid wheel or a user tire",
+            copied.len(),
+        );
+    }
     for f in &marker.files {
         println!("  wrote {}", out.join(f).display());
     }

@@ -10,6 +10,16 @@
 //!   depend on how the groups are shared out.
 //! * Point ids: `group_id · n_grades + grade index`; group ids in the order vehicle, soil,
 //!   inflation, speed, split.
+//! * **Copies**: where the inflation pressure provably cannot change a group's answer, the
+//!   group is computed once, at its first inflation, and its rows are copied to the other
+//!   inflations ([`MapSpec::copy_sources`]). That holds for a two-axle vehicle on the rigid
+//!   wheel (a soil whose `tire_mode` is `rigid`) or on a user tire: neither contact depends on
+//!   the pressure, and the two-axle steady state, its traction reserve and so the
+//!   gradeability read the run's pressure nowhere else (its loads are statically determinate;
+//!   the tire stiffness `k_t(p)` enters only the time simulation). It does not hold with
+//!   three or more axles, whose loads depend on the series stiffness
+//!   `k_k k_t(p) / (k_k + k_t(p))`, nor for `tire_mode` `flexible` or `auto`. A class of
+//!   copies is sharded whole, so a shard never computes a group it does not own.
 //!
 //! Every point is solved by [`vehicle::mobility`] on the tabulated contact of its tire,
 //! soil and inflation ([`ContactCache`]); its tables are solved on demand and give the
@@ -24,7 +34,9 @@ use vehicle::{
     SteadyError, SteadyState, axles_mobility, mobility, steady_state,
 };
 
-use super::models::{Soil, TireFile};
+use tire::TireChoice;
+
+use super::models::{Soil, TireFile, TireSpec};
 use super::vehicle::{ContactCache, EngineError, VehicleTire};
 
 /// Width to which a gradeability is bisected \[percentage points\]: half the 0.1 pp
@@ -212,15 +224,84 @@ impl MapSpec {
     pub fn point_id(&self, group: u32, grade: usize) -> u32 {
         group * self.grades_pct.len() as u32 + grade as u32
     }
-}
 
-/// The groups shard `shard` of `n_shards` owns: every `n_shards`-th group from `shard` on,
-/// so that the shards differ by at most one group.
-pub fn shard_groups(n_groups: usize, shard: usize, n_shards: usize) -> Vec<u32> {
-    (shard..n_groups)
-        .step_by(n_shards.max(1))
-        .map(|g| g as u32)
-        .collect()
+    /// Whether the inflation pressure cannot change `group`'s rows (module docs, "Copies"):
+    /// a two-axle vehicle on the rigid wheel, or on a user tire.
+    pub fn inflation_changes_nothing(&self, group: &Group) -> bool {
+        self.vehicles[group.vehicle].chassis.axle_count() == 2
+            && match &self.tire.model {
+                TireSpec::Pair(_) => self.soils[group.soil].tire_mode() == TireChoice::Rigid,
+                // A user tire is used as it is: the pressure enters only the tire stiffness.
+                TireSpec::Model(_) => true,
+            }
+    }
+
+    /// For every group, in id order, the id of the group whose rows it takes: its own id
+    /// when it is computed, else the first inflation of its vehicle, soil, speed and policy
+    /// whose run settings are valid ([`MapSpec::inflation_changes_nothing`]). A group
+    /// whose own settings are not valid is computed (and fails as it would alone).
+    pub fn copy_sources(&self) -> Vec<u32> {
+        let groups = self.groups();
+        let valid = |g: &Group| {
+            let split = g.policy.fixed_split_pct().unwrap_or(50.0);
+            let grade = self.grades_pct.first().copied().unwrap_or(0.0);
+            RunConfig::try_from(run_params(self, g, split, grade)).is_ok()
+        };
+        groups
+            .iter()
+            .map(|g| {
+                if g.inflation == 0 || !self.inflation_changes_nothing(g) || !valid(g) {
+                    return g.id;
+                }
+                // Within a vehicle, ids run over soil, inflation, speed, policy: one
+                // inflation step is `n_speeds · n_policies` ids.
+                let n_policies = match &self.policy {
+                    SplitPolicy::Fixed(v) => v.len(),
+                    SplitPolicy::Optimal { .. } => 1,
+                } as u32;
+                let stride = self.speeds_kmh.len() as u32 * n_policies;
+                (0..g.inflation)
+                    .map(|j| &groups[(g.id - (g.inflation - j) as u32 * stride) as usize])
+                    .find(|c| {
+                        (c.vehicle, c.soil, c.speed) == (g.vehicle, g.soil, g.speed)
+                            && c.policy == g.policy
+                            && valid(c)
+                    })
+                    .map_or(g.id, |c| c.id)
+            })
+            .collect()
+    }
+
+    /// The groups of each of `n_shards` shards, each in id order: the classes of groups
+    /// that share their rows ([`MapSpec::copy_sources`]; a computed group alone is a class
+    /// of one), in the order of their computed group, dealt out in turn, so that the shards
+    /// differ by at most one computed group and no shard computes a group for another.
+    pub fn shards(&self, n_shards: usize) -> Vec<Vec<u32>> {
+        let n_shards = n_shards.max(1);
+        let sources = self.copy_sources();
+        let mut out = vec![Vec::new(); n_shards];
+        // The shard of each computed group (a source is its own source, and comes first).
+        let mut shard_of = vec![0; sources.len()];
+        let mut classes = 0;
+        for (id, &src) in sources.iter().enumerate() {
+            if src as usize == id {
+                shard_of[id] = classes % n_shards;
+                classes += 1;
+            }
+            let shard = shard_of[src as usize];
+            out[shard].push(id as u32);
+        }
+        out
+    }
+
+    /// The groups shard `shard` of `n_shards` owns ([`MapSpec::shards`]; none when `shard`
+    /// is not below `n_shards`).
+    pub fn shard_groups(&self, shard: usize, n_shards: usize) -> Vec<u32> {
+        self.shards(n_shards)
+            .into_iter()
+            .nth(shard)
+            .unwrap_or_default()
+    }
 }
 
 /// The evaluation of one point (or one grade of a gradeability search).
@@ -317,18 +398,65 @@ pub struct GroupResult {
     pub points: Vec<PointRow>,
     /// The gradeability.
     pub gradeability: GradeabilityRow,
+    /// The group whose rows these are a copy of (module docs, "Copies"); `None` when the
+    /// group was computed.
+    pub copied_from: Option<u32>,
+}
+
+impl GroupResult {
+    /// These rows as the rows of `group`: its id, point ids and inflation, the rest as
+    /// computed.
+    fn copied_to(&self, spec: &MapSpec, group: &Group) -> Self {
+        Self {
+            points: self
+                .points
+                .iter()
+                .enumerate()
+                .map(|(k, p)| PointRow {
+                    point_id: spec.point_id(group.id, k),
+                    group: *group,
+                    ..p.clone()
+                })
+                .collect(),
+            gradeability: GradeabilityRow {
+                group: *group,
+                ..self.gradeability.clone()
+            },
+            copied_from: Some(self.gradeability.group.id),
+        }
+    }
 }
 
 /// Evaluates the groups `ids` of `spec` in parallel on the current rayon pool, in id order.
+/// A group whose inflation changes nothing takes a copy of its class's computed group
+/// ([`MapSpec::copy_sources`]), which is computed once (even when it is not among `ids`).
 pub fn run_groups(
     spec: &MapSpec,
     ids: &[u32],
     cache: &ContactCache,
 ) -> Result<Vec<GroupResult>, EngineError> {
     let groups = spec.groups();
-    ids.par_iter()
+    let sources = spec.copy_sources();
+    let mut computed: Vec<u32> = ids.iter().map(|&id| sources[id as usize]).collect();
+    computed.sort_unstable();
+    computed.dedup();
+    let results = computed
+        .par_iter()
         .map(|&id| evaluate_group(spec, &groups[id as usize], cache))
-        .collect()
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(ids
+        .iter()
+        .map(|&id| {
+            let src = sources[id as usize];
+            // `computed` is sorted and holds every source.
+            let k = computed.binary_search(&src).unwrap_or_default();
+            if src == id {
+                results[k].clone()
+            } else {
+                results[k].copied_to(spec, &groups[id as usize])
+            }
+        })
+        .collect())
 }
 
 /// Evaluates one group: its grid grades, then its gradeability.
@@ -351,6 +479,7 @@ pub fn evaluate_group(
     Ok(GroupResult {
         points,
         gradeability,
+        copied_from: None,
     })
 }
 
@@ -386,21 +515,13 @@ impl<'a> Evaluator<'a> {
     }
 
     fn config(&self, split_pct: f64, grade_pct: f64) -> Result<RunConfig, EngineError> {
-        let speed = self.spec.speeds_kmh[self.group.speed];
-        RunConfig::try_from(RunParams {
-            split_rear_pct: split_pct,
-            target_speed_kmh: speed,
-            initial_speed_kmh: speed,
-            grade: grade_pct / 100.0,
-            inflation_kpa: self.spec.inflations_kpa[self.group.inflation],
-            dt_s: 2e-3,
-            t_end_s: 40.0,
-        })
-        .map_err(|source| EngineError::RunSettings {
-            scenario: self.spec.name.clone(),
-            split_rear_pct: split_pct,
-            source,
-        })
+        RunConfig::try_from(run_params(self.spec, &self.group, split_pct, grade_pct)).map_err(
+            |source| EngineError::RunSettings {
+                scenario: self.spec.name.clone(),
+                split_rear_pct: split_pct,
+                source,
+            },
+        )
     }
 
     /// One split at one grade: its mobility, or the outcome that leaves it no feasible
@@ -681,6 +802,22 @@ impl<'a> Evaluator<'a> {
             }
         }
         Ok(row("bracketed", Some((lo.0, &lo.1)), Some((hi.0, &hi.1))))
+    }
+}
+
+/// The run settings of `group` at split `split_pct` \[%\] and grade `grade_pct` \[%\]
+/// (the steady-state solvers read the split, speed, grade and, with three or more axles,
+/// the pressure; the time step and duration are the time simulation's).
+fn run_params(spec: &MapSpec, group: &Group, split_pct: f64, grade_pct: f64) -> RunParams {
+    let speed = spec.speeds_kmh[group.speed];
+    RunParams {
+        split_rear_pct: split_pct,
+        target_speed_kmh: speed,
+        initial_speed_kmh: speed,
+        grade: grade_pct / 100.0,
+        inflation_kpa: spec.inflations_kpa[group.inflation],
+        dt_s: 2e-3,
+        t_end_s: 40.0,
     }
 }
 

@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 
 use vehicle::{MAX_AXLES, WheelSteady};
 
-use crate::engine::map::{GradeabilityRow, Group, GroupResult, MapSpec, PointRow, shard_groups};
+use crate::engine::map::{GradeabilityRow, Group, GroupResult, MapSpec, PointRow};
 use crate::io::files::{self, FileError};
 use crate::io::mapfile::MapFile;
 use crate::io::table::{Table, TableError};
@@ -70,7 +70,7 @@ impl Manifest {
     pub fn new(map: &MapFile, n: usize) -> Self {
         let spec = &map.spec;
         let n_groups = spec.groups().len();
-        let shard_groups: Vec<Vec<u32>> = (0..n).map(|i| shard_groups(n_groups, i, n)).collect();
+        let shard_groups = spec.shards(n);
         let shard_points = shard_groups
             .iter()
             .map(|gs| {
