@@ -9,7 +9,7 @@
 //!   printing in the library code of `terrain`, `tire`, `vehicle`, and none of them depends
 //!   on polars or plotters (`cargo tree`).
 //! * Invariant 5: the layers of `experiments` (engine, io, figures, cli) import only from the
-//!   layers before them; `io`'s file inputs (`params`, `registry`, `scenario`, `mapfile`, `calibfile`,
+//!   layers before them; `io`'s file inputs (`params`, `registry`, `provenance`, `scenario`, `mapfile`, `calibfile`,
 //!   `files`) never import its outputs (`table`, `tables`, `metadata`, `plot`, `mapout`,
 //!   `calibout`); the
 //!   engine does no I/O and
@@ -261,6 +261,7 @@ fn layers(root: &Path, problems: &mut Vec<String>) -> Result<()> {
                 && [
                     "params",
                     "registry",
+                    "provenance",
                     "scenario",
                     "mapfile",
                     "calibfile",

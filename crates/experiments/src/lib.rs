@@ -38,5 +38,51 @@ pub mod figures;
 
 pub use io::{params, registry, scenario};
 
+/// Registers the soil model type `$model` as the soil kind `$kind` in `$registry` and gives
+/// the registry back, recording the calling crate's name and version (expanded at the call
+/// site, so they are the caller's, not this crate's) beside the model's type in every
+/// table's metadata and map manifest ([`io::provenance`]):
+///
+/// ```
+/// # use experiments::registry::Registry;
+/// # use terrain::BekkerReece;
+/// let registry = experiments::register_soil!(Registry::builtin(), BekkerReece, "my_sand");
+/// assert!(registry.soil_kinds().contains(&"my_sand".to_owned()));
+/// ```
+///
+/// # Panics
+/// As [`registry::Registry::with_soil`], on a kind name that cannot be a table.
+#[macro_export]
+macro_rules! register_soil {
+    ($registry:expr, $model:ty, $kind:expr $(,)?) => {
+        $registry.with_soil_by::<$model>(
+            $kind,
+            $crate::io::provenance::CrateId {
+                name: ::core::env!("CARGO_PKG_NAME"),
+                version: ::core::env!("CARGO_PKG_VERSION"),
+            },
+        )
+    };
+}
+
+/// Registers the tire model type `$model` as the tire kind `$kind` in `$registry` and gives
+/// the registry back, recording the calling crate's name and version as
+/// [`register_soil!`] does.
+///
+/// # Panics
+/// As [`registry::Registry::with_tire`], on a kind name that cannot be a tire kind.
+#[macro_export]
+macro_rules! register_tire {
+    ($registry:expr, $model:ty, $kind:expr $(,)?) => {
+        $registry.with_tire_by::<$model>(
+            $kind,
+            $crate::io::provenance::CrateId {
+                name: ::core::env!("CARGO_PKG_NAME"),
+                version: ::core::env!("CARGO_PKG_VERSION"),
+            },
+        )
+    };
+}
+
 #[cfg(feature = "outputs")]
 pub use figures::run::{RunConfig, RunError, RunSummary, run};

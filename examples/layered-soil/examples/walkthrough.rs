@@ -51,6 +51,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         soils: &[&soil],
         tires: &[&tire],
         scenarios: &[],
+        models: &registry.models(), // the registered kinds, their crates and versions
     };
     let meta = table_metadata(
         data,

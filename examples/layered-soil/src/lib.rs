@@ -29,7 +29,9 @@ pub use soil::{HardpanParams, LayeredSoil, LayeredSoilParams};
 
 use experiments::registry::Registry;
 
-/// tractive's built-in soil kinds plus `layered` ([`LayeredSoil`]).
+/// tractive's built-in soil kinds plus `layered` ([`LayeredSoil`]). The macro records this
+/// crate's name and version with the kind, so that every table's metadata and a map's
+/// manifest say which code the soil came from.
 pub fn registry() -> Registry {
-    Registry::builtin().with_soil::<LayeredSoil>("layered")
+    experiments::register_soil!(Registry::builtin(), LayeredSoil, "layered")
 }

@@ -38,6 +38,9 @@ pub use wheel::{PlateWheel, PlateWheelParams};
 use experiments::registry::Registry;
 
 /// tractive's built-in kinds plus the tire kind `plate_wheel` ([`PlateWheel`]).
+///
+/// The macro records this crate's name and version with the kind, so that every table's
+/// metadata and a map's manifest say which code the tire came from.
 pub fn registry() -> Registry {
-    Registry::builtin().with_tire::<PlateWheel>("plate_wheel")
+    experiments::register_tire!(Registry::builtin(), PlateWheel, "plate_wheel")
 }

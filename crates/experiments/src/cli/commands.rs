@@ -26,6 +26,7 @@ use crate::io::files::remove_stale_temps;
 use crate::io::metadata::{TableInputs, table_metadata};
 use crate::io::params::{ParamsError, parse_params, read_params_file};
 use crate::io::plot::{Panel, PlotSpec, Series, render};
+use crate::io::provenance::ModelOrigin;
 use crate::io::registry::Registry;
 use crate::io::scenario::{Scenario, ScenarioError, load_scenario_with, load_vehicle};
 use crate::io::table::TableFormat;
@@ -221,6 +222,8 @@ fn scenario_soils(registry: &Registry, s: &Scenario) -> Result<Vec<Soil>, Params
 pub(super) struct Job {
     pub(super) scenario: Scenario,
     soils: Vec<Soil>,
+    /// The registered models, for the tables' metadata.
+    models: Vec<ModelOrigin>,
     data_dir: PathBuf,
     grid: Grid,
     contacts: ContactCache,
@@ -237,6 +240,7 @@ impl Job {
         Ok(Self {
             scenario,
             soils,
+            models: registry.models(),
             data_dir,
             grid,
             contacts: ContactCache::default(),
@@ -297,6 +301,7 @@ impl Writer<'_> {
             soils: &soils,
             tires: &[&self.scenario.tire],
             scenarios: &[self.scenario],
+            models: &self.job.models,
         };
         let data_dir = &self.job.data_dir;
         let mut meta = table_metadata(

@@ -14,6 +14,7 @@ use crate::io::mapfile::{load_map, map_data_dir};
 use crate::io::mapout::{
     FolderState, Manifest, check_folder, check_map, publish_manifest, write_shard,
 };
+use crate::io::provenance::ModelsIdentity;
 use crate::io::registry::Registry;
 
 use super::commands::InvalidInput;
@@ -84,7 +85,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
             .join(&map.spec.name)
     });
     let Shard { index, count } = a.shard;
-    let manifest = Manifest::new(&map, count);
+    let manifest = Manifest::new(&map, count, ModelsIdentity::of_running(registry.models())?);
     // Before anything is written: a folder of another map is refused, a complete shard is
     // skipped.
     if let FolderState::Complete(marker) = check_folder(&out, &manifest, index)? {

@@ -186,10 +186,12 @@ fn file_metadata(
             tires.push(&s.tire);
         }
     }
+    let models = cfg.registry.models();
     let inputs = TableInputs {
         soils: &soils,
         tires: &tires,
         scenarios: &scenario_refs,
+        models: &models,
     };
     Ok(table_metadata(
         &cfg.data_dir,

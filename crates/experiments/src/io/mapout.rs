@@ -20,7 +20,9 @@
 //! exists, after which the one in place must be equal), then writes its parts and its marker
 //! last, so a shard with a marker is complete and is skipped when it runs again (a
 //! re-submitted job resumes), and a shard that fails leaves nothing. A folder whose manifest
-//! has another hash or another N is refused before anything is computed or written.
+//! has another hash or another N, or records other code (another executable or other
+//! registered models, [`crate::io::provenance`]), is refused before anything is computed or
+//! written.
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -34,6 +36,7 @@ use vehicle::{MAX_AXLES, WheelSteady};
 use crate::engine::map::{GradeabilityRow, Group, GroupResult, MapSpec, PointRow};
 use crate::io::files::{self, FileError};
 use crate::io::mapfile::MapFile;
+use crate::io::provenance::ModelsIdentity;
 use crate::io::table::{Table, TableError};
 use crate::io::tables::{LOAD_COLS, PULL_COLS, SINKAGE_COLS, SLIP_COLS, with_per_axle};
 
@@ -63,11 +66,16 @@ pub struct Manifest {
     pub shard_points: Vec<Vec<u32>>,
     /// The group ids of each shard.
     pub shard_groups: Vec<Vec<u32>>,
+    /// The code that computes it: the registered models and the executable's SHA-256
+    /// ([`crate::io::provenance`]); a shard resumes only under the same. `None` in a manifest
+    /// written before it was recorded (such a folder is refused).
+    #[serde(default)]
+    pub models: Option<ModelsIdentity>,
 }
 
 impl Manifest {
-    /// The manifest of `map` split into `n` shards.
-    pub fn new(map: &MapFile, n: usize) -> Self {
+    /// The manifest of `map` split into `n` shards, computed by the code `models`.
+    pub fn new(map: &MapFile, n: usize, models: ModelsIdentity) -> Self {
         let spec = &map.spec;
         let n_groups = spec.groups().len();
         let shard_groups = spec.shards(n);
@@ -94,6 +102,7 @@ impl Manifest {
                 .collect(),
             shard_points,
             shard_groups,
+            models: Some(models),
         }
     }
 }
@@ -130,6 +139,20 @@ pub enum MapDirError {
         /// What this run would write.
         expected: String,
     },
+    /// The folder holds this map computed by other code (another executable or other
+    /// registered models): never resumed, since its rows might differ.
+    #[error(
+        "{}: the folder holds this map computed by other code: {}; a map is resumed only by \
+         the binary and models that began it: use another --out folder, or remove this one",
+        dir.display(),
+        changes.join("; ")
+    )]
+    ModelsChanged {
+        /// The folder.
+        dir: PathBuf,
+        /// What changed, one phrase each.
+        changes: Vec<String>,
+    },
     /// The folder is not a map output (no manifest).
     #[error("{}: not a map output folder (no manifest.json)", dir.display())]
     NotAMap {
@@ -155,7 +178,10 @@ pub enum MapDirError {
 impl MapDirError {
     /// Whether the error is the user's input (a foreign or missing map folder, exit 2).
     pub fn is_invalid_input(&self) -> bool {
-        matches!(self, Self::Foreign { .. } | Self::NotAMap { .. })
+        matches!(
+            self,
+            Self::Foreign { .. } | Self::ModelsChanged { .. } | Self::NotAMap { .. }
+        )
     }
 }
 
@@ -197,6 +223,26 @@ fn describe(m: &Manifest) -> String {
     )
 }
 
+/// Why `found` (in `dir`) is not `expected`: another map (hash, N, points), or the same map
+/// computed by other code, naming what changed.
+fn refusal(dir: &Path, found: &Manifest, expected: &Manifest) -> MapDirError {
+    let same_map = Manifest {
+        models: expected.models.clone(),
+        ..found.clone()
+    } == *expected;
+    match &expected.models {
+        Some(now) if same_map => MapDirError::ModelsChanged {
+            dir: dir.to_owned(),
+            changes: ModelsIdentity::changes(found.models.as_ref(), now),
+        },
+        _ => MapDirError::Foreign {
+            dir: dir.to_owned(),
+            found: describe(found),
+            expected: describe(expected),
+        },
+    }
+}
+
 /// What a shard finds in its output folder before it computes.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum FolderState {
@@ -215,13 +261,7 @@ pub fn check_folder(
     shard: usize,
 ) -> Result<FolderState, MapDirError> {
     match read_manifest(dir)? {
-        Some(found) if found != *manifest => {
-            return Err(MapDirError::Foreign {
-                dir: dir.to_owned(),
-                found: describe(&found),
-                expected: describe(manifest),
-            });
-        }
+        Some(found) if found != *manifest => return Err(refusal(dir, &found, manifest)),
         Some(_) => {}
         None => {
             for sub in ["points", "gradeability", "shards"] {
@@ -321,11 +361,7 @@ pub fn publish_manifest(dir: &Path, manifest: &Manifest, shard: usize) -> Result
             if found == *manifest {
                 Ok(())
             } else {
-                Err(MapDirError::Foreign {
-                    dir: dir.to_owned(),
-                    found: describe(&found),
-                    expected: describe(manifest),
-                })
+                Err(refusal(dir, &found, manifest))
             }
         }
         Err(e) => Err(io_err(&path)(e).into()),
@@ -582,6 +618,10 @@ pub fn write_shard(
             map.parameters_sha256.clone(),
         ),
         ("tractive.shard".to_owned(), format!("{shard}/{n}")),
+        (
+            "tractive.models".to_owned(),
+            serde_json::to_string(&manifest.models).unwrap_or_default(),
+        ),
     ];
     let mut files = Vec::new();
     let mut n_points = 0;

@@ -1,6 +1,7 @@
-//! The file-level metadata of a table: what computed it, on which grid, from which parameter
-//! files, and the SHA-256 of the resolved parameters (changing any input that determines the
-//! table changes the hash).
+//! The file-level metadata of a table: what computed it (the crate version and the registered
+//! models' identity, [`crate::io::provenance`]), on which grid, from which parameter files,
+//! and the SHA-256 of the resolved parameters (changing any input that determines the table
+//! changes the hash).
 
 use std::path::Path;
 
@@ -8,6 +9,7 @@ use sha2::{Digest, Sha256};
 
 use crate::engine::Grid;
 use crate::engine::models::{Soil, TireFile};
+use crate::io::provenance::ModelOrigin;
 use crate::io::scenario::Scenario;
 
 /// A path relative to the data directory's parent (`data/soils/dry_sand.toml`), so that the
@@ -25,7 +27,7 @@ pub fn display_path(data_dir: &Path, p: &Path) -> String {
 }
 
 /// The parameter files a table was computed from: soils, tires and, for vehicle tables,
-/// the scenarios with their vehicle files.
+/// the scenarios with their vehicle files; and the models the run had registered.
 #[derive(Debug, Clone, Copy)]
 pub struct TableInputs<'a> {
     /// The soils used.
@@ -34,12 +36,18 @@ pub struct TableInputs<'a> {
     pub tires: &'a [&'a TireFile],
     /// The scenarios used (each with its vehicle file and CG override).
     pub scenarios: &'a [&'a Scenario],
+    /// The registered model kinds and their origins
+    /// ([`Registry::models`](crate::io::registry::Registry::models)).
+    pub models: &'a [ModelOrigin],
 }
 
 /// File-level metadata of one table: crate version, `label` (e.g. `tractive.figure` = the
-/// figure id), grid, every parameter file used and the SHA-256 of the resolved parameters
+/// figure id), grid, every parameter file used, the SHA-256 of the resolved parameters
 /// (canonical JSON of every soil, tire, scenario and vehicle used: changing any input that
-/// determines the table changes the hash).
+/// determines the table changes the hash) and `tractive.models`, the registered kinds with
+/// their model types and registering crates' versions (JSON; not the executable's hash,
+/// which changes with every rebuild, so that a table stays byte-identical across builds of
+/// the same code).
 pub fn table_metadata(
     data_dir: &Path,
     label: (&str, &str),
@@ -104,6 +112,10 @@ pub fn table_metadata(
         ),
         ("tractive.parameters_sha256".into(), hex),
         ("tractive.resolved_parameters".into(), resolved.to_string()),
+        (
+            "tractive.models".into(),
+            serde_json::to_string(inputs.models).unwrap_or_default(),
+        ),
     ]
 }
 
@@ -119,6 +131,53 @@ mod tests {
             .find(|(k, _)| k == "tractive.parameters_sha256")
             .map(|(_, v)| v.clone())
             .unwrap_or_default()
+    }
+
+    /// `tractive.models` lists every registered kind with its model type and the crate that
+    /// registered it: the built-in kinds as tractive's own, a kind registered with the
+    /// macro with the calling crate's name and version.
+    #[test]
+    fn models_are_recorded() {
+        let data = default_data_dir();
+        let soil = load_soil(&data.join("soils/dry_sand.toml")).expect("soil");
+        let registry = crate::register_soil!(
+            crate::registry::Registry::builtin(),
+            terrain::BekkerReece,
+            "my_sand"
+        )
+        .with_soil::<terrain::Bekker>("plain");
+        let meta = table_metadata(
+            &data,
+            ("tractive.figure", "test"),
+            Grid::Quick,
+            &TableInputs {
+                soils: &[&soil],
+                tires: &[],
+                scenarios: &[],
+                models: &registry.models(),
+            },
+        );
+        let models = meta
+            .iter()
+            .find(|(k, _)| k == "tractive.models")
+            .map(|(_, v)| v.clone())
+            .unwrap_or_default();
+        let v = env!("CARGO_PKG_VERSION");
+        for entry in [
+            format!(
+                r#"{{"role":"soil","kind":"bekker_reece","model":"terrain::BekkerReece","crate":"experiments","version":"{v}"}}"#
+            ),
+            format!(
+                r#"{{"role":"soil","kind":"my_sand","model":"terrain::BekkerReece","crate":"experiments","version":"{v}"}}"#
+            ),
+            r#"{"role":"soil","kind":"plain","model":"terrain::Bekker","crate":null,"version":null}"#
+                .to_owned(),
+            format!(
+                r#"{{"role":"tire","kind":"rigid_flexible","model":"tire::RigidWheel | tire::ChanSandu | tire::AutoTire","crate":"experiments","version":"{v}"}}"#
+            ),
+        ] {
+            assert!(models.contains(&entry), "{entry} not in {models}");
+        }
     }
 
     /// The parameter hash of a vehicle table changes with the scenario and the
@@ -142,6 +201,7 @@ mod tests {
                     soils: &soil_refs,
                     tires: &[&s.tire],
                     scenarios: &[s],
+                    models: &[],
                 },
             )
         };

@@ -7,7 +7,9 @@
 //! * [`scenario`]: vehicle scenario and vehicle files into [`crate::engine::vehicle::VehicleCase`]s;
 //! * [`mapfile`]: mobility-map files into a [`crate::engine::map::MapSpec`];
 //! * [`calibfile`]: soil-calibration files (measured tests) into a [`calibration::Problem`];
-//! * [`files`]: atomic writes and the removal of temporary files a killed run left.
+//! * [`files`]: atomic writes and the removal of temporary files a killed run left;
+//! * [`provenance`]: the registered models' identity (kind, model type, crate and version)
+//!   and the running executable's hash, which tables and map manifests record.
 //!
 //! Outputs (the default feature `outputs`, which brings polars and plotters):
 //! * [`table`]: the table builder, the only module that knows polars and Parquet;
@@ -23,6 +25,7 @@ pub mod calibfile;
 pub mod files;
 pub mod mapfile;
 pub mod params;
+pub mod provenance;
 pub mod registry;
 pub mod scenario;
 

@@ -47,6 +47,7 @@ use tire::{TireChoice, TireModel};
 use crate::io::params::{
     PAIR_KIND, ParamsError, Soil, TireFile, TireSpec, key_line, parse, parse_pair, read, stem,
 };
+use crate::io::provenance::{CrateId, ModelOrigin, Role};
 
 /// A soil model that can be built from the parameter table of a soil file.
 ///
@@ -292,6 +293,8 @@ impl<M: SoilFromParams> SoilKind for Typed<M> {
 pub struct Registry {
     soils: BTreeMap<String, Arc<dyn SoilKind>>,
     tires: BTreeMap<String, Arc<dyn TireKind>>,
+    /// Where each kind's code comes from, by role and kind ([`Registry::models`]).
+    origins: BTreeMap<(Role, String), ModelOrigin>,
 }
 
 impl std::fmt::Debug for Registry {
@@ -316,22 +319,57 @@ impl Registry {
     /// The built-in kinds: the soils `bekker_reece` and `bekker`, the tire pair
     /// `rigid_flexible`.
     pub fn builtin() -> Self {
+        let pair = ModelOrigin::named(
+            Role::Tire,
+            PAIR_KIND,
+            format!(
+                "{} | {} | {}",
+                ModelOrigin::of::<tire::RigidWheel>(Role::Tire, PAIR_KIND, None).model,
+                ModelOrigin::of::<tire::ChanSandu>(Role::Tire, PAIR_KIND, None).model,
+                ModelOrigin::of::<tire::AutoTire>(Role::Tire, PAIR_KIND, None).model,
+            ),
+            Some(CrateId::TRACTIVE),
+        );
         Self {
             soils: BTreeMap::new(),
             tires: BTreeMap::new(),
+            origins: BTreeMap::from([((Role::Tire, PAIR_KIND.to_owned()), pair)]),
         }
-        .with_soil::<BekkerReece>("bekker_reece")
-        .with_soil::<Bekker>("bekker")
+        .with_soil_by::<BekkerReece>("bekker_reece", CrateId::TRACTIVE)
+        .with_soil_by::<Bekker>("bekker", CrateId::TRACTIVE)
+    }
+
+    /// The registered kinds' origins, sorted by role and kind: what a table's metadata and a
+    /// map's manifest record ([`crate::io::provenance`]).
+    pub fn models(&self) -> Vec<ModelOrigin> {
+        self.origins.values().cloned().collect()
     }
 
     /// The registry with the soil model `M` known as the table `[kind]` (replacing a kind of
-    /// that name). `kind` must not be `tire_mode` or `multi_pass`.
+    /// that name). `kind` must not be `tire_mode` or `multi_pass`. The tables' metadata and
+    /// a map's manifest record `M`'s type, but not the registering crate's version: register
+    /// with [`register_soil!`](crate::register_soil) to record it too.
     ///
     /// # Panics
     /// When `kind` is one of the reserved keys or not a bare TOML key (letters, digits, `_`,
     /// `-`): a programming error of the registering crate.
     #[must_use]
-    pub fn with_soil<M: SoilFromParams>(mut self, kind: &str) -> Self {
+    pub fn with_soil<M: SoilFromParams>(self, kind: &str) -> Self {
+        self.insert_soil::<M>(kind, None)
+    }
+
+    /// [`Registry::with_soil`], recording that the crate `by` registered it (what
+    /// [`register_soil!`](crate::register_soil) calls with the calling crate's name and
+    /// version).
+    ///
+    /// # Panics
+    /// As [`Registry::with_soil`].
+    #[must_use]
+    pub fn with_soil_by<M: SoilFromParams>(self, kind: &str, by: CrateId) -> Self {
+        self.insert_soil::<M>(kind, Some(by))
+    }
+
+    fn insert_soil<M: SoilFromParams>(mut self, kind: &str, by: Option<CrateId>) -> Self {
         assert!(
             !SOIL_KEYS.contains(&kind) && bare_key(kind),
             "`{kind}` cannot name a soil kind: it must be a bare key (letters, digits, `_`, `-`) \
@@ -339,17 +377,38 @@ impl Registry {
         );
         self.soils
             .insert(kind.to_owned(), Arc::new(Typed::<M>(PhantomData)));
+        self.origins.insert(
+            (Role::Soil, kind.to_owned()),
+            ModelOrigin::of::<M>(Role::Soil, kind, by),
+        );
         self
     }
 
     /// The registry with the tire model `T` known as the tire kind `kind` (replacing a kind
-    /// of that name).
+    /// of that name). The tables' metadata and a map's manifest record `T`'s type, but not
+    /// the registering crate's version: register with
+    /// [`register_tire!`](crate::register_tire) to record it too.
     ///
     /// # Panics
     /// When `kind` is not a bare TOML key, is `kind` or is the built-in pair's
     /// `rigid_flexible`: a programming error of the registering crate.
     #[must_use]
-    pub fn with_tire<T: TireFromParams>(mut self, kind: &str) -> Self {
+    pub fn with_tire<T: TireFromParams>(self, kind: &str) -> Self {
+        self.insert_tire::<T>(kind, None)
+    }
+
+    /// [`Registry::with_tire`], recording that the crate `by` registered it (what
+    /// [`register_tire!`](crate::register_tire) calls with the calling crate's name and
+    /// version).
+    ///
+    /// # Panics
+    /// As [`Registry::with_tire`].
+    #[must_use]
+    pub fn with_tire_by<T: TireFromParams>(self, kind: &str, by: CrateId) -> Self {
+        self.insert_tire::<T>(kind, Some(by))
+    }
+
+    fn insert_tire<T: TireFromParams>(mut self, kind: &str, by: Option<CrateId>) -> Self {
         assert!(
             kind != PAIR_KIND && kind != "kind" && bare_key(kind),
             "`{kind}` cannot name a tire kind: it must be a bare key (letters, digits, `_`, `-`) \
@@ -357,6 +416,10 @@ impl Registry {
         );
         self.tires
             .insert(kind.to_owned(), Arc::new(Typed::<T>(PhantomData)));
+        self.origins.insert(
+            (Role::Tire, kind.to_owned()),
+            ModelOrigin::of::<T>(Role::Tire, kind, by),
+        );
         self
     }
 

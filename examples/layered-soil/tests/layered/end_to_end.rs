@@ -101,6 +101,17 @@ fn the_binary_runs_the_scenario_and_the_hardpan_shows_in_the_table() {
         resolved.contains("\"layered\"") && resolved.contains("hardpan"),
         "{resolved}"
     );
+    // The registration macro expanded in this crate: the table names it and its version.
+    let layered = format!(
+        "{{\"role\":\"soil\",\"kind\":\"layered\",\"model\":\"layered_soil::LayeredSoil\",\
+         \"crate\":\"layered-soil\",\"version\":\"{}\"}}",
+        env!("CARGO_PKG_VERSION")
+    );
+    assert!(
+        meta["tractive.models"].contains(&layered),
+        "{}",
+        meta["tractive.models"]
+    );
     // Both soils, both methods, the quick splits 0, 50, 100 %: all steady.
     assert_eq!(df.height(), 2 * 2 * 3);
     assert!(strs(&df, "status").iter().all(|s| s == "steady"), "{df}");
