@@ -159,7 +159,8 @@ pub struct ExecutableHashError {
     pub problem: String,
 }
 
-/// SHA-256 of the running executable (`std::env::current_exe`), hex; read once per process.
+/// SHA-256 of the running executable (`/proc/self/exe` where there is one, else the file
+/// `std::env::current_exe` names), hex; read once per process.
 pub fn executable_sha256() -> Result<String, ExecutableHashError> {
     static HASH: OnceLock<Result<String, ExecutableHashError>> = OnceLock::new();
     HASH.get_or_init(|| {
@@ -171,7 +172,12 @@ pub fn executable_sha256() -> Result<String, ExecutableHashError> {
             path: path.clone(),
             problem: e.to_string(),
         };
-        let mut file = std::fs::File::open(&path).map_err(fail)?;
+        // Where the system shows the running image itself (Linux), it is read rather than
+        // the path: a rebuild that replaced the file while this process runs must not be
+        // taken for the code that is running.
+        let mut file = std::fs::File::open("/proc/self/exe")
+            .or_else(|_| std::fs::File::open(&path))
+            .map_err(fail)?;
         let mut hasher = Sha256::new();
         std::io::copy(&mut file, &mut hasher).map_err(fail)?;
         Ok(hex(&hasher.finalize()))
