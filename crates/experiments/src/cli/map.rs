@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::Context as _;
 
-use crate::engine::map::{run_groups, shard_groups};
+use crate::engine::map::run_groups;
 use crate::engine::vehicle::ContactCache;
 use crate::io::default_data_dir;
 use crate::io::mapfile::{load_map, map_data_dir};
@@ -15,6 +15,7 @@ use crate::io::mapout::{
     FolderState, Manifest, check_folder, check_map, preflight, remove_all_staging,
     remove_stale_staging, write_shard,
 };
+use crate::io::provenance::ModelsIdentity;
 use crate::io::registry::Registry;
 
 use super::commands::InvalidInput;
@@ -85,7 +86,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
             .join(&map.spec.name)
     });
     let Shard { index, count } = a.shard;
-    let manifest = Manifest::new(&map, count);
+    let manifest = Manifest::new(&map, count, ModelsIdentity::of_running(registry.models())?);
     // Before anything is written: a folder of another map is refused.
     let state = check_folder(&out, &manifest, index)?;
     // What killed runs left in the staging folder (this shard's, and dead processes' of
@@ -116,7 +117,7 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
     }
     // Before computing: a writable folder with room for the output.
     preflight(&out, &map.spec, &manifest, index)?;
-    let groups = shard_groups(manifest.groups, index, count);
+    let groups = manifest.shard_groups[index].clone();
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(j) = a.jobs {
@@ -136,14 +137,23 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
         .flat_map(|g| &g.points)
         .filter(|p| p.assessment.goes())
         .count();
+    let copied: Vec<_> = results.iter().filter(|g| g.copied_from.is_some()).collect();
+    let copied_points: usize = copied.iter().map(|g| g.points.len()).sum();
     outln!(
         "map {}: shard {index}/{count}: {} points ({n_go} go) in {} groups, {seconds:.1} s on \
-         {threads} threads ({:.1} points/s per thread)",
+         {threads} threads ({:.1} computed points/s per thread)",
         map.spec.name,
         marker.points,
         groups.len(),
-        marker.points as f64 / seconds.max(1e-9) / threads as f64,
+        (marker.points - copied_points) as f64 / seconds.max(1e-9) / threads as f64,
     );
+    if !copied.is_empty() {
+        outln!(
+            "  {} groups ({copied_points} points) copied rather than computed: the inflation \
+             changes nothing for two axles on a rigid wheel or a user tire",
+            copied.len(),
+        );
+    }
     for f in &marker.files {
         outln!("  wrote {}", out.join(&f.path).display());
     }

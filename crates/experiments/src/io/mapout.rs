@@ -27,7 +27,9 @@
 //! removes its staging folder and whatever part it had already renamed: it leaves nothing
 //! under a final name but the manifest (which every shard of the map shares). A shard killed
 //! between two renames leaves parts without a marker; it is incomplete and computes again
-//! when it is run again.
+//! when it is run again. A folder whose manifest has another hash or another N, or records
+//! other code (another executable or other registered models, [`crate::io::provenance`]),
+//! is refused before anything is computed or written.
 //!
 //! **Resuming.** A shard is complete, and skipped, only when its marker verifies: every part
 //! it lists has the recorded size and SHA-256, a Parquet footer with the recorded row count,
@@ -57,6 +59,7 @@ use vehicle::{MAX_AXLES, WheelSteady};
 use crate::engine::map::{GradeabilityRow, Group, GroupResult, MapSpec, PointRow, shard_groups};
 use crate::io::files::KeepError;
 use crate::io::mapfile::MapFile;
+use crate::io::provenance::ModelsIdentity;
 use crate::io::table::{Table, TableError};
 use crate::io::tables::{LOAD_COLS, PULL_COLS, SINKAGE_COLS, SLIP_COLS, with_per_axle};
 
@@ -105,14 +108,19 @@ pub struct Manifest {
     pub shard_points: Vec<Vec<u32>>,
     /// The group ids of each shard.
     pub shard_groups: Vec<Vec<u32>>,
+    /// The code that computes it: the registered models and the executable's SHA-256
+    /// ([`crate::io::provenance`]); a shard resumes only under the same. `None` in a manifest
+    /// written before it was recorded (such a folder is refused).
+    #[serde(default)]
+    pub models: Option<ModelsIdentity>,
 }
 
 impl Manifest {
-    /// The manifest of `map` split into `n` shards.
-    pub fn new(map: &MapFile, n: usize) -> Self {
+    /// The manifest of `map` split into `n` shards, computed by the code `models`.
+    pub fn new(map: &MapFile, n: usize, models: ModelsIdentity) -> Self {
         let spec = &map.spec;
         let n_groups = spec.groups().len();
-        let shard_groups: Vec<Vec<u32>> = (0..n).map(|i| shard_groups(n_groups, i, n)).collect();
+        let shard_groups = spec.shards(n);
         let shard_points = shard_groups
             .iter()
             .map(|gs| {
@@ -137,6 +145,7 @@ impl Manifest {
                 .collect(),
             shard_points,
             shard_groups,
+            models: Some(models),
         }
     }
 }
@@ -200,6 +209,20 @@ pub enum MapDirError {
         /// Its format and version.
         found: String,
     },
+    /// The folder holds this map computed by other code (another executable or other
+    /// registered models): never resumed, since its rows might differ.
+    #[error(
+        "{}: the folder holds this map computed by other code: {}; a map is resumed only by \
+         the binary and models that began it: use another --out folder, or remove this one",
+        dir.display(),
+        changes.join("; ")
+    )]
+    ModelsChanged {
+        /// The folder.
+        dir: PathBuf,
+        /// What changed, one phrase each.
+        changes: Vec<String>,
+    },
     /// The folder is not a map output (no manifest).
     #[error("{}: not a map output folder (no manifest.json)", dir.display())]
     NotAMap {
@@ -258,6 +281,7 @@ impl MapDirError {
         matches!(
             self,
             Self::Foreign { .. }
+                | Self::ModelsChanged { .. }
                 | Self::NotAMap { .. }
                 | Self::Format { .. }
                 | Self::NotAFolder { .. }
@@ -325,6 +349,26 @@ fn describe(m: &Manifest) -> String {
     )
 }
 
+/// Why `found` (in `dir`) is not `expected`: another map (hash, N, points), or the same map
+/// computed by other code, naming what changed.
+fn refusal(dir: &Path, found: &Manifest, expected: &Manifest) -> MapDirError {
+    let same_map = Manifest {
+        models: expected.models.clone(),
+        ..found.clone()
+    } == *expected;
+    match &expected.models {
+        Some(now) if same_map => MapDirError::ModelsChanged {
+            dir: dir.to_owned(),
+            changes: ModelsIdentity::changes(found.models.as_ref(), now),
+        },
+        _ => MapDirError::Foreign {
+            dir: dir.to_owned(),
+            found: describe(found),
+            expected: describe(expected),
+        },
+    }
+}
+
 /// What a shard finds in its output folder before it computes.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum FolderState {
@@ -346,13 +390,7 @@ pub fn check_folder(
     shard: usize,
 ) -> Result<FolderState, MapDirError> {
     match read_manifest(dir)? {
-        Some(found) if found != *manifest => {
-            return Err(MapDirError::Foreign {
-                dir: dir.to_owned(),
-                found: describe(&found),
-                expected: describe(manifest),
-            });
-        }
+        Some(found) if found != *manifest => return Err(refusal(dir, &found, manifest)),
         Some(_) => {}
         None => {
             for sub in ["points", "gradeability", "shards"] {
@@ -1083,13 +1121,7 @@ fn stage_manifest(
     // full disk must not fail on it).
     match read_manifest(dir)? {
         Some(found) if found == *manifest => return Ok(None),
-        Some(found) => {
-            return Err(MapDirError::Foreign {
-                dir: dir.to_owned(),
-                found: describe(&found),
-                expected: describe(manifest),
-            });
-        }
+        Some(found) => return Err(refusal(dir, &found, manifest)),
         None => {}
     }
     let text = serde_json::to_string_pretty(manifest).map_err(|e| MapDirError::Unreadable {
@@ -1112,11 +1144,7 @@ fn publish_manifest(dir: &Path, staged: &Staged, manifest: &Manifest) -> Result<
         Ok(()) => sync_dir(dir),
         Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => match read_manifest(dir)? {
             Some(found) if found == *manifest => Ok(()),
-            Some(found) => Err(MapDirError::Foreign {
-                dir: dir.to_owned(),
-                found: describe(&found),
-                expected: describe(manifest),
-            }),
+            Some(found) => Err(refusal(dir, &found, manifest)),
             None => Err(MapDirError::NotAMap {
                 dir: dir.to_owned(),
             }),
@@ -1166,6 +1194,10 @@ fn stage_and_publish(
             map.parameters_sha256.clone(),
         ),
         ("tractive.shard".to_owned(), format!("{shard}/{n}")),
+        (
+            "tractive.models".to_owned(),
+            serde_json::to_string(&manifest.models).unwrap_or_default(),
+        ),
     ];
     let mut parts = Vec::new();
     let mut records = Vec::new();
