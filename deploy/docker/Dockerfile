@@ -11,8 +11,8 @@
 #   /usr/local/bin/tractive     the binary (debug info stripped)
 #   /opt/tractive/data          the repository's data/ (soils, tires, vehicles, scenarios,
 #                               maps), e.g. /opt/tractive/data/maps/example.toml
-# and works in /opt/tractive. Pass `--data /opt/tractive/data` (or a mounted folder of your
-# own) to commands: the binary's built-in default data folder is a path of the build stage.
+# and works in /opt/tractive, so the default `--data` (`data` in the current directory) is
+# /opt/tractive/data; pass `--data` for a mounted folder of your own.
 
 FROM rust:1.95-bookworm AS build
 WORKDIR /src
