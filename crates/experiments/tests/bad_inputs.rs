@@ -1,7 +1,7 @@
 //! Bad input, table-driven: 47 distinct bad inputs across soil, tire, vehicle and
 //! scenario files (41) and API calls (6). Each gives its own typed error variant whose message names
 //! the file, the field (and the line where the format has one), the value and the allowed
-//! range; `experiments validate` prints the same message for every file case and exits 2.
+//! range; `tractive validate` prints the same message for every file case and exits 2.
 #![allow(missing_docs, clippy::unwrap_used)] // test code
 
 use std::path::{Path, PathBuf};
@@ -559,7 +559,7 @@ fn every_bad_file_gives_its_own_error_with_file_field_value_and_range() {
         "at least 30 file cases besides the API ones"
     );
 
-    // `experiments validate` prints the library's message for each file and exits 2.
+    // `tractive validate` prints the library's message for each file and exits 2.
     let exe = env!("CARGO_BIN_EXE_tractive");
     for (case, path, message) in &written {
         let out = Command::new(exe)

@@ -11,7 +11,7 @@ use std::process::Command;
 use common::{EXE, code, data_dir, s, temp_dir, text};
 
 use experiments::io::mapfile::load_map;
-use experiments::io::mapout::{FolderState, Manifest, MapDirError, check_folder, publish_manifest};
+use experiments::io::mapout::{FolderState, Manifest, MapDirError, check_folder};
 use experiments::io::provenance::ModelsIdentity;
 use experiments::registry::Registry;
 use terrain::BekkerReece;
@@ -102,7 +102,13 @@ fn other_registered_models_do_not_resume_an_old_folder() {
     let out = dir.join("out");
     let builtin = ModelsIdentity::of_running(Registry::builtin().models()).unwrap();
     let manifest = Manifest::new(&map, 1, builtin.clone());
-    publish_manifest(&out, &manifest, 0).unwrap();
+    // The manifest as a shard of the built-in models publishes it.
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(
+        out.join("manifest.json"),
+        serde_json::to_string_pretty(&manifest).unwrap(),
+    )
+    .unwrap();
     assert_eq!(
         check_folder(&out, &Manifest::new(&map, 1, builtin), 0).unwrap(),
         FolderState::Open
@@ -125,10 +131,6 @@ fn other_registered_models_do_not_resume_an_old_folder() {
         ),
         "{message}"
     );
-    // Publishing over it is refused the same way (a shard that started before the other).
-    let e = publish_manifest(&out, &other, 0).unwrap_err();
-    assert!(matches!(e, MapDirError::ModelsChanged { .. }), "{e}");
-
     // Another map is still "another map's output", not a change of code.
     let mut moved = other.clone();
     moved.parameters_sha256 = "0".repeat(64);

@@ -4,7 +4,7 @@
 //! goes. As shipped it hands every call to tractive's Bekker–Reece soil, so that a `[my_soil]`
 //! file with the dry sand's parameters gives the dry sand's numbers exactly (the check CI
 //! runs); replace the bodies of its `SoilModel` methods with your own law. A tire works the
-//! same way through `experiments::registry::TireFromParams` and `Registry::with_tire`
+//! same way through `experiments::registry::TireFromParams` and `experiments::register_tire!`
 //! (tractive's `examples/plate-wheel`).
 
 use std::process::ExitCode;
@@ -69,9 +69,10 @@ impl SoilModel for MySoil {
     }
 }
 
-/// tractive's built-in kinds plus `my_soil`.
+/// tractive's built-in kinds plus `my_soil`. The macro records this crate's name and version
+/// with the kind, so every table and map manifest names the code that computed it.
 fn registry() -> Registry {
-    Registry::builtin().with_soil::<MySoil>("my_soil")
+    experiments::register_soil!(Registry::builtin(), MySoil, "my_soil")
 }
 
 fn main() -> ExitCode {

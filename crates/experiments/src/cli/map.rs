@@ -9,7 +9,6 @@ use anyhow::Context as _;
 
 use crate::engine::map::run_groups;
 use crate::engine::vehicle::ContactCache;
-use crate::io::default_data_dir;
 use crate::io::mapfile::{load_map, map_data_dir};
 use crate::io::mapout::{
     FolderState, Manifest, check_folder, check_map, preflight, remove_all_staging,
@@ -17,6 +16,7 @@ use crate::io::mapout::{
 };
 use crate::io::provenance::ModelsIdentity;
 use crate::io::registry::Registry;
+use crate::io::{default_data_dir, default_target_dir};
 
 use super::commands::InvalidInput;
 
@@ -78,13 +78,10 @@ pub fn map(registry: &Registry, a: &MapArgs) -> anyhow::Result<ExitCode> {
         .clone()
         .unwrap_or_else(|| map_data_dir(&a.map, &default_data_dir()));
     let map = load_map(&a.map, &data_dir, registry)?;
-    let out = a.out.clone().unwrap_or_else(|| {
-        default_data_dir()
-            .parent()
-            .map_or_else(|| PathBuf::from("target"), |r| r.join("target"))
-            .join("maps")
-            .join(&map.spec.name)
-    });
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| default_target_dir().join("maps").join(&map.spec.name));
     let Shard { index, count } = a.shard;
     let manifest = Manifest::new(&map, count, ModelsIdentity::of_running(registry.models())?);
     // Before anything is written: a folder of another map is refused.

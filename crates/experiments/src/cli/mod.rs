@@ -5,7 +5,8 @@
 //! use std::process::ExitCode;
 //! use experiments::registry::Registry;
 //! fn main() -> ExitCode {
-//!     // Registry::builtin().with_soil::<MySoil>("my_soil") adds a user's soil kind.
+//!     // experiments::register_soil!(Registry::builtin(), MySoil, "my_soil") adds a user's
+//!     // soil kind, recorded with the calling crate's name and version.
 //!     experiments::cli::main_with(Registry::builtin())
 //! }
 //! ```

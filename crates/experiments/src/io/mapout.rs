@@ -56,7 +56,7 @@ use sha2::{Digest, Sha256};
 
 use vehicle::{MAX_AXLES, WheelSteady};
 
-use crate::engine::map::{GradeabilityRow, Group, GroupResult, MapSpec, PointRow, shard_groups};
+use crate::engine::map::{GradeabilityRow, Group, GroupResult, MapSpec, PointRow};
 use crate::io::files::KeepError;
 use crate::io::mapfile::MapFile;
 use crate::io::provenance::ModelsIdentity;
@@ -1551,8 +1551,9 @@ fixed_pct = [50.0]
         std::fs::write(&path, TINY).unwrap();
         let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data");
         let map = load_map(&path, &data, &Registry::builtin()).unwrap();
-        let manifest = Manifest::new(&map, 1);
-        let groups = shard_groups(manifest.groups, 0, 1);
+        let models = ModelsIdentity::of_running(Registry::builtin().models()).unwrap();
+        let manifest = Manifest::new(&map, 1, models);
+        let groups = manifest.shard_groups[0].clone();
         let results = run_groups(&map.spec, &groups, &ContactCache::default()).unwrap();
         (map, manifest, results)
     }

@@ -138,7 +138,7 @@ mod tests {
     /// macro with the calling crate's name and version.
     #[test]
     fn models_are_recorded() {
-        let data = default_data_dir();
+        let data = checkout_data_dir();
         let soil = load_soil(&data.join("soils/dry_sand.toml")).expect("soil");
         let registry = crate::register_soil!(
             crate::registry::Registry::builtin(),

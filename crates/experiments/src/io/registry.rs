@@ -49,8 +49,8 @@ use tire::{ChanSandu, RigidWheel, TireChoice, TireModel, TireParams};
 use toml::de::DeTable;
 
 use crate::engine::models::{PAIR_KIND, Soil, TireFile, TireSpec};
-use crate::io::spans::{Doc, ParamsError, Step, field_steps, read, stem};
 use crate::io::provenance::{CrateId, ModelOrigin, Role};
+use crate::io::spans::{Doc, ParamsError, Step, field_steps, read, stem};
 
 /// A soil model that can be built from the parameter table of a soil file.
 ///
