@@ -204,6 +204,22 @@ pub struct Rect {
 }
 
 impl Rect {
+    /// The `k`-th cell, row by row, of a grid of `cols` columns of cells `size` = (width,
+    /// height) pixels, below a band of `top` pixels (the figure's title).
+    fn cell(k: usize, cols: usize, size: (i32, i32), top: i32) -> Self {
+        let (pw, ph) = size;
+        let (r, c) = (
+            i32::try_from(k / cols).unwrap_or(0),
+            i32::try_from(k % cols).unwrap_or(0),
+        );
+        Self {
+            x0: c * pw,
+            y0: top + r * ph,
+            x1: (c + 1) * pw,
+            y1: top + (r + 1) * ph,
+        }
+    }
+
     /// Whether pixel `p` lies inside.
     pub fn contains(&self, p: (i32, i32)) -> bool {
         p.0 >= self.x0 && p.0 < self.x1 && p.1 >= self.y0 && p.1 < self.y1
@@ -857,16 +873,7 @@ pub fn layout(spec: &PlotSpec) -> Layout {
         .take(rows * cols)
         .enumerate()
         .map(|(k, p)| {
-            let (r, c) = (
-                i32::try_from(k / cols).unwrap_or(0),
-                i32::try_from(k % cols).unwrap_or(0),
-            );
-            let area = Rect {
-                x0: c * pw,
-                y0: title_h + r * ph,
-                x1: (c + 1) * pw,
-                y1: title_h + (r + 1) * ph,
-            };
+            let area = Rect::cell(k, cols, (pw, ph), title_h);
             panel_layout(p, k, n, area, &styles)
         })
         .collect();
@@ -1324,16 +1331,7 @@ pub fn heat_layout(spec: &HeatSpec) -> Layout {
         .iter()
         .enumerate()
         .map(|(k, p)| {
-            let (r, c) = (
-                i32::try_from(k / cols).unwrap_or(0),
-                i32::try_from(k % cols).unwrap_or(0),
-            );
-            let area = Rect {
-                x0: c * pw,
-                y0: title_h + r * ph,
-                x1: (c + 1) * pw,
-                y1: title_h + (r + 1) * ph,
-            };
+            let area = Rect::cell(k, cols, (pw, ph), title_h);
             let (letter, caption) = caption_text(k, n, &p.title);
             let (caption, cap_h) = text_block(&caption, CAPTION_SIZE, area.x0, area.x1, area.y0);
             let plot = plot_rect(
