@@ -21,7 +21,8 @@
 #   TRACTIVE  the tractive binary (default: `tractive` on the compute node's PATH)
 #
 # Resuming: each finished shard leaves OUT/shards/I-of-N.json, and `tractive map` skips a
-# shard whose marker exists. Re-submitting the same array (same MAP, OUT and N) after a
+# shard whose marker verifies against its parts. Re-submitting the same array (same MAP, OUT
+# and N, and the same tractive binary on every node: another build is refused) after a
 # failure, a timeout or a preemption recomputes only the shards that did not finish.
 #
 # Threads: each task uses --cpus-per-task CPUs (1 unless overridden on the command line,

@@ -668,7 +668,8 @@ fn alive(pid: u32) -> bool {
 
 /// Removes stale staging folders of `dir` before shard `shard` of `n` runs: every one of
 /// this shard (a shard runs once at a time, so they are a killed run's), and those of other
-/// shards written by a process of this host that is gone. Returns the removed folders.
+/// shards, and the write probes of [`preflight`] (`probe-<pid>@<host>`), left by a process of
+/// this host that is gone. Returns the removed paths.
 pub fn remove_stale_staging(
     dir: &Path,
     shard: usize,
@@ -682,6 +683,7 @@ pub fn remove_stale_staging(
         let Some((pid_time, run_host)) = run.split_once('@') else {
             return false;
         };
+        let pid_time = pid_time.strip_prefix("probe-").unwrap_or(pid_time);
         let pid = pid_time.split('-').next().and_then(|p| p.parse().ok());
         run_host == host && pid.is_some_and(|p| !alive(p))
     })
@@ -693,7 +695,8 @@ pub fn remove_all_staging(dir: &Path) -> Result<Vec<PathBuf>, MapDirError> {
     remove_staging_where(dir, |_, _| true)
 }
 
-/// Removes the run folders `DIR/.staging/<shard>/<run>` for which `stale(shard, run)`.
+/// Removes the run folders `DIR/.staging/<shard>/<run>` for which `stale(shard, run)`, and
+/// the files `DIR/.staging/<file>` for which `stale("", file)`.
 fn remove_staging_where(
     dir: &Path,
     stale: impl Fn(&str, &str) -> bool,
@@ -707,7 +710,7 @@ fn remove_staging_where(
         let s = s.map_err(io_err("listing", &root))?;
         let shard_dir = s.path();
         if !shard_dir.is_dir() {
-            if stale("", "") {
+            if stale("", &s.file_name().to_string_lossy()) {
                 remove_path(&shard_dir, &mut removed)?;
             }
             continue;
@@ -1713,11 +1716,14 @@ fixed_pct = [50.0]
         let dead = run("1-of-2", &format!("{}-1@{host}", u32::MAX));
         let live = run("1-of-2", &format!("{me}-2@{host}"));
         let elsewhere = run("1-of-2", &format!("{}-3@another-host", u32::MAX));
+        // The write probe of a preflight killed before it removed it.
+        let probe = dir.join(STAGING).join(format!("probe-{}@{host}", u32::MAX));
+        std::fs::write(&probe, "x").unwrap();
         let removed = remove_stale_staging(&dir, 0, 2).unwrap();
-        let mut want = vec![own_shard, dead];
+        let mut want = vec![own_shard, dead, probe];
         if !Path::new("/proc/self").exists() {
             // Without /proc no process counts as gone.
-            want.pop();
+            want.truncate(1);
         }
         want.sort();
         assert_eq!(removed, want);
