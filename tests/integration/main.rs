@@ -12,4 +12,5 @@ mod report;
 mod scenario_errors;
 mod step_convergence;
 mod sweeps;
+mod two_paths;
 mod vehicle_figures;
