@@ -1,4 +1,5 @@
-//! Brent's root finder on a bracket, with a typed error when the bracket is not one.
+//! Brent's root finder on a bracket, with a typed error when the bracket is not one, and the
+//! golden-section minimiser of a unimodal function on an interval.
 
 /// Why a bracketed root search failed.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -211,6 +212,76 @@ fn bisect_to_residual(
     })
 }
 
+/// Golden-section search for a minimum of `f` on `[lo, hi]`, stopping when the bracket is no
+/// wider than `tol` (same units as `x`). `f` may fail (the error is returned at once) and may
+/// return `+∞` for an infeasible point, which the search treats as larger than any value.
+/// Ties keep the left point (`f(x1) ≤ f(x2)` keeps `[lo, x2]`). Returns the smallest value
+/// evaluated, its abscissa and the number of evaluations; the caller that wants more of an
+/// evaluation than its value (a solved state) keeps it in `f`.
+///
+/// The search needs no derivatives and keeps a bracket: the optimum of a function that is
+/// unimodal on `[lo, hi]` stays inside it, so the answer is within `tol` of it.
+pub fn golden_section<E>(
+    mut f: impl FnMut(f64) -> Result<f64, E>,
+    lo: f64,
+    hi: f64,
+    tol: f64,
+) -> Result<Minimum, E> {
+    // `1/φ = (√5 − 1)/2`, the golden section's shrink factor per step.
+    let inv_phi = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (lo, hi);
+    let mut x1 = hi - inv_phi * (hi - lo);
+    let mut x2 = lo + inv_phi * (hi - lo);
+    let mut f1 = f(x1)?;
+    let mut f2 = f(x2)?;
+    let mut best = if f2 < f1 {
+        Minimum {
+            x: x2,
+            value: f2,
+            evaluations: 2,
+        }
+    } else {
+        Minimum {
+            x: x1,
+            value: f1,
+            evaluations: 2,
+        }
+    };
+    while hi - lo > tol {
+        let (x, fx) = if f1 <= f2 {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - inv_phi * (hi - lo);
+            f1 = f(x1)?;
+            (x1, f1)
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + inv_phi * (hi - lo);
+            f2 = f(x2)?;
+            (x2, f2)
+        };
+        best.evaluations += 1;
+        if fx < best.value {
+            (best.x, best.value) = (x, fx);
+        }
+    }
+    Ok(best)
+}
+
+/// The result of [`golden_section`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Minimum {
+    /// Abscissa of the smallest value evaluated.
+    pub x: f64,
+    /// That value (`+∞` when every point evaluated was infeasible).
+    pub value: f64,
+    /// Evaluations of `f`.
+    pub evaluations: u32,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -257,5 +328,31 @@ mod tests {
     fn rejects_a_non_bracket() {
         let err = brent(|x| x * x + 1.0, -1.0, 1.0, 2.0, 2.0, 1e-12, 50).unwrap_err();
         assert!(matches!(err, RootError::NotBracketed { .. }));
+    }
+
+    #[test]
+    fn golden_section_brackets_the_minimum_of_a_unimodal_function() {
+        // (x − 0.3)² + 1 on [0, 1]: the minimum is within the final bracket width.
+        let m = golden_section(
+            |x: f64| Ok::<_, ()>((x - 0.3).powi(2) + 1.0),
+            0.0,
+            1.0,
+            1e-8,
+        )
+        .expect("infallible");
+        assert!((m.x - 0.3).abs() < 1e-8, "{m:?}");
+        assert!(m.value >= 1.0 && m.value - 1.0 < 1e-15);
+        // Each step shrinks the bracket by 1/φ: ln(1e-8)/ln(0.618) ≈ 38.3 steps after two.
+        assert_eq!(m.evaluations, 2 + 39);
+    }
+
+    #[test]
+    fn golden_section_treats_infinity_as_infeasible_and_passes_errors_on() {
+        // Feasible only right of 0.5, decreasing there: the minimum is at the right end.
+        let f = |x: f64| Ok::<_, ()>(if x < 0.5 { f64::INFINITY } else { -x });
+        let m = golden_section(f, 0.0, 1.0, 1e-6).expect("infallible");
+        assert!(m.x > 1.0 - 1e-6 && m.value.is_finite());
+        let err = golden_section(|_| Err::<f64, _>("no"), 0.0, 1.0, 1e-3).unwrap_err();
+        assert_eq!(err, "no");
     }
 }

@@ -22,8 +22,9 @@
 //! [`VehicleParams`] → [`Chassis`] and [`RunParams`] → [`RunConfig`] (validated with
 //! `TryFrom`), [`Vehicle`] (the right-hand side), [`Simulation`] (RK4 at fixed step with rut
 //! maps and warm starts), [`run_to_outcome`] (steady-state detection and failure statuses).
-//! [`steady_state`] (the direct steady state of V-11, no integration) and [`optimal_split`];
-//! [`mobility`] (whether a split goes, and its traction reserve, for mobility maps).
+//! [`steady_state`] (the direct steady state of V-11 for 2 to 5 axles, no integration) and
+//! [`optimal_distribution`]; [`mobility`] (whether a torque distribution goes, and its
+//! traction reserve, for mobility maps).
 //!
 //! This crate does no I/O (architecture invariant 4).
 
@@ -63,12 +64,8 @@ pub use rut::{RutMap, RutSample};
 pub use sim::{RUT_MARGIN_M, RUT_SPACING_M, Simulation};
 pub use state::{Dof, N_STATES, State};
 pub use steady::{
-    Axle, HITCH_TOL_N, Mobility, OptimalSplit, SLIP_MIN, SLIP_TOL, SplitPoint, SplitSearch,
-    SteadyError, SteadyState, TORQUE_TOL_NM, TractionLimit, TractionReserve, WheelSteady, mobility,
-    optimal_split, steady_state,
-};
-pub use steady::{
-    AxleSteady, AxlesSteady, AxlesSteadyError, DistributionSearch, LOAD_TOL_N, Method,
-    OptimalDistribution, axles_mobility, axles_mobility_joint, axles_steady_state,
-    axles_steady_state_joint, optimal_distribution,
+    Axle, AxleSteady, DistributionSearch, HITCH_TOL_N, LOAD_TOL_N, LoadModel, Mobility,
+    OptimalDistribution, SLIP_MIN, SLIP_TOL, SplitPoint, SplitSearch, SplitSweep, SteadyError,
+    SteadyState, TORQUE_TOL_NM, TractionLimit, TractionReserve, WheelSteady, mobility,
+    optimal_distribution, steady_state,
 };

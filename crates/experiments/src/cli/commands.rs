@@ -401,7 +401,7 @@ fn print_sweep(sweep: &SweepResult, s: &Scenario) {
         {
             Some(Ok(o)) => outln!(
                 "  {soil} optimum (steady state): {:.1} % rear, {:.3} kW",
-                o.split_rear_pct,
+                o.split_rear_pct(),
                 o.optimum.power_w / 1e3
             ),
             Some(Err(e)) => outln!("  {soil} optimum: none ({}: {e})", e.kind()),
@@ -664,13 +664,13 @@ pub fn optimize_split(
                 "{:<12} {:<18} {:>22.3} {:>10.4} {:>14} {:>13} {:>29.0}",
                 s.name,
                 soil.name,
-                o.split_rear_pct,
+                o.split_rear_pct(),
                 o.optimum.power_w / 1e3,
-                o.power_at_50_w
+                o.power_at_equal_w()
                     .map_or_else(|| "n/a".into(), |p| format!("{:.4}", p / 1e3)),
-                o.power_saved_vs_50_w
+                o.power_saved_vs_equal_w
                     .map_or_else(|| "n/a".into(), |p| format!("{p:.1}")),
-                o.min_slip_difference_split_pct
+                o.min_slip_difference_split_pct()
             ),
             Err(e) => {
                 let outcome = e.is_infeasible();
@@ -744,7 +744,7 @@ fn optimize_distribution(
     let mut failed = Vec::new();
     for soil in soils {
         let contact = contacts.get(soil, &s.tire, s.inflation_pa())?;
-        let at_given = vehicle::axles_steady_state(&s.chassis, &cfg, given, &contact.table);
+        let at_given = vehicle::steady_state(&s.chassis, &cfg, given, &contact.table);
         let search = vehicle::DistributionSearch::default();
         match vehicle::optimal_distribution(&s.chassis, &cfg, &contact.table, &search) {
             Ok(o) => {

@@ -13,9 +13,9 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 use vehicle::{
-    AxlesEvaluation, AxlesObserver, AxlesSimulation, AxlesState, AxlesSteady, AxlesSteadyError,
-    AxlesVehicle, AxlesWindowMeans, Chassis, Distribution, MAX_AXLES, RunConfig, RunParams, Status,
-    SteadyCriteria, SteadyError, VehicleError, axles_steady_state, run_axles_to_outcome,
+    AxlesEvaluation, AxlesObserver, AxlesSimulation, AxlesState, AxlesVehicle, AxlesWindowMeans,
+    Chassis, Distribution, MAX_AXLES, RunConfig, RunParams, Status, SteadyCriteria, SteadyError,
+    SteadyState, VehicleError, run_axles_to_outcome, steady_state,
 };
 
 use super::Progress;
@@ -122,7 +122,7 @@ impl DistributionValues {
     }
 
     /// The values of a joint steady state.
-    pub fn of_steady(s: &AxlesSteady) -> Self {
+    pub fn of_steady(s: &SteadyState) -> Self {
         Self {
             power_kw: s.power_w / 1e3,
             torque_total_nm: s.torque_total_nm,
@@ -202,17 +202,16 @@ pub fn dynamic_distribution_row(c: &AxlesCase) -> Result<DistributionRow, Engine
 /// Solves a case with the joint steady-state solver.
 pub fn steady_distribution_row(c: &AxlesCase) -> Result<DistributionRow, EngineError> {
     let cfg = c.run_config()?;
-    let r = axles_steady_state(&c.chassis, &cfg, &c.distribution, &c.contact.table);
+    let r = steady_state(&c.chassis, &cfg, &c.distribution, &c.contact.table);
     let status = match &r {
         Ok(_) => Status::Steady.as_str(),
         // Bad input is an error (as in the maps; the scenario loader has checked it, so it is
         // a defect here); every other answer, a physical outcome or a solve that did not
         // converge (`no_convergence`), is the row's status.
         Err(
-            e @ (AxlesSteadyError::InvalidInput { .. }
-            | AxlesSteadyError::Distribution(_)
-            | AxlesSteadyError::Axles(_)
-            | AxlesSteadyError::Solve(SteadyError::InvalidInput { .. })),
+            e @ (SteadyError::InvalidInput { .. }
+            | SteadyError::Distribution(_)
+            | SteadyError::Axles(_)),
         ) => return Err(c.error(e)),
         Err(e) => e.kind(),
     };

@@ -30,11 +30,12 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 use vehicle::{
-    AxlesSteady, AxlesSteadyError, Chassis, Distribution, Mobility, RunConfig, RunParams,
-    SteadyError, SteadyState, axles_mobility, mobility, steady_state,
+    Chassis, Distribution, Mobility, RunConfig, RunParams, SteadyError, SteadyState, mobility,
+    steady_state,
 };
 
 use tire::TireChoice;
+use tire::roots::golden_section;
 
 use super::models::{Soil, TireFile, TireSpec};
 use super::vehicle::{ContactCache, EngineError, VehicleTire};
@@ -311,11 +312,11 @@ pub struct Assessment {
     /// `no_equilibrium`, `needs_braking`, or `no_convergence` (a numerical failure of the
     /// solver, recorded at its point).
     pub status: &'static str,
-    /// The split used for power \[%\] and its steady state (when a two-axle point goes).
-    pub steady: Option<(f64, SteadyState)>,
-    /// The steady state of the group's distribution (when a point of three or more axles
-    /// goes).
-    pub axles: Option<AxlesSteady>,
+    /// The steady state used for power (when the point goes): of the split below for two
+    /// axles, of the group's distribution for three or more.
+    pub steady: Option<SteadyState>,
+    /// Two axles: the split of that steady state \[%\].
+    pub split_rear_pct: Option<f64>,
     /// The traction reserve `R*` \[N\] and the split \[%\] attaining it, the torque at the
     /// maximum \[N m\] and what bounds it; `None` when no split has a feasible torque at all.
     pub reserve: Option<ReserveAt>,
@@ -338,25 +339,17 @@ pub struct ReserveAt {
 impl Assessment {
     /// Whether the point goes.
     pub fn goes(&self) -> bool {
-        self.steady.is_some() || self.axles.is_some()
+        self.steady.is_some()
     }
 
     /// Driveline power at the steady state \[W\], when the point goes.
     pub fn power_w(&self) -> Option<f64> {
-        match (&self.steady, &self.axles) {
-            (Some((_, s)), _) => Some(s.power_w),
-            (None, Some(a)) => Some(a.power_w),
-            (None, None) => None,
-        }
+        self.steady.as_ref().map(|s| s.power_w)
     }
 
     /// Total drive torque at the steady state \[N m\], when the point goes.
     pub fn torque_total_nm(&self) -> Option<f64> {
-        match (&self.steady, &self.axles) {
-            (Some((_, s)), _) => Some(s.torque_total_nm),
-            (None, Some(a)) => Some(a.torque_total_nm),
-            (None, None) => None,
-        }
+        self.steady.as_ref().map(|s| s.torque_total_nm)
     }
 }
 
@@ -532,13 +525,20 @@ impl<'a> Evaluator<'a> {
         grade_pct: f64,
     ) -> Result<Result<Mobility, &'static str>, EngineError> {
         let cfg = self.config(split_pct, grade_pct)?;
-        match mobility(self.chassis, &cfg, &self.contact.table) {
+        let d = self.two_axle(split_pct, grade_pct)?;
+        match mobility(self.chassis, &cfg, &d, &self.contact.table) {
             Ok(m) => Ok(Ok(m)),
             Err(e) if e.is_infeasible() => Ok(Err(outcome_status(&e))),
             // A numerical failure is recorded at its point, not fatal to the map.
-            Err(SteadyError::Root(_)) => Ok(Err("no_convergence")),
+            Err(e) if e.is_numerical() => Ok(Err("no_convergence")),
             Err(e) => Err(self.run_error(split_pct, grade_pct, &e)),
         }
+    }
+
+    /// The two-axle distribution of split `split_pct` \[%\].
+    fn two_axle(&self, split_pct: f64, grade_pct: f64) -> Result<Distribution, EngineError> {
+        Distribution::two_axle(split_pct / 100.0)
+            .map_err(|e| self.run_error(split_pct, grade_pct, &SteadyError::from(e)))
     }
 
     fn run_error(&self, split_pct: f64, grade_pct: f64, e: &SteadyError) -> EngineError {
@@ -572,14 +572,14 @@ impl<'a> Evaluator<'a> {
         let none = |status| Assessment {
             status,
             steady: None,
-            axles: None,
+            split_rear_pct: None,
             reserve: None,
         };
-        match axles_mobility(self.chassis, &cfg, d, &self.contact.table) {
+        match mobility(self.chassis, &cfg, d, &self.contact.table) {
             Ok(m) => Ok(Assessment {
                 status: if m.goes() { "go" } else { m.limit.status() },
-                steady: None,
-                axles: m.steady,
+                steady: m.steady,
+                split_rear_pct: None,
                 reserve: Some(ReserveAt {
                     reserve_n: m.reserve.reserve_n,
                     split_rear_pct: None,
@@ -587,21 +587,9 @@ impl<'a> Evaluator<'a> {
                     limit: m.reserve.limit.as_str(),
                 }),
             }),
-            Err(AxlesSteadyError::Solve(e)) if e.is_infeasible() => Ok(none(outcome_status(&e))),
-            Err(e) if e.is_infeasible() => Ok(none(match e {
-                AxlesSteadyError::FailedTraction { .. } => "slip_limit",
-                AxlesSteadyError::TorqueLimit { .. } => "torque_cap",
-                AxlesSteadyError::AxleLifted { .. } => "wheel_lift",
-                AxlesSteadyError::NeedsBraking { .. } => "needs_braking",
-                // No other outcome leaves a distribution no feasible torque.
-                _ => "tire_failure",
-            })),
+            Err(e) if e.is_infeasible() => Ok(none(outcome_status(&e))),
             // A numerical failure is recorded at its point, not fatal to the map.
-            Err(
-                AxlesSteadyError::Root(_)
-                | AxlesSteadyError::LoadsNoConvergence { .. }
-                | AxlesSteadyError::Solve(SteadyError::Root(_)),
-            ) => Ok(none("no_convergence")),
+            Err(e) if e.is_numerical() => Ok(none("no_convergence")),
             Err(e) => Err(EngineError::RunDistribution {
                 scenario: self.spec.name.clone(),
                 soil: self.spec.soils[self.group.soil].name.clone(),
@@ -639,14 +627,19 @@ impl<'a> Evaluator<'a> {
         let mut best_res = grid[k_res];
         if reserve(&best_res.1).is_finite() {
             let (lo, hi) = neighbours(&grid, k_res);
-            golden(lo, hi, tol_pct, |pct| {
-                let r = self.split(pct, grade_pct)?;
-                let v = reserve(&r);
-                if v > reserve(&best_res.1) {
-                    best_res = (pct, r);
-                }
-                Ok(-v)
-            })?;
+            golden_section(
+                |pct| {
+                    let r = self.split(pct, grade_pct)?;
+                    let v = reserve(&r);
+                    if v > reserve(&best_res.1) {
+                        best_res = (pct, r);
+                    }
+                    Ok(-v)
+                },
+                lo,
+                hi,
+                tol_pct,
+            )?;
         }
         // Minimum power over the splits that go. The refinement needs only the steady
         // states: the bracketing solver of `steady_state` gives the same root as
@@ -664,30 +657,34 @@ impl<'a> Evaluator<'a> {
         } else if let Some(first) = best_pow {
             let mut best = first;
             let (lo, hi) = neighbours(&grid, k_pow);
-            golden(lo, hi, tol_pct, |pct| {
-                let cfg = self.config(pct, grade_pct)?;
-                Ok(
-                    match steady_state(self.chassis, &cfg, &self.contact.table) {
-                        Ok(s) => {
-                            if s.power_w < best.1.power_w {
-                                best = (pct, s);
+            golden_section(
+                |pct| {
+                    let cfg = self.config(pct, grade_pct)?;
+                    let d = self.two_axle(pct, grade_pct)?;
+                    Ok(
+                        match steady_state(self.chassis, &cfg, &d, &self.contact.table) {
+                            Ok(s) => {
+                                if s.power_w < best.1.power_w {
+                                    best = (pct, s);
+                                }
+                                s.power_w
                             }
-                            s.power_w
-                        }
-                        Err(e) if e.is_infeasible() => f64::INFINITY,
-                        Err(SteadyError::Root(_)) => f64::INFINITY,
-                        Err(e) => return Err(self.run_error(pct, grade_pct, &e)),
-                    },
-                )
-            })?;
+                            Err(e) if e.is_infeasible() || e.is_numerical() => f64::INFINITY,
+                            Err(e) => return Err(self.run_error(pct, grade_pct, &e)),
+                        },
+                    )
+                },
+                lo,
+                hi,
+                tol_pct,
+            )?;
             best_pow = Some(best);
         } else if let Ok(m) = &best_res.1 {
             // No grid split goes, but the refined reserve's split does.
             best_pow = m.steady.map(|s| (best_res.0, s));
         }
-        let steady = best_pow;
         let reserve_at = reserve_of(best_res.0, &best_res.1);
-        let status = if steady.is_some() {
+        let status = if best_pow.is_some() {
             "go"
         } else {
             match &best_res.1 {
@@ -697,8 +694,8 @@ impl<'a> Evaluator<'a> {
         };
         Ok(Assessment {
             status,
-            steady,
-            axles: None,
+            steady: best_pow.map(|p| p.1),
+            split_rear_pct: best_pow.map(|p| p.0),
             reserve: reserve_at,
         })
     }
@@ -821,12 +818,12 @@ fn run_params(spec: &MapSpec, group: &Group, split_pct: f64, grade_pct: f64) -> 
     }
 }
 
-/// The status name of an outcome that leaves a split no feasible torque.
+/// The status name of an outcome that leaves a distribution no feasible torque.
 fn outcome_status(e: &SteadyError) -> &'static str {
     match e {
         SteadyError::FailedTraction { .. } => "slip_limit",
         SteadyError::TorqueLimit { .. } => "torque_cap",
-        SteadyError::WheelLift { .. } => "wheel_lift",
+        SteadyError::WheelLift { .. } | SteadyError::AxleLifted { .. } => "wheel_lift",
         SteadyError::NeedsBraking { .. } => "needs_braking",
         _ => "tire_failure",
     }
@@ -846,14 +843,14 @@ fn single(split_pct: f64, r: &Result<Mobility, &'static str>) -> Assessment {
     match r {
         Ok(m) => Assessment {
             status: if m.goes() { "go" } else { m.limit.status() },
-            steady: m.steady.map(|s| (split_pct, s)),
-            axles: None,
+            steady: m.steady,
+            split_rear_pct: m.steady.map(|_| split_pct),
             reserve: reserve_of(split_pct, r),
         },
         Err(status) => Assessment {
             status,
             steady: None,
-            axles: None,
+            split_rear_pct: None,
             reserve: None,
         },
     }
@@ -880,35 +877,4 @@ fn neighbours(grid: &[(f64, Result<Mobility, &'static str>)], k: usize) -> (f64,
         grid[k.saturating_sub(1)].0,
         grid[(k + 1).min(grid.len() - 1)].0,
     )
-}
-
-/// Golden-section minimisation of `f` on `[lo, hi]` down to `tol` (the caller records the
-/// best point it saw).
-fn golden(
-    mut lo: f64,
-    mut hi: f64,
-    tol: f64,
-    mut f: impl FnMut(f64) -> Result<f64, EngineError>,
-) -> Result<(), EngineError> {
-    let inv_phi = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = hi - inv_phi * (hi - lo);
-    let mut x2 = lo + inv_phi * (hi - lo);
-    let mut f1 = f(x1)?;
-    let mut f2 = f(x2)?;
-    while hi - lo > tol {
-        if f1 <= f2 {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - inv_phi * (hi - lo);
-            f1 = f(x1)?;
-        } else {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + inv_phi * (hi - lo);
-            f2 = f(x2)?;
-        }
-    }
-    Ok(())
 }

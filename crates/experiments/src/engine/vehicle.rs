@@ -19,9 +19,10 @@ use rayon::prelude::*;
 use terrain::ParamError;
 use tire::{SharedContact, TableGrid, TabulatedContact, TireModel};
 use vehicle::{
-    Chassis, Evaluation, Observer, OptimalSplit, RunConfig, RunOutcome, RunParams, Simulation,
-    SplitSearch, State, Status, SteadyCriteria, SteadyError, SteadyState, Vehicle, VehicleError,
-    WindowMeans, optimal_split, run_to_outcome, steady_state,
+    Chassis, Distribution, DistributionSearch, Evaluation, Observer, OptimalDistribution,
+    RunConfig, RunOutcome, RunParams, Simulation, State, Status, SteadyCriteria, SteadyError,
+    SteadyState, Vehicle, VehicleError, WindowMeans, optimal_distribution, run_to_outcome,
+    steady_state,
 };
 
 use super::Progress;
@@ -220,15 +221,16 @@ impl VehicleCase {
         })
     }
 
-    /// The optimum split of this case ([`optimal_split`] on the steady-state solver, the
-    /// default search), or the solver's reason there is none.
-    pub fn optimal_split(&self) -> Result<Result<OptimalSplit, SteadyError>, EngineError> {
+    /// The optimum split of this case ([`optimal_distribution`] on the steady-state solver,
+    /// the default search: for two axles the split sweep and its refinement), or the solver's
+    /// reason there is none.
+    pub fn optimal_split(&self) -> Result<Result<OptimalDistribution, SteadyError>, EngineError> {
         let cfg = self.run_config(50.0)?;
-        Ok(optimal_split(
+        Ok(optimal_distribution(
             &self.chassis,
             &cfg,
             &self.contact.table,
-            &SplitSearch::default(),
+            &DistributionSearch::default(),
         ))
     }
 }
@@ -312,21 +314,24 @@ impl SplitValues {
     }
 
     /// The values of a direct steady-state solution.
+    /// The values of a direct steady-state solution of a two-axle vehicle (axle 0 in front,
+    /// axle 1 behind).
     pub fn of_steady(s: &SteadyState) -> Self {
+        let (front, rear) = (&s.axles()[0], &s.axles()[1]);
         Self {
             power_kw: s.power_w / 1e3,
             slip_difference: s.slip_difference(),
-            slip_front: s.front.slip,
-            slip_rear: s.rear.slip,
+            slip_front: front.wheel.slip,
+            slip_rear: rear.wheel.slip,
             torque_total_nm: s.torque_total_nm,
-            torque_front_axle_nm: s.torque_front_axle_nm,
-            torque_rear_axle_nm: s.torque_rear_axle_nm,
-            load_front_n: s.front.load_n,
-            load_rear_n: s.rear.load_n,
-            drawbar_pull_front_n: s.front.drawbar_pull_n,
-            drawbar_pull_rear_n: s.rear.drawbar_pull_n,
-            sinkage_front_m: s.front.sinkage_m,
-            sinkage_rear_m: s.rear.sinkage_m,
+            torque_front_axle_nm: front.torque_nm,
+            torque_rear_axle_nm: rear.torque_nm,
+            load_front_n: front.wheel.load_n,
+            load_rear_n: rear.wheel.load_n,
+            drawbar_pull_front_n: front.wheel.drawbar_pull_n,
+            drawbar_pull_rear_n: rear.wheel.drawbar_pull_n,
+            sinkage_front_m: front.wheel.sinkage_m,
+            sinkage_rear_m: rear.wheel.sinkage_m,
             speed_kmh: s.speed_m_per_s * 3.6,
         }
     }
@@ -386,7 +391,7 @@ impl SplitRow {
     }
 }
 
-/// The optimum of one scenario and soil ([`optimal_split`], steady-state solver).
+/// The optimum of one scenario and soil ([`optimal_distribution`], steady-state solver).
 #[derive(Debug, Clone)]
 pub struct Optimum {
     /// Scenario name.
@@ -394,7 +399,7 @@ pub struct Optimum {
     /// Soil file stem.
     pub soil: String,
     /// The optimum, or the solver's reason there is none.
-    pub result: Result<OptimalSplit, SteadyError>,
+    pub result: Result<OptimalDistribution, SteadyError>,
 }
 
 /// The result of [`run_sweeps`].
@@ -444,7 +449,7 @@ impl SweepResult {
     }
 
     /// The optimum of one scenario and soil.
-    pub fn optimum(&self, scenario: &str, soil: &str) -> Option<&OptimalSplit> {
+    pub fn optimum(&self, scenario: &str, soil: &str) -> Option<&OptimalDistribution> {
         self.optima
             .iter()
             .find(|o| o.scenario == scenario && o.soil == soil)
@@ -509,7 +514,9 @@ pub fn dynamic_row(
 /// Solves split `split` \[%\] of a case with the direct steady-state solver.
 pub fn steady_row(c: &VehicleCase, split: f64) -> Result<SplitRow, EngineError> {
     let cfg = c.run_config(split)?;
-    let r = steady_state(&c.chassis, &cfg, &c.contact.table);
+    let r = Distribution::two_axle(cfg.split_rear)
+        .map_err(SteadyError::from)
+        .and_then(|d| steady_state(&c.chassis, &cfg, &d, &c.contact.table));
     Ok(SplitRow {
         scenario: c.scenario.clone(),
         soil: c.soil.clone(),

@@ -36,7 +36,10 @@ impl Figure for Fig14a {
         let mut sand = Vec::new();
         for soil in SAND {
             let o = reference_optimum(ctx, self.id(), "fig11", soil)?;
-            let feasible = o.as_ref().map_or(0, |o| o.feasible().count());
+            let feasible = o
+                .as_ref()
+                .and_then(|o| o.sweep.as_ref())
+                .map_or(0, |s| s.feasible().count());
             sand.push((soil, o.as_ref().and_then(power_variation), feasible));
         }
         let mut out = sweep_figure(ctx, &fig, |sweep, soil| checks(sweep, soil, &sand))?;

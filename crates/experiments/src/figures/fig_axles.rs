@@ -9,8 +9,8 @@
 //! (docs/model.md, "Vehicles with more than two axles").
 
 use vehicle::{
-    AxlesSteady, AxlesSteadyError, Chassis, Distribution, DistributionSearch, RunConfig, RunParams,
-    axles_steady_state, optimal_distribution,
+    Chassis, Distribution, DistributionSearch, RunConfig, RunParams, SteadyError, SteadyState,
+    optimal_distribution, steady_state,
 };
 
 use super::{Check, Context, Figure, FigureError, FigureOutput, info};
@@ -67,7 +67,7 @@ impl Rows {
         grade: f64,
         vehicle: &str,
         shares_pct: &[f64],
-        result: Result<&AxlesSteady, &AxlesSteadyError>,
+        result: Result<&SteadyState, &SteadyError>,
     ) {
         self.section.push(section.into());
         self.soil.push(soil.into());
@@ -100,7 +100,7 @@ fn run_config(grade: f64) -> Result<RunConfig, FigureError> {
     })
 }
 
-fn fail(e: &AxlesSteadyError) -> FigureError {
+fn fail(e: &SteadyError) -> FigureError {
     FigureError::Axles {
         figure: ID,
         message: e.to_string(),
@@ -365,7 +365,7 @@ fn simplex_map(
                 f64::from(100 - (i + j) * step_pct),
             ];
             let d = Distribution::from_pct(&pct, 3).map_err(|e| fail(&e.into()))?;
-            let result = axles_steady_state(chassis, run, &d, contact);
+            let result = steady_state(chassis, run, &d, contact);
             if let Err(e) = &result
                 && !e.is_infeasible()
             {

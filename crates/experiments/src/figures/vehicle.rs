@@ -2,7 +2,7 @@
 //! and time histories ([`crate::engine::vehicle`]), the sweep plot, and the checks every
 //! sweep figure reports.
 
-use vehicle::OptimalSplit;
+use vehicle::OptimalDistribution;
 
 use super::{Check, Context, FigureError, check, fmt_opt, info};
 use crate::engine::vehicle::{self as engine};
@@ -106,14 +106,14 @@ pub fn sweep_plot(
             }
             if let Some(o) = sweep.optimum(scn, soil) {
                 power.push(Series {
-                    label: format!("{tag}optimum {:.1} %", o.split_rear_pct),
-                    points: vec![(o.split_rear_pct, o.optimum.power_w / 1e3)],
+                    label: format!("{tag}optimum {:.1} %", o.split_rear_pct()),
+                    points: vec![(o.split_rear_pct(), o.optimum.power_w / 1e3)],
                     markers: true,
                     line: true,
                 });
                 slip.push(Series {
-                    label: format!("{tag}optimum {:.1} %", o.split_rear_pct),
-                    points: vec![(o.split_rear_pct, o.optimum.slip_difference())],
+                    label: format!("{tag}optimum {:.1} %", o.split_rear_pct()),
+                    points: vec![(o.split_rear_pct(), o.optimum.slip_difference())],
                     markers: true,
                     line: true,
                 });
@@ -228,11 +228,11 @@ pub fn common_checks(
             "minimum-power split and the power saved against 50/50 (this project's addition)",
             format!(
                 "{:.1} % rear, P = {:.2} kW; 50/50: {} kW, saved {} W; min Δs at {:.0} %",
-                o.split_rear_pct,
+                o.split_rear_pct(),
                 o.optimum.power_w / 1e3,
-                fmt_opt(o.power_at_50_w.map(|p| p / 1e3), 2),
-                fmt_opt(o.power_saved_vs_50_w, 0),
-                o.min_slip_difference_split_pct
+                fmt_opt(o.power_at_equal_w().map(|p| p / 1e3), 2),
+                fmt_opt(o.power_saved_vs_equal_w, 0),
+                o.min_slip_difference_split_pct()
             ),
         )),
         // No feasible split: the paper's power curve has a minimum, this run has none.
@@ -337,7 +337,7 @@ pub fn common_checks(
 
 /// The optimum split \[%\] of a scenario and soil, if any.
 pub fn optimum_pct(sweep: &SweepResult, scenario: &str, soil: &str) -> Option<f64> {
-    sweep.optimum(scenario, soil).map(|o| o.split_rear_pct)
+    sweep.optimum(scenario, soil).map(|o| o.split_rear_pct())
 }
 
 /// Whether both 2WD ends (0 % and 100 %) of the dynamic sweep failed, as text and flag.
@@ -417,7 +417,7 @@ pub fn reference_optimum(
     figure: &'static str,
     name: &str,
     soil: &str,
-) -> Result<Option<OptimalSplit>, FigureError> {
+) -> Result<Option<OptimalDistribution>, FigureError> {
     let s = load_scenario_with(
         &scenario_path(&ctx.data_dir, name),
         &ctx.data_dir,
@@ -428,8 +428,13 @@ pub fn reference_optimum(
 }
 
 /// `(max − min)/min` of the feasible grid powers of an optimum's sweep [-].
-pub fn power_variation(o: &OptimalSplit) -> Option<f64> {
-    let p: Vec<f64> = o.feasible().map(|(_, s)| s.power_w).collect();
+pub fn power_variation(o: &OptimalDistribution) -> Option<f64> {
+    let p: Vec<f64> = o
+        .sweep
+        .as_ref()?
+        .feasible()
+        .map(|(_, s)| s.power_w)
+        .collect();
     let lo = super::fmin(p.iter().copied())?;
     let hi = super::fmax(p.iter().copied())?;
     Some((hi - lo) / lo)

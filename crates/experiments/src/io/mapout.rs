@@ -878,19 +878,10 @@ const DISTRIBUTION_COLS: [&str; MAX_AXLES] = [
     "fixed_distribution_5_pct",
 ];
 
-/// One wheel of axle `k` (0-based) at a point's steady state: from the distribution's
-/// steady state, or for two axles axle 1 the front and axle 2 the rear.
+/// One wheel of axle `k` (0-based) at a point's steady state.
 fn axle_wheel(r: &PointRow, k: usize) -> Option<WheelSteady> {
-    let a = &r.assessment;
-    match (&a.steady, &a.axles) {
-        (Some((_, s)), _) => match k {
-            0 => Some(s.front),
-            1 => Some(s.rear),
-            _ => None,
-        },
-        (None, Some(x)) => x.axles().get(k).map(|a| a.wheel),
-        (None, None) => None,
-    }
+    let s = r.assessment.steady.as_ref()?;
+    s.axles().get(k).map(|a| a.wheel)
 }
 
 /// The columns of a row's group settings: speed, inflation and split policy; in a map with
@@ -975,7 +966,8 @@ fn with_axle_columns(table: Table, spec: &MapSpec, rows: &[&PointRow]) -> Table 
 /// The points table (without the `soil` partition key).
 pub fn points_table(spec: &MapSpec, rows: &[&PointRow]) -> Table {
     let col = |f: &dyn Fn(&PointRow) -> Option<f64>| rows.iter().map(|r| opt(f(r))).collect();
-    let s = |r: &PointRow| r.assessment.steady.as_ref().map(|x| x.1);
+    // The front and rear columns: a two-axle point's (one with a split).
+    let wheel = |r: &PointRow, k: usize| r.assessment.split_rear_pct.and_then(|_| axle_wheel(r, k));
     let res = |r: &PointRow| r.assessment.reserve;
     let groups: Vec<&Group> = rows.iter().map(|r| &r.group).collect();
     let ids = Table::new()
@@ -993,41 +985,37 @@ pub fn points_table(spec: &MapSpec, rows: &[&PointRow]) -> Table {
                 .map(|r| r.assessment.status.to_owned())
                 .collect(),
         )
-        .f64(
-            "split_rear_pct",
-            "%",
-            col(&|r| r.assessment.steady.as_ref().map(|x| x.0)),
-        )
+        .f64("split_rear_pct", "%", col(&|r| r.assessment.split_rear_pct))
         .f64("power_w", "W", col(&|r| r.assessment.power_w()))
         .f64(
             "torque_total_nm",
             "N*m",
             col(&|r| r.assessment.torque_total_nm()),
         )
-        .f64("slip_front", "-", col(&|r| s(r).map(|x| x.front.slip)))
-        .f64("slip_rear", "-", col(&|r| s(r).map(|x| x.rear.slip)))
+        .f64("slip_front", "-", col(&|r| wheel(r, 0).map(|w| w.slip)))
+        .f64("slip_rear", "-", col(&|r| wheel(r, 1).map(|w| w.slip)))
         .f64(
             "sinkage_front_m",
             "m",
-            col(&|r| s(r).map(|x| x.front.sinkage_m)),
+            col(&|r| wheel(r, 0).map(|w| w.sinkage_m)),
         )
         .f64(
             "sinkage_rear_m",
             "m",
-            col(&|r| s(r).map(|x| x.rear.sinkage_m)),
+            col(&|r| wheel(r, 1).map(|w| w.sinkage_m)),
         )
         .f64(
             "drawbar_pull_front_n",
             "N",
-            col(&|r| s(r).map(|x| x.front.drawbar_pull_n)),
+            col(&|r| wheel(r, 0).map(|w| w.drawbar_pull_n)),
         )
         .f64(
             "drawbar_pull_rear_n",
             "N",
-            col(&|r| s(r).map(|x| x.rear.drawbar_pull_n)),
+            col(&|r| wheel(r, 1).map(|w| w.drawbar_pull_n)),
         )
-        .f64("load_front_n", "N", col(&|r| s(r).map(|x| x.front.load_n)))
-        .f64("load_rear_n", "N", col(&|r| s(r).map(|x| x.rear.load_n)))
+        .f64("load_front_n", "N", col(&|r| wheel(r, 0).map(|w| w.load_n)))
+        .f64("load_rear_n", "N", col(&|r| wheel(r, 1).map(|w| w.load_n)))
         .f64("reserve_n", "N", col(&|r| res(r).map(|x| x.reserve_n)))
         .f64(
             "reserve_split_rear_pct",

@@ -31,9 +31,13 @@
 //! A split that does not go has the reserve `R* < 0`, the deficit of the unloaded vehicle
 //! (a deficit is not a load on the hitch).
 
-use super::{Axle, Eval, Point, Problem, SteadyError, SteadyState, TORQUE_TOL_NM, Warm};
+use super::loads::Carry;
+use super::solve::{Point, Probe, Problem};
+use super::{Axle, SteadyError, SteadyState, TORQUE_TOL_NM};
+use crate::axles::Distribution;
 use crate::params::{Chassis, RunConfig};
 use tire::Contact;
+use tire::roots::golden_section;
 
 /// Equal steps of `[0, T_edge]` on which `R` is sampled before its maximum is refined.
 pub const SAMPLES: usize = 16;
@@ -111,10 +115,9 @@ impl std::fmt::Display for TractionLimit {
     }
 }
 
-/// The traction reserve of one split (or, with `S = `[`AxlesSteady`](crate::AxlesSteady), of one torque
-/// distribution over N axles).
+/// The traction reserve of one torque distribution.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TractionReserve<S = SteadyState> {
+pub struct TractionReserve {
     /// The largest extra drawbar load the split sustains `R*` \[N\]; negative when even
     /// without one the wheels cannot balance drag and grade (the deficit).
     pub reserve_n: f64,
@@ -125,27 +128,26 @@ pub struct TractionReserve<S = SteadyState> {
     /// The operating point at the maximum with the load `reserve_n` on the hitch: its
     /// `useful_power_w` includes the drawbar power and its `residual_n` is the balance with
     /// that load (zero to [`HITCH_TOL_N`]).
-    pub at_max: S,
+    pub at_max: SteadyState,
     /// Evaluations of `max_T R(T; F_h)` (1 with the hitch at the axle height, or when the
     /// split does not go).
     pub iterations: u32,
 }
 
-/// Whether a split (or, with `S = `[`AxlesSteady`](crate::AxlesSteady), a distribution) goes, its steady state
-/// and its traction reserve.
+/// Whether a distribution goes, its steady state and its traction reserve.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Mobility<S = SteadyState> {
+pub struct Mobility {
     /// The steady state with no extra load; `Some` exactly when `R* ≥ 0`.
-    pub steady: Option<S>,
+    pub steady: Option<SteadyState>,
     /// The maximum of `R` with no extra load `max_T R(T)` \[N\] (its sign decides `go`).
     pub max_residual_n: f64,
     /// What bounds that maximum (for a split that does not go, its binding limit).
     pub limit: TractionLimit,
     /// The traction reserve.
-    pub reserve: TractionReserve<S>,
+    pub reserve: TractionReserve,
 }
 
-impl<S> Mobility<S> {
+impl Mobility {
     /// Whether the split has a steady state within the slip limit and the torque cap.
     pub fn goes(&self) -> bool {
         self.steady.is_some()
@@ -195,7 +197,7 @@ impl<S> Mobility<S> {
 /// let run = RunConfig::try_from(RunParams { split_rear_pct: 50.0, target_speed_kmh: 25.0,
 ///     initial_speed_kmh: 20.0, grade: 0.10, inflation_kpa: 240.0, dt_s: 2e-3, t_end_s: 40.0 })?;
 /// let contact = tire::DirectContact::new(&Linear, &NoSoil);
-/// let m = vehicle::mobility(&chassis, &run, &contact)?;
+/// let m = vehicle::mobility(&chassis, &run, &vehicle::Distribution::two_axle(0.5)?, &contact)?;
 /// assert!(m.goes() && m.reserve.reserve_n > 0.0);
 /// assert!(matches!(m.reserve.limit, TractionLimit::Slip(_) | TractionLimit::TorqueCap));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -203,70 +205,27 @@ impl<S> Mobility<S> {
 pub fn mobility(
     chassis: &Chassis,
     run: &RunConfig,
+    distribution: &Distribution,
     contact: &dyn Contact,
 ) -> Result<Mobility, SteadyError> {
-    let mut problem = Problem::new(chassis, run, contact)?;
+    let mut problem = Problem::new(chassis, run, distribution, contact)?;
     let hitch_height_m = chassis.hitch_height_m().unwrap_or(contact.radius_m());
-    let mut warm = [Warm::default(); 2];
-    mobility_of(&mut problem, hitch_height_m, contact.radius_m(), &mut warm)
-}
-
-/// What the search for the maximum of `R(T_tot)` and for the traction reserve needs of a
-/// steady-state problem: the two-axle one (statically determinate loads) and the N-axle one
-/// (loads solved jointly) both provide it, so that both are searched by the same steps.
-pub(super) trait Balance {
-    /// One evaluation of `R` with the wheels it solved.
-    type Point: Sample;
-    /// What evaluations carry to the next one (warm starts).
-    type Carry;
-    /// The operating point reported.
-    type State;
-    /// Outcomes and errors.
-    type Error: From<tire::roots::RootError>;
-
-    /// `R(0)`; an error when the wheels fail already without torque.
-    fn start(&self, carry: &mut Self::Carry) -> Result<Self::Point, Self::Error>;
-    /// `R` at torque `t`, with the limits that end the feasible torques as values.
-    fn probe(&self, t: f64, carry: &mut Self::Carry) -> Result<Probe<Self::Point>, Self::Error>;
-    /// The upper end of the torque search \[N m\] and the limit it is.
-    fn cap(&self) -> (f64, TractionLimit);
-    /// The drawbar load on the hitch `F_h` \[N\].
-    fn hitch_force(&self) -> f64;
-    /// Applies the drawbar load `force` \[N\] at `arm` \[m\] above the axle line.
-    fn set_hitch(&mut self, force: f64, arm: f64);
-    /// The outcome of an unloaded vehicle pushed forward without torque (`R(0) > 0`).
-    fn needs_braking(&self, residual_n: f64) -> Self::Error;
-    /// Whether `e` is a physical outcome (no feasible torque) rather than a failure.
-    fn is_infeasible(e: &Self::Error) -> bool;
-    /// The root of `R` between the feasible `lo` (`R < 0`) and `hi` (`R ≥ 0`).
-    fn refine(
-        &self,
-        lo: Self::Point,
-        hi: Self::Point,
-        carry: &mut Self::Carry,
-    ) -> Result<Self::State, Self::Error>;
-    /// The operating point of an evaluation.
-    fn state(&self, p: &Self::Point) -> Self::State;
-}
-
-/// The torque and the force balance of one evaluation of `R`.
-pub(super) trait Sample: Copy {
-    /// `T_tot` \[N m\].
-    fn torque(&self) -> f64;
-    /// `R(T_tot)` \[N\].
-    fn residual(&self) -> f64;
-    /// Adds `by` \[N\] to the residual (the balance under another hitch load).
-    fn shift_residual(&mut self, by: f64);
+    mobility_of(
+        &mut problem,
+        hitch_height_m,
+        contact.radius_m(),
+        &mut Carry::default(),
+    )
 }
 
 /// Whether the problem `b` goes, its steady state and its traction reserve with the hitch at
 /// `hitch_height_m` \[m\] and the axle line at `r_u` \[m\] (module docs).
-pub(super) fn mobility_of<B: Balance>(
-    b: &mut B,
+fn mobility_of(
+    b: &mut Problem<'_>,
     hitch_height_m: f64,
     r_u: f64,
-    carry: &mut B::Carry,
-) -> Result<Mobility<B::State>, B::Error> {
+    carry: &mut Carry,
+) -> Result<Mobility, SteadyError> {
     let arm = hitch_height_m - r_u;
     let m0 = maximum(b, carry)?;
     let max_residual_n = m0.best.residual();
@@ -316,12 +275,12 @@ struct HitchPoint<P> {
     at: Option<(P, TractionLimit)>,
 }
 
-fn hitch_point<B: Balance>(
-    b: &mut B,
+fn hitch_point(
+    b: &mut Problem<'_>,
     force: f64,
     arm: f64,
-    carry: &mut B::Carry,
-) -> Result<HitchPoint<B::Point>, B::Error> {
+    carry: &mut Carry,
+) -> Result<HitchPoint<Point>, SteadyError> {
     b.set_hitch(force, arm);
     match maximum(b, carry) {
         Ok(m) => Ok(HitchPoint {
@@ -329,7 +288,7 @@ fn hitch_point<B: Balance>(
             g: m.best.residual(),
             at: Some((m.best, m.limit)),
         }),
-        Err(e) if B::is_infeasible(&e) => Ok(HitchPoint {
+        Err(e) if e.is_infeasible() => Ok(HitchPoint {
             force,
             g: f64::NEG_INFINITY,
             at: None,
@@ -345,15 +304,14 @@ fn hitch_point<B: Balance>(
 /// take at all counts as `g = −∞`), then regula falsi (Illinois) on the bracket, to
 /// [`HITCH_TOL_N`]. Returns the load, the point at the maximum it was solved with, what
 /// bounds that maximum, and the evaluations of `g`.
-fn hitch_root<B: Balance>(
-    b: &mut B,
+fn hitch_root(
+    b: &mut Problem<'_>,
     arm: f64,
-    m0: &Maximum<B::Point>,
-    carry: &mut B::Carry,
-) -> Result<(f64, B::Point, TractionLimit, u32), B::Error> {
+    m0: &Maximum,
+    carry: &mut Carry,
+) -> Result<(f64, Point, TractionLimit, u32), SteadyError> {
     debug_assert!(m0.best.residual() > 0.0);
-    let done =
-        |p: HitchPoint<B::Point>, n: u32| p.at.map(|(point, limit)| (p.force, point, limit, n));
+    let done = |p: HitchPoint<Point>, n: u32| p.at.map(|(point, limit)| (p.force, point, limit, n));
     let mut lower = HitchPoint {
         force: 0.0,
         g: m0.best.residual(),
@@ -361,7 +319,7 @@ fn hitch_root<B: Balance>(
     };
     let mut upper = hitch_point(b, m0.best.residual(), arm, carry)?;
     let mut n = 2;
-    let fail = |width: f64| -> B::Error {
+    let fail = |width: f64| -> SteadyError {
         tire::roots::RootError::NoConvergence {
             iterations: MAX_HITCH_ITER,
             width,
@@ -434,24 +392,14 @@ fn hitch_root<B: Balance>(
     }
 }
 
-/// A probe of `R` at one torque: a feasible point, or the limit that makes it infeasible.
-// Short-lived stack values; boxing would allocate on every probe.
-#[allow(clippy::large_enum_variant)]
-pub(super) enum Probe<P> {
-    /// The wheels balance their torques at this point.
-    Feasible(P),
-    /// This limit ends the feasible torques here.
-    Bound(TractionLimit),
-}
-
 /// The maximum of `R` over the feasible torques and the samples that located it.
-struct Maximum<P> {
+struct Maximum {
     /// The best point found.
-    best: P,
+    best: Point,
     /// What bounds it ([`TractionLimit::PeakPull`] inside the range).
     limit: TractionLimit,
     /// `R` at `0, T_edge/SAMPLES, …, T_edge` (the first `n`).
-    samples: [P; SAMPLES + 1],
+    samples: [Point; SAMPLES + 1],
     n: usize,
 }
 
@@ -459,14 +407,14 @@ struct Maximum<P> {
 /// feasible `lo`, by bisection to `tol` \[N m\] (or to 5 % of the edge's torque when that is
 /// finer, but never below [`EDGE_TOL_NM`]): the point, the smallest infeasible torque found
 /// and its limit.
-fn feasible_edge<B: Balance>(
-    b: &B,
-    mut lo: B::Point,
+fn feasible_edge(
+    b: &Problem<'_>,
+    mut lo: Point,
     mut t_hi: f64,
     mut limit: TractionLimit,
     tol: f64,
-    carry: &mut B::Carry,
-) -> Result<(B::Point, f64, TractionLimit), B::Error> {
+    carry: &mut Carry,
+) -> Result<(Point, f64, TractionLimit), SteadyError> {
     // A small feasible range is resolved to 5 % of itself, whatever `tol` asks.
     while t_hi - lo.torque() > EDGE_TOL_NM.max(tol.min(0.05 * lo.torque())) {
         let mid = 0.5 * (lo.torque() + t_hi);
@@ -484,7 +432,7 @@ fn feasible_edge<B: Balance>(
 /// The maximum of `R` over the feasible torques (module docs, steps 1–3). The edge is first
 /// bisected to [`COARSE_EDGE_REL`]` · T_cap`, and to [`EDGE_TOL_NM`] only when the maximum
 /// lies at it.
-fn maximum<B: Balance>(b: &B, carry: &mut B::Carry) -> Result<Maximum<B::Point>, B::Error> {
+fn maximum(b: &Problem<'_>, carry: &mut Carry) -> Result<Maximum, SteadyError> {
     let first = b.start(carry)?;
     // With a pushing hitch load (a deficit), `R(0) > 0` is only a value of `g`.
     // Exact comparison: no load is exactly zero.
@@ -582,60 +530,42 @@ fn maximum<B: Balance>(b: &B, carry: &mut B::Carry) -> Result<Maximum<B::Point>,
     })
 }
 
-/// Golden-section search for the maximum of `R` on `[a, b]`, which holds the sample `best`
-/// (the largest so far), down to a width of [`MAX_WIDTH_REL`]` · t_edge`. Returns the
-/// largest point evaluated; an infeasible probe counts as `−∞`.
-fn golden_max<B: Balance>(
-    problem: &B,
-    mut a: f64,
-    mut b: f64,
-    mut best: B::Point,
+/// The maximum of `R` on `[a, b]`, which holds the sample `best` (the largest so far): the
+/// golden-section minimiser of [`tire::roots`] on `−R`, down to a width of
+/// [`MAX_WIDTH_REL`]` · t_edge`. Returns the largest point evaluated; an infeasible probe
+/// counts as `R = −∞`.
+fn golden_max(
+    problem: &Problem<'_>,
+    a: f64,
+    b: f64,
+    mut best: Point,
     t_edge: f64,
-    carry: &mut B::Carry,
-) -> Result<B::Point, B::Error> {
-    let inv_phi = 0.5 * (5f64.sqrt() - 1.0);
+    carry: &mut Carry,
+) -> Result<Point, SteadyError> {
     let width = (MAX_WIDTH_REL * t_edge).max(TORQUE_TOL_NM);
-    let mut value = |t: f64, best: &mut B::Point| -> Result<f64, B::Error> {
-        Ok(match problem.probe(t, carry)? {
-            Probe::Feasible(p) => {
-                if p.residual() > best.residual() {
-                    *best = p;
+    golden_section(
+        |t| {
+            Ok::<_, SteadyError>(match problem.probe(t, carry)? {
+                Probe::Feasible(p) => {
+                    if p.residual() > best.residual() {
+                        best = p;
+                    }
+                    -p.residual()
                 }
-                p.residual()
-            }
-            Probe::Bound(_) => f64::NEG_INFINITY,
-        })
-    };
-    let mut x1 = b - inv_phi * (b - a);
-    let mut x2 = a + inv_phi * (b - a);
-    let mut f1 = value(x1, &mut best)?;
-    let mut f2 = value(x2, &mut best)?;
-    while b - a > width {
-        if f1 >= f2 {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - inv_phi * (b - a);
-            f1 = value(x1, &mut best)?;
-        } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + inv_phi * (b - a);
-            f2 = value(x2, &mut best)?;
-        }
-    }
+                Probe::Bound(_) => f64::INFINITY,
+            })
+        },
+        a,
+        b,
+        width,
+    )?;
     Ok(best)
 }
 
 /// The first root of `R` above `T_tot = 0` when the maximum `m.best` is `≥ 0`: bracketed by
 /// the first sample with `R ≥ 0` (or the maximum, when every sample is below zero) and the
 /// sample before it, then refined as in [`super::steady_state`].
-fn first_root<B: Balance>(
-    b: &B,
-    m: &Maximum<B::Point>,
-    carry: &mut B::Carry,
-) -> Result<B::State, B::Error> {
+fn first_root(b: &Problem<'_>, m: &Maximum, carry: &mut Carry) -> Result<SteadyState, SteadyError> {
     let samples = &m.samples[..m.n];
     if samples[0].residual() >= 0.0 {
         return Ok(b.state(&samples[0]));
@@ -653,91 +583,4 @@ fn first_root<B: Balance>(
         }
     };
     b.refine(lo, hi, carry)
-}
-
-/// [`Sample`] for an evaluation type with the fields `t` and `residual`.
-macro_rules! impl_sample {
-    ($point:ty) => {
-        impl $crate::steady::reserve::Sample for $point {
-            fn torque(&self) -> f64 {
-                self.t
-            }
-            fn residual(&self) -> f64 {
-                self.residual
-            }
-            fn shift_residual(&mut self, by: f64) {
-                self.residual += by;
-            }
-        }
-    };
-}
-pub(super) use impl_sample;
-
-impl_sample!(Point);
-
-impl Balance for Problem<'_> {
-    type Point = Point;
-    type Carry = [Warm; 2];
-    type State = SteadyState;
-    type Error = SteadyError;
-
-    fn start(&self, warm: &mut [Warm; 2]) -> Result<Point, SteadyError> {
-        match self.eval(0.0, warm)? {
-            Eval::Feasible(p) => Ok(p),
-            Eval::Saturated(s) => Err(self.failed_traction(0.0, f64::NAN, s)),
-        }
-    }
-
-    fn probe(&self, t: f64, warm: &mut [Warm; 2]) -> Result<Probe<Point>, SteadyError> {
-        match self.eval(t, warm) {
-            Ok(Eval::Feasible(p)) => Ok(Probe::Feasible(p)),
-            Ok(Eval::Saturated(s)) => Ok(Probe::Bound(TractionLimit::Slip(s.axle))),
-            Err(SteadyError::WheelLift { .. }) => Ok(Probe::Bound(TractionLimit::WheelLift)),
-            Err(SteadyError::Contact { axle, .. } | SteadyError::NoSlipRoot { axle, .. }) => {
-                Ok(Probe::Bound(TractionLimit::TireFailure(axle)))
-            }
-            Err(e) => Err(e),
-        }
-    }
-
-    fn cap(&self) -> (f64, TractionLimit) {
-        let limit = if self.cap_is_t_max {
-            TractionLimit::TorqueCap
-        } else {
-            TractionLimit::WheelLift
-        };
-        (self.t_cap, limit)
-    }
-
-    fn hitch_force(&self) -> f64 {
-        self.hitch_force
-    }
-
-    fn set_hitch(&mut self, force: f64, arm: f64) {
-        Problem::set_hitch(self, force, arm);
-    }
-
-    fn needs_braking(&self, residual_n: f64) -> SteadyError {
-        SteadyError::NeedsBraking {
-            split_rear_pct: self.pct(),
-            residual_n,
-        }
-    }
-
-    fn is_infeasible(e: &SteadyError) -> bool {
-        e.is_infeasible()
-    }
-
-    fn refine(
-        &self,
-        lo: Point,
-        hi: Point,
-        warm: &mut [Warm; 2],
-    ) -> Result<SteadyState, SteadyError> {
-        Problem::refine(self, lo, hi, warm)
-    }
-
-    fn state(&self, p: &Point) -> SteadyState {
-        Problem::state(self, p)
-    }
 }
