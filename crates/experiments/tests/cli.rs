@@ -551,7 +551,7 @@ fn sweep_runs_the_given_grid() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `optimize-split` prints `vehicle::optimal_split` on the scenario's tabulated tire.
+/// `optimize-split` prints `vehicle::optimal_distribution` on the scenario's tabulated tire.
 #[test]
 fn optimize_split_matches_the_library() {
     let dir = temp_dir("optimum");
@@ -580,17 +580,17 @@ fn optimize_split_matches_the_library() {
     let vt = ContactCache::default()
         .get(&soil, &sc.tire, sc.inflation_pa())
         .unwrap();
-    let lib = vehicle::optimal_split(
+    let lib = vehicle::optimal_distribution(
         &sc.chassis,
         &sc.run_config(50.0).unwrap(),
         &vt.table,
-        &vehicle::SplitSearch::default(),
+        &vehicle::DistributionSearch::default(),
     )
     .unwrap();
     assert!(
-        (split - lib.split_rear_pct).abs() <= 5e-4,
+        (split - lib.split_rear_pct()).abs() <= 5e-4,
         "{split} vs {}",
-        lib.split_rear_pct
+        lib.split_rear_pct()
     );
     assert!((power_kw - lib.optimum.power_w / 1e3).abs() <= 5e-5);
 

@@ -172,7 +172,7 @@ fn more_axles_and_pressure_reading_tires_are_computed() {
         run[k]
             .points
             .iter()
-            .filter_map(|p| p.assessment.axles.as_ref())
+            .filter_map(|p| p.assessment.steady.as_ref())
             .flat_map(|a| a.axles().iter().map(|x| x.wheel.load_n))
             .collect()
     };

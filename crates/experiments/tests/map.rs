@@ -358,9 +358,9 @@ fn gradeability_and_reserve_follow_their_definitions() {
             if let Some(res) = reserve {
                 assert_eq!(a.goes(), res >= 0.0, "grade {}: {a:?}", p.grade_pct);
             }
-            if let Some((_, st)) = a.steady {
+            if let Some(st) = a.steady {
                 assert!(st.residual_n.abs() < 1e-2, "{}", st.residual_n);
-                assert!(st.front.slip <= s_max && st.rear.slip <= s_max);
+                assert!(st.axles().iter().all(|x| x.wheel.slip <= s_max));
                 assert!(st.torque_total_nm <= t_cap);
             }
         }
@@ -430,8 +430,8 @@ fn optimal_policy_bounds_the_fixed_splits() {
                         "{or:?} vs {fr:?}"
                     );
                 }
-                if let Some((_, fs)) = f.steady {
-                    let (_, os) = o.steady.expect("a fixed split goes, so the optimum does");
+                if let Some(fs) = f.steady {
+                    let os = o.steady.expect("a fixed split goes, so the optimum does");
                     // The golden section stops within `tol_pct` of the optimum, where the power is
                     // flat to far below 1e-4.
                     assert!(
@@ -770,7 +770,7 @@ fn vehicles_with_more_axles_follow_the_definitions() {
         for p in &r.points {
             let a = &p.assessment;
             assert_eq!(a.goes(), a.status == "go");
-            assert!(a.steady.is_none(), "no two-axle state for {n} axles");
+            assert!(a.split_rear_pct.is_none(), "no split for {n} axles");
             let res = a.reserve.expect("a reserve at every grade of these soils");
             assert_eq!(
                 a.goes(),
@@ -779,7 +779,7 @@ fn vehicles_with_more_axles_follow_the_definitions() {
                 p.grade_pct
             );
             assert!(res.split_rear_pct.is_none());
-            if let Some(st) = &a.axles {
+            if let Some(st) = &a.steady {
                 assert_eq!(st.axles().len(), n);
                 assert!(st.residual_n.abs() < 1e-2, "{}", st.residual_n);
                 assert!(

@@ -93,7 +93,8 @@ fn bench_steady(c: &mut Criterion) {
     let (chassis, run) = (chassis(), run_config(50.0));
     c.bench_function("steady_state_fig10_sand_kphi_g_split50", |b| {
         let contact = DirectContact::new(&tire, &soil);
-        b.iter(|| vehicle::steady_state(&chassis, &run, &contact).unwrap())
+        let d = vehicle::Distribution::two_axle(0.5).unwrap();
+        b.iter(|| vehicle::steady_state(&chassis, &run, &d, &contact).unwrap())
     });
 }
 
@@ -105,7 +106,8 @@ fn bench_mobility(c: &mut Criterion) {
     let (chassis, run) = (chassis(), run_config(50.0));
     c.bench_function("mobility_fig10_sand_kphi_g_split50", |b| {
         let contact = DirectContact::new(&tire, &soil);
-        b.iter(|| vehicle::mobility(&chassis, &run, &contact).unwrap())
+        let d = vehicle::Distribution::two_axle(0.5).unwrap();
+        b.iter(|| vehicle::mobility(&chassis, &run, &d, &contact).unwrap())
     });
 }
 
@@ -120,10 +122,10 @@ fn bench_axles(c: &mut Criterion) {
     let equal = vehicle::Distribution::equal(3).unwrap();
     let contact = DirectContact::new(&tire, &soil);
     c.bench_function("steady_state_6x6_sand_kphi_g_equal", |b| {
-        b.iter(|| vehicle::axles_steady_state(&chassis, &run, &equal, &contact).unwrap())
+        b.iter(|| vehicle::steady_state(&chassis, &run, &equal, &contact).unwrap())
     });
     c.bench_function("mobility_6x6_sand_kphi_g_equal", |b| {
-        b.iter(|| vehicle::axles_mobility(&chassis, &run, &equal, &contact).unwrap())
+        b.iter(|| vehicle::mobility(&chassis, &run, &equal, &contact).unwrap())
     });
     let mut group = c.benchmark_group("optimum");
     group.sample_size(10);

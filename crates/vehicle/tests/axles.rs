@@ -9,10 +9,9 @@ mod common;
 use common::{NoSoil, TestTire};
 use tire::DirectContact;
 use vehicle::{
-    AxleError, AxleParams, AxlesSteady, AxlesSteadyError, Chassis, ChassisError, Distribution,
-    DistributionError, DistributionSearch, HITCH_TOL_N, Method, RunConfig, TractionLimit,
-    VehicleParams, axles_mobility, axles_mobility_joint, axles_steady_state,
-    axles_steady_state_joint, mobility, optimal_distribution, optimal_split,
+    AxleError, AxleParams, Chassis, ChassisError, Distribution, DistributionError,
+    DistributionSearch, HITCH_TOL_N, LoadModel, RunConfig, SteadyError, SteadyState, TractionLimit,
+    VehicleParams, mobility, optimal_distribution, steady_state,
 };
 
 const TRUCK_6X6: &str = include_str!("../../../data/vehicles/truck_6x6.toml");
@@ -127,7 +126,7 @@ fn bad_axle_tables_give_named_errors() {
         radius_m: 0.65,
         ..TestTire::new(0.05, 5.0)
     };
-    let e = axles_steady_state(
+    let e = steady_state(
         &c,
         &run(25.0, 0.0),
         &Distribution::equal(3).unwrap(),
@@ -137,7 +136,7 @@ fn bad_axle_tables_give_named_errors() {
     assert!(
         matches!(
             e,
-            AxlesSteadyError::Axles(AxleError::Overlapping { axle: 3, .. })
+            SteadyError::Axles(AxleError::Overlapping { axle: 3, .. })
         ),
         "{e}"
     );
@@ -162,25 +161,25 @@ fn distributions_must_fit_the_vehicle_and_sum_to_100() {
     ));
     let d = Distribution::from_pct(&[20.0, 30.0, 50.0], 3).unwrap();
     assert_eq!(d.shares(), &[0.2, 0.3, 0.5]);
-    let e = axles_steady_state(
+    let e = steady_state(
         &common::chassis(),
         &run(25.0, 0.0),
         &d,
         &DirectContact::new(&TestTire::new(0.05, 5.0), &NoSoil),
     )
     .unwrap_err();
-    assert!(matches!(e, AxlesSteadyError::Distribution(_)), "{e}");
+    assert!(matches!(e, SteadyError::Distribution(_)), "{e}");
 }
 
 /// The balances every steady state must satisfy, from the chassis alone: vertical, pitch
 /// about the sprung CG and longitudinal; the wheel torque balances; `P = 2 Σ T ω`.
-fn check_balances(c: &Chassis, s: &AxlesSteady) {
+fn check_balances(c: &Chassis, s: &SteadyState) {
     check_balances_with_hitch(c, s, 0.0, 0.0);
 }
 
 /// [`check_balances`] with a drawbar load `f_h` \[N\] pulling back at `arm` \[m\] above the
 /// axle line: it joins the resistance and its moment the pitch balance.
-fn check_balances_with_hitch(c: &Chassis, s: &AxlesSteady, f_h: f64, arm: f64) {
+fn check_balances_with_hitch(c: &Chassis, s: &SteadyState, f_h: f64, arm: f64) {
     let (sa, ca) = s.slope_rad.sin_cos();
     let g = c.gravity();
     let w = c.total_mass_kg() * g;
@@ -218,14 +217,14 @@ fn on_rigid_ground_with_no_torque_the_loads_are_the_static_loads() {
         p.air_density_kg_per_m3 = 0.0;
         let c = Chassis::try_from(p).unwrap();
         let n = c.axle_count();
-        let s = axles_steady_state(
+        let s = steady_state(
             &c,
             &run(25.0, 0.0),
             &Distribution::equal(n).unwrap(),
             &contact,
         )
         .unwrap();
-        assert_eq!(s.method, Method::Joint);
+        assert_eq!(s.load_model, LoadModel::Joint);
         assert!(s.torque_total_nm.abs() < 1e-3);
         for (a, spec) in s.axles().iter().zip(c.axles()) {
             assert!(
@@ -257,7 +256,7 @@ fn at_rest_on_rigid_ground_every_axle_carries_its_static_load() {
     p.air_density_kg_per_m3 = 0.0;
     let c = Chassis::try_from(p).unwrap();
     assert!(c.axles().iter().any(|a| a.design_travel_m.abs() > 1e-4));
-    let s = axles_steady_state(
+    let s = steady_state(
         &c,
         &run(25.0, 0.0),
         &Distribution::equal(3).unwrap(),
@@ -279,7 +278,7 @@ fn at_rest_on_rigid_ground_every_axle_carries_its_static_load() {
         inflation_pa: 140e3,
         ..soft
     };
-    let s = axles_steady_state(&c, &soft, &Distribution::equal(3).unwrap(), &contact).unwrap();
+    let s = steady_state(&c, &soft, &Distribution::equal(3).unwrap(), &contact).unwrap();
     assert!(s.vertical_residual_n(&c).abs() < 1e-6);
     let moved: f64 = s
         .axles()
@@ -290,8 +289,11 @@ fn at_rest_on_rigid_ground_every_axle_carries_its_static_load() {
     assert!(moved > 1.0, "moved {moved} N");
 }
 
+/// Two axles take the determinate loads: the vertical and pitch balances alone fix them (so
+/// `check_balances` is the closed form of V-11.1), and the pose reported puts both axles on
+/// their springs and tires: `F_k = (K_k/k_k)(F0_k + m_u g cos α) + K_k (u − x_k θ + σ̄_k − h_k)`.
 #[test]
-fn joint_solve_of_two_axles_reproduces_the_determinate_loads() {
+fn two_axles_take_the_determinate_loads_and_the_pose_they_imply() {
     let c = common::chassis();
     let wheel = common::rigid_wheel();
     let sand = common::sand_kphi_g();
@@ -299,20 +301,24 @@ fn joint_solve_of_two_axles_reproduces_the_determinate_loads() {
     for (grade, rear_pct) in [(0.0, 50.0), (0.1, 70.0), (0.05, 20.0)] {
         let d = Distribution::from_pct(&[100.0 - rear_pct, rear_pct], 2).unwrap();
         let r = run(25.0, grade);
-        let det = axles_steady_state(&c, &r, &d, &contact).unwrap();
-        let joint = axles_steady_state_joint(&c, &r, &d, &contact).unwrap();
-        assert_eq!(det.method, Method::Determinate);
-        assert_eq!(joint.method, Method::Joint);
-        check_balances(&c, &det);
-        check_balances(&c, &joint);
-        for (a, b) in det.axles().iter().zip(joint.axles()) {
-            assert!((a.wheel.load_n - b.wheel.load_n).abs() < 1e-3, "load");
-            assert!((a.wheel.slip - b.wheel.slip).abs() < 1e-6, "slip");
+        let s = steady_state(&c, &r, &d, &contact).unwrap();
+        assert_eq!(s.load_model, LoadModel::Determinate);
+        check_balances(&c, &s);
+        let kt = c.tire_stiffness_n_per_m(r.inflation_pa);
+        let ca = s.slope_rad.cos();
+        for (a, spec) in s.axles().iter().zip(c.axles()) {
+            let k = spec.spring_n_per_m;
+            let big_k = k * kt / (k + kt);
+            let unsprung = spec.unsprung_mass_kg * c.gravity() * ca;
+            let travel = s.heave_m - spec.position_m * s.pitch_rad + spec.design_travel_m
+                - a.ground_depth_m();
+            let load = big_k / k * (spec.preload_n + unsprung) + big_k * travel;
+            assert!(
+                (load - a.wheel.load_n).abs() < 1e-6,
+                "{load} vs {}",
+                a.wheel.load_n
+            );
         }
-        assert!((det.power_w / joint.power_w - 1.0).abs() < 1e-6);
-        // The pose the joint solve found is the one the two-axle loads imply.
-        assert!((det.pitch_rad - joint.pitch_rad).abs() < 1e-6);
-        assert!((det.heave_m - joint.heave_m).abs() < 1e-6);
     }
 }
 
@@ -329,7 +335,7 @@ fn pass_histories_and_ruts_accumulate_along_the_axles() {
     ] {
         let c = chassis(text);
         let d = Distribution::from_pct(&pct, c.axle_count()).unwrap();
-        let s = axles_steady_state(&c, &run(25.0, 0.0), &d, &contact).unwrap();
+        let s = steady_state(&c, &run(25.0, 0.0), &d, &contact).unwrap();
         check_balances(&c, &s);
         let (mut s0, mut rut) = (0.0_f64, 0.0);
         for (k, a) in s.axles().iter().enumerate() {
@@ -368,7 +374,7 @@ fn optimal_distribution_of_three_axles_is_no_dearer_than_the_5_pct_grid() {
             for j in 0..=(20 - i) {
                 let pct = [5.0 * i as f64, 5.0 * j as f64, 100.0 - 5.0 * (i + j) as f64];
                 let d = Distribution::from_pct(&pct, 3).unwrap();
-                match axles_steady_state(&c, &r, &d, &contact) {
+                match steady_state(&c, &r, &d, &contact) {
                     Ok(s) => grid_min = grid_min.min(s.power_w),
                     Err(e) => assert!(e.is_infeasible(), "{e}"),
                 }
@@ -390,31 +396,33 @@ fn optimal_distribution_of_three_axles_is_no_dearer_than_the_5_pct_grid() {
     }
 }
 
+/// With two axles the optimum comes from the split sweep: no feasible grid split is cheaper,
+/// its distribution is the refined split, and it is the steady state at that split.
 #[test]
-fn optimal_distribution_of_two_axles_is_the_optimal_split() {
+fn optimal_distribution_of_two_axles_is_the_refined_split_sweep() {
     let c = common::chassis();
     let wheel = common::rigid_wheel();
     let sand = common::sand_kphi_g();
     let contact = DirectContact::new(&wheel, &sand);
     let r = run(25.0, 0.0);
     let opt = optimal_distribution(&c, &r, &contact, &DistributionSearch::default()).unwrap();
-    let split = optimal_split(&c, &r, &contact, &Default::default()).unwrap();
-    // The same solve: the same bits.
-    assert_eq!(
-        opt.optimum.power_w.to_bits(),
-        split.optimum.power_w.to_bits()
-    );
-    assert!((opt.optimum.distribution.shares()[1] - split.split_rear_pct / 100.0).abs() < 1e-15);
-}
-
-/// A limit as its name and the number of the axle it concerns (front 1, rear 2).
-fn limit_of(l: TractionLimit) -> (&'static str, Option<u8>) {
-    let number = l.axle().map(|a| match a {
-        vehicle::Axle::Front => 1,
-        vehicle::Axle::Rear => 2,
-        vehicle::Axle::Numbered(k) => k,
-    });
-    (l.as_str(), number)
+    let sweep = opt.sweep.as_ref().expect("two axles: the split sweep");
+    assert_eq!(sweep.grid.len(), 21);
+    assert_eq!(opt.evaluations, sweep.grid.len());
+    for (_, s) in sweep.feasible() {
+        assert!(opt.optimum.power_w <= s.power_w);
+    }
+    let share = sweep.split_rear_pct / 100.0;
+    assert!((opt.optimum.distribution.shares()[1] - share).abs() < 1e-15);
+    let again = steady_state(&c, &r, &Distribution::two_axle(share).unwrap(), &contact).unwrap();
+    assert_eq!(opt.optimum.power_w.to_bits(), again.power_w.to_bits());
+    // Equal shares are the 50 % grid point.
+    let at_50 = sweep
+        .grid
+        .iter()
+        .find(|p| p.split_rear_pct == 50.0)
+        .unwrap();
+    assert_eq!(opt.at_equal, at_50.result);
 }
 
 fn with_hitch(text: &str, hitch_height_m: Option<f64>) -> Chassis {
@@ -423,11 +431,12 @@ fn with_hitch(text: &str, hitch_height_m: Option<f64>) -> Chassis {
     Chassis::try_from(p).unwrap()
 }
 
-/// The joint loads carry the hitch load as the two-axle loads do: on the SUV, the joint
-/// search gives the two-axle search's maximum, limit and reserve, with the hitch at the axle
-/// height and well above it.
+/// The determinate loads carry the hitch load as the joint loads do: on the SUV, the
+/// operating point at the reserve closes every balance with the reserve on the hitch, at the
+/// axle height (where the reserve is `R*` at once) and well above it (where it moves load to
+/// the rear axle).
 #[test]
-fn joint_reserve_of_two_axles_reproduces_the_two_axle_reserve() {
+fn two_axle_reserve_closes_the_balances_with_its_load_on_the_hitch() {
     let wheel = common::rigid_wheel();
     let sand = common::sand_kphi_g();
     let contact = DirectContact::new(&wheel, &sand);
@@ -436,42 +445,21 @@ fn joint_reserve_of_two_axles_reproduces_the_two_axle_reserve() {
         let c = with_hitch(suv, hitch);
         let d = Distribution::from_pct(&[100.0 - rear_pct, rear_pct], 2).unwrap();
         let r = common::run(rear_pct, 25.0, 20.0, grade);
-        let two = mobility(&c, &r, &contact).unwrap();
-        let joint = axles_mobility_joint(&c, &r, &d, &contact).unwrap();
-        let via = axles_mobility(&c, &r, &d, &contact).unwrap();
-        assert_eq!(
-            via.reserve.reserve_n.to_bits(),
-            two.reserve.reserve_n.to_bits()
-        );
-        assert_eq!(joint.goes(), two.goes());
-        assert_eq!(limit_of(joint.limit), limit_of(two.limit));
-        assert_eq!(limit_of(joint.reserve.limit), limit_of(two.reserve.limit));
-        let scale = two.reserve.reserve_n.abs().max(100.0);
-        assert!(
-            (joint.max_residual_n - two.max_residual_n).abs() < 1e-4 * scale,
-            "R* {} vs {}",
-            joint.max_residual_n,
-            two.max_residual_n
-        );
-        assert!(
-            (joint.reserve.reserve_n - two.reserve.reserve_n).abs() < 1e-4 * scale,
-            "reserve {} vs {}",
-            joint.reserve.reserve_n,
-            two.reserve.reserve_n
-        );
-        let (a, b) = (&joint.reserve.at_max, &two.reserve.at_max);
-        assert!(
-            (a.axles()[0].wheel.load_n - b.front.load_n).abs() < 0.05,
-            "front load"
-        );
-        assert!(
-            (a.axles()[1].wheel.load_n - b.rear.load_n).abs() < 0.05,
-            "rear load"
-        );
-        eprintln!(
-            "hitch {hitch:?}, grade {grade}: reserve {:.3} N joint vs {:.3} N two-axle ({})",
-            joint.reserve.reserve_n, two.reserve.reserve_n, two.reserve.limit
-        );
+        let m = mobility(&c, &r, &d, &contact).unwrap();
+        assert!(m.goes() && m.reserve.reserve_n > 0.0, "{m:?}");
+        let arm = hitch.map_or(0.0, |h| h - 0.4);
+        let at = &m.reserve.at_max;
+        assert_eq!(at.load_model, LoadModel::Determinate);
+        assert!(at.residual_n.abs() <= HITCH_TOL_N, "{}", at.residual_n);
+        check_balances_with_hitch(&c, at, m.reserve.reserve_n, arm);
+        if hitch.is_none() {
+            assert_eq!(m.reserve.reserve_n.to_bits(), m.max_residual_n.to_bits());
+            assert_eq!(m.reserve.iterations, 1);
+        }
+        let st = m.steady.unwrap();
+        check_balances(&c, &st);
+        let direct = steady_state(&c, &r, &d, &contact).unwrap();
+        assert!((st.torque_total_nm - direct.torque_total_nm).abs() < 1e-3);
     }
 }
 
@@ -492,11 +480,11 @@ fn six_by_six_reserve_closes_the_balances_with_its_load_on_the_hitch() {
         for grade in [0.0, 0.1, 0.2] {
             let r = run(25.0, grade);
             let low = with_hitch(TRUCK_6X6, None);
-            let m = axles_mobility(&low, &r, &d, &contact).unwrap();
+            let m = mobility(&low, &r, &d, &contact).unwrap();
             assert_eq!(m.goes(), m.max_residual_n >= 0.0);
             assert_eq!(m.reserve.iterations, 1);
             assert_eq!(m.reserve.reserve_n.to_bits(), m.max_residual_n.to_bits());
-            match axles_steady_state(&low, &r, &d, &contact) {
+            match steady_state(&low, &r, &d, &contact) {
                 Ok(s) => {
                     let got = m.steady.unwrap();
                     assert!((got.power_w / s.power_w - 1.0).abs() < 1e-6, "power");
@@ -522,7 +510,7 @@ fn six_by_six_reserve_closes_the_balances_with_its_load_on_the_hitch() {
 
             let h = 1.2;
             let high = with_hitch(TRUCK_6X6, Some(h));
-            let mh = axles_mobility(&high, &r, &d, &contact).unwrap();
+            let mh = mobility(&high, &r, &d, &contact).unwrap();
             assert_eq!(mh.goes(), m.goes());
             let at_h = &mh.reserve.at_max;
             assert!(
@@ -535,7 +523,7 @@ fn six_by_six_reserve_closes_the_balances_with_its_load_on_the_hitch() {
             );
             check_balances_with_hitch(&high, at_h, mh.reserve.reserve_n, h - r_u);
             // A load on a higher hitch pitches the nose up: a larger share on the rear axle.
-            let rear_share = |s: &AxlesSteady| {
+            let rear_share = |s: &SteadyState| {
                 let loads: Vec<f64> = s.axles().iter().map(|a| a.wheel.load_n).collect();
                 loads[2] / loads.iter().sum::<f64>()
             };
@@ -565,7 +553,7 @@ fn a_saturating_axle_is_named_in_the_limit() {
     let contact = DirectContact::new(&tire, &NoSoil);
     let c = chassis(TRUCK_6X6);
     let d = Distribution::from_pct(&[0.0, 100.0, 0.0], 3).unwrap();
-    let m = axles_mobility(&c, &run(25.0, 0.0), &d, &contact).unwrap();
+    let m = mobility(&c, &run(25.0, 0.0), &d, &contact).unwrap();
     assert_eq!(m.limit, TractionLimit::Slip(vehicle::Axle::Numbered(2)));
     let at = &m.reserve.at_max;
     let s_max = c.failure_slip();

@@ -8,8 +8,7 @@ mod common;
 use tire::DirectContact;
 use vehicle::{
     AxlesSimulation, AxlesVehicle, AxlesWindowMeans, Chassis, Distribution, Simulation, Status,
-    SteadyCriteria, Vehicle, VehicleParams, axles_steady_state, run_axles_to_outcome,
-    run_to_outcome,
+    SteadyCriteria, Vehicle, VehicleParams, run_axles_to_outcome, run_to_outcome, steady_state,
 };
 
 const TRUCK_6X6: &str = include_str!("../../../data/vehicles/truck_6x6.toml");
@@ -86,7 +85,7 @@ fn six_by_six_case(pct: [f64; 3], grade: f64) {
     let contact = DirectContact::new(&wheel, &sand);
     let run = common::run(50.0, 25.0, 20.0, grade);
     let d = Distribution::from_pct(&pct, 3).unwrap();
-    let st = axles_steady_state(&c, &run, &d, &contact).unwrap();
+    let st = steady_state(&c, &run, &d, &contact).unwrap();
     let mut sim = AxlesSimulation::new(AxlesVehicle::new(c, run, d, &contact).unwrap()).unwrap();
     let out = run_axles_to_outcome(&mut sim, &SteadyCriteria::default(), &mut ()).unwrap();
     assert_eq!(out.status, Status::Steady, "{out:?}");

@@ -10,9 +10,29 @@ mod common;
 use common::{NoSoil, TestTire};
 use terrain::SoilModel;
 use tire::{
-    ContactError, ContactQuery, ContactSolution, DirectContact, TireMode, TireModel, WarmStart,
+    Contact, ContactError, ContactQuery, ContactSolution, DirectContact, TireMode, TireModel,
+    WarmStart,
 };
-use vehicle::{Axle, Chassis, RunConfig, RunParams, TractionLimit, mobility, steady_state};
+use vehicle::{
+    Axle, Chassis, Distribution, Mobility, RunConfig, RunParams, SteadyError, SteadyState,
+    TractionLimit,
+};
+
+/// [`vehicle::mobility`] at the two-axle distribution of the split of `run`.
+fn mobility(c: &Chassis, run: &RunConfig, contact: &dyn Contact) -> Result<Mobility, SteadyError> {
+    let d = Distribution::two_axle(run.split_rear)?;
+    vehicle::mobility(c, run, &d, contact)
+}
+
+/// [`vehicle::steady_state`] at the two-axle distribution of the split of `run`.
+fn steady_state(
+    c: &Chassis,
+    run: &RunConfig,
+    contact: &dyn Contact,
+) -> Result<SteadyState, SteadyError> {
+    let d = Distribution::two_axle(run.split_rear)?;
+    vehicle::steady_state(c, run, &d, contact)
+}
 
 const R_U: f64 = 0.4;
 
@@ -174,9 +194,9 @@ fn linear_soil_reserve_is_at_the_closed_form_edge() {
                     seen[usize::from(a == Axle::Rear)] = true;
                     // At the edge the saturating axle runs at s_max.
                     let s = if a == Axle::Front {
-                        r.at_max.front.slip
+                        r.at_max.axles()[0].wheel.slip
                     } else {
-                        r.at_max.rear.slip
+                        r.at_max.axles()[1].wheel.slip
                     };
                     assert!((s - c.failure_slip()).abs() < 1e-5, "slip {s}");
                 }

@@ -15,7 +15,7 @@ use tire::{
     AutoTire, Contact, ContactQuery, DirectContact, SharedContact, TableGrid, TabulatedContact,
     TireMode, TireModel, TireParams,
 };
-use vehicle::{Simulation, Vehicle, steady_state};
+use vehicle::{Distribution, Simulation, Vehicle, steady_state};
 
 fn tire_file() -> TireParams {
     let path = format!(
@@ -81,8 +81,15 @@ fn check_paths(soil: Arc<dyn SoilModel>, mode: TireMode) {
     // Steady state: every wheel's R_l is the rule's, and ω = V/(R_l (1 − s)).
     let chassis = common::chassis();
     let run = common::run(50.0, 25.0, 25.0, 0.0);
-    let st = steady_state(&chassis, &run, &DirectContact::new(auto.as_ref(), &*soil)).unwrap();
-    for w in [&st.front, &st.rear] {
+    let d = Distribution::two_axle(run.split_rear).unwrap();
+    let st = steady_state(
+        &chassis,
+        &run,
+        &d,
+        &DirectContact::new(auto.as_ref(), &*soil),
+    )
+    .unwrap();
+    for w in st.axles().iter().map(|a| &a.wheel) {
         let r = expected_radius(&p, w.load_n);
         assert!((w.rolling_radius_m / r - 1.0).abs() < 1e-14, "steady R_l");
         assert!(

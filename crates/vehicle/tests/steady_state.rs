@@ -10,11 +10,35 @@ use std::time::Instant;
 
 use common::{NoSoil, TestTire};
 use terrain::{BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams};
-use tire::{ChanSandu, DirectContact, RigidWheel, TireModel, TireParams};
+use tire::{ChanSandu, Contact, DirectContact, RigidWheel, TireModel, TireParams};
 use vehicle::{
-    Axle, Chassis, RunConfig, RunParams, SplitSearch, SteadyError, SteadyState, optimal_split,
-    steady_state,
+    Axle, Chassis, Distribution, DistributionSearch, OptimalDistribution, RunConfig, RunParams,
+    SplitSearch, SteadyError, SteadyState,
 };
+
+/// [`vehicle::steady_state`] at the two-axle distribution of the split of `run`.
+fn steady_state(
+    c: &Chassis,
+    run: &RunConfig,
+    contact: &dyn Contact,
+) -> Result<SteadyState, SteadyError> {
+    let d = Distribution::two_axle(run.split_rear)?;
+    vehicle::steady_state(c, run, &d, contact)
+}
+
+/// [`vehicle::optimal_distribution`] of a two-axle vehicle with the split sweep `search`.
+fn optimal_split(
+    c: &Chassis,
+    run: &RunConfig,
+    contact: &dyn Contact,
+    search: &SplitSearch,
+) -> Result<OptimalDistribution, SteadyError> {
+    let search = DistributionSearch {
+        split: *search,
+        ..DistributionSearch::default()
+    };
+    vehicle::optimal_distribution(c, run, contact, &search)
+}
 
 const TIRE: TestTire = TestTire {
     radius_m: 0.4,
@@ -131,15 +155,18 @@ impl RadiusRule {
 fn check_bookkeeping(c: &Chassis, radius: RadiusRule, s: &SteadyState) {
     let (sa, _) = s.slope_rad.sin_cos();
     let resist = s.drag_n + c.total_mass_kg() * c.gravity() * sa;
-    let sum_fx = 2.0 * s.front.drawbar_pull_n + 2.0 * s.rear.drawbar_pull_n;
+    let sum_fx = 2.0 * s.axles()[0].wheel.drawbar_pull_n + 2.0 * s.axles()[1].wheel.drawbar_pull_n;
     assert!((sum_fx - resist).abs() < 0.01, "ΣFx {sum_fx} vs {resist}");
     assert!((s.residual_n).abs() < 0.01, "residual {}", s.residual_n);
     let t = s.torque_total_nm;
-    assert!((s.torque_rear_axle_nm - s.split_rear * t).abs() <= 1e-12 * t.abs());
-    assert!((s.torque_front_axle_nm + s.torque_rear_axle_nm - t).abs() <= 1e-12 * t.abs());
-    assert!((2.0 * s.rear.drive_torque_nm - s.torque_rear_axle_nm).abs() <= 1e-12 * t.abs());
+    assert!((s.axles()[1].torque_nm - s.distribution.shares()[1] * t).abs() <= 1e-12 * t.abs());
+    assert!((s.axles()[0].torque_nm + s.axles()[1].torque_nm - t).abs() <= 1e-12 * t.abs());
+    assert!(
+        (2.0 * s.axles()[1].wheel.drive_torque_nm - s.axles()[1].torque_nm).abs()
+            <= 1e-12 * t.abs()
+    );
     let mut p = 0.0;
-    for w in [&s.front, &s.rear] {
+    for w in [&s.axles()[0].wheel, &s.axles()[1].wheel] {
         let r_l = radius.rolling_radius_m(w.load_n);
         assert!(
             (w.rolling_radius_m / r_l - 1.0).abs() < 1e-12,
@@ -168,10 +195,15 @@ fn check_bookkeeping(c: &Chassis, radius: RadiusRule, s: &SteadyState) {
         s.power_w
     );
     assert!((s.soil_power_w / s.power_w - 1.0).abs() < 1e-6);
-    assert_eq!(s.front.history.n_passes, 0);
-    assert_eq!(s.rear.history.n_passes, 1);
-    assert!((s.rear.history.previous_slip - s.front.slip.max(0.0)).abs() < 1e-15);
-    assert!((s.slip_difference() - (s.front.slip - s.rear.slip).abs()).abs() < 1e-15);
+    assert_eq!(s.axles()[0].wheel.history.n_passes, 0);
+    assert_eq!(s.axles()[1].wheel.history.n_passes, 1);
+    assert!(
+        (s.axles()[1].wheel.history.previous_slip - s.axles()[0].wheel.slip.max(0.0)).abs() < 1e-15
+    );
+    assert!(
+        (s.slip_difference() - (s.axles()[0].wheel.slip - s.axles()[1].wheel.slip).abs()).abs()
+            < 1e-15
+    );
     assert!(s.power_w > s.useful_power_w, "η < 1");
 }
 
@@ -194,13 +226,20 @@ fn v11_1_static_loads_flat_and_fig12_cg() {
         .unwrap();
         assert!(s.torque_total_nm.abs() < 1e-3, "T {}", s.torque_total_nm);
         assert!(
-            (s.front.load_n - f).abs() < 0.05,
+            (s.axles()[0].wheel.load_n - f).abs() < 0.05,
             "front {}",
-            s.front.load_n
+            s.axles()[0].wheel.load_n
         );
-        assert!((s.rear.load_n - r).abs() < 0.05, "rear {}", s.rear.load_n);
         assert!(
-            (2.0 * (s.front.load_n + s.rear.load_n) - c.total_mass_kg() * c.gravity()).abs() < 1e-6
+            (s.axles()[1].wheel.load_n - r).abs() < 0.05,
+            "rear {}",
+            s.axles()[1].wheel.load_n
+        );
+        assert!(
+            (2.0 * (s.axles()[0].wheel.load_n + s.axles()[1].wheel.load_n)
+                - c.total_mass_kg() * c.gravity())
+            .abs()
+                < 1e-6
         );
     }
 }
@@ -227,12 +266,23 @@ fn t3_closed_form_torque_loads_and_balances_on_the_slope() {
     );
     assert!((s.torque_total_nm - closed).abs() < 1e-3);
     // V-11.1 loads with this torque: 6224.5 / 6836.2 N (V-15 T3).
-    assert!((s.front.load_n - 6224.5).abs() < 0.1, "{}", s.front.load_n);
-    assert!((s.rear.load_n - 6836.2).abs() < 0.1, "{}", s.rear.load_n);
+    assert!(
+        (s.axles()[0].wheel.load_n - 6224.5).abs() < 0.1,
+        "{}",
+        s.axles()[0].wheel.load_n
+    );
+    assert!(
+        (s.axles()[1].wheel.load_n - 6836.2).abs() < 0.1,
+        "{}",
+        s.axles()[1].wheel.load_n
+    );
     let (f, r) = v11_loads(&c, 25.0, 0.1, s.torque_total_nm);
-    assert!((s.front.load_n - f).abs() < 1e-9 && (s.rear.load_n - r).abs() < 1e-9);
+    assert!(
+        (s.axles()[0].wheel.load_n - f).abs() < 1e-9
+            && (s.axles()[1].wheel.load_n - r).abs() < 1e-9
+    );
     // Linear test tire: s = T_w / (R_u C_s Fz), Fx = (−f_r + C_s s) Fz.
-    for w in [&s.front, &s.rear] {
+    for w in [&s.axles()[0].wheel, &s.axles()[1].wheel] {
         let slip = w.drive_torque_nm / (0.4 * 5.0 * w.load_n);
         assert!((w.slip - slip).abs() < 1e-9, "slip {} vs {slip}", w.slip);
         assert!((w.drawbar_pull_n - (-0.05 + 5.0 * slip) * w.load_n).abs() < 1e-5);
@@ -337,7 +387,7 @@ fn weak_tire_fails_traction_at_the_closed_form_saturation_edge() {
     )
     .unwrap_err();
     assert!(
-        matches!(e, SteadyError::NoFeasibleSplit { n_splits: 21 }),
+        matches!(e, SteadyError::NoFeasibleDistribution { evaluated: 21 }),
         "{e}"
     );
 }
@@ -427,6 +477,8 @@ fn bad_inputs_and_infeasible_scenarios_are_typed_outcomes() {
     ] {
         match steady_state(&c, &bad, &DirectContact::new(&TIRE, &NoSoil)) {
             Err(SteadyError::InvalidInput { field: f, .. }) => assert_eq!(f, field),
+            // A split outside [0, 1] is no distribution.
+            Err(SteadyError::Distribution(_)) => assert_eq!(field, "split_rear"),
             other => panic!("{field}: {other:?}"),
         }
     }
@@ -475,7 +527,7 @@ fn sand_flat_power_has_an_interior_minimum_near_50_pct_and_the_rear_sinks_less()
         &SplitSearch::default(),
     )
     .unwrap();
-    let pts: Vec<_> = opt.feasible().collect();
+    let pts: Vec<_> = opt.sweep.as_ref().unwrap().feasible().collect();
     for (pct, s) in &pts {
         check_bookkeeping(&c, RadiusRule::rigid_file(), s);
         eprintln!(
@@ -483,34 +535,40 @@ fn sand_flat_power_has_an_interior_minimum_near_50_pct_and_the_rear_sinks_less()
              z0 f/r = {:.4}/{:.4} m, T = {:.1} N m",
             s.power_w / 1e3,
             s.slip_difference(),
-            s.front.slip,
-            s.rear.slip,
-            s.front.sinkage_m,
-            s.rear.sinkage_m,
+            s.axles()[0].wheel.slip,
+            s.axles()[1].wheel.slip,
+            s.axles()[0].wheel.sinkage_m,
+            s.axles()[1].wheel.sinkage_m,
             s.torque_total_nm
         );
     }
     let p_opt = opt.optimum.power_w;
     eprintln!(
         "fig10 optimum {:.2}% rear, P = {:.3} kW, saved vs 50/50 {:?} W, min Δs at {}%",
-        opt.split_rear_pct,
+        opt.split_rear_pct(),
         p_opt / 1e3,
-        opt.power_saved_vs_50_w,
-        opt.min_slip_difference_split_pct
+        opt.power_saved_vs_equal_w,
+        opt.min_slip_difference_split_pct()
     );
     // The refined optimum is no worse than any grid point and lies inside the sweep.
     assert!(pts.iter().all(|(_, s)| p_opt <= s.power_w + 1e-9));
-    assert!(opt.split_rear_pct > 0.0 && opt.split_rear_pct < 100.0);
+    assert!(opt.split_rear_pct() > 0.0 && opt.split_rear_pct() < 100.0);
     assert!(
-        (35.0..=65.0).contains(&opt.split_rear_pct),
+        (35.0..=65.0).contains(&opt.split_rear_pct()),
         "optimum {}% not near 50 %",
-        opt.split_rear_pct
+        opt.split_rear_pct()
     );
     // Both 2WD ends are feasible on flat sand (Fig. 10) and dearer than the optimum.
-    let end = |k: usize| opt.grid[k].result.as_ref().unwrap().power_w;
-    let (p_fwd, p_rwd) = (end(0), end(opt.grid.len() - 1));
+    let end = |k: usize| {
+        opt.sweep.as_ref().unwrap().grid[k]
+            .result
+            .as_ref()
+            .unwrap()
+            .power_w
+    };
+    let (p_fwd, p_rwd) = (end(0), end(opt.sweep.as_ref().unwrap().grid.len() - 1));
     assert!(p_fwd > p_opt && p_rwd > p_opt, "{p_fwd} {p_rwd} {p_opt}");
-    let saved = opt.power_saved_vs_50_w.unwrap();
+    let saved = opt.power_saved_vs_equal_w.unwrap();
     assert!(
         (0.0..=0.1 * p_opt).contains(&saved),
         "saved {saved} W vs 50/50"
@@ -519,11 +577,17 @@ fn sand_flat_power_has_an_interior_minimum_near_50_pct_and_the_rear_sinks_less()
     // Multi-pass: the rear wheels sink less than the front wheels at 50/50, and the towed
     // axle of a 2WD run drags at negative slip (compaction resistance, V-10.2).
     let s50 = steady_state(&c, &cfg, &DirectContact::new(&wheel, &soil)).unwrap();
-    assert!(s50.rear.sinkage_m < s50.front.sinkage_m, "{s50:?}");
-    let fwd = opt.grid[0].result.as_ref().unwrap();
-    assert!(fwd.rear.slip < 0.0 && fwd.rear.drawbar_pull_n < 0.0);
-    let rwd = opt.grid[opt.grid.len() - 1].result.as_ref().unwrap();
-    assert!(rwd.front.slip < 0.0 && rwd.front.drawbar_pull_n < 0.0);
+    assert!(
+        s50.axles()[1].wheel.sinkage_m < s50.axles()[0].wheel.sinkage_m,
+        "{s50:?}"
+    );
+    let fwd = opt.sweep.as_ref().unwrap().grid[0].result.as_ref().unwrap();
+    assert!(fwd.axles()[1].wheel.slip < 0.0 && fwd.axles()[1].wheel.drawbar_pull_n < 0.0);
+    let rwd = opt.sweep.as_ref().unwrap().grid[opt.sweep.as_ref().unwrap().grid.len() - 1]
+        .result
+        .as_ref()
+        .unwrap();
+    assert!(rwd.axles()[0].wheel.slip < 0.0 && rwd.axles()[0].wheel.drawbar_pull_n < 0.0);
 }
 
 #[test]
@@ -539,7 +603,7 @@ fn sand_incline_ends_are_infeasible_or_dearer_and_the_optimum_is_inside() {
         &SplitSearch::default(),
     )
     .unwrap();
-    for p in &opt.grid {
+    for p in &opt.sweep.as_ref().unwrap().grid {
         match &p.result {
             Ok(s) => {
                 check_bookkeeping(&c, RadiusRule::rigid_file(), s);
@@ -548,11 +612,11 @@ fn sand_incline_ends_are_infeasible_or_dearer_and_the_optimum_is_inside() {
                     p.split_rear_pct,
                     s.power_w / 1e3,
                     s.slip_difference(),
-                    s.front.load_n,
-                    s.rear.load_n
+                    s.axles()[0].wheel.load_n,
+                    s.axles()[1].wheel.load_n
                 );
                 // Uphill: load transfer to the rear.
-                assert!(s.rear.load_n > s.front.load_n);
+                assert!(s.axles()[1].wheel.load_n > s.axles()[0].wheel.load_n);
             }
             Err(e) => {
                 eprintln!("fig11 {:5.1}%: {e}", p.split_rear_pct);
@@ -562,20 +626,29 @@ fn sand_incline_ends_are_infeasible_or_dearer_and_the_optimum_is_inside() {
     }
     eprintln!(
         "fig11 optimum {:.2}% rear, P = {:.3} kW, saved vs 50/50 {:?} W",
-        opt.split_rear_pct,
+        opt.split_rear_pct(),
         opt.optimum.power_w / 1e3,
-        opt.power_saved_vs_50_w
+        opt.power_saved_vs_equal_w
     );
-    assert!(opt.split_rear_pct > 0.0 && opt.split_rear_pct < 100.0);
-    for k in [0, opt.grid.len() - 1] {
-        if let Ok(s) = &opt.grid[k].result {
+    assert!(opt.split_rear_pct() > 0.0 && opt.split_rear_pct() < 100.0);
+    for k in [0, opt.sweep.as_ref().unwrap().grid.len() - 1] {
+        if let Ok(s) = &opt.sweep.as_ref().unwrap().grid[k].result {
             assert!(s.power_w > opt.optimum.power_w);
         }
     }
     // V-14.2: with the k'φ×g reading both ends of the incline sweep fail.
-    assert!(opt.grid[0].result.is_err() && opt.grid[opt.grid.len() - 1].result.is_err());
+    assert!(
+        opt.sweep.as_ref().unwrap().grid[0].result.is_err()
+            && opt.sweep.as_ref().unwrap().grid[opt.sweep.as_ref().unwrap().grid.len() - 1]
+                .result
+                .is_err()
+    );
     // The paper: best efficiency with torque biased to the rear.
-    assert!(opt.split_rear_pct > 50.0, "optimum {}%", opt.split_rear_pct);
+    assert!(
+        opt.split_rear_pct() > 50.0,
+        "optimum {}%",
+        opt.split_rear_pct()
+    );
 }
 
 /// V-15 T9 for one split: dynamic run to steady state vs the direct solution, same tire
@@ -611,19 +684,19 @@ fn t9_case(split_pct: f64, grade: f64) {
         m.drive_power_w,
         st.power_w,
         s_f,
-        st.front.slip,
+        st.axles()[0].wheel.slip,
         s_r,
-        st.rear.slip,
+        st.axles()[1].wheel.slip,
         fz_f,
-        st.front.load_n,
+        st.axles()[0].wheel.load_n,
         fz_r,
-        st.rear.load_n
+        st.axles()[1].wheel.load_n
     );
     assert!((m.drive_power_w / st.power_w - 1.0).abs() <= 0.01);
-    assert!((s_f - st.front.slip).abs() <= 0.005);
-    assert!((s_r - st.rear.slip).abs() <= 0.005);
-    assert!((fz_f / st.front.load_n - 1.0).abs() <= 0.015);
-    assert!((fz_r / st.rear.load_n - 1.0).abs() <= 0.015);
+    assert!((s_f - st.axles()[0].wheel.slip).abs() <= 0.005);
+    assert!((s_r - st.axles()[1].wheel.slip).abs() <= 0.005);
+    assert!((fz_f / st.axles()[0].wheel.load_n - 1.0).abs() <= 0.015);
+    assert!((fz_r / st.axles()[1].wheel.load_n - 1.0).abs() <= 0.015);
 }
 
 #[test]
@@ -680,7 +753,7 @@ fn steady_solve_timing() {
         eprintln!(
             "optimal split ({name}): {:.1} ms, {:.2}% rear",
             t0.elapsed().as_secs_f64() * 1e3,
-            o.split_rear_pct
+            o.split_rear_pct()
         );
     }
 }
@@ -766,12 +839,15 @@ fn scenario_optima_follow_the_reference_trends() {
         )
         .unwrap();
         let failed: Vec<_> = o
+            .sweep
+            .as_ref()
+            .unwrap()
             .grid
             .iter()
             .filter(|p| p.result.is_err())
             .map(|p| p.split_rear_pct)
             .collect();
-        for p in &o.grid {
+        for p in &o.sweep.as_ref().unwrap().grid {
             match &p.result {
                 Ok(st) => {
                     check_bookkeeping(&s.chassis, *radius, st);
@@ -781,7 +857,7 @@ fn scenario_optima_follow_the_reference_trends() {
             }
         }
         let pw = |k: usize| {
-            o.grid[k]
+            o.sweep.as_ref().unwrap().grid[k]
                 .result
                 .as_ref()
                 .map_or("failed".to_owned(), |x| format!("{:.2}", x.power_w / 1e3))
@@ -791,25 +867,25 @@ fn scenario_optima_follow_the_reference_trends() {
              FWD {:>7} RWD {:>7} kW  min Δs at {:4.0}%  failed {:?}  ({:.2} s)",
             s.name,
             soil_name,
-            o.split_rear_pct,
+            o.split_rear_pct(),
             o.optimum.power_w / 1e3,
-            o.power_at_50_w
+            o.power_at_equal_w()
                 .map_or("failed".into(), |p| format!("{:.3}", p / 1e3)),
-            o.power_saved_vs_50_w
+            o.power_saved_vs_equal_w
                 .map_or("-".into(), |p| format!("{p:.0}")),
             pw(0),
-            pw(o.grid.len() - 1),
-            o.min_slip_difference_split_pct,
+            pw(o.sweep.as_ref().unwrap().grid.len() - 1),
+            o.min_slip_difference_split_pct(),
             failed,
             t0.elapsed().as_secs_f64()
         );
-        assert!(o.split_rear_pct > 0.0 && o.split_rear_pct < 100.0);
+        assert!(o.split_rear_pct() > 0.0 && o.split_rear_pct() < 100.0);
         found.insert((s.name, *soil_name), o);
     }
-    let opt = |name, soil| found[&(name, soil)].split_rear_pct;
+    let opt = |name, soil| found[&(name, soil)].split_rear_pct();
     let power = |name, soil| found[&(name, soil)].optimum.power_w;
     let ends_fail = |name, soil| {
-        let g = &found[&(name, soil)].grid;
+        let g = &found[&(name, soil)].sweep.as_ref().unwrap().grid;
         g[0].result.is_err() && g[g.len() - 1].result.is_err()
     };
     for soil in ["dry_sand_kphi_g.toml", "dry_sand.toml"] {
@@ -826,6 +902,9 @@ fn scenario_optima_follow_the_reference_trends() {
     for name in ["fig13", "fig14a", "fig14b"] {
         assert!(
             found[&(name, "moist_loam.toml")]
+                .sweep
+                .as_ref()
+                .unwrap()
                 .grid
                 .iter()
                 .all(|p| p.result.is_ok()),
@@ -859,7 +938,7 @@ fn slips_and_torque_meet_their_tolerances() {
                 let Ok(s) = steady_state(&c, &run(split, 25.0, grade, 240.0), &contact) else {
                     continue;
                 };
-                for w in [&s.front, &s.rear] {
+                for w in [&s.axles()[0].wheel, &s.axles()[1].wheel] {
                     let h = 1e-6;
                     let torque = |slip: f64| {
                         let q = tire::ContactQuery::new(w.load_n, slip).with_history(w.history);

@@ -75,7 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     match case.optimal_split()? {
         Ok(o) => println!(
             "optimum {:.1} % rear, {:.2} kW ({:.1} s, tabulation included)",
-            o.split_rear_pct,
+            o.split_rear_pct(),
             o.optimum.power_w / 1e3,
             started.elapsed().as_secs_f64()
         ),
