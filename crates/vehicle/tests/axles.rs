@@ -420,7 +420,7 @@ fn optimal_distribution_of_two_axles_is_the_refined_split_sweep() {
     let at_50 = sweep
         .grid
         .iter()
-        .find(|p| p.split_rear_pct == 50.0)
+        .find(|p| (p.split_rear_pct - 50.0).abs() < 1e-9)
         .unwrap();
     assert_eq!(opt.at_equal, at_50.result);
 }

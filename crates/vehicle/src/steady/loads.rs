@@ -100,8 +100,8 @@ pub(super) struct Determinate {
 /// the joint loads, the last loads and the Jacobian of the load map (the loads change little
 /// from one torque to the next, so the last Jacobian is a good one).
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Carry {
-    pub(super) warm: [super::solve::Warm; MAX_AXLES],
+pub(super) struct Carry<const M: usize> {
+    pub(super) warm: [super::solve::Warm; M],
     loads: [f64; MAX_AXLES],
     jacobian: Option<Jacobian>,
     started: bool,
@@ -110,10 +110,10 @@ pub(super) struct Carry {
 /// The Jacobian of the load residual `G(F) = L(F) − F` (padded with `−I` beyond `N`).
 type Jacobian = SMatrix<f64, MAX_AXLES, MAX_AXLES>;
 
-impl Default for Carry {
+impl<const M: usize> Default for Carry<M> {
     fn default() -> Self {
         Self {
-            warm: [super::solve::Warm::default(); MAX_AXLES],
+            warm: [super::solve::Warm::default(); M],
             loads: [0.0; MAX_AXLES],
             jacobian: None,
             started: false,
@@ -121,7 +121,7 @@ impl Default for Carry {
     }
 }
 
-impl Problem<'_> {
+impl<const M: usize> Problem<'_, M> {
     /// V-11.1: per-wheel loads `(Fz_f, Fz_r)` \[N\] at total torque `t` \[N m\].
     pub(super) fn determinate_loads(&self, d: &Determinate, t: f64) -> (f64, f64) {
         let (g, l2) = (d.g, 2.0 * d.l);
@@ -165,8 +165,8 @@ impl Problem<'_> {
         &self,
         t: f64,
         loads: &[f64; MAX_AXLES],
-        warm: &mut [super::solve::Warm; MAX_AXLES],
-    ) -> Result<Result<Mapped, Infeasible>, SteadyError> {
+        warm: &mut [super::solve::Warm; M],
+    ) -> Result<Result<Mapped<M>, Infeasible>, SteadyError> {
         let mut targets = [0.0; MAX_AXLES];
         for (target, share) in targets.iter_mut().zip(self.dist.shares()) {
             *target = 0.5 * share * t;
@@ -177,9 +177,10 @@ impl Problem<'_> {
         };
         let w = self.consts.map(|c| c.k_series);
         let mut q = [0.0; MAX_AXLES];
-        for k in 0..self.n {
-            let con = self.consts[k];
-            q[k] = con.base - con.k_series * (pass.surface[k] + pass.wheels[k].sol.sinkage_m);
+        let ground = pass.surface.iter().zip(&pass.wheels);
+        for ((q, con), (rut, wheel)) in q.iter_mut().zip(&self.consts).zip(ground).take(self.n) {
+            // The axle's ground depth `h_k = r_k + z0_k`.
+            *q = con.base - con.k_series * (rut + wheel.sol.sinkage_m);
         }
         let (u, theta) = self.pose(t, &w, &q);
         let mut next = [0.0; MAX_AXLES];
@@ -196,7 +197,7 @@ impl Problem<'_> {
 
     /// The loads the balances give at torque `t` on rigid ground (no sinkage, no rut): the
     /// load iteration's first start.
-    fn rigid_ground_loads(&self, t: f64, carry: &mut Carry) {
+    fn rigid_ground_loads(&self, t: f64, carry: &mut Carry<M>) {
         let w = self.consts.map(|c| c.k_series);
         let q = self.consts.map(|c| c.base);
         let (u, theta) = self.pose(t, &w, &q);
@@ -207,7 +208,7 @@ impl Problem<'_> {
     }
 
     /// `G(F) = L(F) − max(F, 10 N)` of a mapped point.
-    fn load_residual(&self, loads: &[f64; MAX_AXLES], m: &Mapped) -> [f64; MAX_AXLES] {
+    fn load_residual(&self, loads: &[f64; MAX_AXLES], m: &Mapped<M>) -> [f64; MAX_AXLES] {
         let mut g = [0.0; MAX_AXLES];
         for k in 0..self.n {
             g[k] = m.next[k] - loads[k].max(MIN_LOAD_N);
@@ -217,7 +218,7 @@ impl Problem<'_> {
 
     /// `R(T_tot)` at `t` with the joint loads, solved to [`LOAD_TOL_N`] by Newton's method on
     /// `G(F) = 0` (finite-difference Jacobian, kept while it keeps halving the residual).
-    pub(super) fn joint_eval(&self, t: f64, carry: &mut Carry) -> Result<Eval, SteadyError> {
+    pub(super) fn joint_eval(&self, t: f64, carry: &mut Carry<M>) -> Result<Eval<M>, SteadyError> {
         debug_assert_eq!(LoadModel::for_axles(self.n), LoadModel::Joint);
         let n = self.n;
         if !carry.started {
@@ -234,7 +235,7 @@ impl Problem<'_> {
         let mut restarted = false;
         let mut saturated = None;
         let mut no_contact = None;
-        let mut best: Option<(f64, Mapped, [f64; MAX_AXLES])> = None;
+        let mut best: Option<(f64, Mapped<M>, [f64; MAX_AXLES])> = None;
         let mut from: Option<([f64; MAX_AXLES], [f64; MAX_AXLES], f64, u32)> = None;
         for _ in 0..MAX_LOAD_ITER {
             let loads = carry.loads;
@@ -309,7 +310,7 @@ impl Problem<'_> {
             }
             if best
                 .as_ref()
-                .is_none_or(|b: &(f64, Mapped, [f64; MAX_AXLES])| change < b.0)
+                .is_none_or(|b: &(f64, Mapped<M>, [f64; MAX_AXLES])| change < b.0)
             {
                 best = Some((change, m, loads));
             }
@@ -381,10 +382,10 @@ impl Problem<'_> {
     fn finish(
         &self,
         t: f64,
-        m: &Mapped,
+        m: &Mapped<M>,
         carry_loads: &mut [f64; MAX_AXLES],
         loads: &[f64; MAX_AXLES],
-    ) -> Eval {
+    ) -> Eval<M> {
         *carry_loads = *loads;
         if let Some(k) = (0..self.n).find(|&k| m.next[k] < MIN_LOAD_N) {
             return Eval::Infeasible(Infeasible::Lifted {
@@ -402,7 +403,7 @@ impl Problem<'_> {
         t: f64,
         loads: &[f64; MAX_AXLES],
         g: &[f64; MAX_AXLES],
-        carry: &Carry,
+        carry: &Carry<M>,
     ) -> Result<Jacobian, SteadyError> {
         let mut jac = -Jacobian::identity();
         for j in 0..self.n {
@@ -436,8 +437,8 @@ impl Problem<'_> {
 /// One application of the joint load map: the wheel pass at the given loads and the loads
 /// the balances then give.
 #[derive(Debug, Clone, Copy)]
-struct Mapped {
-    pass: Pass,
+struct Mapped<const M: usize> {
+    pass: Pass<M>,
     next: [f64; MAX_AXLES],
     u: f64,
     theta: f64,

@@ -515,5 +515,11 @@ pub fn steady_state(
     distribution: &Distribution,
     contact: &dyn Contact,
 ) -> Result<SteadyState, SteadyError> {
-    solve::Problem::new(chassis, run, distribution, contact)?.solve()
+    // The determinate loads take exactly two axles, the joint ones up to `MAX_AXLES`: the
+    // problem's arrays are sized to what its load model needs.
+    if chassis.axle_count() == 2 {
+        solve::Problem::<2>::new(chassis, run, distribution, contact)?.solve()
+    } else {
+        solve::Problem::<MAX_AXLES>::new(chassis, run, distribution, contact)?.solve()
+    }
 }

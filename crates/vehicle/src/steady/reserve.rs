@@ -34,7 +34,7 @@
 use super::loads::Carry;
 use super::solve::{Point, Probe, Problem};
 use super::{Axle, SteadyError, SteadyState, TORQUE_TOL_NM};
-use crate::axles::Distribution;
+use crate::axles::{Distribution, MAX_AXLES};
 use crate::params::{Chassis, RunConfig};
 use tire::Contact;
 use tire::roots::golden_section;
@@ -208,7 +208,22 @@ pub fn mobility(
     distribution: &Distribution,
     contact: &dyn Contact,
 ) -> Result<Mobility, SteadyError> {
-    let mut problem = Problem::new(chassis, run, distribution, contact)?;
+    // The determinate loads take exactly two axles, the joint ones up to `MAX_AXLES`.
+    if chassis.axle_count() == 2 {
+        mobility_with::<2>(chassis, run, distribution, contact)
+    } else {
+        mobility_with::<MAX_AXLES>(chassis, run, distribution, contact)
+    }
+}
+
+/// [`mobility`] on a problem of capacity `M` axles.
+fn mobility_with<const M: usize>(
+    chassis: &Chassis,
+    run: &RunConfig,
+    distribution: &Distribution,
+    contact: &dyn Contact,
+) -> Result<Mobility, SteadyError> {
+    let mut problem = Problem::<M>::new(chassis, run, distribution, contact)?;
     let hitch_height_m = chassis.hitch_height_m().unwrap_or(contact.radius_m());
     mobility_of(
         &mut problem,
@@ -220,11 +235,11 @@ pub fn mobility(
 
 /// Whether the problem `b` goes, its steady state and its traction reserve with the hitch at
 /// `hitch_height_m` \[m\] and the axle line at `r_u` \[m\] (module docs).
-fn mobility_of(
-    b: &mut Problem<'_>,
+fn mobility_of<const M: usize>(
+    b: &mut Problem<'_, M>,
     hitch_height_m: f64,
     r_u: f64,
-    carry: &mut Carry,
+    carry: &mut Carry<M>,
 ) -> Result<Mobility, SteadyError> {
     let arm = hitch_height_m - r_u;
     let m0 = maximum(b, carry)?;
@@ -275,12 +290,12 @@ struct HitchPoint<P> {
     at: Option<(P, TractionLimit)>,
 }
 
-fn hitch_point(
-    b: &mut Problem<'_>,
+fn hitch_point<const M: usize>(
+    b: &mut Problem<'_, M>,
     force: f64,
     arm: f64,
-    carry: &mut Carry,
-) -> Result<HitchPoint<Point>, SteadyError> {
+    carry: &mut Carry<M>,
+) -> Result<HitchPoint<Point<M>>, SteadyError> {
     b.set_hitch(force, arm);
     match maximum(b, carry) {
         Ok(m) => Ok(HitchPoint {
@@ -304,14 +319,15 @@ fn hitch_point(
 /// take at all counts as `g = −∞`), then regula falsi (Illinois) on the bracket, to
 /// [`HITCH_TOL_N`]. Returns the load, the point at the maximum it was solved with, what
 /// bounds that maximum, and the evaluations of `g`.
-fn hitch_root(
-    b: &mut Problem<'_>,
+fn hitch_root<const M: usize>(
+    b: &mut Problem<'_, M>,
     arm: f64,
-    m0: &Maximum,
-    carry: &mut Carry,
-) -> Result<(f64, Point, TractionLimit, u32), SteadyError> {
+    m0: &Maximum<M>,
+    carry: &mut Carry<M>,
+) -> Result<(f64, Point<M>, TractionLimit, u32), SteadyError> {
     debug_assert!(m0.best.residual() > 0.0);
-    let done = |p: HitchPoint<Point>, n: u32| p.at.map(|(point, limit)| (p.force, point, limit, n));
+    let done =
+        |p: HitchPoint<Point<M>>, n: u32| p.at.map(|(point, limit)| (p.force, point, limit, n));
     let mut lower = HitchPoint {
         force: 0.0,
         g: m0.best.residual(),
@@ -393,13 +409,13 @@ fn hitch_root(
 }
 
 /// The maximum of `R` over the feasible torques and the samples that located it.
-struct Maximum {
+struct Maximum<const M: usize> {
     /// The best point found.
-    best: Point,
+    best: Point<M>,
     /// What bounds it ([`TractionLimit::PeakPull`] inside the range).
     limit: TractionLimit,
     /// `R` at `0, T_edge/SAMPLES, …, T_edge` (the first `n`).
-    samples: [Point; SAMPLES + 1],
+    samples: [Point<M>; SAMPLES + 1],
     n: usize,
 }
 
@@ -407,14 +423,14 @@ struct Maximum {
 /// feasible `lo`, by bisection to `tol` \[N m\] (or to 5 % of the edge's torque when that is
 /// finer, but never below [`EDGE_TOL_NM`]): the point, the smallest infeasible torque found
 /// and its limit.
-fn feasible_edge(
-    b: &Problem<'_>,
-    mut lo: Point,
+fn feasible_edge<const M: usize>(
+    b: &Problem<'_, M>,
+    mut lo: Point<M>,
     mut t_hi: f64,
     mut limit: TractionLimit,
     tol: f64,
-    carry: &mut Carry,
-) -> Result<(Point, f64, TractionLimit), SteadyError> {
+    carry: &mut Carry<M>,
+) -> Result<(Point<M>, f64, TractionLimit), SteadyError> {
     // A small feasible range is resolved to 5 % of itself, whatever `tol` asks.
     while t_hi - lo.torque() > EDGE_TOL_NM.max(tol.min(0.05 * lo.torque())) {
         let mid = 0.5 * (lo.torque() + t_hi);
@@ -432,7 +448,10 @@ fn feasible_edge(
 /// The maximum of `R` over the feasible torques (module docs, steps 1–3). The edge is first
 /// bisected to [`COARSE_EDGE_REL`]` · T_cap`, and to [`EDGE_TOL_NM`] only when the maximum
 /// lies at it.
-fn maximum(b: &Problem<'_>, carry: &mut Carry) -> Result<Maximum, SteadyError> {
+fn maximum<const M: usize>(
+    b: &Problem<'_, M>,
+    carry: &mut Carry<M>,
+) -> Result<Maximum<M>, SteadyError> {
     let first = b.start(carry)?;
     // With a pushing hitch load (a deficit), `R(0) > 0` is only a value of `g`.
     // Exact comparison: no load is exactly zero.
@@ -534,14 +553,14 @@ fn maximum(b: &Problem<'_>, carry: &mut Carry) -> Result<Maximum, SteadyError> {
 /// golden-section minimiser of [`tire::roots`] on `−R`, down to a width of
 /// [`MAX_WIDTH_REL`]` · t_edge`. Returns the largest point evaluated; an infeasible probe
 /// counts as `R = −∞`.
-fn golden_max(
-    problem: &Problem<'_>,
+fn golden_max<const M: usize>(
+    problem: &Problem<'_, M>,
     a: f64,
     b: f64,
-    mut best: Point,
+    mut best: Point<M>,
     t_edge: f64,
-    carry: &mut Carry,
-) -> Result<Point, SteadyError> {
+    carry: &mut Carry<M>,
+) -> Result<Point<M>, SteadyError> {
     let width = (MAX_WIDTH_REL * t_edge).max(TORQUE_TOL_NM);
     golden_section(
         |t| {
@@ -565,7 +584,11 @@ fn golden_max(
 /// The first root of `R` above `T_tot = 0` when the maximum `m.best` is `≥ 0`: bracketed by
 /// the first sample with `R ≥ 0` (or the maximum, when every sample is below zero) and the
 /// sample before it, then refined as in [`super::steady_state`].
-fn first_root(b: &Problem<'_>, m: &Maximum, carry: &mut Carry) -> Result<SteadyState, SteadyError> {
+fn first_root<const M: usize>(
+    b: &Problem<'_, M>,
+    m: &Maximum<M>,
+    carry: &mut Carry<M>,
+) -> Result<SteadyState, SteadyError> {
     let samples = &m.samples[..m.n];
     if samples[0].residual() >= 0.0 {
         return Ok(b.state(&samples[0]));

@@ -26,7 +26,7 @@ pub(super) enum Loads {
 }
 
 /// The problem of one distribution, with everything V-11 needs in SI units.
-pub(super) struct Problem<'a> {
+pub(super) struct Problem<'a, const M: usize> {
     pub(super) inv: Inverter<'a>,
     pub(super) dist: Distribution,
     /// Number of axles `N`.
@@ -70,27 +70,27 @@ pub(super) struct Wheel {
     pub(super) sol: ContactSolution,
 }
 
-/// The wheels of one pass front to back at given loads and torque targets (entries beyond
-/// `N` repeat the first).
+/// The wheels of one pass front to back at given loads and torque targets, for at most `M`
+/// axles (entries beyond `N` repeat the first).
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Pass {
-    pub(super) wheels: [Wheel; MAX_AXLES],
+pub(super) struct Pass<const M: usize> {
+    pub(super) wheels: [Wheel; M],
     /// Depth of each axle's surface below the virgin one `r_k` \[m\].
-    pub(super) surface: [f64; MAX_AXLES],
+    pub(super) surface: [f64; M],
 }
 
 /// One evaluation of `R(T_tot)` with the wheels it solved.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Point {
+pub(super) struct Point<const M: usize> {
     pub(super) t: f64,
     pub(super) residual: f64,
-    pub(super) pass: Pass,
+    pub(super) pass: Pass<M>,
     /// Heave and pitch of the joint loads (NaN with the determinate ones).
     pub(super) u: f64,
     pub(super) theta: f64,
 }
 
-impl Point {
+impl<const M: usize> Point<M> {
     /// `T_tot` \[N m\].
     pub(super) fn torque(&self) -> f64 {
         self.t
@@ -124,17 +124,17 @@ pub(super) enum Infeasible {
 // Short-lived stack values; boxing would allocate on every evaluation of `R`.
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy)]
-pub(super) enum Eval {
-    Feasible(Point),
+pub(super) enum Eval<const M: usize> {
+    Feasible(Point<M>),
     Infeasible(Infeasible),
 }
 
 /// A probe of `R` at one torque: a feasible point, or the limit that makes it infeasible.
 // Short-lived stack values; boxing would allocate on every probe.
 #[allow(clippy::large_enum_variant)]
-pub(super) enum Probe {
+pub(super) enum Probe<const M: usize> {
     /// The wheels balance their torques at this point.
-    Feasible(Point),
+    Feasible(Point<M>),
     /// This limit ends the feasible torques here.
     Bound(TractionLimit),
 }
@@ -391,7 +391,7 @@ impl Inverter<'_> {
     }
 }
 
-impl<'a> Problem<'a> {
+impl<'a, const M: usize> Problem<'a, M> {
     pub(super) fn new(
         chassis: &Chassis,
         run: &RunConfig,
@@ -399,6 +399,13 @@ impl<'a> Problem<'a> {
         contact: &'a dyn Contact,
     ) -> Result<Self, SteadyError> {
         let n = chassis.axle_count();
+        if n > M {
+            return Err(SteadyError::InvalidInput {
+                field: "axles",
+                value: n as f64,
+                range: "at most the problem's capacity",
+            });
+        }
         if distribution.len() != n {
             return Err(DistributionError::Length {
                 entries: distribution.len(),
@@ -529,10 +536,10 @@ impl<'a> Problem<'a> {
         &self,
         loads: &[f64; MAX_AXLES],
         targets: &[f64; MAX_AXLES],
-        warm: &mut [Warm; MAX_AXLES],
-    ) -> Result<Result<Pass, Infeasible>, SteadyError> {
-        let mut wheels: Option<[Wheel; MAX_AXLES]> = None;
-        let mut surface = [0.0; MAX_AXLES];
+        warm: &mut [Warm; M],
+    ) -> Result<Result<Pass<M>, Infeasible>, SteadyError> {
+        let mut wheels: Option<[Wheel; M]> = None;
+        let mut surface = [0.0; M];
         let (mut rut, mut s0) = (0.0, 0.0_f64);
         for k in 0..self.n {
             let load = loads[k].max(MIN_LOAD_N);
@@ -560,7 +567,7 @@ impl<'a> Problem<'a> {
             s0 = s0.max(wheel.sol.query.slip.max(0.0));
             match wheels.as_mut() {
                 Some(w) => w[k] = wheel,
-                None => wheels = Some([wheel; MAX_AXLES]),
+                None => wheels = Some([wheel; M]),
             }
         }
         let Some(wheels) = wheels else {
@@ -574,7 +581,7 @@ impl<'a> Problem<'a> {
     }
 
     /// The point of a feasible pass at torque `t`.
-    pub(super) fn point(&self, t: f64, pass: &Pass, u: f64, theta: f64) -> Point {
+    pub(super) fn point(&self, t: f64, pass: &Pass<M>, u: f64, theta: f64) -> Point<M> {
         let pull: f64 = pass.wheels[..self.n]
             .iter()
             .map(|wh| wh.sol.drawbar_pull_n)
@@ -589,7 +596,7 @@ impl<'a> Problem<'a> {
     }
 
     /// `R(T_tot)` at total torque `t` \[N m\] (V-11.2), with the loads of the load model.
-    pub(super) fn eval(&self, t: f64, carry: &mut Carry) -> Result<Eval, SteadyError> {
+    pub(super) fn eval(&self, t: f64, carry: &mut Carry<M>) -> Result<Eval<M>, SteadyError> {
         let d = match &self.loads {
             Loads::Determinate(d) => d,
             Loads::Joint => return self.joint_eval(t, carry),
@@ -642,7 +649,7 @@ impl<'a> Problem<'a> {
     }
 
     /// `R(0)`; an error when the wheels fail already without torque.
-    pub(super) fn start(&self, carry: &mut Carry) -> Result<Point, SteadyError> {
+    pub(super) fn start(&self, carry: &mut Carry<M>) -> Result<Point<M>, SteadyError> {
         match self.eval(0.0, carry)? {
             Eval::Feasible(p) => Ok(p),
             Eval::Infeasible(why) => Err(self.infeasible(0.0, f64::NAN, why)),
@@ -650,7 +657,7 @@ impl<'a> Problem<'a> {
     }
 
     /// `R` at torque `t`, with the limits that end the feasible torques as values.
-    pub(super) fn probe(&self, t: f64, carry: &mut Carry) -> Result<Probe, SteadyError> {
+    pub(super) fn probe(&self, t: f64, carry: &mut Carry<M>) -> Result<Probe<M>, SteadyError> {
         match self.eval(t, carry) {
             Ok(Eval::Feasible(p)) => Ok(Probe::Feasible(p)),
             Ok(Eval::Infeasible(Infeasible::Saturated { axle, .. })) => {
@@ -714,7 +721,7 @@ impl<'a> Problem<'a> {
         }))
     }
 
-    fn cap_error(&self, p: &Point) -> SteadyError {
+    fn cap_error(&self, p: &Point<M>) -> SteadyError {
         match self.cap_limit {
             TractionLimit::WheelLift => SteadyError::WheelLift {
                 distribution: self.dist,
@@ -734,10 +741,10 @@ impl<'a> Problem<'a> {
     /// with what made `t_hi` infeasible (V-11.4).
     fn edge(
         &self,
-        mut lo: Point,
+        mut lo: Point<M>,
         t_hi: f64,
         why: Infeasible,
-        carry: &mut Carry,
+        carry: &mut Carry<M>,
     ) -> Result<SteadyState, SteadyError> {
         let (mut hi, mut why) = (t_hi, why);
         while hi - lo.t > 10.0 * TORQUE_TOL_NM {
@@ -761,9 +768,9 @@ impl<'a> Problem<'a> {
     /// Brent finishes on what is left of the bracket.
     pub(super) fn refine(
         &self,
-        lo: Point,
-        hi: Point,
-        carry: &mut Carry,
+        lo: Point<M>,
+        hi: Point<M>,
+        carry: &mut Carry<M>,
     ) -> Result<SteadyState, SteadyError> {
         if hi.residual == 0.0 {
             return Ok(self.state(&hi));
@@ -803,7 +810,7 @@ impl<'a> Problem<'a> {
             }
         }
         let mut failure = None;
-        let mut last: Option<Point> = None;
+        let mut last: Option<Point<M>> = None;
         let root = brent(
             |t| match self.eval(t, carry) {
                 Ok(Eval::Feasible(p)) => {
@@ -845,7 +852,7 @@ impl<'a> Problem<'a> {
     }
 
     /// V-11.3 outputs at a solved point.
-    pub(super) fn state(&self, p: &Point) -> SteadyState {
+    pub(super) fn state(&self, p: &Point<M>) -> SteadyState {
         let contact = self.inv.contact;
         let shares = self.dist.shares();
         let n = self.n;
