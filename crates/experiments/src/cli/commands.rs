@@ -626,7 +626,7 @@ pub fn sweep(
     Ok(ExitCode::SUCCESS)
 }
 
-/// `optimize-split SCENARIO.toml [--soil STEM]`: `vehicle::optimal_split` on the scenario's
+/// `optimize-split SCENARIO.toml [--soil STEM]`: `vehicle::optimal_distribution` on the scenario's
 /// tabulated tire, per soil. Exit 1 when a soil has no feasible split.
 pub fn optimize_split(
     registry: &Registry,

@@ -240,7 +240,7 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         data: Option<PathBuf>,
     },
-    /// The steady-state minimum-power torque split of a scenario (`vehicle::optimal_split`).
+    /// The steady-state minimum-power torque split of a scenario (`vehicle::optimal_distribution`).
     OptimizeSplit {
         /// The scenario file.
         scenario: PathBuf,

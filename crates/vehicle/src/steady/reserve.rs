@@ -1,34 +1,35 @@
-//! # Traction reserve and mobility of one split (docs/model.md, "Mobility maps")
+//! # Traction reserve and mobility of one torque distribution (docs/model.md, "Mobility maps")
 //!
 //! The force balance `R(T_tot)` of V-11 (drawbar pulls minus drag and grade resistance) is
 //! not monotone: near the traction limit more torque can buy less pull (slip sinkage), so
 //! `R` has a maximum and, close to the limit, two close roots. A root search that steps in
 //! `T_tot` can step over both. Here the maximum is bracketed instead:
 //!
-//! 1. the feasible torques `[0, T_edge]`: `T_edge` is the torque cap (`T_max` or front
-//!    lift) when the wheels still balance there, else the saturation edge (an axle needs a
+//! 1. the feasible torques `[0, T_edge]`: `T_edge` is the torque cap (`T_max`, or with two
+//!    axles the front lift) when the wheels still balance there, else the saturation edge (an axle needs a
 //!    slip above `s_max`), found by bisection to [`COARSE_EDGE_REL`]` · T_cap`, and further
 //!    to [`EDGE_TOL_NM`] when the maximum lies at it;
 //! 2. `R` on [`SAMPLES`] equal steps of `[0, T_edge]`;
 //! 3. the largest sample: at `T_edge` the maximum is there, bounded by that limit; inside,
-//!    a golden-section search on its two neighbouring steps to a width of
+//!    the golden-section minimiser of [`tire::roots`] on `−R` over its two neighbouring
+//!    steps, to a width of
 //!    [`MAX_WIDTH_REL`]` · T_edge` (the maximum is flat: `R*` is then exact to about
 //!    `½ |R''| (MAX_WIDTH_REL T_edge)²`, hundredths of a newton on the soils shipped).
 //!
-//! The split *goes* when `R* = max R ≥ 0`. Its steady state is then the first root of `R`:
+//! The distribution *goes* when `R* = max R ≥ 0`. Its steady state is then the first root of `R`:
 //! between the first sample with `R ≥ 0` (or the maximum) and the sample before it, by the
 //! same secant and Brent steps as [`super::steady_state`].
 //!
-//! The **traction reserve** is the largest extra drawbar load `F_h` \[N\] the split sustains
-//! at that speed and grade: `F_h` pulls back at the hitch height `h_h` and joins the
-//! resistance, and its moment `(h_h − R_u) F_h` about the axle line moves load from the
-//! front wheels to the rear ones. It is the root `F* > 0` of `g(F) = max_T R(T; F)`: secant
+//! The **traction reserve** is the largest extra drawbar load `F_h` \[N\] the distribution
+//! sustains at that speed and grade: `F_h` pulls back at the hitch height `h_h` and joins the
+//! resistance, and its moment `(h_h − R_u) F_h` about the axle line enters the pitch balance
+//! of the loads (determinate or joint), moving load from the front axles to the rear ones. It is the root `F* > 0` of `g(F) = max_T R(T; F)`: secant
 //! steps from `F = 0` and `F = R*` until `g ≤ 0` (a load under which the wheels have no
 //! feasible torque counts as `g = −∞`), then regula falsi (Illinois) on the bracket, to
 //! [`HITCH_TOL_N`]. The load transfer changes the pull by up to a third of `F_h` per metre
 //! of arm, so a plain fixed-point iteration `F ← F + g(F)` would diverge for high hitches.
 //! With the hitch at the axle height the loads do not depend on `F_h` and `F* = R*` at once.
-//! A split that does not go has the reserve `R* < 0`, the deficit of the unloaded vehicle
+//! A distribution that does not go has the reserve `R* < 0`, the deficit of the unloaded vehicle
 //! (a deficit is not a load on the hitch).
 
 use super::loads::Carry;
@@ -59,7 +60,7 @@ pub const EDGE_TOL_NM: f64 = 10.0 * TORQUE_TOL_NM;
 /// Width to which the edge is bisected first, relative to the torque cap [-].
 pub const COARSE_EDGE_REL: f64 = 1e-2;
 
-/// What bounds the traction of a split: where the maximum of `R(T_tot)` lies.
+/// What bounds the traction of a distribution: where the maximum of `R(T_tot)` lies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TractionLimit {
     /// The maximum is at the saturation edge: one more N m and this axle's wheels would need
@@ -74,7 +75,7 @@ pub enum TractionLimit {
     /// buried wheel (`tire_failure`).
     TireFailure(Axle),
     /// The maximum is inside the feasible torques: more torque gives less pull
-    /// (`peak_pull`; a split whose peak is below zero has `no_equilibrium`).
+    /// (`peak_pull`; a distribution whose peak is below zero has `no_equilibrium`).
     PeakPull,
 }
 
@@ -91,7 +92,7 @@ impl TractionLimit {
         }
     }
 
-    /// The status of a split that does not go because of this limit: the limit's name, but
+    /// The status of a distribution that does not go because of this limit: the limit's name, but
     /// `no_equilibrium` for an interior peak.
     pub fn status(self) -> &'static str {
         match self {
@@ -118,7 +119,7 @@ impl std::fmt::Display for TractionLimit {
 /// The traction reserve of one torque distribution.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TractionReserve {
-    /// The largest extra drawbar load the split sustains `R*` \[N\]; negative when even
+    /// The largest extra drawbar load the distribution sustains `R*` \[N\]; negative when even
     /// without one the wheels cannot balance drag and grade (the deficit).
     pub reserve_n: f64,
     /// What bounds it.
@@ -130,7 +131,7 @@ pub struct TractionReserve {
     /// that load (zero to [`HITCH_TOL_N`]).
     pub at_max: SteadyState,
     /// Evaluations of `max_T R(T; F_h)` (1 with the hitch at the axle height, or when the
-    /// split does not go).
+    /// distribution does not go).
     pub iterations: u32,
 }
 
@@ -141,28 +142,30 @@ pub struct Mobility {
     pub steady: Option<SteadyState>,
     /// The maximum of `R` with no extra load `max_T R(T)` \[N\] (its sign decides `go`).
     pub max_residual_n: f64,
-    /// What bounds that maximum (for a split that does not go, its binding limit).
+    /// What bounds that maximum (for a distribution that does not go, its binding limit).
     pub limit: TractionLimit,
     /// The traction reserve.
     pub reserve: TractionReserve,
 }
 
 impl Mobility {
-    /// Whether the split has a steady state within the slip limit and the torque cap.
+    /// Whether the distribution has a steady state within the slip limit and the torque cap.
     pub fn goes(&self) -> bool {
         self.steady.is_some()
     }
 }
 
-/// Whether the split of `run` goes at `run.target_speed` on slope `run.slope_rad`, its
-/// steady state and its traction reserve (module docs), on `contact` as for
-/// [`super::steady_state`].
+/// Whether `distribution` goes at `run.target_speed` on slope `run.slope_rad`, its steady
+/// state and its traction reserve (module docs), for 2 to 5 axles, on `contact` as for
+/// [`super::steady_state`]. The hitch is at the vehicle file's height, else at the axle
+/// height `R_u`.
 ///
-/// Unlike [`super::steady_state`], a split whose `R(T)` peaks above zero between two close
+/// Unlike [`super::steady_state`], a distribution whose `R(T)` peaks above zero between two close
 /// roots is found to go. Errors: bad input, a numerical failure, and the outcomes that leave
 /// no feasible torque at all (the wheels fail already at `T_tot = 0`:
-/// [`SteadyError::FailedTraction`], [`SteadyError::WheelLift`], [`SteadyError::Contact`],
-/// [`SteadyError::NoSlipRoot`]) or that need braking ([`SteadyError::NeedsBraking`]).
+/// [`SteadyError::FailedTraction`], [`SteadyError::WheelLift`], [`SteadyError::AxleLifted`],
+/// [`SteadyError::Contact`], [`SteadyError::NoSlipRoot`]) or that need braking
+/// ([`SteadyError::NeedsBraking`]).
 ///
 /// # Example
 /// The V-15 test tire's pull is linear in the torque, so the reserve sits at a limit:
@@ -254,7 +257,7 @@ fn mobility_of<const M: usize>(
     // Exact comparison: an arm of exactly zero (the default) moves no load.
     #[allow(clippy::float_cmp)]
     let (force, at, limit, iterations) = if arm == 0.0 || max_residual_n <= 0.0 {
-        // No load moves, or the split does not go: its reserve is the deficit max R < 0 of
+        // No load moves, or the distribution does not go: its reserve is the deficit max R < 0 of
         // the unloaded vehicle (a deficit is not a load on the hitch).
         (max_residual_n, m0.best, m0.limit, 1)
     } else {
