@@ -290,10 +290,11 @@ fn at_rest_on_rigid_ground_every_axle_carries_its_static_load() {
 }
 
 /// Two axles take the determinate loads: the vertical and pitch balances alone fix them (so
-/// `check_balances` is the closed form of V-11.1), and the pose reported puts both axles on
-/// their springs and tires: `F_k = (K_k/k_k)(F0_k + m_u g cos α) + K_k (u − x_k θ + σ̄_k − h_k)`.
+/// `check_balances` is the closed form of V-11.1), without the springs or the tire's
+/// vertical stiffness: the steady state reports no pose, and the inflation pressure changes
+/// nothing of it but through the tire model (a rigid wheel here). Three axles need both.
 #[test]
-fn two_axles_take_the_determinate_loads_and_the_pose_they_imply() {
+fn two_axles_take_the_determinate_loads_which_need_no_springs() {
     let c = common::chassis();
     let wheel = common::rigid_wheel();
     let sand = common::sand_kphi_g();
@@ -303,23 +304,24 @@ fn two_axles_take_the_determinate_loads_and_the_pose_they_imply() {
         let r = run(25.0, grade);
         let s = steady_state(&c, &r, &d, &contact).unwrap();
         assert_eq!(s.load_model, LoadModel::Determinate);
+        assert_eq!((s.heave_m, s.pitch_rad), (None, None));
         check_balances(&c, &s);
-        let kt = c.tire_stiffness_n_per_m(r.inflation_pa);
-        let ca = s.slope_rad.cos();
-        for (a, spec) in s.axles().iter().zip(c.axles()) {
-            let k = spec.spring_n_per_m;
-            let big_k = k * kt / (k + kt);
-            let unsprung = spec.unsprung_mass_kg * c.gravity() * ca;
-            let travel = s.heave_m - spec.position_m * s.pitch_rad + spec.design_travel_m
-                - a.ground_depth_m();
-            let load = big_k / k * (spec.preload_n + unsprung) + big_k * travel;
-            assert!(
-                (load - a.wheel.load_n).abs() < 1e-6,
-                "{load} vs {}",
-                a.wheel.load_n
-            );
-        }
+        let soft = RunConfig {
+            inflation_pa: 0.5 * r.inflation_pa,
+            ..r
+        };
+        assert_eq!(steady_state(&c, &soft, &d, &contact).unwrap(), s);
     }
+    let c = chassis(TRUCK_6X6);
+    let s = steady_state(
+        &c,
+        &run(25.0, 0.0),
+        &Distribution::equal(3).unwrap(),
+        &contact,
+    )
+    .unwrap();
+    assert_eq!(s.load_model, LoadModel::Joint);
+    assert!(s.heave_m.is_some() && s.pitch_rad.is_some());
 }
 
 #[test]

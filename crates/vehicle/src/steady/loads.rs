@@ -72,16 +72,6 @@ pub(super) fn axle_consts(chassis: &Chassis, kt: f64, ca: f64) -> [AxleConst; MA
     out
 }
 
-/// Heave and pitch `(u, θ)` that the loads and ground depths of the first and the last axle
-/// imply (the pose reported with the determinate loads).
-pub(super) fn pose_of(consts: &[AxleConst], loads: &[f64], depths: &[f64]) -> (f64, f64) {
-    // u − x_k θ = (F_k − base_k)/K_k + h_k for the first and the last axle.
-    let y = |k: usize| (loads[k] - consts[k].base) / consts[k].k_series + depths[k];
-    let (a, b) = (0, consts.len() - 1);
-    let theta = (y(b) - y(a)) / (consts[a].x - consts[b].x);
-    (y(a) + consts[a].x * theta, theta)
-}
-
 /// The constants of the determinate two-axle loads (V-11.1).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Determinate {

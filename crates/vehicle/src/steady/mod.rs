@@ -210,13 +210,15 @@ pub struct SteadyState {
     pub torque_total_nm: f64,
     axles: [AxleSteady; MAX_AXLES],
     len: usize,
-    /// Body heave `u` \[m\] (positive down): the depth of the body's axle line at the CG
-    /// below its design position, undeformed tires on the virgin surface with every spring at
-    /// its design travel (at rest on rigid ground it is about the tire deflection). With two
-    /// axles, the pose the determinate loads and ground depths imply.
-    pub heave_m: f64,
-    /// Body pitch `θ` \[rad\] (positive nose up).
-    pub pitch_rad: f64,
+    /// Body heave `u` \[m\] (positive down) of the joint loads: the depth of the body's axle
+    /// line at the CG below its design position, undeformed tires on the virgin surface with
+    /// every spring at its design travel (at rest on rigid ground it is about the tire
+    /// deflection). `None` with the determinate loads, which do not involve the springs or
+    /// the tires' stiffness (so that a two-axle steady state does not depend on the
+    /// inflation pressure but through the tire model).
+    pub heave_m: Option<f64>,
+    /// Body pitch `θ` \[rad\] (positive nose up) of the joint loads; `None` as `heave_m`.
+    pub pitch_rad: Option<f64>,
     /// Driveline power `P = 2 Σ T_k ω_k` \[W\] (the "Power" of Figs 10–14).
     pub power_w: f64,
     /// Soil power `2 Σ T_s,k ω_k` \[W\] (equal to `power_w` to the slip tolerance).
@@ -480,7 +482,7 @@ impl SteadyError {
 /// ([`LoadModel`]).
 ///
 /// `run.initial_speed`, `run.dt` and `run.t_end` are not used; `run.inflation_pa` sets the
-/// tire's vertical stiffness of the joint loads (and the pose reported for two axles).
+/// tire's vertical stiffness of the joint loads (three or more axles).
 /// Infeasible distributions (V-11.4) are returned as `Err` with
 /// [`SteadyError::is_infeasible`] true.
 ///

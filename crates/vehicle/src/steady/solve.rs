@@ -6,7 +6,7 @@ use terrain::PassHistory;
 use tire::roots::{RootError, brent};
 use tire::{Contact, ContactQuery, ContactSolution, WarmStart};
 
-use super::loads::{AxleConst, Carry, Determinate, axle_consts, pose_of};
+use super::loads::{AxleConst, Carry, Determinate, axle_consts};
 use super::reserve::TractionLimit;
 use super::{
     Axle, AxleSteady, LoadModel, MAX_BRACKET_STEPS, MAX_BRENT_ITER, SLIP_MIN, SLIP_TOL,
@@ -892,11 +892,9 @@ impl<'a, const M: usize> Problem<'a, M> {
         }
         let on = &axles[..n];
         let (heave_m, pitch_rad) = if determinate {
-            let loads = [on[0].wheel.load_n, on[1].wheel.load_n];
-            let depths = [on[0].ground_depth_m(), on[1].ground_depth_m()];
-            pose_of(&self.consts[..2], &loads, &depths)
+            (None, None)
         } else {
-            (p.u, p.theta)
+            (Some(p.u), Some(p.theta))
         };
         let power_w = on
             .iter()
