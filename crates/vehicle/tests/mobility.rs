@@ -10,29 +10,11 @@ mod common;
 use common::{NoSoil, TestTire};
 use terrain::SoilModel;
 use tire::{
-    Contact, ContactError, ContactQuery, ContactSolution, DirectContact, TireMode, TireModel,
-    WarmStart,
+    ContactError, ContactQuery, ContactSolution, DirectContact, TireMode, TireModel, WarmStart,
 };
-use vehicle::{
-    Axle, Chassis, Distribution, Mobility, RunConfig, RunParams, SteadyError, SteadyState,
-    TractionLimit,
-};
+use vehicle::{Axle, Chassis, RunConfig, RunParams, TractionLimit};
 
-/// [`vehicle::mobility`] at the two-axle distribution of the split of `run`.
-fn mobility(c: &Chassis, run: &RunConfig, contact: &dyn Contact) -> Result<Mobility, SteadyError> {
-    let d = Distribution::two_axle(run.split_rear)?;
-    vehicle::mobility(c, run, &d, contact)
-}
-
-/// [`vehicle::steady_state`] at the two-axle distribution of the split of `run`.
-fn steady_state(
-    c: &Chassis,
-    run: &RunConfig,
-    contact: &dyn Contact,
-) -> Result<SteadyState, SteadyError> {
-    let d = Distribution::two_axle(run.split_rear)?;
-    vehicle::steady_state(c, run, &d, contact)
-}
+use common::{mobility_at_split as mobility, steady_at_split as steady_state};
 
 const R_U: f64 = 0.4;
 

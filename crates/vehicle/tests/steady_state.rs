@@ -12,19 +12,11 @@ use common::{NoSoil, TestTire};
 use terrain::{BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams};
 use tire::{ChanSandu, Contact, DirectContact, RigidWheel, TireModel, TireParams};
 use vehicle::{
-    Axle, Chassis, Distribution, DistributionSearch, OptimalDistribution, RunConfig, RunParams,
-    SplitSearch, SteadyError, SteadyState,
+    Axle, Chassis, DistributionSearch, OptimalDistribution, RunConfig, RunParams, SplitSearch,
+    SteadyError, SteadyState,
 };
 
-/// [`vehicle::steady_state`] at the two-axle distribution of the split of `run`.
-fn steady_state(
-    c: &Chassis,
-    run: &RunConfig,
-    contact: &dyn Contact,
-) -> Result<SteadyState, SteadyError> {
-    let d = Distribution::two_axle(run.split_rear)?;
-    vehicle::steady_state(c, run, &d, contact)
-}
+use common::steady_at_split as steady_state;
 
 /// [`vehicle::optimal_distribution`] of a two-axle vehicle with the split sweep `search`.
 fn optimal_split(

@@ -8,10 +8,33 @@ use terrain::{
 use tire::{
     ContactError, ContactQuery, ContactSolution, RigidWheel, TireMode, TireModel, WarmStart,
 };
-use vehicle::{Chassis, RunConfig, RunParams, VehicleParams};
+use vehicle::{
+    Chassis, Distribution, Mobility, RunConfig, RunParams, SteadyError, SteadyState, VehicleParams,
+};
 
 /// The shipped vehicle file `data/vehicles/suv_table4.toml`.
 pub const SUV_TABLE4: &str = include_str!("../../../../data/vehicles/suv_table4.toml");
+
+/// [`vehicle::steady_state`] of a two-axle vehicle at the split of `run` (its rear share as
+/// the distribution).
+pub fn steady_at_split(
+    c: &Chassis,
+    run: &RunConfig,
+    contact: &dyn tire::Contact,
+) -> Result<SteadyState, SteadyError> {
+    let d = Distribution::two_axle(run.split_rear)?;
+    vehicle::steady_state(c, run, &d, contact)
+}
+
+/// [`vehicle::mobility`] of a two-axle vehicle at the split of `run`.
+pub fn mobility_at_split(
+    c: &Chassis,
+    run: &RunConfig,
+    contact: &dyn tire::Contact,
+) -> Result<Mobility, SteadyError> {
+    let d = Distribution::two_axle(run.split_rear)?;
+    vehicle::mobility(c, run, &d, contact)
+}
 
 pub fn vehicle_params() -> VehicleParams {
     toml::from_str(SUV_TABLE4).unwrap()
