@@ -12,7 +12,9 @@ use terrain::SoilModel;
 use tire::{
     ContactError, ContactQuery, ContactSolution, DirectContact, TireMode, TireModel, WarmStart,
 };
-use vehicle::{Axle, Chassis, RunConfig, RunParams, TractionLimit, mobility, steady_state};
+use vehicle::{Axle, Chassis, RunConfig, RunParams, TractionLimit};
+
+use common::{mobility_at_split as mobility, steady_at_split as steady_state};
 
 const R_U: f64 = 0.4;
 
@@ -174,9 +176,9 @@ fn linear_soil_reserve_is_at_the_closed_form_edge() {
                     seen[usize::from(a == Axle::Rear)] = true;
                     // At the edge the saturating axle runs at s_max.
                     let s = if a == Axle::Front {
-                        r.at_max.front.slip
+                        r.at_max.axles()[0].wheel.slip
                     } else {
-                        r.at_max.rear.slip
+                        r.at_max.axles()[1].wheel.slip
                     };
                     assert!((s - c.failure_slip()).abs() < 1e-5, "slip {s}");
                 }

@@ -1,39 +1,44 @@
-//! # Traction reserve and mobility of one split (docs/model.md, "Mobility maps")
+//! # Traction reserve and mobility of one torque distribution (docs/model.md, "Mobility maps")
 //!
 //! The force balance `R(T_tot)` of V-11 (drawbar pulls minus drag and grade resistance) is
 //! not monotone: near the traction limit more torque can buy less pull (slip sinkage), so
 //! `R` has a maximum and, close to the limit, two close roots. A root search that steps in
 //! `T_tot` can step over both. Here the maximum is bracketed instead:
 //!
-//! 1. the feasible torques `[0, T_edge]`: `T_edge` is the torque cap (`T_max` or front
-//!    lift) when the wheels still balance there, else the saturation edge (an axle needs a
+//! 1. the feasible torques `[0, T_edge]`: `T_edge` is the torque cap (`T_max`, or with two
+//!    axles the front lift) when the wheels still balance there, else the saturation edge (an axle needs a
 //!    slip above `s_max`), found by bisection to [`COARSE_EDGE_REL`]` · T_cap`, and further
 //!    to [`EDGE_TOL_NM`] when the maximum lies at it;
 //! 2. `R` on [`SAMPLES`] equal steps of `[0, T_edge]`;
 //! 3. the largest sample: at `T_edge` the maximum is there, bounded by that limit; inside,
-//!    a golden-section search on its two neighbouring steps to a width of
+//!    the golden-section minimiser of [`tire::roots`] on `−R` over its two neighbouring
+//!    steps, to a width of
 //!    [`MAX_WIDTH_REL`]` · T_edge` (the maximum is flat: `R*` is then exact to about
 //!    `½ |R''| (MAX_WIDTH_REL T_edge)²`, hundredths of a newton on the soils shipped).
 //!
-//! The split *goes* when `R* = max R ≥ 0`. Its steady state is then the first root of `R`:
+//! The distribution *goes* when `R* = max R ≥ 0`. Its steady state is then the first root of `R`:
 //! between the first sample with `R ≥ 0` (or the maximum) and the sample before it, by the
 //! same secant and Brent steps as [`super::steady_state`].
 //!
-//! The **traction reserve** is the largest extra drawbar load `F_h` \[N\] the split sustains
-//! at that speed and grade: `F_h` pulls back at the hitch height `h_h` and joins the
-//! resistance, and its moment `(h_h − R_u) F_h` about the axle line moves load from the
-//! front wheels to the rear ones. It is the root `F* > 0` of `g(F) = max_T R(T; F)`: secant
+//! The **traction reserve** is the largest extra drawbar load `F_h` \[N\] the distribution
+//! sustains at that speed and grade: `F_h` pulls back at the hitch height `h_h` and joins the
+//! resistance, and its moment `(h_h − R_u) F_h` about the axle line enters the pitch balance
+//! of the loads (determinate or joint), moving load from the front axles to the rear ones. It is the root `F* > 0` of `g(F) = max_T R(T; F)`: secant
 //! steps from `F = 0` and `F = R*` until `g ≤ 0` (a load under which the wheels have no
 //! feasible torque counts as `g = −∞`), then regula falsi (Illinois) on the bracket, to
 //! [`HITCH_TOL_N`]. The load transfer changes the pull by up to a third of `F_h` per metre
 //! of arm, so a plain fixed-point iteration `F ← F + g(F)` would diverge for high hitches.
 //! With the hitch at the axle height the loads do not depend on `F_h` and `F* = R*` at once.
-//! A split that does not go has the reserve `R* < 0`, the deficit of the unloaded vehicle
+//! A distribution that does not go has the reserve `R* < 0`, the deficit of the unloaded vehicle
 //! (a deficit is not a load on the hitch).
 
-use super::{Axle, Eval, Point, Problem, SteadyError, SteadyState, TORQUE_TOL_NM, Warm};
+use super::loads::Carry;
+use super::solve::{Point, Probe, Problem};
+use super::{Axle, SteadyError, SteadyState, TORQUE_TOL_NM};
+use crate::axles::{Distribution, MAX_AXLES};
 use crate::params::{Chassis, RunConfig};
 use tire::Contact;
+use tire::roots::golden_section;
 
 /// Equal steps of `[0, T_edge]` on which `R` is sampled before its maximum is refined.
 pub const SAMPLES: usize = 16;
@@ -55,7 +60,7 @@ pub const EDGE_TOL_NM: f64 = 10.0 * TORQUE_TOL_NM;
 /// Width to which the edge is bisected first, relative to the torque cap [-].
 pub const COARSE_EDGE_REL: f64 = 1e-2;
 
-/// What bounds the traction of a split: where the maximum of `R(T_tot)` lies.
+/// What bounds the traction of a distribution: where the maximum of `R(T_tot)` lies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TractionLimit {
     /// The maximum is at the saturation edge: one more N m and this axle's wheels would need
@@ -70,7 +75,7 @@ pub enum TractionLimit {
     /// buried wheel (`tire_failure`).
     TireFailure(Axle),
     /// The maximum is inside the feasible torques: more torque gives less pull
-    /// (`peak_pull`; a split whose peak is below zero has `no_equilibrium`).
+    /// (`peak_pull`; a distribution whose peak is below zero has `no_equilibrium`).
     PeakPull,
 }
 
@@ -87,7 +92,7 @@ impl TractionLimit {
         }
     }
 
-    /// The status of a split that does not go because of this limit: the limit's name, but
+    /// The status of a distribution that does not go because of this limit: the limit's name, but
     /// `no_equilibrium` for an interior peak.
     pub fn status(self) -> &'static str {
         match self {
@@ -111,11 +116,10 @@ impl std::fmt::Display for TractionLimit {
     }
 }
 
-/// The traction reserve of one split (or, with `S = `[`AxlesSteady`](crate::AxlesSteady), of one torque
-/// distribution over N axles).
+/// The traction reserve of one torque distribution.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TractionReserve<S = SteadyState> {
-    /// The largest extra drawbar load the split sustains `R*` \[N\]; negative when even
+pub struct TractionReserve {
+    /// The largest extra drawbar load the distribution sustains `R*` \[N\]; negative when even
     /// without one the wheels cannot balance drag and grade (the deficit).
     pub reserve_n: f64,
     /// What bounds it.
@@ -125,42 +129,43 @@ pub struct TractionReserve<S = SteadyState> {
     /// The operating point at the maximum with the load `reserve_n` on the hitch: its
     /// `useful_power_w` includes the drawbar power and its `residual_n` is the balance with
     /// that load (zero to [`HITCH_TOL_N`]).
-    pub at_max: S,
+    pub at_max: SteadyState,
     /// Evaluations of `max_T R(T; F_h)` (1 with the hitch at the axle height, or when the
-    /// split does not go).
+    /// distribution does not go).
     pub iterations: u32,
 }
 
-/// Whether a split (or, with `S = `[`AxlesSteady`](crate::AxlesSteady), a distribution) goes, its steady state
-/// and its traction reserve.
+/// Whether a distribution goes, its steady state and its traction reserve.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Mobility<S = SteadyState> {
+pub struct Mobility {
     /// The steady state with no extra load; `Some` exactly when `R* ≥ 0`.
-    pub steady: Option<S>,
+    pub steady: Option<SteadyState>,
     /// The maximum of `R` with no extra load `max_T R(T)` \[N\] (its sign decides `go`).
     pub max_residual_n: f64,
-    /// What bounds that maximum (for a split that does not go, its binding limit).
+    /// What bounds that maximum (for a distribution that does not go, its binding limit).
     pub limit: TractionLimit,
     /// The traction reserve.
-    pub reserve: TractionReserve<S>,
+    pub reserve: TractionReserve,
 }
 
-impl<S> Mobility<S> {
-    /// Whether the split has a steady state within the slip limit and the torque cap.
+impl Mobility {
+    /// Whether the distribution has a steady state within the slip limit and the torque cap.
     pub fn goes(&self) -> bool {
         self.steady.is_some()
     }
 }
 
-/// Whether the split of `run` goes at `run.target_speed` on slope `run.slope_rad`, its
-/// steady state and its traction reserve (module docs), on `contact` as for
-/// [`super::steady_state`].
+/// Whether `distribution` goes at `run.target_speed` on slope `run.slope_rad`, its steady
+/// state and its traction reserve (module docs), for 2 to 5 axles, on `contact` as for
+/// [`super::steady_state`]. The hitch is at the vehicle file's height, else at the axle
+/// height `R_u`.
 ///
-/// Unlike [`super::steady_state`], a split whose `R(T)` peaks above zero between two close
+/// Unlike [`super::steady_state`], a distribution whose `R(T)` peaks above zero between two close
 /// roots is found to go. Errors: bad input, a numerical failure, and the outcomes that leave
 /// no feasible torque at all (the wheels fail already at `T_tot = 0`:
-/// [`SteadyError::FailedTraction`], [`SteadyError::WheelLift`], [`SteadyError::Contact`],
-/// [`SteadyError::NoSlipRoot`]) or that need braking ([`SteadyError::NeedsBraking`]).
+/// [`SteadyError::FailedTraction`], [`SteadyError::WheelLift`], [`SteadyError::AxleLifted`],
+/// [`SteadyError::Contact`], [`SteadyError::NoSlipRoot`]) or that need braking
+/// ([`SteadyError::NeedsBraking`]).
 ///
 /// # Example
 /// The V-15 test tire's pull is linear in the torque, so the reserve sits at a limit:
@@ -195,7 +200,7 @@ impl<S> Mobility<S> {
 /// let run = RunConfig::try_from(RunParams { split_rear_pct: 50.0, target_speed_kmh: 25.0,
 ///     initial_speed_kmh: 20.0, grade: 0.10, inflation_kpa: 240.0, dt_s: 2e-3, t_end_s: 40.0 })?;
 /// let contact = tire::DirectContact::new(&Linear, &NoSoil);
-/// let m = vehicle::mobility(&chassis, &run, &contact)?;
+/// let m = vehicle::mobility(&chassis, &run, &vehicle::Distribution::two_axle(0.5)?, &contact)?;
 /// assert!(m.goes() && m.reserve.reserve_n > 0.0);
 /// assert!(matches!(m.reserve.limit, TractionLimit::Slip(_) | TractionLimit::TorqueCap));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -203,70 +208,42 @@ impl<S> Mobility<S> {
 pub fn mobility(
     chassis: &Chassis,
     run: &RunConfig,
+    distribution: &Distribution,
     contact: &dyn Contact,
 ) -> Result<Mobility, SteadyError> {
-    let mut problem = Problem::new(chassis, run, contact)?;
+    // The determinate loads take exactly two axles, the joint ones up to `MAX_AXLES`.
+    if chassis.axle_count() == 2 {
+        mobility_with::<2>(chassis, run, distribution, contact)
+    } else {
+        mobility_with::<MAX_AXLES>(chassis, run, distribution, contact)
+    }
+}
+
+/// [`mobility`] on a problem of capacity `M` axles.
+fn mobility_with<const M: usize>(
+    chassis: &Chassis,
+    run: &RunConfig,
+    distribution: &Distribution,
+    contact: &dyn Contact,
+) -> Result<Mobility, SteadyError> {
+    let mut problem = Problem::<M>::new(chassis, run, distribution, contact)?;
     let hitch_height_m = chassis.hitch_height_m().unwrap_or(contact.radius_m());
-    let mut warm = [Warm::default(); 2];
-    mobility_of(&mut problem, hitch_height_m, contact.radius_m(), &mut warm)
-}
-
-/// What the search for the maximum of `R(T_tot)` and for the traction reserve needs of a
-/// steady-state problem: the two-axle one (statically determinate loads) and the N-axle one
-/// (loads solved jointly) both provide it, so that both are searched by the same steps.
-pub(super) trait Balance {
-    /// One evaluation of `R` with the wheels it solved.
-    type Point: Sample;
-    /// What evaluations carry to the next one (warm starts).
-    type Carry;
-    /// The operating point reported.
-    type State;
-    /// Outcomes and errors.
-    type Error: From<tire::roots::RootError>;
-
-    /// `R(0)`; an error when the wheels fail already without torque.
-    fn start(&self, carry: &mut Self::Carry) -> Result<Self::Point, Self::Error>;
-    /// `R` at torque `t`, with the limits that end the feasible torques as values.
-    fn probe(&self, t: f64, carry: &mut Self::Carry) -> Result<Probe<Self::Point>, Self::Error>;
-    /// The upper end of the torque search \[N m\] and the limit it is.
-    fn cap(&self) -> (f64, TractionLimit);
-    /// The drawbar load on the hitch `F_h` \[N\].
-    fn hitch_force(&self) -> f64;
-    /// Applies the drawbar load `force` \[N\] at `arm` \[m\] above the axle line.
-    fn set_hitch(&mut self, force: f64, arm: f64);
-    /// The outcome of an unloaded vehicle pushed forward without torque (`R(0) > 0`).
-    fn needs_braking(&self, residual_n: f64) -> Self::Error;
-    /// Whether `e` is a physical outcome (no feasible torque) rather than a failure.
-    fn is_infeasible(e: &Self::Error) -> bool;
-    /// The root of `R` between the feasible `lo` (`R < 0`) and `hi` (`R ≥ 0`).
-    fn refine(
-        &self,
-        lo: Self::Point,
-        hi: Self::Point,
-        carry: &mut Self::Carry,
-    ) -> Result<Self::State, Self::Error>;
-    /// The operating point of an evaluation.
-    fn state(&self, p: &Self::Point) -> Self::State;
-}
-
-/// The torque and the force balance of one evaluation of `R`.
-pub(super) trait Sample: Copy {
-    /// `T_tot` \[N m\].
-    fn torque(&self) -> f64;
-    /// `R(T_tot)` \[N\].
-    fn residual(&self) -> f64;
-    /// Adds `by` \[N\] to the residual (the balance under another hitch load).
-    fn shift_residual(&mut self, by: f64);
+    mobility_of(
+        &mut problem,
+        hitch_height_m,
+        contact.radius_m(),
+        &mut Carry::default(),
+    )
 }
 
 /// Whether the problem `b` goes, its steady state and its traction reserve with the hitch at
 /// `hitch_height_m` \[m\] and the axle line at `r_u` \[m\] (module docs).
-pub(super) fn mobility_of<B: Balance>(
-    b: &mut B,
+fn mobility_of<const M: usize>(
+    b: &mut Problem<'_, M>,
     hitch_height_m: f64,
     r_u: f64,
-    carry: &mut B::Carry,
-) -> Result<Mobility<B::State>, B::Error> {
+    carry: &mut Carry<M>,
+) -> Result<Mobility, SteadyError> {
     let arm = hitch_height_m - r_u;
     let m0 = maximum(b, carry)?;
     let max_residual_n = m0.best.residual();
@@ -280,7 +257,7 @@ pub(super) fn mobility_of<B: Balance>(
     // Exact comparison: an arm of exactly zero (the default) moves no load.
     #[allow(clippy::float_cmp)]
     let (force, at, limit, iterations) = if arm == 0.0 || max_residual_n <= 0.0 {
-        // No load moves, or the split does not go: its reserve is the deficit max R < 0 of
+        // No load moves, or the distribution does not go: its reserve is the deficit max R < 0 of
         // the unloaded vehicle (a deficit is not a load on the hitch).
         (max_residual_n, m0.best, m0.limit, 1)
     } else {
@@ -316,12 +293,12 @@ struct HitchPoint<P> {
     at: Option<(P, TractionLimit)>,
 }
 
-fn hitch_point<B: Balance>(
-    b: &mut B,
+fn hitch_point<const M: usize>(
+    b: &mut Problem<'_, M>,
     force: f64,
     arm: f64,
-    carry: &mut B::Carry,
-) -> Result<HitchPoint<B::Point>, B::Error> {
+    carry: &mut Carry<M>,
+) -> Result<HitchPoint<Point<M>>, SteadyError> {
     b.set_hitch(force, arm);
     match maximum(b, carry) {
         Ok(m) => Ok(HitchPoint {
@@ -329,7 +306,7 @@ fn hitch_point<B: Balance>(
             g: m.best.residual(),
             at: Some((m.best, m.limit)),
         }),
-        Err(e) if B::is_infeasible(&e) => Ok(HitchPoint {
+        Err(e) if e.is_infeasible() => Ok(HitchPoint {
             force,
             g: f64::NEG_INFINITY,
             at: None,
@@ -345,15 +322,15 @@ fn hitch_point<B: Balance>(
 /// take at all counts as `g = −∞`), then regula falsi (Illinois) on the bracket, to
 /// [`HITCH_TOL_N`]. Returns the load, the point at the maximum it was solved with, what
 /// bounds that maximum, and the evaluations of `g`.
-fn hitch_root<B: Balance>(
-    b: &mut B,
+fn hitch_root<const M: usize>(
+    b: &mut Problem<'_, M>,
     arm: f64,
-    m0: &Maximum<B::Point>,
-    carry: &mut B::Carry,
-) -> Result<(f64, B::Point, TractionLimit, u32), B::Error> {
+    m0: &Maximum<M>,
+    carry: &mut Carry<M>,
+) -> Result<(f64, Point<M>, TractionLimit, u32), SteadyError> {
     debug_assert!(m0.best.residual() > 0.0);
     let done =
-        |p: HitchPoint<B::Point>, n: u32| p.at.map(|(point, limit)| (p.force, point, limit, n));
+        |p: HitchPoint<Point<M>>, n: u32| p.at.map(|(point, limit)| (p.force, point, limit, n));
     let mut lower = HitchPoint {
         force: 0.0,
         g: m0.best.residual(),
@@ -361,7 +338,7 @@ fn hitch_root<B: Balance>(
     };
     let mut upper = hitch_point(b, m0.best.residual(), arm, carry)?;
     let mut n = 2;
-    let fail = |width: f64| -> B::Error {
+    let fail = |width: f64| -> SteadyError {
         tire::roots::RootError::NoConvergence {
             iterations: MAX_HITCH_ITER,
             width,
@@ -434,24 +411,14 @@ fn hitch_root<B: Balance>(
     }
 }
 
-/// A probe of `R` at one torque: a feasible point, or the limit that makes it infeasible.
-// Short-lived stack values; boxing would allocate on every probe.
-#[allow(clippy::large_enum_variant)]
-pub(super) enum Probe<P> {
-    /// The wheels balance their torques at this point.
-    Feasible(P),
-    /// This limit ends the feasible torques here.
-    Bound(TractionLimit),
-}
-
 /// The maximum of `R` over the feasible torques and the samples that located it.
-struct Maximum<P> {
+struct Maximum<const M: usize> {
     /// The best point found.
-    best: P,
+    best: Point<M>,
     /// What bounds it ([`TractionLimit::PeakPull`] inside the range).
     limit: TractionLimit,
     /// `R` at `0, T_edge/SAMPLES, …, T_edge` (the first `n`).
-    samples: [P; SAMPLES + 1],
+    samples: [Point<M>; SAMPLES + 1],
     n: usize,
 }
 
@@ -459,14 +426,14 @@ struct Maximum<P> {
 /// feasible `lo`, by bisection to `tol` \[N m\] (or to 5 % of the edge's torque when that is
 /// finer, but never below [`EDGE_TOL_NM`]): the point, the smallest infeasible torque found
 /// and its limit.
-fn feasible_edge<B: Balance>(
-    b: &B,
-    mut lo: B::Point,
+fn feasible_edge<const M: usize>(
+    b: &Problem<'_, M>,
+    mut lo: Point<M>,
     mut t_hi: f64,
     mut limit: TractionLimit,
     tol: f64,
-    carry: &mut B::Carry,
-) -> Result<(B::Point, f64, TractionLimit), B::Error> {
+    carry: &mut Carry<M>,
+) -> Result<(Point<M>, f64, TractionLimit), SteadyError> {
     // A small feasible range is resolved to 5 % of itself, whatever `tol` asks.
     while t_hi - lo.torque() > EDGE_TOL_NM.max(tol.min(0.05 * lo.torque())) {
         let mid = 0.5 * (lo.torque() + t_hi);
@@ -484,7 +451,10 @@ fn feasible_edge<B: Balance>(
 /// The maximum of `R` over the feasible torques (module docs, steps 1–3). The edge is first
 /// bisected to [`COARSE_EDGE_REL`]` · T_cap`, and to [`EDGE_TOL_NM`] only when the maximum
 /// lies at it.
-fn maximum<B: Balance>(b: &B, carry: &mut B::Carry) -> Result<Maximum<B::Point>, B::Error> {
+fn maximum<const M: usize>(
+    b: &Problem<'_, M>,
+    carry: &mut Carry<M>,
+) -> Result<Maximum<M>, SteadyError> {
     let first = b.start(carry)?;
     // With a pushing hitch load (a deficit), `R(0) > 0` is only a value of `g`.
     // Exact comparison: no load is exactly zero.
@@ -582,60 +552,46 @@ fn maximum<B: Balance>(b: &B, carry: &mut B::Carry) -> Result<Maximum<B::Point>,
     })
 }
 
-/// Golden-section search for the maximum of `R` on `[a, b]`, which holds the sample `best`
-/// (the largest so far), down to a width of [`MAX_WIDTH_REL`]` · t_edge`. Returns the
-/// largest point evaluated; an infeasible probe counts as `−∞`.
-fn golden_max<B: Balance>(
-    problem: &B,
-    mut a: f64,
-    mut b: f64,
-    mut best: B::Point,
+/// The maximum of `R` on `[a, b]`, which holds the sample `best` (the largest so far): the
+/// golden-section minimiser of [`tire::roots`] on `−R`, down to a width of
+/// [`MAX_WIDTH_REL`]` · t_edge`. Returns the largest point evaluated; an infeasible probe
+/// counts as `R = −∞`.
+fn golden_max<const M: usize>(
+    problem: &Problem<'_, M>,
+    a: f64,
+    b: f64,
+    mut best: Point<M>,
     t_edge: f64,
-    carry: &mut B::Carry,
-) -> Result<B::Point, B::Error> {
-    let inv_phi = 0.5 * (5f64.sqrt() - 1.0);
+    carry: &mut Carry<M>,
+) -> Result<Point<M>, SteadyError> {
     let width = (MAX_WIDTH_REL * t_edge).max(TORQUE_TOL_NM);
-    let mut value = |t: f64, best: &mut B::Point| -> Result<f64, B::Error> {
-        Ok(match problem.probe(t, carry)? {
-            Probe::Feasible(p) => {
-                if p.residual() > best.residual() {
-                    *best = p;
+    golden_section(
+        |t| {
+            Ok::<_, SteadyError>(match problem.probe(t, carry)? {
+                Probe::Feasible(p) => {
+                    if p.residual() > best.residual() {
+                        best = p;
+                    }
+                    -p.residual()
                 }
-                p.residual()
-            }
-            Probe::Bound(_) => f64::NEG_INFINITY,
-        })
-    };
-    let mut x1 = b - inv_phi * (b - a);
-    let mut x2 = a + inv_phi * (b - a);
-    let mut f1 = value(x1, &mut best)?;
-    let mut f2 = value(x2, &mut best)?;
-    while b - a > width {
-        if f1 >= f2 {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - inv_phi * (b - a);
-            f1 = value(x1, &mut best)?;
-        } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + inv_phi * (b - a);
-            f2 = value(x2, &mut best)?;
-        }
-    }
+                Probe::Bound(_) => f64::INFINITY,
+            })
+        },
+        a,
+        b,
+        width,
+    )?;
     Ok(best)
 }
 
 /// The first root of `R` above `T_tot = 0` when the maximum `m.best` is `≥ 0`: bracketed by
 /// the first sample with `R ≥ 0` (or the maximum, when every sample is below zero) and the
 /// sample before it, then refined as in [`super::steady_state`].
-fn first_root<B: Balance>(
-    b: &B,
-    m: &Maximum<B::Point>,
-    carry: &mut B::Carry,
-) -> Result<B::State, B::Error> {
+fn first_root<const M: usize>(
+    b: &Problem<'_, M>,
+    m: &Maximum<M>,
+    carry: &mut Carry<M>,
+) -> Result<SteadyState, SteadyError> {
     let samples = &m.samples[..m.n];
     if samples[0].residual() >= 0.0 {
         return Ok(b.state(&samples[0]));
@@ -653,91 +609,4 @@ fn first_root<B: Balance>(
         }
     };
     b.refine(lo, hi, carry)
-}
-
-/// [`Sample`] for an evaluation type with the fields `t` and `residual`.
-macro_rules! impl_sample {
-    ($point:ty) => {
-        impl $crate::steady::reserve::Sample for $point {
-            fn torque(&self) -> f64 {
-                self.t
-            }
-            fn residual(&self) -> f64 {
-                self.residual
-            }
-            fn shift_residual(&mut self, by: f64) {
-                self.residual += by;
-            }
-        }
-    };
-}
-pub(super) use impl_sample;
-
-impl_sample!(Point);
-
-impl Balance for Problem<'_> {
-    type Point = Point;
-    type Carry = [Warm; 2];
-    type State = SteadyState;
-    type Error = SteadyError;
-
-    fn start(&self, warm: &mut [Warm; 2]) -> Result<Point, SteadyError> {
-        match self.eval(0.0, warm)? {
-            Eval::Feasible(p) => Ok(p),
-            Eval::Saturated(s) => Err(self.failed_traction(0.0, f64::NAN, s)),
-        }
-    }
-
-    fn probe(&self, t: f64, warm: &mut [Warm; 2]) -> Result<Probe<Point>, SteadyError> {
-        match self.eval(t, warm) {
-            Ok(Eval::Feasible(p)) => Ok(Probe::Feasible(p)),
-            Ok(Eval::Saturated(s)) => Ok(Probe::Bound(TractionLimit::Slip(s.axle))),
-            Err(SteadyError::WheelLift { .. }) => Ok(Probe::Bound(TractionLimit::WheelLift)),
-            Err(SteadyError::Contact { axle, .. } | SteadyError::NoSlipRoot { axle, .. }) => {
-                Ok(Probe::Bound(TractionLimit::TireFailure(axle)))
-            }
-            Err(e) => Err(e),
-        }
-    }
-
-    fn cap(&self) -> (f64, TractionLimit) {
-        let limit = if self.cap_is_t_max {
-            TractionLimit::TorqueCap
-        } else {
-            TractionLimit::WheelLift
-        };
-        (self.t_cap, limit)
-    }
-
-    fn hitch_force(&self) -> f64 {
-        self.hitch_force
-    }
-
-    fn set_hitch(&mut self, force: f64, arm: f64) {
-        Problem::set_hitch(self, force, arm);
-    }
-
-    fn needs_braking(&self, residual_n: f64) -> SteadyError {
-        SteadyError::NeedsBraking {
-            split_rear_pct: self.pct(),
-            residual_n,
-        }
-    }
-
-    fn is_infeasible(e: &SteadyError) -> bool {
-        e.is_infeasible()
-    }
-
-    fn refine(
-        &self,
-        lo: Point,
-        hi: Point,
-        warm: &mut [Warm; 2],
-    ) -> Result<SteadyState, SteadyError> {
-        Problem::refine(self, lo, hi, warm)
-    }
-
-    fn state(&self, p: &Point) -> SteadyState {
-        Problem::state(self, p)
-    }
 }
