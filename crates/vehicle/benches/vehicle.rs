@@ -12,7 +12,7 @@ use terrain::{
     BekkerReece, BekkerReeceParams, ExponentReading, MultiPass, MultiPassParams, SoilModel,
 };
 use tire::{DirectContact, RigidWheel, SharedContact, TableGrid, TabulatedContact};
-use vehicle::{Chassis, RunConfig, RunParams, Simulation, Vehicle, VehicleParams};
+use vehicle::{Chassis, Distribution, RunConfig, RunParams, Simulation, Vehicle, VehicleParams};
 
 const SUV: &str = include_str!("../../../data/vehicles/suv_table4.toml");
 const TRUCK_6X6: &str = include_str!("../../../data/vehicles/truck_6x6.toml");
@@ -61,7 +61,9 @@ fn bench_step(c: &mut Criterion) {
     let tire = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
     let direct_soil = sand(1.0);
     let contact = DirectContact::new(&tire, &direct_soil);
-    let v = Vehicle::new(chassis(), run_config(50.0), [&contact; 4]).unwrap();
+    let run = run_config(50.0);
+    let d = Distribution::two_axle(run.split_rear).unwrap();
+    let v = Vehicle::new(chassis(), run, d, &contact).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     // Past the start transient of the warm starts.
     for _ in 0..500 {
@@ -75,7 +77,9 @@ fn bench_step(c: &mut Criterion) {
     let soil: Arc<dyn SoilModel> = Arc::new(sand(1.0));
     let direct = SharedContact::new(Arc::new(tire), soil.clone());
     let table = TabulatedContact::build(Arc::new(direct), TableGrid::vehicle_default());
-    let v = Vehicle::new(chassis(), run_config(50.0), [&table; 4]).unwrap();
+    let run = run_config(50.0);
+    let d = Distribution::two_axle(run.split_rear).unwrap();
+    let v = Vehicle::new(chassis(), run, d, &table).unwrap();
     let mut sim = Simulation::new(v).unwrap();
     for _ in 0..500 {
         sim.step().unwrap();

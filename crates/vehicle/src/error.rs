@@ -84,26 +84,10 @@ pub enum VehicleError {
         /// The bound.
         bound: f64,
     },
-    /// A state entry of an [`crate::AxlesSimulation`] turned non-finite or left its
-    /// physical range.
-    #[error(
-        "state diverged at t = {t_s} s: `{entry}` = {value} (physical bound ±{bound}; is the \
-         step size stable?)"
-    )]
-    AxlesState {
-        /// Simulated time \[s\].
-        t_s: f64,
-        /// The entry's name with its unit.
-        entry: String,
-        /// Its value.
-        value: f64,
-        /// The bound.
-        bound: f64,
-    },
     /// The vertical load solve (tire model) failed for one wheel.
     #[error("contact of wheel {wheel} failed at t = {t_s} s: {source}")]
     Contact {
-        /// Wheel name (`FL`, `FR`, `RL`, `RR`).
+        /// Wheel name (`FL`, `FR`, `RL`, `RR` for two axles, `1L`, `1R`, `2L`, … for more).
         wheel: &'static str,
         /// Simulated time \[s\].
         t_s: f64,

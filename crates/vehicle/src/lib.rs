@@ -28,7 +28,6 @@
 //! This crate does no I/O (architecture invariant 4).
 
 pub mod axles;
-pub mod axles_sim;
 mod control;
 mod error;
 pub mod integrate;
@@ -45,23 +44,17 @@ mod steady;
 pub use axles::{
     Axle as AxleSpec, AxleError, AxleParams, Distribution, DistributionError, MAX_AXLES, MIN_AXLES,
 };
-pub use axles_sim::{
-    AXLES_STATES, AxlesEvaluation, AxlesSimulation, AxlesState, AxlesVehicle, AxlesVehicleError,
-};
-pub use control::{PiSpeedController, TorqueSplit};
+pub use control::PiSpeedController;
 pub use error::{LoadSolveError, ParamError, VehicleError};
 pub use load::{LOAD_TOL_M, MIN_LOAD_N, WheelHint};
-pub use model::{Evaluation, Vehicle, WheelState};
-pub use outcome::{
-    AxlesObserver, AxlesRunOutcome, AxlesWindowMeans, Observer, RunOutcome, Status, SteadyCriteria,
-    WheelMeans, WindowMeans, run_axles_to_outcome, run_to_outcome,
-};
+pub use model::{Evaluation, Vehicle, VehicleBuildError, WheelState};
+pub use outcome::{Observer, RunOutcome, Status, SteadyCriteria, WindowMeans, run_to_outcome};
 pub use params::{
     Chassis, ChassisError, CruiseControlParams, LateralParams, RunConfig, RunParams, VehicleParams,
 };
 pub use rut::{RutMap, RutSample};
 pub use sim::{RUT_MARGIN_M, RUT_SPACING_M, Simulation};
-pub use state::{Dof, N_STATES, State};
+pub use state::{Dof, MAX_WHEELS, N_STATES, State};
 pub use steady::{
     Axle, HITCH_TOL_N, Mobility, OptimalSplit, SLIP_MIN, SLIP_TOL, SplitPoint, SplitSearch,
     SteadyError, SteadyState, TORQUE_TOL_NM, TractionLimit, TractionReserve, WheelSteady, mobility,

@@ -1,16 +1,19 @@
-//! The 14-DOF vehicle: forces, moments and the state derivative (V-5 to V-7, V-10).
+//! The vehicle with 2 to 5 axles: forces, moments and the state derivative (V-5 to V-7,
+//! V-10). The body is one 6-DOF rigid body over `2N` unsprung vertical DOF and `2N` wheel
+//! spins (V-4, [`crate::state`]); for two axles the 14-DOF model of V-4.
 
 use nalgebra::{Matrix3, Vector3};
 use terrain::PassHistory;
 use tire::Contact;
 
-use crate::control::{PiSpeedController, TorqueSplit};
+use crate::axles::{AxleError, Distribution, DistributionError, MAX_AXLES, check_spacing};
+use crate::control::PiSpeedController;
 use crate::error::{ParamError, VehicleError};
 use crate::kinematics::{dcm, euler_rates};
 use crate::load::{LoadProblem, MIN_LOAD_N, WheelHint, kinematic_slip};
 use crate::params::{Chassis, RunConfig};
 use crate::rut::RutMap;
-use crate::state::{self as ix, State, WHEEL_NAMES};
+use crate::state::{self as ix, MAX_WHEELS, State, wheel_name};
 
 /// What one wheel does at one right-hand-side evaluation (forces on the wheel, V-6.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,11 +58,12 @@ pub struct WheelState {
     pub hint: WheelHint,
 }
 
-/// Everything one right-hand-side evaluation computes besides the derivative.
+/// Everything one right-hand-side evaluation computes besides the derivative: the wheels of
+/// the vehicle (the first `2N` of [`MAX_WHEELS`] slots), the total torque and the drag.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Evaluation {
-    /// Per-wheel quantities, FL, FR, RL, RR.
-    pub wheels: [WheelState; 4],
+    wheels: [WheelState; MAX_WHEELS],
+    n_wheels: usize,
     /// Total drive torque `T_tot` \[N m\] (V-9).
     pub torque_total_nm: f64,
     /// Aerodynamic drag `D` \[N\] (positive resisting forward motion).
@@ -67,9 +71,25 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
+    /// No wheel in contact, no torque, for a vehicle of `n_wheels` wheels of radius `r_u`
+    /// \[m\]: what an evaluation overwrites.
+    fn idle(n_wheels: usize, r_u: f64) -> Self {
+        Self {
+            wheels: [idle_wheel(r_u); MAX_WHEELS],
+            n_wheels,
+            torque_total_nm: 0.0,
+            drag_n: 0.0,
+        }
+    }
+
+    /// The wheels in state order `1L, 1R, 2L, …` (FL, FR, RL, RR for two axles).
+    pub fn wheels(&self) -> &[WheelState] {
+        &self.wheels[..self.n_wheels]
+    }
+
     /// Driveline power `Σ T_d,i ω_i` \[W\] (V-12.5).
     pub fn drive_power_w(&self) -> f64 {
-        self.wheels
+        self.wheels()
             .iter()
             .map(|w| w.drive_torque_nm * w.omega_rad_per_s)
             .sum()
@@ -77,104 +97,140 @@ impl Evaluation {
 
     /// Soil power `Σ T_s,i ω_i` \[W\] (V-12.5).
     pub fn soil_power_w(&self) -> f64 {
-        self.wheels
+        self.wheels()
             .iter()
             .map(|w| w.soil_torque_nm * w.omega_rad_per_s)
             .sum()
     }
+
+    /// The wheels' warm starts for the next evaluations (the first `2N` entries used).
+    pub fn hints(&self) -> [WheelHint; MAX_WHEELS] {
+        let mut h = [WheelHint::NONE; MAX_WHEELS];
+        for (h, w) in h.iter_mut().zip(self.wheels()) {
+            *h = w.hint;
+        }
+        h
+    }
 }
 
-/// The 14-DOF vehicle on one [`Contact`] per wheel (a tire bound to the soil under it; the
-/// same tire radius on all four). It sees tires and soils only through that trait.
+/// A vehicle with 2 to 5 axles (V-5 to V-7, V-10) whose wheels all roll on one [`Contact`]
+/// (the vehicle's tire bound to the soil, wrapped in `terrain::MultiPass` so that the pass
+/// histories matter; tabulated or direct), with a torque [`Distribution`] over its axles.
+/// It sees tires and soils only through that trait.
 ///
-/// Wheel order FL, FR, RL, RR; body frame SAE (x forward, y right, z down); the earth frame
-/// is aligned with the terrain plane, `X` uphill, `Z` into the ground (V-1.1).
+/// Wheels `w = 2 (k − 1) + side` (axle `k` 1-based, side 0 left, 1 right): FL, FR, RL, RR for
+/// two axles. Body frame SAE (x forward, y right, z down); the earth frame is aligned with the
+/// terrain plane, `X` uphill, `Z` into the ground (V-1.1).
 #[derive(Debug, Clone)]
 pub struct Vehicle<'a> {
     pub(crate) chassis: Chassis,
     pub(crate) run: RunConfig,
-    pub(crate) contacts: [&'a dyn Contact; 4],
-    pub(crate) split: TorqueSplit,
-    pub(crate) pi: PiSpeedController,
-    pub(crate) target_speed: f64,
+    pub(crate) contact: &'a dyn Contact,
+    distribution: Distribution,
+    pi: PiSpeedController,
+    target_speed: f64,
     /// Tire stiffness `k_t(p)` \[N/m\].
     pub(crate) kt: f64,
     /// `R_u` \[m\].
     pub(crate) r_u: f64,
     /// `e = h_cg − R_u` \[m\].
     pub(crate) e: f64,
+    /// Number of wheels `2N`.
+    pub(crate) n_wheels: usize,
     /// Design positions `A_i` \[m\], body frame.
-    pub(crate) attach: [Vector3<f64>; 4],
+    pub(crate) attach: [Vector3<f64>; MAX_WHEELS],
     /// Preloads `F0_i` \[N\].
-    pub(crate) preload: [f64; 4],
+    preload: [f64; MAX_WHEELS],
+    /// The travel at which each spring carries its preload \[m\] (0 for two axles).
+    design_travel: [f64; MAX_WHEELS],
     /// `(k_i, c_i)` per wheel.
-    pub(crate) spring: [(f64, f64); 4],
+    spring: [(f64, f64); MAX_WHEELS],
+    /// Unsprung mass per wheel \[kg\].
+    m_u: [f64; MAX_WHEELS],
+    /// Each axle's share of the total torque, front first.
+    share: [f64; MAX_AXLES],
     /// Gravity in E \[m/s²\].
-    pub(crate) g_e: Vector3<f64>,
+    g_e: Vector3<f64>,
     /// Upper end of the load bracket `5 m_t g` \[N\].
-    pub(crate) f_hi: f64,
+    f_hi: f64,
+}
+
+/// Why a [`Vehicle`] cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum VehicleBuildError {
+    /// A value out of range (the CG below the wheel centres).
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The distribution does not fit the vehicle.
+    #[error(transparent)]
+    Distribution(#[from] DistributionError),
+    /// The axles do not fit the tire.
+    #[error(transparent)]
+    Axles(#[from] AxleError),
 }
 
 impl<'a> Vehicle<'a> {
-    /// A vehicle with `chassis` whose wheels (FL, FR, RL, RR) roll on `contacts`: one tire
-    /// bound to the soil under each wheel, usually the same contact four times, on a soil
-    /// wrapped in `terrain::MultiPass` so that the rear wheels' history matters. A tabulated
-    /// contact serves as well as a direct one. For the run `run`.
+    /// The vehicle `chassis` on `contact` with the torque `distribution` over its axles, for
+    /// the run `run`. The run's `split_rear` is not read: a two-axle run passes
+    /// `Distribution::two_axle(run.split_rear)`.
     ///
-    /// Errors when the four tires differ in radius (the chassis geometry has one `R_u`) or
-    /// the sprung CG is not above the wheel centres (`h_cg ≤ R_u`).
+    /// Errors when the distribution has not one share per axle, neighbouring axles are closer
+    /// than a wheel diameter, or the sprung CG is not above the wheel centres
+    /// (`h_cg ≤ R_u`).
     pub fn new(
         chassis: Chassis,
         run: RunConfig,
-        contacts: [&'a dyn Contact; 4],
-    ) -> Result<Self, ParamError> {
-        if chassis.axle_count() != 2 {
-            return Err(ParamError::OutOfRange {
-                field: "axle",
-                value: chassis.axle_count() as f64,
-                range: "2 axles: the time simulation models two-axle vehicles (the steady \
-                        state takes any number)",
-            });
+        distribution: Distribution,
+        contact: &'a dyn Contact,
+    ) -> Result<Self, VehicleBuildError> {
+        let n = chassis.axle_count();
+        if distribution.len() != n {
+            return Err(DistributionError::Length {
+                entries: distribution.len(),
+                axles: n,
+            }
+            .into());
         }
-        let r_u = contacts[0].radius_m();
-        if let Some(other) = contacts
-            .iter()
-            .map(|c| c.radius_m())
-            .find(|&r| r.to_bits() != r_u.to_bits())
-        {
-            return Err(ParamError::OutOfRange {
-                field: "tire radius_m",
-                value: other,
-                range: "the same undeformed radius on all four wheels",
-            });
-        }
+        let r_u = contact.radius_m();
+        check_spacing(chassis.axles(), r_u)?;
         let e = chassis.cg_above(r_u)?;
-        let split = TorqueSplit::from_rear_pct(run.split_rear * 100.0)?;
-        let (a, b, hb) = (chassis.a, chassis.b, 0.5 * chassis.track);
-        let attach = [
-            Vector3::new(a, -hb, e),
-            Vector3::new(a, hb, e),
-            Vector3::new(-b, -hb, e),
-            Vector3::new(-b, hb, e),
-        ];
-        let (pf, pr) = (chassis.preload_n(true), chassis.preload_n(false));
-        let sf = (chassis.k[0], chassis.c[0]);
-        let sr = (chassis.k[1], chassis.c[1]);
+        let hb = 0.5 * chassis.track;
+        let mut attach = [Vector3::zeros(); MAX_WHEELS];
+        let mut preload = [0.0; MAX_WHEELS];
+        let mut design_travel = [0.0; MAX_WHEELS];
+        let mut spring = [(0.0, 0.0); MAX_WHEELS];
+        let mut m_u = [0.0; MAX_WHEELS];
+        let mut share = [0.0; MAX_AXLES];
+        share[..n].copy_from_slice(distribution.shares());
+        for (k, a) in chassis.axles().iter().enumerate() {
+            for (side, y) in [-hb, hb].into_iter().enumerate() {
+                let w = 2 * k + side;
+                attach[w] = Vector3::new(a.position_m, y, e);
+                preload[w] = a.preload_n;
+                design_travel[w] = a.design_travel_m;
+                spring[w] = (a.spring_n_per_m, a.damper_n_s_per_m);
+                m_u[w] = a.unsprung_mass_kg;
+            }
+        }
         Ok(Self {
             kt: chassis.tire_stiffness_n_per_m(run.inflation_pa),
             r_u,
             e,
+            n_wheels: 2 * n,
             attach,
-            preload: [pf, pf, pr, pr],
-            spring: [sf, sf, sr, sr],
+            preload,
+            design_travel,
+            spring,
+            m_u,
+            share,
             g_e: chassis.gravity_on_slope(run.slope_rad),
             f_hi: 5.0 * chassis.m_t * chassis.g,
             pi: chassis.speed_controller(),
             target_speed: run.target_speed,
-            split,
+            distribution,
             chassis,
             run,
-            contacts,
+            contact,
         })
     }
 
@@ -188,9 +244,24 @@ impl<'a> Vehicle<'a> {
         &self.run
     }
 
-    /// The torque split.
-    pub fn split(&self) -> TorqueSplit {
-        self.split
+    /// The torque distribution over the axles.
+    pub fn distribution(&self) -> &Distribution {
+        &self.distribution
+    }
+
+    /// Number of axles `N`.
+    pub fn axle_count(&self) -> usize {
+        self.n_wheels / 2
+    }
+
+    /// The contact every wheel rolls on.
+    pub fn contact(&self) -> &'a dyn Contact {
+        self.contact
+    }
+
+    /// Whether wheel `w`'s axle receives drive torque.
+    pub fn driven(&self, w: usize) -> bool {
+        w < self.n_wheels && self.share[w / 2] > 0.0
     }
 
     /// Tire vertical stiffness `k_t(p)` \[N/m\] at the run's inflation pressure.
@@ -213,83 +284,133 @@ impl<'a> Vehicle<'a> {
         self.target_speed = v_m_per_s;
     }
 
-    /// State derivative `ẏ` at `(t, y)` into `dy`, with the rut maps `ruts` (left, right)
-    /// and the per-wheel warm starts `hints`. Returns the per-wheel forces. No heap.
+    /// State derivative `ẏ` at `(t, y)` into `dy`, with the rut maps `ruts` (index
+    /// `2 (k − 1) + side` for the rut axle `k` leaves, one per wheel of every axle but the
+    /// last) and the wheels' warm starts `hints` (the first `2N` used). Returns the wheels'
+    /// forces. No heap.
     ///
-    /// Errors when a wheel's load solve fails ([`VehicleError::Contact`]).
+    /// Errors when a wheel's load solve fails ([`VehicleError::Contact`]) or `ruts` is short.
     pub fn evaluate(
         &self,
         t: f64,
         y: &State,
-        ruts: &[RutMap; 2],
-        hints: &[WheelHint; 4],
+        ruts: &[RutMap],
+        hints: &[WheelHint; MAX_WHEELS],
         dy: &mut State,
     ) -> Result<Evaluation, VehicleError> {
+        let mut out = Evaluation::idle(self.n_wheels, self.r_u);
+        self.evaluate_into(t, y, ruts, hints, dy, &mut out)?;
+        Ok(out)
+    }
+
+    /// The axles' drive torques \[N m\] for the total `t_tot` \[N m\] (V-6.4): `share_k T` for
+    /// every axle behind the first, the rest of `T` to the first axle when it is driven, so
+    /// that the torques of a distribution driving the first axle sum to `T` exactly.
+    fn axle_torques(&self, t_tot: f64) -> [f64; MAX_AXLES] {
+        let mut t = [0.0; MAX_AXLES];
+        let mut rest = 0.0;
+        for k in 1..self.n_wheels / 2 {
+            t[k] = self.share[k] * t_tot;
+            rest += t[k];
+        }
+        if self.share[0] > 0.0 {
+            t[0] = t_tot - rest;
+        }
+        t
+    }
+
+    /// [`Self::evaluate`] into `out`, whose wheels beyond the vehicle's are left as they are
+    /// (the integrator's stages reuse one evaluation).
+    pub(crate) fn evaluate_into(
+        &self,
+        t: f64,
+        y: &State,
+        ruts: &[RutMap],
+        hints: &[WheelHint; MAX_WHEELS],
+        dy: &mut State,
+        out: &mut Evaluation,
+    ) -> Result<(), VehicleError> {
         let ch = &self.chassis;
+        let n = self.n_wheels;
+        if ruts.len() < n - 2 {
+            return Err(ParamError::OutOfRange {
+                field: "ruts",
+                value: ruts.len() as f64,
+                range: "one rut map per side of every axle but the last",
+            }
+            .into());
+        }
         let body = Body::of(y.as_slice(), self.g_e);
-
         // V-9: PI controller, V-6.4: driveline.
-        let err = self.target_speed - y[ix::U];
-        let (t_tot, i_rate) = self.pi.command(err, y[ix::INTEGRAL]);
-        let t_d = self.split.wheel_torques(t_tot);
-
-        let mut wheels = [idle_wheel(self.r_u); 4];
-        let mut f_tire_b = [Vector3::<f64>::zeros(); 4];
-        let mut fs = [0.0; 4];
+        let (t_tot, i_rate) = self
+            .pi
+            .command(self.target_speed - y[ix::U], y[ix::INTEGRAL]);
+        let axle_torque = self.axle_torques(t_tot);
         let common = WheelCommon::of(ch, self.kt, self.f_hi, self.r_u);
-        for i in 0..4 {
+        let mut f_tire_b = [Vector3::<f64>::zeros(); MAX_WHEELS];
+        let mut fs = [0.0; MAX_WHEELS];
+        let axles = n / 2;
+        for w in 0..n {
+            let axle = w / 2;
             let spec = WheelSpec {
-                contact: self.contacts[i],
-                attach: self.attach[i],
-                preload: self.preload[i],
-                design_travel: 0.0,
-                spring: self.spring[i],
-                name: WHEEL_NAMES[i],
+                contact: self.contact,
+                attach: self.attach[w],
+                preload: self.preload[w],
+                design_travel: self.design_travel[w],
+                spring: self.spring[w],
+                name: wheel_name(w, axles),
             };
-            let dofs = (y[ix::SIGMA + i], y[ix::SIGMA_DOT + i], y[ix::OMEGA + i]);
-            // V-8: front wheels on virgin soil, rear wheels in the rut of the same side.
+            // V-8: the first axle on virgin soil, every other in the rut of the axle ahead
+            // on its side, its soil having seen one pass per axle ahead.
             let surface = |x: f64| {
-                if i < 2 {
+                if axle == 0 {
                     (PassHistory::VIRGIN, 0.0)
                 } else {
-                    ruts[i - 2].behind(x, 1)
+                    ruts[w - 2].behind(x, axle as u32)
                 }
             };
-            (wheels[i], f_tire_b[i], fs[i]) =
-                wheel_forces(&common, &body, &spec, dofs, t_d[i], &hints[i], surface, t)?;
+            let dofs = (y[ix::sigma(w)], y[ix::sigma_dot(w)], y[ix::omega(w)]);
+            // V-6.4: open axle differentials, half the axle's torque to each wheel.
+            let t_d = 0.5 * axle_torque[axle];
+            (out.wheels[w], f_tire_b[w], fs[w]) =
+                wheel_forces(&common, &body, &spec, dofs, t_d, &hints[w], surface, t)?;
         }
-
         // V-6.2: drag at the CG.
         let u = y[ix::U];
         let drag = ch.drag_factor * u * u.abs();
-        let m_u = [ch.m_u; 4];
-        let sums = BodySums::of(&body, self.e, &wheels, &f_tire_b, &fs, &self.attach, &m_u);
+        let sums = BodySums::of(
+            &body,
+            self.e,
+            &out.wheels[..n],
+            &f_tire_b[..n],
+            &fs[..n],
+            &self.attach[..n],
+            &self.m_u[..n],
+        );
         let rates = body_rates(ch, &body, y.as_slice(), &sums, drag, dy.as_mut_slice());
-
         // V-7.2: unsprung masses relative to the body; V-7.3: wheel spin.
-        for i in 0..4 {
-            let (sigma_dot, omega_dot) = unsprung_rates(
+        for w in 0..n {
+            let (sigma_ddot, omega_dot) = unsprung_rates(
                 &body,
                 &rates,
                 self.e,
-                self.attach[i],
-                fs[i],
-                f_tire_b[i],
-                m_u[i],
-                &wheels[i],
+                self.attach[w],
+                fs[w],
+                f_tire_b[w],
+                self.m_u[w],
+                &out.wheels[w],
                 ch.i_w,
             );
-            dy[ix::SIGMA + i] = y[ix::SIGMA_DOT + i];
-            dy[ix::SIGMA_DOT + i] = sigma_dot;
-            dy[ix::OMEGA + i] = omega_dot;
+            dy[ix::sigma(w)] = y[ix::sigma_dot(w)];
+            dy[ix::sigma_dot(w)] = sigma_ddot;
+            dy[ix::omega(w)] = omega_dot;
         }
         // V-7.4: PI integrator with anti-windup.
         dy[ix::INTEGRAL] = i_rate;
-        Ok(Evaluation {
-            wheels,
-            torque_total_nm: t_tot,
-            drag_n: drag,
-        })
+        out.n_wheels = n;
+        out.torque_total_nm = t_tot;
+        out.drag_n = drag;
+        Ok(())
     }
 }
 
@@ -468,7 +589,7 @@ pub(crate) fn wheel_forces(
     let f_tire_b = body.c * f_e;
     // V-6.3: suspension force on the unsprung mass along +z_B.
     let (k, damp) = spec.spring;
-    // `σ − 0` is `σ` exactly, so a two-axle wheel computes what it always has.
+    // The design travel is 0 for two axles (the preload is carried at σ = 0).
     let fs = spec.preload - k * (sigma - spec.design_travel) - damp * sigma_dot;
     Ok((w, f_tire_b, fs))
 }

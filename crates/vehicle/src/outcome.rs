@@ -1,12 +1,11 @@
-//! Running to an outcome: steady-state detection (V-12.3) and failure statuses (V-12.4), for
-//! the two-axle [`Simulation`] and the N-axle [`AxlesSimulation`] alike (one detection).
+//! Running to an outcome: steady-state detection (V-12.3) and failure statuses (V-12.4) of a
+//! [`Simulation`] of any number of axles, over every wheel.
 
 use crate::axles::MAX_AXLES;
-use crate::axles_sim::{AxlesEvaluation, AxlesSimulation, AxlesState, MAX_WHEELS};
 use crate::error::VehicleError;
 use crate::model::{Evaluation, WheelState};
 use crate::sim::Simulation;
-use crate::state::{self as ix, State};
+use crate::state::{self as ix, MAX_WHEELS, State};
 
 /// How a run ended (V-12.3, V-12.4, V-10.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -89,11 +88,11 @@ pub trait Observer {
 
 impl Observer for () {}
 
-/// Means over a window of samples, for `W` wheel slots. Per-wheel arrays are in wheel order
-/// `1L, 1R, 2L, …` (wheel `2 (k − 1) + side` of axle `k`): FL, FR, RL, RR for two axles
-/// ([`WindowMeans`]). The slots of wheels a vehicle does not have are 0 ([`AxlesWindowMeans`]).
+/// Means over a window of samples. Per-wheel arrays are in wheel order `1L, 1R, 2L, …`
+/// (wheel `2 (k − 1) + side` of axle `k`; FL, FR, RL, RR for two axles); the slots of wheels
+/// a vehicle does not have are 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WheelMeans<const W: usize> {
+pub struct WindowMeans {
     /// Number of axles.
     pub axles: usize,
     /// Window start and end times \[s\].
@@ -109,54 +108,48 @@ pub struct WheelMeans<const W: usize> {
     /// Aerodynamic drag \[N\].
     pub drag_n: f64,
     /// Drive torques `T_d` \[N m\].
-    pub drive_torque_nm: [f64; W],
+    pub drive_torque_nm: [f64; MAX_WHEELS],
     /// Soil torques `T_s` \[N m\].
-    pub soil_torque_nm: [f64; W],
+    pub soil_torque_nm: [f64; MAX_WHEELS],
     /// Wheel spins `ω` \[rad/s\].
-    pub omega_rad_per_s: [f64; W],
+    pub omega_rad_per_s: [f64; MAX_WHEELS],
     /// Slips `s` [-].
-    pub slip: [f64; W],
+    pub slip: [f64; MAX_WHEELS],
     /// Loads `F_z` \[N\].
-    pub load_n: [f64; W],
+    pub load_n: [f64; MAX_WHEELS],
     /// Drawbar pulls `F_x` \[N\].
-    pub drawbar_pull_n: [f64; W],
+    pub drawbar_pull_n: [f64; MAX_WHEELS],
     /// Sinkages `z0` \[m\] (below the surface the wheel rolls on).
-    pub sinkage_m: [f64; W],
+    pub sinkage_m: [f64; MAX_WHEELS],
     /// Previous-pass slip `s0` given to each wheel's soil [-] (0 for the first axle).
-    pub previous_slip: [f64; W],
+    pub previous_slip: [f64; MAX_WHEELS],
 }
 
-/// The means of a two-axle run ([`run_to_outcome`]).
-pub type WindowMeans = WheelMeans<4>;
-
-/// The means of a run of a vehicle with up to [`MAX_AXLES`] axles ([`run_axles_to_outcome`]).
-pub type AxlesWindowMeans = WheelMeans<MAX_WHEELS>;
-
-impl<const W: usize> Default for WheelMeans<W> {
+impl Default for WindowMeans {
     fn default() -> Self {
         Self {
-            axles: W / 2,
+            axles: 2,
             window_s: (0.0, 0.0),
             speed_m_per_s: 0.0,
             torque_total_nm: 0.0,
             drive_power_w: 0.0,
             soil_power_w: 0.0,
             drag_n: 0.0,
-            drive_torque_nm: [0.0; W],
-            soil_torque_nm: [0.0; W],
-            omega_rad_per_s: [0.0; W],
-            slip: [0.0; W],
-            load_n: [0.0; W],
-            drawbar_pull_n: [0.0; W],
-            sinkage_m: [0.0; W],
-            previous_slip: [0.0; W],
+            drive_torque_nm: [0.0; MAX_WHEELS],
+            soil_torque_nm: [0.0; MAX_WHEELS],
+            omega_rad_per_s: [0.0; MAX_WHEELS],
+            slip: [0.0; MAX_WHEELS],
+            load_n: [0.0; MAX_WHEELS],
+            drawbar_pull_n: [0.0; MAX_WHEELS],
+            sinkage_m: [0.0; MAX_WHEELS],
+            previous_slip: [0.0; MAX_WHEELS],
         }
     }
 }
 
-impl<const W: usize> WheelMeans<W> {
+impl WindowMeans {
     /// Left/right mean of a per-wheel quantity at axle `k` (0-based, front first).
-    pub fn axle_mean(q: &[f64; W], k: usize) -> f64 {
+    pub fn axle_mean(q: &[f64; MAX_WHEELS], k: usize) -> f64 {
         0.5 * (q[2 * k] + q[2 * k + 1])
     }
 
@@ -164,52 +157,16 @@ impl<const W: usize> WheelMeans<W> {
     pub fn axle_torque_nm(&self, k: usize) -> f64 {
         self.drive_torque_nm[2 * k] + self.drive_torque_nm[2 * k + 1]
     }
-}
 
-impl WindowMeans {
-    /// Left/right mean of a per-wheel quantity: `(front, rear)`.
-    pub fn axle_means(q: &[f64; 4]) -> (f64, f64) {
-        (Self::axle_mean(q, 0), Self::axle_mean(q, 1))
-    }
-
-    /// Slip difference between the axles `Δs = |s_front − s_rear|` [-] (V-11.3).
+    /// The spread of the axles' slips `max_k s_k − min_k s_k` [-]: for two axles the slip
+    /// difference `Δs = |s_front − s_rear|` of V-11.3.
     pub fn slip_difference(&self) -> f64 {
-        let (f, r) = Self::axle_means(&self.slip);
-        (f - r).abs()
-    }
-}
-
-/// Receives the 100 Hz samples of a run of a vehicle with N axles
-/// ([`run_axles_to_outcome`]). The unit type `()` ignores them.
-pub trait AxlesObserver {
-    /// Called at every sample time `t_s` \[s\] with the state and the forces there.
-    fn sample(&mut self, t_s: f64, state: &AxlesState, evaluation: &AxlesEvaluation) {
-        let _ = (t_s, state, evaluation);
-    }
-}
-
-impl AxlesObserver for () {}
-
-/// The two-axle means of a run of a two-axle vehicle: its four wheels (FL, FR, RL, RR).
-fn two_axle_means(m: &AxlesWindowMeans) -> WindowMeans {
-    debug_assert_eq!(m.axles, 2);
-    let four = |q: &[f64; MAX_WHEELS]| [q[0], q[1], q[2], q[3]];
-    WindowMeans {
-        axles: 2,
-        window_s: m.window_s,
-        speed_m_per_s: m.speed_m_per_s,
-        torque_total_nm: m.torque_total_nm,
-        drive_power_w: m.drive_power_w,
-        soil_power_w: m.soil_power_w,
-        drag_n: m.drag_n,
-        drive_torque_nm: four(&m.drive_torque_nm),
-        soil_torque_nm: four(&m.soil_torque_nm),
-        omega_rad_per_s: four(&m.omega_rad_per_s),
-        slip: four(&m.slip),
-        load_n: four(&m.load_n),
-        drawbar_pull_n: four(&m.drawbar_pull_n),
-        sinkage_m: four(&m.sinkage_m),
-        previous_slip: four(&m.previous_slip),
+        let (lo, hi) = (0..self.axles)
+            .map(|k| Self::axle_mean(&self.slip, k))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                (lo.min(s), hi.max(s))
+            });
+        hi - lo
     }
 }
 
@@ -222,21 +179,6 @@ pub struct RunOutcome {
     pub t_end_s: f64,
     /// Means over the steady window (or the last window before the end).
     pub means: WindowMeans,
-    /// Peak front / rear axle drive torque over the run \[N m\].
-    pub peak_axle_torque_nm: (f64, f64),
-    /// The error behind a [`Status::TireFailure`].
-    pub failure: Option<VehicleError>,
-}
-
-/// The result of [`run_axles_to_outcome`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct AxlesRunOutcome {
-    /// How the run ended.
-    pub status: Status,
-    /// Time at which it ended \[s\].
-    pub t_end_s: f64,
-    /// Means over the steady window (or the last window before the end).
-    pub means: AxlesWindowMeans,
     /// Peak drive torque of each axle over the run \[N m\], front first (0 beyond the
     /// vehicle's axles).
     pub peak_axle_torque_nm: [f64; MAX_AXLES],
@@ -355,10 +297,10 @@ impl Window {
         t_max - t_min <= c.torque_rel_tol * (t_sum / n) + c.torque_abs_tol_nm
             && (0..nw).all(|i| s_max[i] - s_min[i] <= c.slip_band)
     }
-    fn means(&self) -> AxlesWindowMeans {
-        let mut m = AxlesWindowMeans {
+    fn means(&self) -> WindowMeans {
+        let mut m = WindowMeans {
             axles: self.wheels / 2,
-            ..AxlesWindowMeans::default()
+            ..WindowMeans::default()
         };
         if self.len == 0 {
             return m;
@@ -396,117 +338,26 @@ impl Window {
     }
 }
 
-/// What the outcome detection reads from a running simulation of either model, at its
-/// current state.
-trait Run {
-    /// The run settings: `(dt [s], t_end [s], V_set [m/s], s_max [-])`.
-    fn settings(&self) -> (f64, f64, f64, f64);
-    /// Simulated time \[s\].
-    fn time(&self) -> f64;
-    /// Body-x speed `u` \[m/s\].
-    fn speed(&self) -> f64;
-    /// The wheels at the current state, front axle first.
-    fn wheels(&self) -> &[WheelState];
-    /// Whether wheel `w`'s axle receives drive torque.
-    fn driven(&self, w: usize) -> bool;
-    /// `[T_tot, Σ T_d ω, Σ T_s ω, drag]` at the current state.
-    fn scalars(&self) -> [f64; 4];
-    /// One integration step.
-    fn step(&mut self) -> Result<(), VehicleError>;
-}
-
-impl Run for Simulation<'_> {
-    fn settings(&self) -> (f64, f64, f64, f64) {
-        let v = self.vehicle();
-        let run = v.run_config();
-        (
-            run.dt,
-            run.t_end,
-            v.target_speed(),
-            v.chassis().failure_slip(),
-        )
-    }
-    fn time(&self) -> f64 {
-        Simulation::time(self)
-    }
-    fn speed(&self) -> f64 {
-        self.state()[ix::U]
-    }
-    fn wheels(&self) -> &[WheelState] {
-        &self.evaluation().wheels
-    }
-    fn driven(&self, w: usize) -> bool {
-        self.vehicle().split().drives(w < 2)
-    }
-    fn scalars(&self) -> [f64; 4] {
-        let e = self.evaluation();
-        [
-            e.torque_total_nm,
-            e.drive_power_w(),
-            e.soil_power_w(),
-            e.drag_n,
-        ]
-    }
-    fn step(&mut self) -> Result<(), VehicleError> {
-        Simulation::step(self)
-    }
-}
-
-impl Run for AxlesSimulation<'_> {
-    fn settings(&self) -> (f64, f64, f64, f64) {
-        let v = self.vehicle();
-        let run = v.run_config();
-        (
-            run.dt,
-            run.t_end,
-            run.target_speed,
-            v.chassis().failure_slip(),
-        )
-    }
-    fn time(&self) -> f64 {
-        AxlesSimulation::time(self)
-    }
-    fn speed(&self) -> f64 {
-        self.state()[ix::U]
-    }
-    fn wheels(&self) -> &[WheelState] {
-        self.evaluation().wheels()
-    }
-    fn driven(&self, w: usize) -> bool {
-        self.vehicle().distribution().shares()[w / 2] > 0.0
-    }
-    fn scalars(&self) -> [f64; 4] {
-        let e = self.evaluation();
-        [
-            e.torque_total_nm,
-            e.drive_power_w(),
-            e.soil_power_w(),
-            e.drag_n,
-        ]
-    }
-    fn step(&mut self) -> Result<(), VehicleError> {
-        AxlesSimulation::step(self)
-    }
-}
-
-/// How a run ended, for either model.
-struct Ended {
-    status: Status,
-    t_end_s: f64,
-    means: AxlesWindowMeans,
-    peak: [f64; MAX_AXLES],
-    failure: Option<VehicleError>,
-}
-
-/// The detection of V-12.3 and V-12.4 over any number of wheels: `observe` sees the run at
-/// every sample time.
-fn run_core<R: Run>(
-    sim: &mut R,
+/// Runs `sim` until a steady window is found, a failure occurs or `t_end` is reached
+/// (V-12.3, V-12.4), sampling every `criteria.sample_interval_s` into `observer`. The
+/// steady window holds the speed band, the total torque band and the slip band on every
+/// wheel; a wheel of a driven axle above `s_max` for 1 s or above 0.9 fails traction, the
+/// speed short at `t_end` fails speed, a failed load solve is a tire failure.
+///
+/// Physical outcomes (including a failed load solve, `tire_failure`) are returned as a
+/// [`RunOutcome`]; a state that turns non-finite or leaves its physical range is an `Err`
+/// ([`VehicleError::NonFinite`], [`VehicleError::Diverged`]).
+pub fn run_to_outcome<O: Observer + ?Sized>(
+    sim: &mut Simulation<'_>,
     criteria: &SteadyCriteria,
-    mut observe: impl FnMut(&R),
-) -> Result<Ended, VehicleError> {
-    let (dt, t_end, v_set, s_max) = sim.settings();
-    let n_wheels = sim.wheels().len();
+    observer: &mut O,
+) -> Result<RunOutcome, VehicleError> {
+    let run = *sim.vehicle().run_config();
+    let (dt, t_end) = (run.dt, run.t_end);
+    let v_set = sim.vehicle().target_speed();
+    let s_max = sim.vehicle().chassis().failure_slip();
+    let n_wheels = sim.evaluation().wheels().len();
+    let driven: [bool; MAX_WHEELS] = std::array::from_fn(|w| sim.vehicle().driven(w));
     let every = ((criteria.sample_interval_s / dt).round() as u64).max(1);
     let sample_dt = every as f64 * dt;
     let window_len = (criteria.window_s / sample_dt).round() as usize + 1;
@@ -514,34 +365,39 @@ fn run_core<R: Run>(
     let mut above_since: [Option<f64>; MAX_WHEELS] = [None; MAX_WHEELS];
     let mut peak = [0.0f64; MAX_AXLES];
     let mut n_step: u64 = 0;
-    let finish = |status, sim: &R, window: &Window, peak, failure| Ended {
+    let finish = |status, sim: &Simulation<'_>, window: &Window, peak, failure| RunOutcome {
         status,
         t_end_s: sim.time(),
         means: window.means(),
-        peak,
+        peak_axle_torque_nm: peak,
         failure,
     };
     loop {
         let t = sim.time();
-        {
-            let w = sim.wheels();
-            for (k, p) in peak.iter_mut().enumerate().take(n_wheels / 2) {
-                *p = p.max(w[2 * k].drive_torque_nm + w[2 * k + 1].drive_torque_nm);
-            }
+        let wheels = sim.evaluation().wheels();
+        for (k, p) in peak.iter_mut().enumerate().take(n_wheels / 2) {
+            *p = p.max(wheels[2 * k].drive_torque_nm + wheels[2 * k + 1].drive_torque_nm);
         }
         if n_step.is_multiple_of(every) {
-            observe(sim);
-            window.push(Sample::of(t, sim.speed(), sim.scalars(), sim.wheels()));
+            let e = sim.evaluation();
+            observer.sample(t, sim.state(), e);
+            let scalars = [
+                e.torque_total_nm,
+                e.drive_power_w(),
+                e.soil_power_w(),
+                e.drag_n,
+            ];
+            window.push(Sample::of(t, sim.state()[ix::U], scalars, e.wheels()));
             if t >= criteria.earliest_end_s - 0.5 * dt && window.steady(criteria, v_set) {
                 return Ok(finish(Status::Steady, sim, &window, peak, None));
             }
         }
         // V-12.4: traction failure of a driven wheel.
         for (i, since_slot) in above_since.iter_mut().enumerate().take(n_wheels) {
-            if !sim.driven(i) {
+            if !driven[i] {
                 continue;
             }
-            let s = sim.wheels()[i].slip;
+            let s = sim.evaluation().wheels()[i].slip;
             if s > criteria.slip_limit {
                 return Ok(finish(Status::FailedTraction, sim, &window, peak, None));
             }
@@ -555,7 +411,7 @@ fn run_core<R: Run>(
             }
         }
         if t >= t_end - 0.5 * dt {
-            let status = if sim.speed() < v_set - criteria.speed_deficit_m_per_s {
+            let status = if sim.state()[ix::U] < v_set - criteria.speed_deficit_m_per_s {
                 Status::FailedSpeed
             } else {
                 Status::NotSteady
@@ -571,47 +427,4 @@ fn run_core<R: Run>(
         }
         n_step += 1;
     }
-}
-
-/// Runs `sim` until a steady window is found, a failure occurs or `t_end` is reached
-/// (V-12.3, V-12.4), sampling every `criteria.sample_interval_s` into `observer`.
-///
-/// Physical outcomes (including a failed load solve, `tire_failure`) are returned as a
-/// [`RunOutcome`]; a non-finite state is an `Err` ([`VehicleError::NonFinite`]).
-pub fn run_to_outcome<O: Observer + ?Sized>(
-    sim: &mut Simulation<'_>,
-    criteria: &SteadyCriteria,
-    observer: &mut O,
-) -> Result<RunOutcome, VehicleError> {
-    let end = run_core(sim, criteria, |s: &Simulation<'_>| {
-        observer.sample(s.time(), s.state(), s.evaluation());
-    })?;
-    Ok(RunOutcome {
-        status: end.status,
-        t_end_s: end.t_end_s,
-        means: two_axle_means(&end.means),
-        peak_axle_torque_nm: (end.peak[0], end.peak[1]),
-        failure: end.failure,
-    })
-}
-
-/// [`run_to_outcome`] for a vehicle with N axles: the same steady window (speed band, total
-/// torque band, and the slip band on every wheel) and failure statuses (a wheel of a driven
-/// axle above `s_max` for 1 s or above 0.9; the speed short at `t_end`; a failed load
-/// solve), sampling every `criteria.sample_interval_s` into `observer`.
-pub fn run_axles_to_outcome<O: AxlesObserver + ?Sized>(
-    sim: &mut AxlesSimulation<'_>,
-    criteria: &SteadyCriteria,
-    observer: &mut O,
-) -> Result<AxlesRunOutcome, VehicleError> {
-    let end = run_core(sim, criteria, |s: &AxlesSimulation<'_>| {
-        observer.sample(s.time(), s.state(), s.evaluation());
-    })?;
-    Ok(AxlesRunOutcome {
-        status: end.status,
-        t_end_s: end.t_end_s,
-        means: end.means,
-        peak_axle_torque_nm: end.peak,
-        failure: end.failure,
-    })
 }

@@ -1,48 +1,71 @@
-//! The time simulation of vehicles with N axles: for two axles it runs as the two-axle
-//! model does; for the illustrative 6×6 its steady window agrees with the joint steady state
-//! (as V-15 T9 for the SUV), and the pass histories along the axles read back from it.
+//! The time simulation of 2 to 5 axles: the driveline splits the total torque as the
+//! distribution says on every axle count; the 6×6's initial pose rests on rigid ground; for two
+//! axles a front-driven run on a grade fails traction and a rear-biased one reaches a steady
+//! window that agrees with the two-axle steady state; for the illustrative 6×6 its steady
+//! window agrees with the joint steady state (as V-15 T9 for the SUV), and the pass histories
+//! along the axles read back from it.
 #![allow(clippy::unwrap_used)] // tests
 
 mod common;
 
 use tire::DirectContact;
 use vehicle::{
-    AxlesSimulation, AxlesVehicle, AxlesWindowMeans, Chassis, Distribution, Simulation, Status,
-    SteadyCriteria, Vehicle, VehicleParams, axles_steady_state, run_axles_to_outcome,
-    run_to_outcome,
+    Chassis, Distribution, Simulation, Status, SteadyCriteria, Vehicle, VehicleParams, WindowMeans,
+    axles_steady_state, run_to_outcome, steady_state,
 };
 
 const TRUCK_6X6: &str = include_str!("../../../data/vehicles/truck_6x6.toml");
 
+/// V-6.4 at every sample of a run, for two and three axles: the axle torques sum to the total
+/// `T_tot`, each axle behind the first gets exactly its share, both wheels of an axle the same
+/// torque, an undriven axle none; and the driveline power is `Σ T_d ω` of the wheels.
 #[test]
-fn two_axles_run_as_the_two_axle_model() {
-    let c = common::chassis();
+fn the_driveline_splits_the_total_torque_as_the_distribution_says() {
     let wheel = common::rigid_wheel();
     let sand = common::sand_kphi_g();
     let contact = DirectContact::new(&wheel, &sand);
-    let run = common::run(70.0, 25.0, 20.0, 0.0);
-    let mut two = Simulation::new(Vehicle::new(c.clone(), run, [&contact; 4]).unwrap()).unwrap();
-    let d = Distribution::two_axle(0.7).unwrap();
-    let mut n = AxlesSimulation::new(AxlesVehicle::new(c, run, d, &contact).unwrap()).unwrap();
-    for step in 0..=1500 {
-        if step % 250 == 0 {
-            let (a, b) = (two.evaluation(), n.evaluation());
-            for (wa, wb) in a.wheels.iter().zip(b.wheels()) {
-                let rel = |x: f64, y: f64| (x - y).abs() / x.abs().max(1.0);
-                assert!(rel(wa.load_n, wb.load_n) < 1e-6, "step {step}: load");
-                assert!((wa.slip - wb.slip).abs() < 1e-8, "step {step}: slip");
+    let truck = Chassis::try_from(toml::from_str::<VehicleParams>(TRUCK_6X6).unwrap()).unwrap();
+    let cases = [
+        (common::chassis(), vec![100.0, 0.0]),
+        (common::chassis(), vec![35.0, 65.0]),
+        (common::chassis(), vec![0.0, 100.0]),
+        (truck, vec![0.0, 40.0, 60.0]),
+    ];
+    for (c, pct) in cases {
+        let n = pct.len();
+        let run = common::run(50.0, 25.0, 20.0, 0.05);
+        let d = Distribution::from_pct(&pct, n).unwrap();
+        let mut sim = Simulation::new(Vehicle::new(c, run, d, &contact).unwrap()).unwrap();
+        for step in 0..=600 {
+            if step % 50 == 0 {
+                let e = sim.evaluation();
+                let w = e.wheels();
+                assert_eq!(w.len(), 2 * n);
+                let t = e.torque_total_nm;
+                let axle = |k: usize| w[2 * k].drive_torque_nm + w[2 * k + 1].drive_torque_nm;
+                let sum: f64 = (0..n).map(axle).sum();
                 assert!(
-                    rel(wa.sinkage_m, wb.sinkage_m) < 1e-6,
-                    "step {step}: sinkage"
+                    (sum - t).abs() <= 1e-12 * t.max(1.0),
+                    "{pct:?}: {sum} vs {t}"
                 );
-                assert_eq!(wa.history.n_passes, wb.history.n_passes);
+                for k in 0..n {
+                    assert_eq!(w[2 * k].drive_torque_nm, w[2 * k + 1].drive_torque_nm);
+                    let share = pct[k] / 100.0;
+                    if share == 0.0 {
+                        assert_eq!(axle(k), 0.0, "{pct:?}: undriven axle {k}");
+                    } else if k > 0 {
+                        assert!((axle(k) - share * t).abs() <= 1e-12 * t.max(1.0));
+                    }
+                    assert_eq!(sim.vehicle().driven(2 * k), share > 0.0);
+                }
+                let p: f64 = w
+                    .iter()
+                    .map(|w| w.drive_torque_nm * w.omega_rad_per_s)
+                    .sum();
+                assert!((e.drive_power_w() - p).abs() <= 1e-9 * p.abs().max(1.0));
             }
-            let (ua, ub) = (two.state()[6], n.state()[6]);
-            // The initial poses agree to rounding, which the run carries along.
-            assert!((ua - ub).abs() < 1e-7, "step {step}: u {ua} vs {ub}");
+            sim.step().unwrap();
         }
-        two.step().unwrap();
-        n.step().unwrap();
     }
 }
 
@@ -60,7 +83,7 @@ fn the_initial_pose_rests_on_rigid_ground() {
     let contact = DirectContact::new(&tire, &common::NoSoil);
     let run = common::run(50.0, 25.0, 25.0, 0.0);
     let d = Distribution::equal(3).unwrap();
-    let sim = AxlesSimulation::new(AxlesVehicle::new(c, run, d, &contact).unwrap()).unwrap();
+    let sim = Simulation::new(Vehicle::new(c, run, d, &contact).unwrap()).unwrap();
     let dy = sim.derivative();
     // Body heave and pitch accelerations, suspension accelerations, to the file's own
     // imbalance (its loads sum to 0.04 N under the weight: 1e-5 m/s² on 3750 kg). A spring
@@ -72,7 +95,7 @@ fn the_initial_pose_rests_on_rigid_ground() {
         dy[10]
     );
     for w in 0..6 {
-        let a = dy[vehicle::axles_sim::sigma_dot(w)];
+        let a = dy[vehicle::state::sigma_dot(w)];
         assert!(a.abs() < 1e-3, "sigma'' of wheel {w}: {a}");
     }
 }
@@ -87,8 +110,8 @@ fn six_by_six_case(pct: [f64; 3], grade: f64) {
     let run = common::run(50.0, 25.0, 20.0, grade);
     let d = Distribution::from_pct(&pct, 3).unwrap();
     let st = axles_steady_state(&c, &run, &d, &contact).unwrap();
-    let mut sim = AxlesSimulation::new(AxlesVehicle::new(c, run, d, &contact).unwrap()).unwrap();
-    let out = run_axles_to_outcome(&mut sim, &SteadyCriteria::default(), &mut ()).unwrap();
+    let mut sim = Simulation::new(Vehicle::new(c, run, d, &contact).unwrap()).unwrap();
+    let out = run_to_outcome(&mut sim, &SteadyCriteria::default(), &mut ()).unwrap();
     assert_eq!(out.status, Status::Steady, "{out:?}");
     let m = &out.means;
     assert_eq!(m.axles, 3);
@@ -108,8 +131,8 @@ fn six_by_six_case(pct: [f64; 3], grade: f64) {
     let mut s0 = 0.0_f64;
     for (k, a) in st.axles().iter().enumerate() {
         let (fz, s) = (
-            AxlesWindowMeans::axle_mean(&m.load_n, k),
-            AxlesWindowMeans::axle_mean(&m.slip, k),
+            WindowMeans::axle_mean(&m.load_n, k),
+            WindowMeans::axle_mean(&m.slip, k),
         );
         eprintln!(
             "  axle {}: Fz {fz:.1} / {:.1} N, s {s:.4} / {:.4}, T {:.1} N m, peak {:.1} N m",
@@ -152,12 +175,12 @@ fn six_by_six_case(pct: [f64; 3], grade: f64) {
     assert!(out.peak_axle_torque_nm[3..].iter().all(|p| *p == 0.0));
 }
 
-/// Two axles run to the same outcome in either model: the same status, at the same time, and
-/// window means equal to the rounding the two initial poses differ by. The cases take both
-/// ends of the detection: a front-driven run on a 5 % grade of the sand that fails traction,
-/// and a 70 % rear run that reaches its steady window.
+/// Both ends of the detection for two axles: a front-driven run on a 5 % grade of the sand
+/// fails traction (a front wheel above `s_max`), and a 70 % rear run reaches its steady
+/// window, whose means agree with the two-axle steady state (as V-15 T9). The peaks are per
+/// axle (an undriven rear axle has none) and the slots beyond four wheels stay empty.
 #[test]
-fn two_axles_run_to_the_two_axle_outcome() {
+fn two_axles_run_to_both_ends_of_the_detection() {
     let c = common::chassis();
     let wheel = common::rigid_wheel();
     let sand = common::sand_kphi_g();
@@ -165,41 +188,42 @@ fn two_axles_run_to_the_two_axle_outcome() {
     let mut statuses = Vec::new();
     for split in [0.0, 70.0] {
         let run = common::run(split, 25.0, 20.0, 0.05);
-        let criteria = SteadyCriteria::default();
-        let mut two =
-            Simulation::new(Vehicle::new(c.clone(), run, [&contact; 4]).unwrap()).unwrap();
-        let a = run_to_outcome(&mut two, &criteria, &mut ()).unwrap();
-        let d = Distribution::two_axle(split / 100.0).unwrap();
-        let mut n =
-            AxlesSimulation::new(AxlesVehicle::new(c.clone(), run, d, &contact).unwrap()).unwrap();
-        let b = run_axles_to_outcome(&mut n, &criteria, &mut ()).unwrap();
-        eprintln!(
-            "split {split}: {:?} at {} s / {:?} at {} s",
-            a.status, a.t_end_s, b.status, b.t_end_s
-        );
-        assert_eq!(a.status, b.status);
-        assert!((a.t_end_s - b.t_end_s).abs() < 1e-9);
-        assert_eq!(b.means.axles, 2);
-        let close = |x: f64, y: f64| (x - y).abs() <= 1e-6 * x.abs().max(1.0);
-        let (am, bm) = (&a.means, &b.means);
-        assert!(close(am.drive_power_w, bm.drive_power_w));
-        assert!(close(am.torque_total_nm, bm.torque_total_nm));
-        for i in 0..4 {
-            assert!(close(am.load_n[i], bm.load_n[i]), "load {i}");
-            assert!((am.slip[i] - bm.slip[i]).abs() < 1e-7, "slip {i}");
-            assert!(close(am.sinkage_m[i], bm.sinkage_m[i]), "sinkage {i}");
-        }
+        let d = Distribution::two_axle(run.split_rear).unwrap();
+        let mut sim = Simulation::new(Vehicle::new(c.clone(), run, d, &contact).unwrap()).unwrap();
+        let out = run_to_outcome(&mut sim, &SteadyCriteria::default(), &mut ()).unwrap();
+        eprintln!("split {split}: {:?} at {} s", out.status, out.t_end_s);
+        let m = &out.means;
+        assert_eq!(m.axles, 2);
         assert!(
-            bm.load_n[4..].iter().all(|v| *v == 0.0),
+            m.load_n[4..].iter().all(|v| *v == 0.0),
             "no wheels beyond four"
         );
-        assert!(close(a.peak_axle_torque_nm.0, b.peak_axle_torque_nm[0]));
-        assert!(close(a.peak_axle_torque_nm.1, b.peak_axle_torque_nm[1]));
-        // The peaks are per axle: an undriven rear axle has none.
+        assert!(out.peak_axle_torque_nm[2..].iter().all(|p| *p == 0.0));
         if split == 0.0 {
-            assert!(b.peak_axle_torque_nm[1].abs() < 1e-12);
+            assert_eq!(out.peak_axle_torque_nm[1], 0.0, "the undriven rear axle");
+            let front = sim.evaluation().wheels()[..2]
+                .iter()
+                .map(|w| w.slip)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert!(front > c.failure_slip(), "front slip {front}");
+        } else {
+            let st = steady_state(&c, &run, &contact).unwrap();
+            eprintln!(
+                "  P {:.1} / {:.1} W, s {:.4} {:.4} / {:.4} {:.4}",
+                m.drive_power_w,
+                st.power_w,
+                WindowMeans::axle_mean(&m.slip, 0),
+                WindowMeans::axle_mean(&m.slip, 1),
+                st.front.slip,
+                st.rear.slip
+            );
+            assert!((m.drive_power_w / st.power_w - 1.0).abs() <= 0.01, "power");
+            assert!((WindowMeans::axle_mean(&m.slip, 0) - st.front.slip).abs() <= 0.005);
+            assert!((WindowMeans::axle_mean(&m.slip, 1) - st.rear.slip).abs() <= 0.005);
+            assert!((m.slip_difference() - st.slip_difference()).abs() <= 0.005);
+            assert!(out.peak_axle_torque_nm[0] > 0.0 && out.peak_axle_torque_nm[1] > 0.0);
         }
-        statuses.push(b.status);
+        statuses.push(out.status);
     }
     assert_eq!(
         statuses,

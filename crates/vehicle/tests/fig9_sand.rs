@@ -25,7 +25,13 @@ fn t10_awd_reaches_25_kmh_like_fig9() {
     let mut cfg = common::run(50.0, 25.0, 20.0, 0.0);
     cfg.t_end = 15.0;
     let contact = DirectContact::new(&tire, &soil);
-    let v = Vehicle::new(common::chassis(), cfg, [&contact; 4]).unwrap();
+    let v = Vehicle::new(
+        common::chassis(),
+        cfg,
+        vehicle::Distribution::two_axle(cfg.split_rear).unwrap(),
+        &contact,
+    )
+    .unwrap();
     let mut sim = Simulation::new(v).unwrap();
     let mut trace = Trace::default();
     let criteria = vehicle::SteadyCriteria {
@@ -47,7 +53,7 @@ fn t10_awd_reaches_25_kmh_like_fig9() {
     }
     assert!(tr.iter().all(|s| s.2 >= 0.0));
     // Multi-pass: the rear wheels, rolling in the front rut, sink less than the front wheels.
-    let w = &sim.evaluation().wheels;
+    let w = &sim.evaluation().wheels();
     assert!(
         w[2].sinkage_m < w[0].sinkage_m,
         "z0 front {} rear {}",
@@ -74,7 +80,8 @@ fn non_finite_state_stops_with_time_and_dof() {
     let v = Vehicle::new(
         common::chassis(),
         common::run(50.0, 25.0, 20.0, 0.0),
-        [&contact2; 4],
+        vehicle::Distribution::two_axle(common::run(50.0, 25.0, 20.0, 0.0).split_rear).unwrap(),
+        &contact2,
     )
     .unwrap();
     let mut sim = Simulation::new(v).unwrap();
@@ -86,7 +93,8 @@ fn non_finite_state_stops_with_time_and_dof() {
     let v = Vehicle::new(
         common::chassis(),
         common::run(50.0, 25.0, 20.0, 0.0),
-        [&contact3; 4],
+        vehicle::Distribution::two_axle(common::run(50.0, 25.0, 20.0, 0.0).split_rear).unwrap(),
+        &contact3,
     )
     .unwrap();
     let y = *sim.state();
@@ -95,7 +103,7 @@ fn non_finite_state_stops_with_time_and_dof() {
     match err {
         VehicleError::NonFinite { t_s, dof, value } => {
             assert!(t_s > 0.0 && t_s < 0.01);
-            assert!((ix::OMEGA..ix::OMEGA + 4).contains(&dof.0), "dof {dof}");
+            assert!((ix::OMEGA..ix::OMEGA + 4).contains(&dof.index), "dof {dof}");
             assert!(value.is_nan());
             let msg = err.to_string();
             assert!(msg.contains("omega_FL") && msg.contains("t = "), "{msg}");

@@ -95,14 +95,20 @@ fn check_paths(soil: Arc<dyn SoilModel>, mode: TireMode) {
     // Dynamic: after a few steps every wheel in contact reports the rule's radius, and its
     // slip is the kinematic slip with that radius.
     let contact = DirectContact::new(auto.as_ref(), &*soil);
-    let v = Vehicle::new(chassis, run, [&contact; 4]).unwrap();
+    let v = Vehicle::new(
+        chassis,
+        run,
+        vehicle::Distribution::two_axle(run.split_rear).unwrap(),
+        &contact,
+    )
+    .unwrap();
     let mut sim = Simulation::new(v).unwrap();
     for _ in 0..20 {
         sim.step().unwrap();
     }
     let ev = sim.evaluation();
     let mut in_contact = 0;
-    for w in ev.wheels.iter().filter(|w| w.in_contact) {
+    for w in ev.wheels().iter().filter(|w| w.in_contact) {
         in_contact += 1;
         let r = expected_radius(&p, w.load_n);
         assert!(

@@ -4,7 +4,7 @@
 
 mod common;
 
-use vehicle::{Chassis, ChassisError, ParamError, RunConfig, RunParams, TorqueSplit};
+use vehicle::{Chassis, ChassisError, Distribution, ParamError, RunConfig, RunParams};
 
 fn run_params() -> RunParams {
     RunParams {
@@ -77,9 +77,9 @@ fn split_outside_0_100_pct_is_rejected() {
             other => panic!("unexpected error {other:?}"),
         }
         assert!(err.to_string().contains("[0, 100] %"));
-        assert!(TorqueSplit::from_rear_pct(bad).is_err());
+        assert!(Distribution::two_axle(bad / 100.0).is_err());
     }
-    assert!(TorqueSplit::from_rear_pct(100.0).is_ok());
+    assert!(Distribution::two_axle(1.0).is_ok());
 }
 
 #[test]
@@ -98,15 +98,6 @@ fn unknown_key_is_rejected_by_the_parser() {
     let text = format!("{}\nwheel_base_m = 3.0\n", common::SUV_TABLE4);
     let err = toml::from_str::<vehicle::VehicleParams>(&text).unwrap_err();
     assert!(err.to_string().contains("wheel_base_m"), "{err}");
-}
-
-#[test]
-fn torque_split_is_exact_and_equal_left_right() {
-    let s = TorqueSplit::from_rear_pct(35.0).unwrap();
-    let t = s.wheel_torques(1234.5);
-    assert!((t[0] - t[1]).abs() <= 0.0 && (t[2] - t[3]).abs() <= 0.0);
-    assert!(((t[2] + t[3]) - 0.35 * 1234.5).abs() < 1e-12);
-    assert!(((t.iter().sum::<f64>()) - 1234.5).abs() < 1e-12);
 }
 
 #[test]

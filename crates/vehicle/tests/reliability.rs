@@ -39,7 +39,13 @@ fn a_600_s_run_stays_bounded_and_matches_a_20_s_run() {
     let table = TabulatedContact::build(Arc::new(direct), TableGrid::vehicle_default());
     let mut cfg = common::run(50.0, 25.0, 25.0, 0.0);
     cfg.t_end = 600.0;
-    let v = Vehicle::new(common::chassis(), cfg, [&table; 4]).unwrap();
+    let v = Vehicle::new(
+        common::chassis(),
+        cfg,
+        vehicle::Distribution::two_axle(cfg.split_rear).unwrap(),
+        &table,
+    )
+    .unwrap();
     let mut sim = Simulation::new(v).unwrap();
     let capacity = [sim.ruts()[0].capacity(), sim.ruts()[1].capacity()];
     let target = 25.0 / 3.6;
@@ -60,7 +66,7 @@ fn a_600_s_run_stays_bounded_and_matches_a_20_s_run() {
         assert!(y.iter().all(|v| v.is_finite()), "t = {}", sim.time());
         worst_speed = worst_speed.max((y[ix::U] - target).abs());
         // Longitudinal balance on flat ground: Σ F_x − D = m u̇ (small once steady).
-        let fx: f64 = e.wheels.iter().map(|w| w.drawbar_pull_n).sum();
+        let fx: f64 = e.wheels().iter().map(|w| w.drawbar_pull_n).sum();
         worst_balance = worst_balance.max((fx - e.drag_n - mass * sim.derivative()[ix::U]).abs());
         for (rut, &cap) in sim.ruts().iter().zip(&capacity) {
             assert!(rut.len() <= cap && rut.capacity() == cap);
@@ -103,7 +109,13 @@ fn an_unstable_step_stops_with_a_typed_divergence_error() {
     let mut cfg = common::run(50.0, 25.0, 25.0, 0.0);
     cfg.dt = 0.1;
     let contact2 = DirectContact::new(&tire, &soil);
-    let v = Vehicle::new(common::chassis(), cfg, [&contact2; 4]).unwrap();
+    let v = Vehicle::new(
+        common::chassis(),
+        cfg,
+        vehicle::Distribution::two_axle(cfg.split_rear).unwrap(),
+        &contact2,
+    )
+    .unwrap();
     let mut sim = Simulation::new(v).unwrap();
     let err = (0..10_000)
         .find_map(|_| sim.step().err())

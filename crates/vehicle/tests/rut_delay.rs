@@ -22,21 +22,22 @@ fn t8_rear_s0_steps_where_the_front_slip_stepped() {
     let v = Vehicle::new(
         common::chassis(),
         common::run(0.0, 25.0, 25.0, 0.0),
-        [&contact; 4],
+        vehicle::Distribution::two_axle(common::run(0.0, 25.0, 25.0, 0.0).split_rear).unwrap(),
+        &contact,
     )
     .unwrap();
     let mut sim = Simulation::new(v).unwrap();
     for _ in 0..3000 {
         sim.step().unwrap();
     }
-    let s_before = sim.evaluation().wheels[0].slip;
+    let s_before = sim.evaluation().wheels()[0].slip;
     // A speed-target step raises the PI torque by K_p · 1 m/s at once: a front-slip step.
     let v_set = sim.vehicle().target_speed();
     sim.vehicle_mut().set_target_speed(v_set + 1.0);
     let mut hist = Vec::new();
     for _ in 0..1000 {
         sim.step().unwrap();
-        let w = &sim.evaluation().wheels;
+        let w = &sim.evaluation().wheels();
         hist.push((
             sim.time(),
             w[0].x_m,

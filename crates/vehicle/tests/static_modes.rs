@@ -34,7 +34,8 @@ fn sim(dampers: bool) -> Simulation<'static> {
     let v = Vehicle::new(
         chassis(dampers),
         common::run(50.0, 0.0, 0.0, 0.0),
-        [&CONTACT; 4],
+        vehicle::Distribution::two_axle(common::run(50.0, 0.0, 0.0, 0.0).split_rear).unwrap(),
+        &CONTACT,
     )
     .unwrap();
     Simulation::new(v).unwrap()
@@ -117,7 +118,7 @@ fn t1_pose_derivative_and_static_equilibrium() {
         "sigma_r = {:e}",
         y[ix::SIGMA + 2]
     );
-    let w = &s.evaluation().wheels;
+    let w = &s.evaluation().wheels();
     assert!(
         (w[0].load_n - 6644.90).abs() < 0.05,
         "Fz_f = {}",

@@ -7,7 +7,9 @@ mod common;
 use common::{NoSoil, TestTire};
 use tire::DirectContact;
 use vehicle::state as ix;
-use vehicle::{RunConfig, RunOutcome, RunParams, Simulation, Status, SteadyCriteria, Vehicle};
+use vehicle::{
+    RunConfig, RunOutcome, RunParams, Simulation, Status, SteadyCriteria, Vehicle, WindowMeans,
+};
 
 const SOIL: NoSoil = NoSoil;
 const TIRE: TestTire = TestTire {
@@ -30,7 +32,13 @@ fn run(grade: f64, split: f64, dt: f64) -> (RunOutcome, Simulation<'static>) {
         t_end_s: 40.0,
     })
     .unwrap();
-    let v = Vehicle::new(common::chassis(), cfg, [&CONTACT; 4]).unwrap();
+    let v = Vehicle::new(
+        common::chassis(),
+        cfg,
+        vehicle::Distribution::two_axle(cfg.split_rear).unwrap(),
+        &CONTACT,
+    )
+    .unwrap();
     let mut sim = Simulation::new(v).unwrap();
     let out = vehicle::run_to_outcome(&mut sim, &SteadyCriteria::default(), &mut ()).unwrap();
     (out, sim)
@@ -65,7 +73,10 @@ fn t3_t4_t6_slope_steady_state_balances_and_symmetry() {
     let t = m.torque_total_nm;
     let fz_f = (b * ms * g * ca - e * (ms * g * sa + d) - t) / (2.0 * l) + mu * g * ca;
     let fz_r = (a * ms * g * ca + e * (ms * g * sa + d) + t) / (2.0 * l) + mu * g * ca;
-    let (got_f, got_r) = vehicle::WindowMeans::axle_means(&m.load_n);
+    let (got_f, got_r) = (
+        WindowMeans::axle_mean(&m.load_n, 0),
+        WindowMeans::axle_mean(&m.load_n, 1),
+    );
     assert!((got_f / fz_f - 1.0).abs() < 5e-3, "front {got_f} vs {fz_f}");
     assert!((got_r / fz_r - 1.0).abs() < 5e-3, "rear {got_r} vs {fz_r}");
     assert!(got_r > got_f, "uphill load transfer to the rear");
@@ -78,12 +89,12 @@ fn t3_t4_t6_slope_steady_state_balances_and_symmetry() {
         sim.step().unwrap();
     }
     let e_now = sim.evaluation();
-    let sum_fx: f64 = e_now.wheels.iter().map(|w| w.drawbar_pull_n).sum();
+    let sum_fx: f64 = e_now.wheels().iter().map(|w| w.drawbar_pull_n).sum();
     assert!((sum_fx - (d + mt * g * sa)).abs() < 0.5, "sum Fx {sum_fx}");
     assert!((e_now.torque_total_nm / closed - 1.0).abs() < 1e-3);
     assert!((m.drive_power_w / m.soil_power_w - 1.0).abs() < 1e-3);
     assert!((e_now.drive_power_w() / e_now.soil_power_w() - 1.0).abs() < 1e-4);
-    let td = e_now.wheels.map(|w| w.drive_torque_nm);
+    let td: Vec<f64> = e_now.wheels().iter().map(|w| w.drive_torque_nm).collect();
     assert!(((td[2] + td[3]) - 0.5 * e_now.torque_total_nm).abs() <= 1e-12 * e_now.torque_total_nm);
 
     // T4: a straight run stays symmetric.
@@ -91,7 +102,7 @@ fn t3_t4_t6_slope_steady_state_balances_and_symmetry() {
     for k in [ix::V, ix::P, ix::R, ix::PHI, ix::PSI, ix::Y] {
         assert!(y[k].abs() <= 1e-10, "state {k} = {:e}", y[k]);
     }
-    let w = &e_now.wheels;
+    let w = e_now.wheels();
     for (l, r) in [(0, 1), (2, 3)] {
         assert!((w[l].load_n - w[r].load_n).abs() <= 1e-9 * w[l].load_n);
         assert!((w[l].slip - w[r].slip).abs() <= 1e-12);

@@ -590,7 +590,13 @@ fn t9_case(split_pct: f64, grade: f64) {
     let t_steady = t0.elapsed();
     let t0 = Instant::now();
     let contact = DirectContact::new(&wheel, &soil);
-    let v = vehicle::Vehicle::new(c.clone(), cfg, [&contact; 4]).unwrap();
+    let v = vehicle::Vehicle::new(
+        c.clone(),
+        cfg,
+        vehicle::Distribution::two_axle(cfg.split_rear).unwrap(),
+        &contact,
+    )
+    .unwrap();
     let mut sim = vehicle::Simulation::new(v).unwrap();
     let out =
         vehicle::run_to_outcome(&mut sim, &vehicle::SteadyCriteria::default(), &mut ()).unwrap();
@@ -603,8 +609,9 @@ fn t9_case(split_pct: f64, grade: f64) {
     );
     assert_eq!(out.status, vehicle::Status::Steady, "{out:?}");
     let m = &out.means;
-    let (s_f, s_r) = vehicle::WindowMeans::axle_means(&m.slip);
-    let (fz_f, fz_r) = vehicle::WindowMeans::axle_means(&m.load_n);
+    let mean = vehicle::WindowMeans::axle_mean;
+    let (s_f, s_r) = (mean(&m.slip, 0), mean(&m.slip, 1));
+    let (fz_f, fz_r) = (mean(&m.load_n, 0), mean(&m.load_n, 1));
     eprintln!(
         "T9 {split_pct}% grade {grade}: P {:.1} / {:.1} W, s_f {:.4} / {:.4}, s_r {:.4} / {:.4}, \
          Fz_f {:.1} / {:.1} N, Fz_r {:.1} / {:.1} N (dynamic / steady)",

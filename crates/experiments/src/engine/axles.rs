@@ -13,9 +13,9 @@ use std::sync::Arc;
 
 use rayon::prelude::*;
 use vehicle::{
-    AxlesEvaluation, AxlesObserver, AxlesSimulation, AxlesState, AxlesSteady, AxlesSteadyError,
-    AxlesVehicle, AxlesWindowMeans, Chassis, Distribution, MAX_AXLES, RunConfig, RunParams, Status,
-    SteadyCriteria, SteadyError, VehicleError, axles_steady_state, run_axles_to_outcome,
+    AxlesSteady, AxlesSteadyError, Chassis, Distribution, Evaluation, MAX_AXLES, Observer,
+    RunConfig, RunParams, Simulation, State, Status, SteadyCriteria, SteadyError, Vehicle,
+    VehicleError, WindowMeans, axles_steady_state, run_to_outcome,
 };
 
 use super::Progress;
@@ -57,15 +57,15 @@ impl AxlesCase {
 
     /// The simulation at the case's distribution; `Ok(None)` when the initial pose has no
     /// contact solution (a physical outcome, status `tire_failure`).
-    fn simulation(&self) -> Result<Option<AxlesSimulation<'_>>, EngineError> {
-        let v = AxlesVehicle::new(
+    fn simulation(&self) -> Result<Option<Simulation<'_>>, EngineError> {
+        let v = Vehicle::new(
             self.chassis.clone(),
             self.run_config()?,
             self.distribution,
             &self.contact.table,
         )
         .map_err(|e| self.error(&e))?;
-        match AxlesSimulation::new(v) {
+        match Simulation::new(v) {
             Ok(sim) => Ok(Some(sim)),
             Err(VehicleError::InitialPose { .. }) => Ok(None),
             Err(e) => Err(self.error(&e)),
@@ -103,8 +103,8 @@ pub struct DistributionValues {
 
 impl DistributionValues {
     /// The values of a dynamic run's window.
-    pub fn of_means(m: &AxlesWindowMeans) -> Self {
-        let mean = AxlesWindowMeans::axle_mean;
+    pub fn of_means(m: &WindowMeans) -> Self {
+        let mean = WindowMeans::axle_mean;
         Self {
             power_kw: m.drive_power_w / 1e3,
             torque_total_nm: m.torque_total_nm,
@@ -187,8 +187,8 @@ pub fn dynamic_distribution_row(c: &AxlesCase) -> Result<DistributionRow, Engine
     let Some(mut sim) = c.simulation()? else {
         return Ok(row);
     };
-    let out = run_axles_to_outcome(&mut sim, &SteadyCriteria::default(), &mut ())
-        .map_err(|e| c.error(&e))?;
+    let out =
+        run_to_outcome(&mut sim, &SteadyCriteria::default(), &mut ()).map_err(|e| c.error(&e))?;
     row.status = out.status.as_str();
     // Steady: the window means; not steady: the means of the last 2 s; a failure has no
     // operating point.
@@ -291,8 +291,8 @@ struct Recorder {
     samples: Vec<AxlesTraceSample>,
 }
 
-impl AxlesObserver for Recorder {
-    fn sample(&mut self, t_s: f64, state: &AxlesState, e: &AxlesEvaluation) {
+impl Observer for Recorder {
+    fn sample(&mut self, t_s: f64, state: &State, e: &Evaluation) {
         if t_s > self.until_s + 1e-9 {
             return;
         }
@@ -337,7 +337,7 @@ pub fn run_axles_traces(
                         earliest_end_s: SteadyCriteria::default().earliest_end_s.max(duration),
                         ..SteadyCriteria::default()
                     };
-                    run_axles_to_outcome(&mut sim, &criteria, &mut rec)
+                    run_to_outcome(&mut sim, &criteria, &mut rec)
                         .map_err(|e| c.error(&e))?
                         .status
                 }

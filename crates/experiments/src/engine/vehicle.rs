@@ -19,9 +19,9 @@ use rayon::prelude::*;
 use terrain::ParamError;
 use tire::{SharedContact, TableGrid, TabulatedContact, TireModel};
 use vehicle::{
-    Chassis, Evaluation, Observer, OptimalSplit, RunConfig, RunOutcome, RunParams, Simulation,
-    SplitSearch, State, Status, SteadyCriteria, SteadyError, SteadyState, Vehicle, VehicleError,
-    WindowMeans, optimal_split, run_to_outcome, steady_state,
+    Chassis, Distribution, Evaluation, Observer, OptimalSplit, RunConfig, RunOutcome, RunParams,
+    Simulation, SplitSearch, State, Status, SteadyCriteria, SteadyError, SteadyState, Vehicle,
+    VehicleError, WindowMeans, optimal_split, run_to_outcome, steady_state,
 };
 
 use super::Progress;
@@ -84,7 +84,7 @@ pub enum EngineError {
 /// `tire_mode` asks for.
 #[derive(Debug)]
 pub struct VehicleTire {
-    /// The tabulated contact (pass it to the vehicle as `[&table; 4]`).
+    /// The tabulated contact (every wheel of the vehicle rolls on it).
     pub table: TabulatedContact,
 }
 
@@ -288,19 +288,21 @@ pub struct SplitValues {
 impl SplitValues {
     /// The values of a dynamic run's steady window.
     pub fn of_means(m: &WindowMeans) -> Self {
-        let (sf, sr) = WindowMeans::axle_means(&m.slip);
-        let (ff, fr) = WindowMeans::axle_means(&m.load_n);
-        let (xf, xr) = WindowMeans::axle_means(&m.drawbar_pull_n);
-        let (zf, zr) = WindowMeans::axle_means(&m.sinkage_m);
-        let td = &m.drive_torque_nm;
+        let means = |q: &[f64; vehicle::MAX_WHEELS]| {
+            (WindowMeans::axle_mean(q, 0), WindowMeans::axle_mean(q, 1))
+        };
+        let (sf, sr) = means(&m.slip);
+        let (ff, fr) = means(&m.load_n);
+        let (xf, xr) = means(&m.drawbar_pull_n);
+        let (zf, zr) = means(&m.sinkage_m);
         Self {
             power_kw: m.drive_power_w / 1e3,
             slip_difference: m.slip_difference(),
             slip_front: sf,
             slip_rear: sr,
             torque_total_nm: m.torque_total_nm,
-            torque_front_axle_nm: td[0] + td[1],
-            torque_rear_axle_nm: td[2] + td[3],
+            torque_front_axle_nm: m.axle_torque_nm(0),
+            torque_rear_axle_nm: m.axle_torque_nm(1),
             load_front_n: ff,
             load_rear_n: fr,
             drawbar_pull_front_n: xf,
@@ -465,7 +467,8 @@ fn run_error(c: &VehicleCase, split: f64, e: &dyn std::fmt::Display) -> EngineEr
 /// solution (a physical outcome, status `tire_failure`).
 fn simulation(c: &VehicleCase, split: f64) -> Result<Option<Simulation<'_>>, EngineError> {
     let cfg = c.run_config(split)?;
-    let v = Vehicle::new(c.chassis.clone(), cfg, [&c.contact.table; 4])
+    let d = Distribution::two_axle(cfg.split_rear).map_err(|e| run_error(c, split, &e))?;
+    let v = Vehicle::new(c.chassis.clone(), cfg, d, &c.contact.table)
         .map_err(|e| run_error(c, split, &e))?;
     match Simulation::new(v) {
         Ok(sim) => Ok(Some(sim)),
@@ -502,7 +505,8 @@ pub fn dynamic_row(
     row.values = matches!(out.status, Status::Steady | Status::NotSteady)
         .then(|| SplitValues::of_means(&out.means));
     row.run_end_s = Some(out.t_end_s);
-    row.peak_driven_axle_torque_nm = Some(out.peak_axle_torque_nm.0.max(out.peak_axle_torque_nm.1));
+    row.peak_driven_axle_torque_nm =
+        Some(out.peak_axle_torque_nm[0].max(out.peak_axle_torque_nm[1]));
     Ok((row, Some(out)))
 }
 
@@ -610,9 +614,9 @@ impl Observer for Recorder {
         if t_s > self.until_s + 1e-9 {
             return;
         }
-        let w = &e.wheels;
+        let w = e.wheels();
         let mean = |f: fn(&vehicle::WheelState) -> f64| {
-            WindowMeans::axle_means(&[f(&w[0]), f(&w[1]), f(&w[2]), f(&w[3])])
+            (0.5 * (f(&w[0]) + f(&w[1])), 0.5 * (f(&w[2]) + f(&w[3])))
         };
         let (lf, lr) = mean(|w| w.load_n);
         let (sf, sr) = mean(|w| w.slip);
