@@ -6,22 +6,25 @@
 //! spins, yaw–pitch–roll Euler angles (eq 26), linear suspension, aerodynamic drag, gravity on
 //! a slope, a central differential with a fixed torque split, a PI cruise controller
 //! (eqs 27–28) and rut maps through which each rear wheel rolls in the rut of the front wheel
-//! of its side (multi-pass, V-8). Tire forces come from one [`tire::Contact`] per wheel: any
-//! [`tire::TireModel`] bound to any [`terrain::SoilModel`], directly or tabulated
-//! (architecture invariant 3: no concrete soil or tire here).
+//! of its side (multi-pass, V-8). The same model, one right-hand side and one simulation,
+//! serves vehicles with 2 to 5 axles ([`axles`]; each axle in the ruts of those ahead). Tire
+//! forces come from one [`tire::Contact`] all wheels roll on: any [`tire::TireModel`] bound to
+//! any [`terrain::SoilModel`], directly or tabulated (architecture invariant 3: no concrete
+//! soil or tire here).
 //!
 //! ## Conventions
 //! * Frames SAE J670e (V-1): body `x` forward, `y` right, `z` down; earth frame aligned with
 //!   the terrain plane, `X` uphill, `Z` into the ground; contact frame `K_i` with `z_K` the
 //!   terrain normal. Euler order yaw → pitch → roll; pitch positive nose up.
-//! * Wheel order FL, FR, RL, RR. Spin `ω > 0` rolling forward; slip `s = 1 − V_x/(ω R_l)`
+//! * Wheel order FL, FR, RL, RR (`1L, 1R, 2L, …` with more axles). Spin `ω > 0` rolling forward; slip `s = 1 − V_x/(ω R_l)`
 //!   positive when driving. Drive and soil torques positive in the forward-driving sense.
 //! * SI units inside (m, s, kg, N, rad); non-SI only in parameter-file keys with a suffix.
 //!
 //! ## Main types
 //! [`VehicleParams`] → [`Chassis`] and [`RunParams`] → [`RunConfig`] (validated with
-//! `TryFrom`), [`Vehicle`] (the right-hand side), [`Simulation`] (RK4 at fixed step with rut
-//! maps and warm starts), [`run_to_outcome`] (steady-state detection and failure statuses).
+//! `TryFrom`), [`Vehicle`] (the right-hand side, with its torque [`Distribution`]),
+//! [`Simulation`] (RK4 at fixed step with rut maps and warm starts), [`run_to_outcome`]
+//! (steady-state detection and failure statuses).
 //! [`steady_state`] (the direct steady state of V-11, no integration) and [`optimal_split`];
 //! [`mobility`] (whether a split goes, and its traction reserve, for mobility maps).
 //!

@@ -1,8 +1,10 @@
-//! Rut maps (V-8): what a front wheel leaves behind for the rear wheel of the same side.
+//! Rut maps (V-8): what a wheel leaves behind for the wheel of the next axle on the same side
+//! (for two axles: the front wheel for the rear wheel).
 //!
-//! A ring buffer of `(X, s, d)` samples ordered by the along-slope coordinate `X` of the front
-//! wheel centre. Memory is bounded: the capacity is fixed at construction and only the window
-//! behind the front wheel that the rear wheel can still reach must be kept. Pushing never
+//! A ring buffer of `(X, s, d)` samples ordered by the along-slope coordinate `X` of the
+//! centre of the wheel that leaves the rut. Memory is bounded: the capacity is fixed at
+//! construction and only the window behind that wheel that the next one can still reach must
+//! be kept. Pushing never
 //! allocates; samples closer than the minimum spacing overwrite the newest one, so a slow or
 //! stopped vehicle does not flood the buffer.
 
@@ -11,15 +13,16 @@ use terrain::PassHistory;
 /// One rut sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RutSample {
-    /// Along-slope coordinate of the front wheel centre `X_w` \[m\].
+    /// Along-slope coordinate of the centre of the wheel that leaves the rut `X_w` \[m\].
     pub x_m: f64,
-    /// Front-wheel slip when it was there `s` [-] (unclamped).
+    /// That wheel's slip when it was there `s` [-] (unclamped; raised to the slip its own
+    /// soil had seen when it rolls in a rut itself).
     pub slip: f64,
-    /// Rut depth below the virgin surface `d = z0_front` \[m\].
+    /// Rut depth below the virgin surface \[m\] (`d = z0_front` for two axles).
     pub depth_m: f64,
 }
 
-/// A bounded, position-indexed rut map for one side of the vehicle (V-8).
+/// A bounded, position-indexed rut map for one side of one axle of the vehicle (V-8).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RutMap {
     buf: Vec<RutSample>,

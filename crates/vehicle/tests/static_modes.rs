@@ -137,7 +137,8 @@ fn t1_pose_derivative_and_static_equilibrium() {
 fn modes(s: &Simulation<'_>, y0: &State) -> Vec<(f64, f64)> {
     let dofs: Vec<usize> = [ix::Z, ix::THETA, ix::PHI, ix::W, ix::P, ix::Q]
         .into_iter()
-        .chain(ix::SIGMA..ix::SIGMA + 8)
+        .chain((0..4).map(ix::sigma))
+        .chain((0..4).map(ix::sigma_dot))
         .collect();
     let n = dofs.len();
     let mut jac = DMatrix::<f64>::zeros(n, n);
