@@ -309,9 +309,10 @@ impl<'a> Vehicle<'a> {
     fn axle_torques(&self, t_tot: f64) -> [f64; MAX_AXLES] {
         let mut t = [0.0; MAX_AXLES];
         let mut rest = 0.0;
-        for k in 1..self.n_wheels / 2 {
-            t[k] = self.share[k] * t_tot;
-            rest += t[k];
+        let n = self.n_wheels / 2;
+        for (t, share) in t[1..n].iter_mut().zip(&self.share[1..n]) {
+            *t = share * t_tot;
+            rest += *t;
         }
         if self.share[0] > 0.0 {
             t[0] = t_tot - rest;

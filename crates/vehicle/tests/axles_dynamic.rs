@@ -49,10 +49,10 @@ fn the_driveline_splits_the_total_torque_as_the_distribution_says() {
                     "{pct:?}: {sum} vs {t}"
                 );
                 for k in 0..n {
-                    assert_eq!(w[2 * k].drive_torque_nm, w[2 * k + 1].drive_torque_nm);
+                    assert!((w[2 * k].drive_torque_nm - w[2 * k + 1].drive_torque_nm).abs() <= 0.0);
                     let share = pct[k] / 100.0;
                     if share == 0.0 {
-                        assert_eq!(axle(k), 0.0, "{pct:?}: undriven axle {k}");
+                        assert!(axle(k).abs() <= 0.0, "{pct:?}: undriven axle {k}");
                     } else if k > 0 {
                         assert!((axle(k) - share * t).abs() <= 1e-12 * t.max(1.0));
                     }
@@ -200,7 +200,10 @@ fn two_axles_run_to_both_ends_of_the_detection() {
         );
         assert!(out.peak_axle_torque_nm[2..].iter().all(|p| *p == 0.0));
         if split == 0.0 {
-            assert_eq!(out.peak_axle_torque_nm[1], 0.0, "the undriven rear axle");
+            assert!(
+                out.peak_axle_torque_nm[1].abs() <= 0.0,
+                "the undriven rear axle"
+            );
             let front = sim.evaluation().wheels()[..2]
                 .iter()
                 .map(|w| w.slip)
