@@ -75,9 +75,11 @@ pub struct Simulation<'a> {
     t: f64,
     y: State,
     dy: State,
-    current: Evaluation,
-    /// What the integrator's stages overwrite (kept so that a step copies no wheels).
-    scratch: Evaluation,
+    /// The evaluation at the current state (`evals[cur]`) and the one the integrator's stages
+    /// and the next state overwrite (`evals[1 - cur]`): a step flips `cur` and copies no
+    /// wheels.
+    evals: [Evaluation; 2],
+    cur: usize,
     /// Rut maps of the axles that have one behind them, index `2 (k − 1) + side`.
     ruts: Vec<RutMap>,
 }
@@ -175,17 +177,17 @@ impl<'a> Simulation<'a> {
             t: 0.0,
             y,
             dy,
-            current,
-            scratch: current,
+            evals: [current; 2],
+            cur: 0,
             ruts,
         })
     }
 
     /// Replaces the state (e.g. a kick from an equilibrium) and re-evaluates the forces.
     pub fn set_state(&mut self, y: State) -> Result<(), VehicleError> {
-        let hints = self.current.hints();
+        let hints = self.evals[self.cur].hints();
         let mut dy = State::zeros();
-        self.current = self
+        self.evals[self.cur] = self
             .vehicle
             .evaluate(self.t, &y, &self.ruts, &hints, &mut dy)?;
         self.y = y;
@@ -210,7 +212,7 @@ impl<'a> Simulation<'a> {
 
     /// Forces, loads and slips at the current state.
     pub fn evaluation(&self) -> &Evaluation {
-        &self.current
+        &self.evals[self.cur]
     }
 
     /// The rut maps, index `2 (k − 1) + side` for the rut axle `k` leaves (left, right for
@@ -232,7 +234,7 @@ impl<'a> Simulation<'a> {
     /// Derivative of the state at `y` (at the current time, rut maps and warm starts), for
     /// Jacobians and equilibrium searches. Does not change the simulation.
     pub fn derivative_at(&self, y: &State) -> Result<State, VehicleError> {
-        let hints = self.current.hints();
+        let hints = self.evals[self.cur].hints();
         let mut dy = State::zeros();
         self.vehicle
             .evaluate(self.t, y, &self.ruts, &hints, &mut dy)?;
@@ -246,7 +248,9 @@ impl<'a> Simulation<'a> {
     pub fn step(&mut self) -> Result<(), VehicleError> {
         let dt = self.vehicle.run.dt;
         let axles = self.vehicle.axle_count();
-        for (wheel, rut) in self.current.wheels().iter().zip(self.ruts.iter_mut()) {
+        let [a, b] = &mut self.evals;
+        let (current, next) = if self.cur == 0 { (a, b) } else { (b, a) };
+        for (wheel, rut) in current.wheels().iter().zip(self.ruts.iter_mut()) {
             // The slip of this pass, raised to the hardest its soil had seen before (the wheel
             // behind reads `max(0, ·)` of it, RutMap::behind).
             let slip = if wheel.history.n_passes > 0 {
@@ -260,25 +264,19 @@ impl<'a> Simulation<'a> {
                 depth_m: wheel.surface_depth_m + wheel.sinkage_m,
             });
         }
-        let hints = self.current.hints();
+        let hints = current.hints();
         let mut rhs = Rhs {
             vehicle: &self.vehicle,
             ruts: &self.ruts,
             hints: &hints,
-            scratch: &mut self.scratch,
+            scratch: next,
         };
         let y_new = rk4_finish(&mut rhs, self.t, &self.y, dt, &self.dy)?;
         let t_new = self.t + dt;
         check_state(t_new, &y_new, axles)?;
         let mut dy = State::zeros();
-        self.vehicle.evaluate_into(
-            t_new,
-            &y_new,
-            &self.ruts,
-            &hints,
-            &mut dy,
-            &mut self.scratch,
-        )?;
+        self.vehicle
+            .evaluate_into(t_new, &y_new, &self.ruts, &hints, &mut dy, rhs.scratch)?;
         if let Some((index, value)) = first_non_finite(&dy) {
             return Err(VehicleError::NonFinite {
                 t_s: t_new,
@@ -289,7 +287,7 @@ impl<'a> Simulation<'a> {
         self.t = t_new;
         self.y = y_new;
         self.dy = dy;
-        std::mem::swap(&mut self.current, &mut self.scratch);
+        self.cur = 1 - self.cur;
         Ok(())
     }
 
