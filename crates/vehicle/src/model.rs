@@ -284,23 +284,9 @@ impl<'a> Vehicle<'a> {
         self.target_speed = v_m_per_s;
     }
 
-    /// State derivative `ẏ` at `(t, y)` into `dy`, with the rut maps `ruts` (index
-    /// `2 (k − 1) + side` for the rut axle `k` leaves, one per wheel of every axle but the
-    /// last) and the wheels' warm starts `hints` (the first `2N` used). Returns the wheels'
-    /// forces. No heap.
-    ///
-    /// Errors when a wheel's load solve fails ([`VehicleError::Contact`]) or `ruts` is short.
-    pub fn evaluate(
-        &self,
-        t: f64,
-        y: &State,
-        ruts: &[RutMap],
-        hints: &[WheelHint; MAX_WHEELS],
-        dy: &mut State,
-    ) -> Result<Evaluation, VehicleError> {
-        let mut out = Evaluation::idle(self.n_wheels, self.r_u);
-        self.evaluate_into(t, y, ruts, hints, dy, &mut out)?;
-        Ok(out)
+    /// An evaluation with no wheel in contact, for [`Self::evaluate`] to overwrite.
+    pub fn idle_evaluation(&self) -> Evaluation {
+        Evaluation::idle(self.n_wheels, self.r_u)
     }
 
     /// The axles' drive torques \[N m\] for the total `t_tot` \[N m\] (V-6.4): `share_k T` for
@@ -320,9 +306,15 @@ impl<'a> Vehicle<'a> {
         t
     }
 
-    /// [`Self::evaluate`] into `out`, whose wheels beyond the vehicle's are left as they are
-    /// (the integrator's stages reuse one evaluation).
-    pub(crate) fn evaluate_into(
+    /// State derivative `ẏ` at `(t, y)` into `dy` and the wheels' forces, loads and slips
+    /// into `out` (its slots beyond the vehicle's wheels are left as they are, so that the
+    /// integrator's stages reuse one evaluation; start from [`Self::idle_evaluation`]), with
+    /// the rut maps `ruts` (index `2 (k − 1) + side` for the rut axle `k` leaves, one per wheel
+    /// of every axle but the last) and the wheels' warm starts `hints` (the first `2N` used).
+    /// No heap.
+    ///
+    /// Errors when a wheel's load solve fails ([`VehicleError::Contact`]) or `ruts` is short.
+    pub fn evaluate(
         &self,
         t: f64,
         y: &State,

@@ -46,7 +46,7 @@ impl Dynamics<{ ix::N_STATES }> for Rhs<'_, '_> {
     fn derivative(&mut self, t: f64, y: &State, dy: &mut State) -> Result<(), VehicleError> {
         check_state(t, y, self.vehicle.axle_count())?;
         self.vehicle
-            .evaluate_into(t, y, self.ruts, self.hints, dy, self.scratch)
+            .evaluate(t, y, self.ruts, self.hints, dy, self.scratch)
     }
 }
 
@@ -171,7 +171,8 @@ impl<'a> Simulation<'a> {
             h.load_n = f;
         }
         let mut dy = State::zeros();
-        let current = vehicle.evaluate(0.0, &y, &ruts, &hints, &mut dy)?;
+        let mut current = vehicle.idle_evaluation();
+        vehicle.evaluate(0.0, &y, &ruts, &hints, &mut dy, &mut current)?;
         Ok(Self {
             vehicle,
             t: 0.0,
@@ -187,9 +188,10 @@ impl<'a> Simulation<'a> {
     pub fn set_state(&mut self, y: State) -> Result<(), VehicleError> {
         let hints = self.evals[self.cur].hints();
         let mut dy = State::zeros();
-        self.evals[self.cur] = self
-            .vehicle
-            .evaluate(self.t, &y, &self.ruts, &hints, &mut dy)?;
+        let mut e = self.vehicle.idle_evaluation();
+        self.vehicle
+            .evaluate(self.t, &y, &self.ruts, &hints, &mut dy, &mut e)?;
+        self.evals[self.cur] = e;
         self.y = y;
         self.dy = dy;
         Ok(())
@@ -236,8 +238,9 @@ impl<'a> Simulation<'a> {
     pub fn derivative_at(&self, y: &State) -> Result<State, VehicleError> {
         let hints = self.evals[self.cur].hints();
         let mut dy = State::zeros();
+        let mut e = self.vehicle.idle_evaluation();
         self.vehicle
-            .evaluate(self.t, y, &self.ruts, &hints, &mut dy)?;
+            .evaluate(self.t, y, &self.ruts, &hints, &mut dy, &mut e)?;
         Ok(dy)
     }
 
@@ -276,7 +279,7 @@ impl<'a> Simulation<'a> {
         check_state(t_new, &y_new, axles)?;
         let mut dy = State::zeros();
         self.vehicle
-            .evaluate_into(t_new, &y_new, &self.ruts, &hints, &mut dy, rhs.scratch)?;
+            .evaluate(t_new, &y_new, &self.ruts, &hints, &mut dy, rhs.scratch)?;
         if let Some((index, value)) = first_non_finite(&dy) {
             return Err(VehicleError::NonFinite {
                 t_s: t_new,
