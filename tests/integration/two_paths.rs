@@ -57,8 +57,6 @@ fn fixtures() -> PathBuf {
 /// What a cell may move by.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Bound {
-    /// Identical (non-numeric cells, and nulls where the fixture has nulls).
-    Exact,
     /// `|new − old| ≤ tol`.
     Abs(f64),
     /// `|new − old| ≤ max(rel |old|, floor)`.
@@ -69,7 +67,6 @@ impl Bound {
     fn admits(self, old: f64, new: f64) -> bool {
         let d = (new - old).abs();
         match self {
-            Self::Exact => old.to_bits() == new.to_bits(),
             Self::Abs(tol) => d <= tol,
             Self::Rel { rel, floor } => d <= (rel * old.abs()).max(floor),
         }
