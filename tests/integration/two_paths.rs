@@ -13,8 +13,15 @@
 //!   and everything else within 1e-6 relative;
 //! * traction reserves within 1e-4 of the reserve, gradeabilities and their brackets within
 //!   ±0.1 percentage points;
-//! * dynamic runs (time histories and the steady-window means of `dynamic` sweep rows) within
-//!   1e-6 relative, and a run's end time within one step of the shipped scenarios (2 ms).
+//! * dynamic runs' steady-window means (the `dynamic` sweep rows) within 1e-6 relative, and a
+//!   run's end time within one step of the shipped scenarios (2 ms);
+//! * time histories, which the bounds above do not name, within 1e-6 relative too, with a
+//!   floor of 1e-7 in slip: the vehicles with more than two axles now record the first
+//!   axle's raw slip in its rut, as two-axle vehicles always did, where they recorded
+//!   `max(0, s)`; the wheels behind read `max(0, ·)` of the interpolated record, so where the
+//!   first axle's slip changes sign in the transient the 6×6's second-axle slip moves by up
+//!   to 7e-8. That is a thousandth of the 1e-4 by which the step-convergence test lets a slip
+//!   differ between the shipped step and 1 ms.
 //!
 //! Relative bounds have absolute floors in each column's unit (1e-9 for slips and metres,
 //! 1e-6 for newtons, newton metres and watts), so that values at zero compare sensibly.
@@ -73,20 +80,33 @@ impl Bound {
     }
 }
 
+/// What a table row is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Row {
+    /// A steady state (direct solve, reserve, optimum).
+    Steady,
+    /// The steady-window means of a run to its outcome.
+    Means,
+    /// A sample of a time history.
+    History,
+}
+
 /// The floor of a relative bound by the column's unit.
-fn floor_of(column: &str) -> f64 {
-    if column.starts_with("slip") || column.ends_with("_m") || column.ends_with("_rad") {
+fn floor_of(column: &str, row: Row) -> f64 {
+    if column.starts_with("slip") {
+        if row == Row::History { 1e-7 } else { 1e-9 }
+    } else if column.ends_with("_m") || column.ends_with("_rad") {
         1e-9
     } else {
         1e-6
     }
 }
 
-/// The bound of `column` in a row of a dynamic run (`dynamic`) or of a steady state.
-fn bound(column: &str, dynamic: bool) -> Bound {
+/// The bound of `column` in a row of kind `row`.
+fn bound(column: &str, row: Row) -> Bound {
     let rel = |rel| Bound::Rel {
         rel,
-        floor: floor_of(column),
+        floor: floor_of(column, row),
     };
     if column == "t_s" {
         return Bound::Abs(1e-12);
@@ -94,7 +114,7 @@ fn bound(column: &str, dynamic: bool) -> Bound {
     if column == "run_end_s" {
         return Bound::Abs(STEP_S + 1e-12);
     }
-    if dynamic {
+    if row != Row::Steady {
         return rel(1e-6);
     }
     if column.starts_with("slip") {
@@ -148,11 +168,17 @@ fn compare(name: &str, old: &DataFrame, new: &DataFrame) -> Result<(), String> {
         let c = c.str().expect("method is text");
         (0..c.len()).map(|i| c.get(i).map(str::to_owned)).collect()
     });
-    let dynamic = |row: usize| {
-        history
-            || method
-                .as_ref()
-                .is_some_and(|m| m[row].as_deref() == Some("dynamic"))
+    let kind = |row: usize| {
+        if history {
+            Row::History
+        } else if method
+            .as_ref()
+            .is_some_and(|m| m[row].as_deref() == Some("dynamic"))
+        {
+            Row::Means
+        } else {
+            Row::Steady
+        }
     };
     for column in cols(old) {
         let (a, b) = (
@@ -172,13 +198,13 @@ fn compare(name: &str, old: &DataFrame, new: &DataFrame) -> Result<(), String> {
                 let (x, y) = (a.get(row), b.get(row));
                 let ok = match (x, y) {
                     (None, None) => true,
-                    (Some(x), Some(y)) => bound(&column, dynamic(row)).admits(x, y),
+                    (Some(x), Some(y)) => bound(&column, kind(row)).admits(x, y),
                     _ => false,
                 };
                 if !ok {
                     return Err(format!(
                         "{name}.{column} row {row}: {y:?} against the fixture's {x:?} (bound {:?})",
-                        bound(&column, dynamic(row))
+                        bound(&column, kind(row))
                     ));
                 }
             }
@@ -344,11 +370,13 @@ fn the_bounds_reject_changes_beyond_them() {
     assert!(compare("t", &old, &table(0.1 + 2e-9, 3000.0, "steady")).is_err());
     assert!(compare("t", &old, &table(0.1, 3000.0 + 2e-3, "steady")).is_err());
     assert!(compare("t", &old, &table(0.1, 3000.0, "failed_traction")).is_err());
-    assert!(bound("reserve_n", false).admits(1000.0, 1000.09));
-    assert!(!bound("reserve_n", false).admits(1000.0, 1000.11));
-    assert!(!bound("gradeability_pct", false).admits(20.0, 20.11));
-    assert!(!bound("run_end_s", true).admits(1.0, 1.0 + 2.1e-3));
-    assert!(!bound("power_kw", true).admits(50.0, 50.0 * (1.0 + 2e-6)));
+    assert!(bound("reserve_n", Row::Steady).admits(1000.0, 1000.09));
+    assert!(!bound("reserve_n", Row::Steady).admits(1000.0, 1000.11));
+    assert!(!bound("gradeability_pct", Row::Steady).admits(20.0, 20.11));
+    assert!(!bound("run_end_s", Row::Means).admits(1.0, 1.0 + 2.1e-3));
+    assert!(!bound("power_kw", Row::Means).admits(50.0, 50.0 * (1.0 + 2e-6)));
+    assert!(!bound("slip_front", Row::Means).admits(0.01, 0.01 + 2e-8));
+    assert!(!bound("slip_2", Row::History).admits(0.01, 0.01 + 2e-7));
     let report = "## fig10: x\n\n| a | b | c | ✓ yes |\n|---|---|---|---|\n";
     assert_eq!(verdicts(report).len(), 1);
     assert_eq!(verdicts(report)[0].2, "✓ yes");
