@@ -24,6 +24,7 @@
 mod bekker;
 mod bekker_reece;
 mod error;
+mod lateral;
 mod multi_pass;
 mod soil;
 pub mod testing;
@@ -31,5 +32,6 @@ pub mod testing;
 pub use bekker::{Bekker, BekkerParams};
 pub use bekker_reece::{BekkerReece, BekkerReeceParams, ExponentReading};
 pub use error::{ParamError, check_param};
+pub use lateral::{LateralShear, ShearCoupling, resultant_shear};
 pub use multi_pass::{MultiPass, MultiPassParams};
 pub use soil::{JanosiShear, PassHistory, SoilCondition, SoilLoading, SoilModel};

@@ -138,6 +138,20 @@ impl<S: SoilModel> SoilModel for MultiPass<S> {
             .shear_stress(normal_stress_pa, shear_displacement_m, at)
     }
 
+    fn shear_stress_xy(
+        &self,
+        normal_stress_pa: f64,
+        jx_m: f64,
+        jy_m: f64,
+        at: &SoilLoading,
+    ) -> (f64, f64) {
+        self.inner.shear_stress_xy(normal_stress_pa, jx_m, jy_m, at)
+    }
+
+    fn shear_coupling(&self) -> crate::ShearCoupling {
+        self.inner.shear_coupling()
+    }
+
     fn shear_strength_pa(&self, normal_stress_pa: f64, at: &SoilLoading) -> Option<f64> {
         self.inner.shear_strength_pa(normal_stress_pa, at)
     }

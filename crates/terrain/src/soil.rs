@@ -149,6 +149,34 @@ pub trait SoilModel: Debug + Send + Sync {
         at: &SoilLoading,
     ) -> f64;
 
+    /// Shear stress components `(τ_x, τ_y)` \[Pa\] that normal stress `normal_stress_pa`
+    /// \[Pa\] mobilises after shear displacements `jx_m` (along the wheel's heading) and
+    /// `jy_m` (across it) \[m\], for a wheel at a slip angle. Each component has the sign of
+    /// its displacement; with `jy_m = 0` it is `(shear_stress(σ, j_x), 0)` exactly.
+    ///
+    /// The default is the resultant isotropic law ([`crate::ShearCoupling::Resultant`] with
+    /// `K_y = K_x`) built on [`Self::shear_stress`]: `τ(σ, |j|)` directed along `(j_x, j_y)`,
+    /// so a soil that knows nothing of lateral shear acts isotropically and never exceeds its
+    /// strength. [`crate::LateralShear`] gives any soil another coupling or modulus.
+    fn shear_stress_xy(
+        &self,
+        normal_stress_pa: f64,
+        jx_m: f64,
+        jy_m: f64,
+        at: &SoilLoading,
+    ) -> (f64, f64) {
+        crate::lateral::resultant_shear(jx_m, jy_m, 1.0, |j| {
+            self.shear_stress(normal_stress_pa, j, at)
+        })
+    }
+
+    /// How [`Self::shear_stress_xy`] couples the two displacements. Default
+    /// [`crate::ShearCoupling::Resultant`]. A wheel reads it to know whether its vertical
+    /// balance depends on the slip angle (it does not per axis).
+    fn shear_coupling(&self) -> crate::ShearCoupling {
+        crate::ShearCoupling::Resultant
+    }
+
     /// An upper bound \[Pa\] on the magnitude of the shear stress that normal stress
     /// `normal_stress_pa` \[Pa\] mobilises at any shear displacement, non-decreasing in the
     /// normal stress: for a Mohr–Coulomb soil its strength `c + σ tan φ`. `None` (the
@@ -189,6 +217,18 @@ macro_rules! forward_soil_model {
                 at: &SoilLoading,
             ) -> f64 {
                 (**self).shear_stress(normal_stress_pa, shear_displacement_m, at)
+            }
+            fn shear_stress_xy(
+                &self,
+                normal_stress_pa: f64,
+                jx_m: f64,
+                jy_m: f64,
+                at: &SoilLoading,
+            ) -> (f64, f64) {
+                (**self).shear_stress_xy(normal_stress_pa, jx_m, jy_m, at)
+            }
+            fn shear_coupling(&self) -> crate::ShearCoupling {
+                (**self).shear_coupling()
             }
             fn shear_strength_pa(&self, normal_stress_pa: f64, at: &SoilLoading) -> Option<f64> {
                 (**self).shear_strength_pa(normal_stress_pa, at)

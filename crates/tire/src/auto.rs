@@ -146,6 +146,12 @@ impl TireModel for AutoTire {
         }
     }
 
+    /// Both behaviours have the lateral model, with one `j_y = V_y (θ_e − θ)/ω` (the rigid
+    /// mode's slip is referred to `R_u`, so `R_u (1 − s_r) = R_l (1 − s)`).
+    fn lateral(&self) -> bool {
+        true
+    }
+
     /// The behaviour tried first; each solution records the one actually used.
     fn mode(&self) -> TireMode {
         TireMode::Rigid

@@ -39,6 +39,8 @@ use crate::model::{ContactError, ContactQuery, ContactSolution, TireModel, WarmS
 ///
 /// Implementations are pure, like [`TireModel`]: warm starts travel as data. The rolling
 /// radius is the bound tire's ([`TireModel::rolling_radius_m`]), and every solution reports it.
+/// A query with a slip angle on a tire without a lateral model ([`TireModel::lateral`]) is
+/// refused with [`ContactError::NoLateralModel`].
 pub trait Contact: Debug + Send + Sync {
     /// Solves `query` on the bound soil, optionally starting from `warm` (which changes only
     /// the cost, never the root).
@@ -104,6 +106,13 @@ impl<T: TireModel, S: SoilModel> Contact for DirectContact<T, S> {
         query: &ContactQuery,
         warm: Option<WarmStart>,
     ) -> Result<ContactSolution, ContactError> {
+        // A tire without a lateral model would answer a slip angle as if it were zero.
+        if query.slip_angle_rad != 0.0 && !self.tire.lateral() {
+            return Err(ContactError::NoLateralModel {
+                model: self.tire.name(),
+                slip_angle_rad: query.slip_angle_rad,
+            });
+        }
         self.tire.solve(&self.soil, query, warm)
     }
 

@@ -54,7 +54,7 @@
 
 use std::sync::Arc;
 
-use terrain::{ParamError, SoilLoading, SoilModel};
+use terrain::{ParamError, ShearCoupling, SoilLoading, SoilModel};
 
 use crate::model::{
     ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart, validate_query,
@@ -457,7 +457,7 @@ impl ChanSandu {
     ) -> Result<StressSample, ContactError> {
         let q = solution.query;
         let at = soil.prepare(SoilLoading::new(self.width_m, q.slip, q.history))?;
-        let c = FlexContact::new(self, soil, at, self.shape(q.load_n)?);
+        let c = FlexContact::new(self, soil, at, self.shape(q.load_n)?, q.slip_angle_rad);
         let (sigma, tau) = c.stresses(theta_rad, solution.entry_angle_rad);
         Ok(StressSample {
             theta_rad,
@@ -477,7 +477,7 @@ impl ChanSandu {
         let q = solution.query;
         let at = soil.prepare(SoilLoading::new(self.width_m, q.slip, q.history))?;
         let shape = self.shape(q.load_n)?;
-        let c = FlexContact::new(self, soil, at, shape);
+        let c = FlexContact::new(self, soil, at, shape, q.slip_angle_rad);
         let te = solution.entry_angle_rad;
         Ok(StressSample::profile(
             shape.theta_r_rad,
@@ -507,6 +507,12 @@ struct FlexContact<'a> {
     /// `sin θ_f`, `cos θ_f`.
     sin_f: f64,
     cos_f: f64,
+    /// `R_l (1 − s) tan α` \[m/rad\], `R_l = R_u − δ`: the lateral shear displacement is
+    /// `j_y(θ) = lateral · (θ_e − θ)` (as for the rigid wheel, under the same `dθ/dt = ω`
+    /// assumption as `j_x`). Exactly 0 at `α = 0`.
+    lateral: f64,
+    /// Whether `τ_x` depends on `j_y` (a slip angle on a soil of resultant coupling).
+    coupled: bool,
 }
 
 /// What one entry angle fixes: `θ_m`, the sinkage, the flat-section pressure and the shear
@@ -526,10 +532,12 @@ impl<'a> FlexContact<'a> {
         soil: &'a dyn SoilModel,
         at: SoilLoading,
         shape: TireShape,
+        slip_angle_rad: f64,
     ) -> Self {
         let q = 1.0 - at.slip;
         let shift = shape.front_shift(q);
         let (sin_f, cos_f) = shape.theta_f_rad.sin_cos();
+        let lateral = shape.rolling_radius_m() * q * slip_angle_rad.tan();
         Self {
             tire,
             soil,
@@ -539,7 +547,69 @@ impl<'a> FlexContact<'a> {
             shift,
             sin_f,
             cos_f,
+            lateral,
+            coupled: lateral != 0.0 && soil.shear_coupling() == ShearCoupling::Resultant,
         }
+    }
+
+    /// `τ_x` \[Pa\] for normal stress `sigma`, longitudinal displacement `j` and
+    /// `gap = θ_e − θ`: the planar law unless the shear is coupled.
+    #[inline(always)]
+    fn tau_x(&self, sigma: f64, j: f64, gap: f64) -> f64 {
+        if self.coupled {
+            self.soil
+                .shear_stress_xy(sigma, j, self.lateral * gap, &self.at)
+                .0
+        } else {
+            self.soil.shear_stress(sigma, j, &self.at)
+        }
+    }
+
+    /// `τ_y` \[Pa\] for normal stress `sigma`, longitudinal displacement `j` and
+    /// `gap = θ_e − θ`.
+    fn tau_y(&self, sigma: f64, j: f64, gap: f64) -> f64 {
+        self.soil
+            .shear_stress_xy(sigma, j, self.lateral * gap, &self.at)
+            .1
+    }
+
+    /// The lateral outputs `(F_y, M_z)` \[N, N·m\] at entry angle `θ_e`, by the rules `rules`
+    /// on the pieces of [`Self::cuts`] or, with `reference`, by adaptive Gauss–Kronrod there:
+    /// `F_y = −b∫R_eff τ_y dθ`, `M_z = −b∫R_eff x τ_y dθ` with `x = R_eff sin θ` the point's
+    /// distance ahead of the centre (on the flat section too, `x = (R_u − δ) tan θ`).
+    fn lateral_forces(&self, rules: &PieceRules, theta_e: f64, reference: bool) -> (f64, f64) {
+        let e = self.at_entry(theta_e);
+        let sh = &self.shape;
+        let tb = sh.theta_r_rad;
+        let mut cuts = [0.0; 8];
+        let n_cuts = self.cuts(&e, &mut cuts);
+        let at = |theta: f64| {
+            let sigma = self.sigma(theta, &e);
+            let j = e.a_e - sh.shear_antiderivative(theta, self.q, self.shift);
+            let ty = self.tau_y(sigma, j, theta_e - theta);
+            let r_eff = sh.effective_radius(theta);
+            (r_eff * ty, r_eff * r_eff * theta.sin() * ty)
+        };
+        let (mut fy, mut mz) = (0.0f64, 0.0f64);
+        for piece in cuts[..n_cuts].windows(2) {
+            let (a, b) = (piece[0], piece[1]);
+            if reference {
+                let v = adaptive_gauss_kronrod(a, b, REFERENCE_TOL, |theta| {
+                    let (f, m) = at(theta);
+                    [f, m, 0.0]
+                });
+                fy += v[0];
+                mz += v[1];
+            } else {
+                piece_end(a, b, tb, theta_e).for_each_node(rules, a, b, |theta, wt| {
+                    let (f, m) = at(theta);
+                    fy += wt * f;
+                    mz += wt * m;
+                });
+            }
+        }
+        let b = self.tire.width_m;
+        (-b * fy, -b * mz)
     }
 
     fn at_entry(&self, theta_e: f64) -> AtEntry {
@@ -583,7 +653,7 @@ impl<'a> FlexContact<'a> {
         let e = self.at_entry(theta_e);
         let sigma = self.sigma(theta, &e);
         let j = e.a_e - self.shape.shear_antiderivative(theta, self.q, self.shift);
-        (sigma, self.soil.shear_stress(sigma, j, &self.at))
+        (sigma, self.tau_x(sigma, j, theta_e - theta))
     }
 
     /// The breakpoints of the contact for entry `e` into `cuts`; returns how many: `θ_b = θ_r`,
@@ -633,7 +703,7 @@ impl<'a> FlexContact<'a> {
                     let r_eff = rd / ct;
                     let sigma = self.sigma(theta, &e);
                     let j = e.a_e - sh.flat_antiderivative(st, theta, q);
-                    let tau = self.soil.shear_stress(sigma, j, &self.at);
+                    let tau = self.tau_x(sigma, j, theta_e - theta);
                     let w = wt * r_eff;
                     iw += w * sigma;
                     ifx += w * tau;
@@ -672,7 +742,7 @@ impl<'a> FlexContact<'a> {
                         self.sigma(theta, &e)
                     };
                     let j = e.a_e - (sh.front_antiderivative(st, ct, ex, theta, q) + self.shift);
-                    let tau = self.soil.shear_stress(sigma, j, &self.at);
+                    let tau = self.tau_x(sigma, j, theta_e - theta);
                     let w = wt * h * r_eff;
                     iw += w * (sigma * ct + tau * st);
                     ifx += w * (tau * ct - sigma * st);
@@ -700,7 +770,7 @@ impl<'a> FlexContact<'a> {
             let v = adaptive_gauss_kronrod(piece[0], piece[1], REFERENCE_TOL, |theta| {
                 let sigma = self.sigma(theta, &e);
                 let j = e.a_e - sh.shear_antiderivative(theta, self.q, self.shift);
-                let tau = self.soil.shear_stress(sigma, j, &self.at);
+                let tau = self.tau_x(sigma, j, theta_e - theta);
                 let r_eff = sh.effective_radius(theta);
                 if theta <= sh.theta_f_rad {
                     [r_eff * sigma, r_eff * tau, r_eff * r_eff * tau]
@@ -739,8 +809,8 @@ impl ContactIntegrals for FlexContact<'_> {
 
     fn monotone(&self) -> bool {
         // θ_eff ≥ 0 over the whole contact and j ≥ 0 for s ≥ 0: every integrand of (13) is
-        // non-negative and grows with θ_e.
-        self.at.slip >= 0.0
+        // non-negative and grows with θ_e. A coupled lateral shear gives no such guarantee.
+        self.at.slip >= 0.0 && !self.coupled
     }
 
     fn coarse_w(&self, theta_e: f64) -> f64 {
@@ -774,7 +844,7 @@ impl ChanSandu {
             });
         }
         let at = soil.prepare(SoilLoading::new(self.width_m, query.slip, query.history))?;
-        let contact = FlexContact::new(self, soil, at, shape);
+        let contact = FlexContact::new(self, soil, at, shape, query.slip_angle_rad);
         let root = if reference {
             solve_entry_angle(
                 &Reference(&contact),
@@ -787,6 +857,18 @@ impl ChanSandu {
         };
         let e = contact.at_entry(root.theta_e);
         let sigma_max = contact.sigma(e.theta_m, &e);
+        let (lateral_force_n, aligning_moment_nm) = if contact.lateral == 0.0 {
+            (0.0, 0.0)
+        } else {
+            contact.lateral_forces(&self.fine, root.theta_e, reference)
+        };
+        if !(lateral_force_n.is_finite() && aligning_moment_nm.is_finite()) {
+            return Err(ContactError::NonFinite {
+                model: soil.name(),
+                quantity: "Fy",
+                entry_angle_rad: root.theta_e,
+            });
+        }
         Ok(ContactSolution {
             mode: TireMode::Flexible,
             query: *query,
@@ -796,6 +878,8 @@ impl ChanSandu {
             sinkage_m: e.z0,
             vertical_force_n: root.integrals.w,
             drawbar_pull_n: root.integrals.fx,
+            lateral_force_n,
+            aligning_moment_nm,
             torque_nm: root.integrals.t,
             max_normal_stress_pa: sigma_max,
             rolling_radius_m: shape.rolling_radius_m(),
@@ -821,6 +905,10 @@ impl TireModel for ChanSandu {
         query: &ContactQuery,
     ) -> Option<Result<ContactSolution, ContactError>> {
         Some(self.solve_on(soil, query, None, true))
+    }
+
+    fn lateral(&self) -> bool {
+        true
     }
 
     fn mode(&self) -> TireMode {

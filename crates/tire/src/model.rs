@@ -72,29 +72,51 @@ pub const MAX_SLIP: f64 = 0.9;
 /// [`MAX_SLIP`]'s range as error messages print it (a test keeps the two in step).
 pub const SLIP_RANGE_TEXT: &str = "[-0.9, 0.9]";
 
-/// One steady-state contact question: carry `load_n` at slip `slip` on soil with `history`.
+/// Largest slip-angle magnitude `|α|` \[rad\] a contact query may ask for (exclusive): 80°.
+/// Beyond it `tan α` grows without bound and the lateral kinematics `j_y ∝ tan α` lose
+/// meaning (docs/model.md, "Lateral force: kinematics and sign convention").
+pub const MAX_SLIP_ANGLE_RAD: f64 = 80.0 * std::f64::consts::PI / 180.0;
+
+/// [`MAX_SLIP_ANGLE_RAD`]'s range as error messages print it.
+pub const SLIP_ANGLE_RANGE_TEXT: &str = "(-80, 80) deg, i.e. |slip_angle_rad| < 1.3962634";
+
+/// One steady-state contact question: carry `load_n` at slip `slip` and slip angle
+/// `slip_angle_rad` on soil with `history`.
+///
+/// Build it with [`ContactQuery::new`] and the `with_*` methods: it is `#[non_exhaustive]`,
+/// so later fields do not break code outside this crate. All quantities are in the contact
+/// frame K (SAE: x forward along the wheel heading, y right, z down). Camber is zero: the
+/// wheel's axis stays parallel to the ground plane, and no query carries an inclination.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct ContactQuery {
     /// Vertical load on the wheel `F_z` \[N\] > 0.
     pub load_n: f64,
-    /// Longitudinal slip `s` [-] in [-0.9, 0.9] (eq 4; positive driving).
+    /// Longitudinal slip `s` [-] in [-0.9, 0.9] (eq 4; positive driving), referred to the
+    /// velocity component `V_x` along the heading.
     pub slip: f64,
+    /// Slip angle `α = atan2(V_y, V_x)` \[rad\], `|α| < 80°` (default 0): positive when the
+    /// wheel centre moves to the right of its heading. `0` is the planar contact of the
+    /// paper, solved by exactly the planar code path.
+    pub slip_angle_rad: f64,
     /// Earlier passes over the soil under the wheel.
     pub history: PassHistory,
 }
 
 impl ContactQuery {
-    /// A query on virgin soil.
+    /// A query on virgin soil at zero slip angle.
     pub fn new(load_n: f64, slip: f64) -> Self {
         Self {
             load_n,
             slip,
+            slip_angle_rad: 0.0,
             history: PassHistory::VIRGIN,
         }
     }
 
     /// Checks what every tire model requires of a query: a finite load `> 0` \[N\], a finite
-    /// slip with `|s| ≤` [`MAX_SLIP`], and, after earlier passes, a finite previous slip in
+    /// slip with `|s| ≤` [`MAX_SLIP`], a finite slip angle with `|α| <`
+    /// [`MAX_SLIP_ANGLE_RAD`], and, after earlier passes, a finite previous slip in
     /// \[−1, 1\]. A tire model calls it first, so that a bad query is an
     /// [`ContactError::InvalidQuery`] naming the field, never a NaN.
     pub fn validate(&self) -> Result<(), ContactError> {
@@ -105,6 +127,27 @@ impl ContactQuery {
     #[must_use]
     pub fn with_history(self, history: PassHistory) -> Self {
         Self { history, ..self }
+    }
+
+    /// The same query at slip angle `slip_angle_rad` \[rad\].
+    #[must_use]
+    pub fn with_slip_angle_rad(self, slip_angle_rad: f64) -> Self {
+        Self {
+            slip_angle_rad,
+            ..self
+        }
+    }
+
+    /// The same query at slip `slip` [-].
+    #[must_use]
+    pub fn with_slip(self, slip: f64) -> Self {
+        Self { slip, ..self }
+    }
+
+    /// The same query at load `load_n` \[N\].
+    #[must_use]
+    pub fn with_load_n(self, load_n: f64) -> Self {
+        Self { load_n, ..self }
     }
 }
 
@@ -117,8 +160,13 @@ pub struct WarmStart {
     pub slope_n_per_rad: f64,
 }
 
-/// The steady-state contact solution. All forces act on the wheel (S-1).
+/// The steady-state contact solution. All forces act on the wheel (S-1), in the contact
+/// frame K of the query (x forward along the wheel heading, y right, z down).
+///
+/// `#[non_exhaustive]`: a model outside this crate builds one with [`ContactSolution::new`]
+/// and sets the fields it computes.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct ContactSolution {
     /// Which model produced the solution.
     pub mode: TireMode,
@@ -134,8 +182,19 @@ pub struct ContactSolution {
     pub sinkage_m: f64,
     /// Vertical soil reaction `W` \[N\] (equals the load to the solver tolerance).
     pub vertical_force_n: f64,
-    /// Drawbar pull `F_x` \[N\] (net of compaction resistance; positive forward), eq (14).
+    /// Drawbar pull `F_x` \[N\] (net of compaction resistance; positive forward), eq (14):
+    /// along `x_K`, the wheel heading, not along the direction of travel when `α ≠ 0`.
     pub drawbar_pull_n: f64,
+    /// Lateral force `F_y = −b∫R τ_y dθ` \[N\] along `y_K` (right): opposes the lateral
+    /// slip, so `F_y < 0` for `α > 0` and the cornering stiffness `C_α = −dF_y/dα` is
+    /// positive. Exactly 0 at `α = 0`.
+    pub lateral_force_n: f64,
+    /// Aligning moment `M_z` \[N·m\] of the contact stresses about `z_K` (down) through the
+    /// wheel centre's ground projection, positive turning `x_K` towards `y_K`:
+    /// `M_z = −b∫x(θ) R τ_y dθ` with `x(θ) = R sin θ` the point's distance ahead of the
+    /// centre. The pneumatic trail is `−M_z/F_y` (positive when the side force acts behind
+    /// the centre). Exactly 0 at `α = 0`.
+    pub aligning_moment_nm: f64,
     /// Driving torque `T` \[N·m\] (positive driving), eq (15).
     pub torque_nm: f64,
     /// Peak normal stress `σ(θ_m)` \[Pa\].
@@ -150,6 +209,34 @@ pub struct ContactSolution {
 }
 
 impl ContactSolution {
+    /// A solution of `query` by `mode` with rolling radius `rolling_radius_m` \[m\] and
+    /// every other number 0 (a model sets the fields it computes).
+    pub fn new(mode: TireMode, query: ContactQuery, rolling_radius_m: f64) -> Self {
+        Self {
+            mode,
+            query,
+            entry_angle_rad: 0.0,
+            exit_angle_rad: 0.0,
+            max_stress_angle_rad: 0.0,
+            sinkage_m: 0.0,
+            vertical_force_n: 0.0,
+            drawbar_pull_n: 0.0,
+            lateral_force_n: 0.0,
+            aligning_moment_nm: 0.0,
+            torque_nm: 0.0,
+            max_normal_stress_pa: 0.0,
+            rolling_radius_m,
+            deflection_m: 0.0,
+            slope_n_per_rad: 0.0,
+        }
+    }
+
+    /// Pneumatic trail `t_p = −M_z/F_y` \[m\]: how far behind the wheel centre the lateral
+    /// force acts; `None` when `F_y = 0` (at `α = 0`).
+    pub fn pneumatic_trail_m(&self) -> Option<f64> {
+        (self.lateral_force_n != 0.0).then(|| -self.aligning_moment_nm / self.lateral_force_n)
+    }
+
     /// Tractive efficiency `η_t = F_x (1 − s) R_l / T` [-], eq (16). Only meaningful when
     /// driving (`F_x > 0`, `T > 0`); `None` when `T = 0`.
     pub fn tractive_efficiency(&self) -> Option<f64> {
@@ -183,7 +270,7 @@ pub enum ContactError {
     /// A query field is non-finite or out of range.
     #[error("invalid contact query: `{field}` = {value} is outside {range}")]
     InvalidQuery {
-        /// The field (`load_n`, `slip`, `previous_slip`).
+        /// The field (`load_n`, `slip`, `slip_angle_rad`, `previous_slip`).
         field: &'static str,
         /// Its value.
         value: f64,
@@ -259,6 +346,17 @@ pub enum ContactError {
         /// What happened, with the numbers.
         message: String,
     },
+    /// The query has a slip angle, and the tire model has no lateral model
+    /// ([`TireModel::lateral`] is false): it is refused rather than solved as planar.
+    #[error(
+        "tire model `{model}` has no lateral model: slip angle {slip_angle_rad} rad cannot be solved"
+    )]
+    NoLateralModel {
+        /// The tire model's name.
+        model: String,
+        /// The requested slip angle \[rad\].
+        slip_angle_rad: f64,
+    },
     /// The tire's deformed shape is invalid for this load (flexible tire).
     #[error("invalid tire shape: {reason} (deflection {deflection_m} m, radius {radius_m} m)")]
     InvalidShape {
@@ -283,6 +381,7 @@ impl ContactError {
             Self::Unresolvable { .. } => "unresolvable",
             Self::Root(_) => "no_convergence",
             Self::InvalidShape { .. } => "invalid_shape",
+            Self::NoLateralModel { .. } => "no_lateral_model",
             Self::Model { kind, .. } => kind,
         }
     }
@@ -315,6 +414,15 @@ pub trait TireModel: Debug + Send + Sync {
     ) -> Option<Result<ContactSolution, ContactError>> {
         let _ = (soil, query);
         None
+    }
+
+    /// Whether the model solves queries with a slip angle (`α ≠ 0`), reporting
+    /// [`ContactSolution::lateral_force_n`] and [`ContactSolution::aligning_moment_nm`].
+    /// `false` (the default): a [`crate::Contact`] refuses such queries with
+    /// [`ContactError::NoLateralModel`], and the conformance kit's lateral checks report the
+    /// model as skipped. The built-in rigid wheel, flexible tire and automatic tire: `true`.
+    fn lateral(&self) -> bool {
+        false
     }
 
     /// Which behaviour this model represents.
@@ -363,6 +471,9 @@ macro_rules! forward_tire_model {
             ) -> Option<Result<ContactSolution, ContactError>> {
                 (**self).solve_reference(soil, query)
             }
+            fn lateral(&self) -> bool {
+                (**self).lateral()
+            }
             fn mode(&self) -> TireMode {
                 (**self).mode()
             }
@@ -403,6 +514,9 @@ fn validate(q: &ContactQuery) -> Result<(), ContactError> {
     if !(q.slip.is_finite() && (-MAX_SLIP..=MAX_SLIP).contains(&q.slip)) {
         return bad("slip", q.slip, SLIP_RANGE_TEXT);
     }
+    if !(q.slip_angle_rad.abs() < MAX_SLIP_ANGLE_RAD) {
+        return bad("slip_angle_rad", q.slip_angle_rad, SLIP_ANGLE_RANGE_TEXT);
+    }
     if q.history.n_passes > 0
         && !(q.history.previous_slip.is_finite() && q.history.previous_slip.abs() <= 1.0)
     {
@@ -413,7 +527,27 @@ fn validate(q: &ContactQuery) -> Result<(), ContactError> {
 
 #[cfg(test)]
 mod tests {
+    #![allow(clippy::unwrap_used)]
     use super::*;
+
+    #[test]
+    fn slip_angle_range_text_says_max_slip_angle() {
+        assert!(SLIP_ANGLE_RANGE_TEXT.contains(&format!("{:.7}", MAX_SLIP_ANGLE_RAD)));
+        assert!(SLIP_ANGLE_RANGE_TEXT.contains(&format!("{}", MAX_SLIP_ANGLE_RAD.to_degrees().round())));
+    }
+
+    /// `|α| ≥ 80°` and NaN are typed errors naming the field; just inside is valid.
+    #[test]
+    fn slip_angle_outside_its_range_is_named() {
+        let inside = MAX_SLIP_ANGLE_RAD * (1.0 - 1e-12);
+        for a in [0.0, inside, -inside, 0.3] {
+            assert!(ContactQuery::new(1000.0, 0.1).with_slip_angle_rad(a).validate().is_ok());
+        }
+        for a in [MAX_SLIP_ANGLE_RAD, -MAX_SLIP_ANGLE_RAD, 1.5, f64::NAN, f64::INFINITY] {
+            let e = ContactQuery::new(1000.0, 0.1).with_slip_angle_rad(a).validate().unwrap_err();
+            assert!(matches!(e, ContactError::InvalidQuery { field: "slip_angle_rad", .. }), "{e}");
+        }
+    }
 
     #[test]
     fn slip_range_text_says_max_slip() {

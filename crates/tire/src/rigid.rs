@@ -60,7 +60,7 @@
 
 use std::sync::Arc;
 
-use terrain::{ParamError, SoilLoading, SoilModel};
+use terrain::{ParamError, ShearCoupling, SoilLoading, SoilModel};
 
 use crate::model::{
     ContactError, ContactQuery, ContactSolution, TireMode, TireModel, WarmStart, validate_query,
@@ -336,11 +336,20 @@ impl RigidWheel {
         (self.c0 + self.c1 * slip.abs()) * theta_e
     }
 
-    fn contact<'a>(&'a self, soil: &'a dyn SoilModel, at: SoilLoading) -> RigidContact<'a> {
+    fn contact<'a>(
+        &'a self,
+        soil: &'a dyn SoilModel,
+        at: SoilLoading,
+        slip_angle_rad: f64,
+    ) -> RigidContact<'a> {
+        // j_y = R_l (1 − s)(θ_e − θ) tan α with R_l = R for the rigid wheel.
+        let lateral = self.radius_m * (1.0 - at.slip) * slip_angle_rad.tan();
         RigidContact {
             wheel: self,
             soil,
             at,
+            lateral,
+            coupled: lateral != 0.0 && soil.shear_coupling() == ShearCoupling::Resultant,
         }
     }
 
@@ -355,7 +364,7 @@ impl RigidWheel {
         let q = solution.query;
         let at = soil.prepare(SoilLoading::new(self.width_m, q.slip, q.history))?;
         let (sigma, tau) = self
-            .contact(soil, at)
+            .contact(soil, at, q.slip_angle_rad)
             .stresses(theta_rad, solution.entry_angle_rad);
         Ok(StressSample {
             theta_rad,
@@ -374,7 +383,7 @@ impl RigidWheel {
     ) -> Result<Vec<StressSample>, ContactError> {
         let q = solution.query;
         let at = soil.prepare(SoilLoading::new(self.width_m, q.slip, q.history))?;
-        let c = self.contact(soil, at);
+        let c = self.contact(soil, at, q.slip_angle_rad);
         let te = solution.entry_angle_rad;
         Ok(StressSample::profile(
             self.exit_angle_rad,
@@ -403,17 +412,42 @@ struct RigidContact<'a> {
     wheel: &'a RigidWheel,
     soil: &'a dyn SoilModel,
     at: SoilLoading,
+    /// `R_l (1 − s) tan α` \[m/rad\]: the lateral shear displacement is
+    /// `j_y(θ) = lateral · (θ_e − θ)`. Exactly 0 at `α = 0`.
+    lateral: f64,
+    /// Whether `τ_x` depends on `j_y` (a slip angle on a soil of resultant coupling); when
+    /// not, `τ_x` is the planar law and `W`, `F_x`, `T` are the planar ones.
+    coupled: bool,
 }
 
 impl RigidContact<'_> {
-    /// `(σ, τ)` at angle `θ` for entry angle `θ_e` (eqs 5, 6, 3, 2).
+    /// `τ_x` \[Pa\] for normal stress `sigma`, longitudinal displacement `j` and
+    /// `gap = θ_e − θ`: the planar law unless the shear is coupled.
+    #[inline(always)]
+    fn tau_x(&self, sigma: f64, j: f64, gap: f64) -> f64 {
+        if self.coupled {
+            self.soil
+                .shear_stress_xy(sigma, j, self.lateral * gap, &self.at)
+                .0
+        } else {
+            self.soil.shear_stress(sigma, j, &self.at)
+        }
+    }
+
+    /// `(σ, τ_x)` at angle `θ` for entry angle `θ_e` (eqs 5, 6, 3, 2).
     fn stresses(&self, theta: f64, theta_e: f64) -> (f64, f64) {
+        let (sigma, tx, _) = self.stresses_xy(theta, theta_e);
+        (sigma, tx)
+    }
+
+    /// `(σ, τ_x, τ_y)` at angle `θ` for entry angle `θ_e`.
+    fn stresses_xy(&self, theta: f64, theta_e: f64) -> (f64, f64, f64) {
         let w = self.wheel;
         let r = w.radius_m;
         let tb = w.exit_angle_rad;
         let tm = w.max_stress_angle(theta_e, self.at.slip);
         if theta > theta_e || theta < tb {
-            return (0.0, 0.0);
+            return (0.0, 0.0, 0.0);
         }
         let theta_star = if theta >= tm {
             theta
@@ -424,7 +458,13 @@ impl RigidContact<'_> {
             .soil
             .normal_stress((r * cos_difference(theta_star, theta_e)).max(0.0), &self.at);
         let j = self.shear_displacement(theta, theta_e);
-        (sigma, self.soil.shear_stress(sigma, j, &self.at))
+        if self.lateral == 0.0 {
+            return (sigma, self.soil.shear_stress(sigma, j, &self.at), 0.0);
+        }
+        let (tx, ty) = self
+            .soil
+            .shear_stress_xy(sigma, j, self.lateral * (theta_e - theta), &self.at);
+        (sigma, tx, ty)
     }
 
     /// Shear displacement `j(θ)` for entry angle `θ_e` (eq 3, closed form) \[m\].
@@ -472,7 +512,7 @@ impl RigidContact<'_> {
         let mut node = |theta: f64, sin_t: f64, cos_t: f64, sigma: f64, wt: f64| {
             // Paper eq (3), closed form for the rigid wheel, then eq (2).
             let j = r * ((theta_e - theta) - q * (sin_e - sin_t));
-            let tau = self.soil.shear_stress(sigma, j, &self.at);
+            let tau = self.tau_x(sigma, j, theta_e - theta);
             acc[0] += wt * (sigma * cos_t + tau * sin_t);
             acc[1] += wt * (tau * cos_t - sigma * sin_t);
             acc[2] += wt * tau;
@@ -579,7 +619,7 @@ impl RigidContact<'_> {
                 let sigma = self.soil.normal_stress(z.max(0.0), &self.at);
                 let (sin_t, cos_t) = theta.sin_cos();
                 let j = r * ((theta_e - theta) - q * (sin_e - sin_t));
-                let tau = self.soil.shear_stress(sigma, j, &self.at);
+                let tau = self.tau_x(sigma, j, theta_e - theta);
                 acc[0] += wt * (sigma * cos_t + tau * sin_t);
                 acc[1] += wt * (tau * cos_t - sigma * sin_t);
                 acc[2] += wt * tau;
@@ -590,6 +630,53 @@ impl RigidContact<'_> {
             fx: b * r * acc[1],
             t: b * r * r * acc[2],
         }
+    }
+
+    /// The lateral outputs `(F_y, M_z)` \[N, N·m\] at entry angle `θ_e` by the rules `rules`:
+    /// `F_y = −bR∫τ_y dθ`, `M_z = −bR²∫sin θ τ_y dθ` (the lateral shear at `x = R sin θ`
+    /// ahead of the centre). On the pieces of the force integrals: cut at `θ_m` and at the
+    /// zeros of `j_x`, where `τ_y` of the resultant law bends sharply as `τ_x` changes sign.
+    fn lateral(&self, rules: &PieceRules, theta_e: f64) -> (f64, f64) {
+        let w = self.wheel;
+        let (r, b) = (w.radius_m, w.width_m);
+        let tb = w.exit_angle_rad;
+        let tm = w.max_stress_angle(theta_e, self.at.slip);
+        let mut zeros = [f64::NAN; 2];
+        self.shear_zeros(theta_e, &mut zeros);
+        let mut cuts = [0.0; 8];
+        let n = sorted_cuts(tb, theta_e, &[tm, zeros[0], zeros[1]], &mut cuts);
+        let (mut fy, mut mz) = (0.0f64, 0.0f64);
+        for piece in cuts[..n].windows(2) {
+            let (a, c) = (piece[0], piece[1]);
+            piece_end(a, c, tb, theta_e).for_each_node(rules, a, c, |theta, wt| {
+                let (_, _, ty) = self.stresses_xy(theta, theta_e);
+                fy += wt * ty;
+                mz += wt * theta.sin() * ty;
+            });
+        }
+        (-b * r * fy, -b * r * r * mz)
+    }
+
+    /// [`Self::lateral`] by adaptive Gauss–Kronrod on the reference's pieces.
+    fn lateral_reference(&self, theta_e: f64) -> (f64, f64) {
+        let w = self.wheel;
+        let (r, b) = (w.radius_m, w.width_m);
+        let tb = w.exit_angle_rad;
+        let tm = w.max_stress_angle(theta_e, self.at.slip);
+        let mut zeros = [f64::NAN; 2];
+        self.shear_zeros(theta_e, &mut zeros);
+        let mut cuts = [0.0; 8];
+        let n = sorted_cuts(tb, theta_e, &[tm, 0.0, zeros[0], zeros[1]], &mut cuts);
+        let (mut fy, mut mz) = (0.0f64, 0.0f64);
+        for piece in cuts[..n].windows(2) {
+            let v = adaptive_gauss_kronrod(piece[0], piece[1], REFERENCE_TOL, |theta| {
+                let (_, _, ty) = self.stresses_xy(theta, theta_e);
+                [ty, theta.sin() * ty, 0.0]
+            });
+            fy += v[0];
+            mz += v[1];
+        }
+        (-b * r * fy, -b * r * r * mz)
     }
 
     /// The integrals by adaptive Gauss–Kronrod on every piece (cut at `θ_b`, `θ_m`, `θ_e`,
@@ -640,7 +727,9 @@ impl ContactIntegrals for RigidContact<'_> {
 
     fn monotone(&self) -> bool {
         // For s ≥ 0 and θ_b ≥ 0 every integrand of (13) is non-negative and grows with θ_e.
-        self.at.slip >= 0.0 && self.wheel.exit_angle_rad >= 0.0
+        // A coupled lateral shear turns part of the strength away from x, by a share that
+        // changes with θ_e: no such guarantee, so the search scans.
+        self.at.slip >= 0.0 && self.wheel.exit_angle_rad >= 0.0 && !self.coupled
     }
 
     fn coarse_w(&self, theta_e: f64) -> f64 {
@@ -674,7 +763,7 @@ impl RigidWheel {
     ) -> Result<ContactSolution, ContactError> {
         validate_query(query)?;
         let at = soil.prepare(SoilLoading::new(self.width_m, query.slip, query.history))?;
-        let contact = self.contact(soil, at);
+        let contact = self.contact(soil, at, query.slip_angle_rad);
         let root = if reference {
             solve_entry_angle(
                 &Reference(&contact),
@@ -689,6 +778,20 @@ impl RigidWheel {
         let tm = self.max_stress_angle(theta_e, query.slip);
         let r = self.radius_m;
         let sigma_max = soil.normal_stress((r * cos_difference(tm, theta_e)).max(0.0), &at);
+        let (lateral_force_n, aligning_moment_nm) = if contact.lateral == 0.0 {
+            (0.0, 0.0)
+        } else if reference {
+            contact.lateral_reference(theta_e)
+        } else {
+            contact.lateral(&self.fine, theta_e)
+        };
+        if !(lateral_force_n.is_finite() && aligning_moment_nm.is_finite()) {
+            return Err(ContactError::NonFinite {
+                model: soil.name(),
+                quantity: "Fy",
+                entry_angle_rad: theta_e,
+            });
+        }
         Ok(ContactSolution {
             mode: TireMode::Rigid,
             query: *query,
@@ -698,6 +801,8 @@ impl RigidWheel {
             sinkage_m: r * cos_difference(0.0, theta_e),
             vertical_force_n: root.integrals.w,
             drawbar_pull_n: root.integrals.fx,
+            lateral_force_n,
+            aligning_moment_nm,
             torque_nm: root.integrals.t,
             max_normal_stress_pa: sigma_max,
             rolling_radius_m: r,
@@ -723,6 +828,10 @@ impl TireModel for RigidWheel {
         query: &ContactQuery,
     ) -> Option<Result<ContactSolution, ContactError>> {
         Some(self.solve_on(soil, query, None, true))
+    }
+
+    fn lateral(&self) -> bool {
+        true
     }
 
     fn mode(&self) -> TireMode {
@@ -794,7 +903,7 @@ mod tests {
                         let at = soil
                             .prepare(SoilLoading::new(wheel.width_m, s, history))
                             .unwrap();
-                        let c = wheel.contact(soil, at);
+                        let c = wheel.contact(soil, at, 0.0);
                         let lo = c.lower_bound();
                         let mut prev = 0.0;
                         for k in 1..=400 {
@@ -831,6 +940,6 @@ mod tests {
         let plain = Plain(soil(49.68, 1150.0, 0.7));
         let wheel = RigidWheel::new(0.4, 0.265, 0.4, 0.2, 0.0).unwrap();
         let at = SoilLoading::new(wheel.width_m, -0.2, PassHistory::VIRGIN);
-        assert!(wheel.contact(&plain, at).w_envelope(0.5).is_none());
+        assert!(wheel.contact(&plain, at, 0.0).w_envelope(0.5).is_none());
     }
 }

@@ -27,7 +27,8 @@
 //! Cubic Lagrange interpolation on four neighbouring knots per dimension (2-D for virgin
 //! soil, 3-D after a pass). A query outside the grid, with another pass count, a negative
 //! previous slip, a stencil that touches a knot where the direct solve failed, or one that
-//! straddles a change of tire mode, is answered by the direct solve. So the table never fails
+//! straddles a change of tire mode, is answered by the direct solve; so is every query with
+//! a slip angle `α ≠ 0`: the table is over `α = 0` only, and falls back rather than ignore α. So the table never fails
 //! where the model solves, a fallback is the direct solve bit for bit, and the rolling radius
 //! is the model's `rolling_radius_m` of the load in either case. Where the direct solve fails
 //! at a point whose surrounding knots all solved (a failure boundary running between knots),
@@ -341,7 +342,8 @@ impl TabulatedContact {
 
     /// Interpolated solution, or `None` where the table does not answer.
     fn lookup(&self, q: &ContactQuery) -> Option<ContactSolution> {
-        if !(SLIP_MIN..=SLIP_MAX).contains(&q.slip) {
+        // The table is planar: a slip angle is answered by the direct solve.
+        if !(SLIP_MIN..=SLIP_MAX).contains(&q.slip) || q.slip_angle_rad != 0.0 {
             return None;
         }
         let (li, lw) = self.load.stencil(q.load_n)?;
@@ -443,6 +445,9 @@ fn unpack(
         // Every knot closes the vertical balance, so does the interpolant.
         vertical_force_n: q.load_n,
         drawbar_pull_n: v[4],
+        // Only α = 0 is tabulated, where the lateral outputs vanish.
+        lateral_force_n: 0.0,
+        aligning_moment_nm: 0.0,
         torque_nm: v[5],
         max_normal_stress_pa: v[6],
         rolling_radius_m,
