@@ -33,7 +33,9 @@ use crate::{ParamError, check_param};
 
 /// How the longitudinal and lateral shear displacements mobilise the soil's strength (see the
 /// module docs). Written in soil files as `shear_coupling = "resultant" | "per_axis"`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Deserialize, serde::Serialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Deserialize, serde::Serialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum ShearCoupling {
     /// One Janosi law on the scaled resultant displacement, directed along it (default).
@@ -248,7 +250,8 @@ mod tests {
     #[test]
     fn bad_moduli_are_named_errors() {
         for ky in [0.0, -0.01, f64::NAN, 2.0] {
-            let e = LateralShear::new(soil(), ShearCoupling::Resultant, 0.02, Some(ky)).unwrap_err();
+            let e =
+                LateralShear::new(soil(), ShearCoupling::Resultant, 0.02, Some(ky)).unwrap_err();
             assert_eq!(e.field(), "shear_modulus_y_m");
         }
     }

@@ -34,8 +34,8 @@ pub use auto::AutoTire;
 pub use contact::{Contact, DirectContact, SharedContact};
 pub use flexible::{ChanSandu, TireShape};
 pub use model::{
-    ContactError, ContactQuery, ContactSolution, MAX_SLIP, MAX_SLIP_ANGLE_RAD, SLIP_ANGLE_RANGE_TEXT,
-    SLIP_RANGE_TEXT, TireChoice, TireMode, TireModel, WarmStart,
+    ContactError, ContactQuery, ContactSolution, MAX_SLIP, MAX_SLIP_ANGLE_RAD,
+    SLIP_ANGLE_RANGE_TEXT, SLIP_RANGE_TEXT, TireChoice, TireMode, TireModel, WarmStart,
 };
 pub use params::{DeflectionMode, FlexibleParams, RigidParams, TireParams};
 pub use quadrature::{EndpointRule, GaussLegendre, adaptive_gauss_kronrod};

@@ -533,7 +533,9 @@ mod tests {
     #[test]
     fn slip_angle_range_text_says_max_slip_angle() {
         assert!(SLIP_ANGLE_RANGE_TEXT.contains(&format!("{:.7}", MAX_SLIP_ANGLE_RAD)));
-        assert!(SLIP_ANGLE_RANGE_TEXT.contains(&format!("{}", MAX_SLIP_ANGLE_RAD.to_degrees().round())));
+        assert!(
+            SLIP_ANGLE_RANGE_TEXT.contains(&format!("{}", MAX_SLIP_ANGLE_RAD.to_degrees().round()))
+        );
     }
 
     /// `|α| ≥ 80°` and NaN are typed errors naming the field; just inside is valid.
@@ -541,11 +543,34 @@ mod tests {
     fn slip_angle_outside_its_range_is_named() {
         let inside = MAX_SLIP_ANGLE_RAD * (1.0 - 1e-12);
         for a in [0.0, inside, -inside, 0.3] {
-            assert!(ContactQuery::new(1000.0, 0.1).with_slip_angle_rad(a).validate().is_ok());
+            assert!(
+                ContactQuery::new(1000.0, 0.1)
+                    .with_slip_angle_rad(a)
+                    .validate()
+                    .is_ok()
+            );
         }
-        for a in [MAX_SLIP_ANGLE_RAD, -MAX_SLIP_ANGLE_RAD, 1.5, f64::NAN, f64::INFINITY] {
-            let e = ContactQuery::new(1000.0, 0.1).with_slip_angle_rad(a).validate().unwrap_err();
-            assert!(matches!(e, ContactError::InvalidQuery { field: "slip_angle_rad", .. }), "{e}");
+        for a in [
+            MAX_SLIP_ANGLE_RAD,
+            -MAX_SLIP_ANGLE_RAD,
+            1.5,
+            f64::NAN,
+            f64::INFINITY,
+        ] {
+            let e = ContactQuery::new(1000.0, 0.1)
+                .with_slip_angle_rad(a)
+                .validate()
+                .unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    ContactError::InvalidQuery {
+                        field: "slip_angle_rad",
+                        ..
+                    }
+                ),
+                "{e}"
+            );
         }
     }
 

@@ -461,9 +461,9 @@ impl RigidContact<'_> {
         if self.lateral == 0.0 {
             return (sigma, self.soil.shear_stress(sigma, j, &self.at), 0.0);
         }
-        let (tx, ty) = self
-            .soil
-            .shear_stress_xy(sigma, j, self.lateral * (theta_e - theta), &self.at);
+        let (tx, ty) =
+            self.soil
+                .shear_stress_xy(sigma, j, self.lateral * (theta_e - theta), &self.at);
         (sigma, tx, ty)
     }
 

@@ -60,20 +60,13 @@ impl TireModel for PeakTire {
         _warm: Option<WarmStart>,
     ) -> Result<ContactSolution, ContactError> {
         let (f, s) = (q.load_n, q.slip);
-        Ok(ContactSolution {
-            mode: TireMode::Rigid,
-            query: *q,
-            entry_angle_rad: 0.0,
-            exit_angle_rad: 0.0,
-            max_stress_angle_rad: 0.0,
-            sinkage_m: 0.0,
-            vertical_force_n: f,
-            drawbar_pull_n: self.pull(f, s),
-            torque_nm: R_U * self.c_s * s * f,
-            max_normal_stress_pa: 0.0,
-            rolling_radius_m: R_U,
-            deflection_m: 0.0,
-            slope_n_per_rad: 1.0,
+        Ok({
+            let mut sol = ContactSolution::new(TireMode::Rigid, *q, R_U);
+            sol.vertical_force_n = f;
+            sol.drawbar_pull_n = self.pull(f, s);
+            sol.torque_nm = R_U * self.c_s * s * f;
+            sol.slope_n_per_rad = 1.0;
+            sol
         })
     }
     fn mode(&self) -> TireMode {

@@ -167,22 +167,19 @@ impl TireModel for PlateWheel {
         let theta_e = root.theta_e;
         // 2 sin²(θ_e/2) = 1 − cos θ_e without cancellation at small angles.
         let sinkage_m = 2.0 * self.radius_m * (0.5 * theta_e).sin().powi(2);
-        Ok(ContactSolution {
-            mode: TireMode::Model("plate_wheel"),
-            query: *query,
-            entry_angle_rad: theta_e,
-            exit_angle_rad: 0.0,
-            // The plate pressure grows with sinkage, which is deepest at the bottom.
-            max_stress_angle_rad: 0.0,
-            sinkage_m,
-            vertical_force_n: root.integrals.w,
-            drawbar_pull_n: root.integrals.fx,
-            torque_nm: root.integrals.t,
-            max_normal_stress_pa: soil.normal_stress(sinkage_m, &at),
-            rolling_radius_m: self.radius_m,
-            deflection_m: 0.0,
-            slope_n_per_rad: root.slope,
-        })
+        let mut sol = ContactSolution::new(TireMode::Model("plate_wheel"), *query, self.radius_m);
+        sol.entry_angle_rad = theta_e;
+        sol.exit_angle_rad = 0.0;
+        // The plate pressure grows with sinkage, which is deepest at the bottom.
+        sol.max_stress_angle_rad = 0.0;
+        sol.sinkage_m = sinkage_m;
+        sol.vertical_force_n = root.integrals.w;
+        sol.drawbar_pull_n = root.integrals.fx;
+        sol.torque_nm = root.integrals.t;
+        sol.max_normal_stress_pa = soil.normal_stress(sinkage_m, &at);
+        sol.deflection_m = 0.0;
+        sol.slope_n_per_rad = root.slope;
+        Ok(sol)
     }
 
     fn mode(&self) -> TireMode {

@@ -787,6 +787,9 @@ pub struct WheelArgs {
     pub load_n: f64,
     /// `--slip` \[-\].
     pub slip: f64,
+    /// `--slip-angle-deg` \[deg\]; `None`: the planar contact (α = 0), printed without the
+    /// lateral rows.
+    pub slip_angle_deg: Option<f64>,
     /// `--passes`.
     pub passes: u32,
     /// `--previous-slip` \[-\].
@@ -831,9 +834,23 @@ pub fn wheel(registry: &Registry, a: &WheelArgs) -> anyhow::Result<ExitCode> {
         }
     };
     let history = PassHistory::new(a.passes, a.previous_slip.unwrap_or(0.0));
-    let query = ContactQuery::new(a.load_n, a.slip).with_history(history);
+    let alpha_rad = a.slip_angle_deg.map_or(0.0, f64::to_radians);
+    if alpha_rad != 0.0 && !model.lateral() {
+        return Err(InvalidInput(format!(
+            "--slip-angle-deg: {} (`{}`) has no lateral model",
+            tire.path.display(),
+            tire.kind
+        ))
+        .into());
+    }
+    let query = ContactQuery::new(a.load_n, a.slip)
+        .with_history(history)
+        .with_slip_angle_rad(alpha_rad);
+    let angle = a
+        .slip_angle_deg
+        .map_or_else(String::new, |d| format!(", slip angle {d} deg"));
     let what = format!(
-        "tire {} on soil {} ({behaviour}), load {} N, slip {}, {} earlier passes (s0 = {})",
+        "tire {} on soil {} ({behaviour}), load {} N, slip {}{angle}, {} earlier passes (s0 = {})",
         tire.name, soil.name, a.load_n, a.slip, a.passes, history.previous_slip
     );
     let sol = match model.solve(&soil.model, &query, None) {
@@ -865,6 +882,23 @@ pub fn wheel(registry: &Registry, a: &WheelArgs) -> anyhow::Result<ExitCode> {
     row("z0", "sinkage_m", num(sol.sinkage_m), "m");
     row("W", "vertical_force_n", num(sol.vertical_force_n), "N");
     row("Fx", "drawbar_pull_n", num(sol.drawbar_pull_n), "N");
+    if a.slip_angle_deg.is_some() {
+        // In the contact frame K: F_x along the heading, F_y to the right, M_z about z down.
+        row("α", "slip_angle_rad", num(alpha_rad), "rad");
+        row("Fy", "lateral_force_n", num(sol.lateral_force_n), "N");
+        row(
+            "Mz",
+            "aligning_moment_nm",
+            num(sol.aligning_moment_nm),
+            "N*m",
+        );
+        row(
+            "t_p",
+            "pneumatic_trail_m",
+            sol.pneumatic_trail_m().map_or_else(|| "n/a".into(), num),
+            "m",
+        );
+    }
     row("T", "torque_nm", num(sol.torque_nm), "N*m");
     row(
         "η_t",

@@ -15,7 +15,7 @@
 //! tractive figures [--only ID ...] [--out DIR] [--quick] [--jobs N] [--data DIR] [--format F]
 //! tractive list
 //! tractive run SCENARIO.toml [--out DIR] [--format F] [--quick] [--jobs N] [--data DIR]
-//! tractive wheel --soil FILE --tire FILE --load N --slip S [--passes N --previous-slip S0] [--mode M]
+//! tractive wheel --soil FILE --tire FILE --load N --slip S [--slip-angle-deg DEG] [--passes N --previous-slip S0] [--mode M]
 //! tractive sweep SCENARIO.toml [--split START:STOP:STEP] [--out DIR] [--format F] [--jobs N] [--data DIR]
 //! tractive optimize-split SCENARIO.toml [--soil STEM] [--data DIR]
 //! tractive validate FILE... [--data DIR]
@@ -191,6 +191,11 @@ enum Command {
         /// Longitudinal slip `s` [-], positive driving.
         #[arg(long, value_name = "S", allow_negative_numbers = true)]
         slip: f64,
+        /// Slip angle `α` [deg], |α| < 80, positive when the wheel moves to the right of its
+        /// heading (SAE, y right): also prints the lateral force `F_y` and the aligning
+        /// moment `M_z` [default: 0, the planar contact].
+        #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+        slip_angle_deg: Option<f64>,
         /// Earlier passes over the soil [default: 0, virgin soil].
         #[arg(long, value_name = "N", default_value_t = 0)]
         passes: u32,
@@ -350,6 +355,7 @@ fn dispatch(command: Command, registry: &Registry) -> anyhow::Result<ExitCode> {
             tire,
             load,
             slip,
+            slip_angle_deg,
             passes,
             previous_slip,
             mode,
@@ -362,6 +368,7 @@ fn dispatch(command: Command, registry: &Registry) -> anyhow::Result<ExitCode> {
                 tire,
                 load_n: load,
                 slip,
+                slip_angle_deg,
                 passes,
                 previous_slip,
                 mode: mode.map(TireChoice::from),

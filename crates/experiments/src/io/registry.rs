@@ -42,8 +42,8 @@ use std::sync::Arc;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use terrain::{
-    Bekker, BekkerParams, BekkerReece, BekkerReeceParams, MultiPass, MultiPassParams, ParamError,
-    SoilModel,
+    Bekker, BekkerParams, BekkerReece, BekkerReeceParams, LateralShear, MultiPass, MultiPassParams,
+    ParamError, ShearCoupling, SoilModel,
 };
 use tire::{ChanSandu, RigidWheel, TireChoice, TireModel, TireParams};
 use toml::de::DeTable;
@@ -312,7 +312,12 @@ impl Default for Registry {
 }
 
 /// Top-level keys of a soil file besides its model table.
-const SOIL_KEYS: [&str; 2] = ["tire_mode", "multi_pass"];
+const SOIL_KEYS: [&str; 4] = [
+    "tire_mode",
+    "multi_pass",
+    "shear_coupling",
+    "shear_modulus_y_m",
+];
 
 impl Registry {
     /// The built-in kinds: the soils `bekker_reece` and `bekker`, the tire pair
@@ -558,8 +563,8 @@ impl Registry {
                     line,
                     key: key.to_owned(),
                     message: format!(
-                        "unknown field `{key}`, expected `tire_mode`, `multi_pass` or a model \
-                         table ({})",
+                        "unknown field `{key}`, expected `tire_mode`, `shear_coupling`, \
+                         `shear_modulus_y_m`, `multi_pass` or a model table ({})",
                         self.soil_kinds().join(", ")
                     ),
                 });
@@ -586,21 +591,68 @@ impl Registry {
         };
         #[derive(serde::Deserialize)]
         #[serde(deny_unknown_fields)]
-        struct Mode {
+        struct Top {
             tire_mode: TireChoice,
+            #[serde(default)]
+            shear_coupling: ShearCoupling,
+            #[serde(default)]
+            shear_modulus_y_m: Option<f64>,
         }
-        let Mode { tire_mode } = doc.deserialize_without(&[kind.as_str(), "multi_pass"])?;
+        let Top {
+            tire_mode,
+            shear_coupling,
+            shear_modulus_y_m,
+        } = doc.deserialize_without(&[kind.as_str(), "multi_pass"])?;
         let multi_pass = match doc.get(&[Step::Key("multi_pass")]) {
             Some(_) => Some(parse_table::<MultiPassParams>(&doc, "multi_pass")?),
             None => None,
         };
         let builder = &self.soils[&kind];
-        let built = builder.build(&doc, &kind, multi_pass)?;
+        let mut built = builder.build(&doc, &kind, multi_pass)?;
         let mut params = serde_json::Map::new();
         params.insert(
             "tire_mode".into(),
             serde_json::Value::from(tire_mode.as_str()),
         );
+        // The lateral keys enter the model and the metadata only away from their defaults
+        // (resultant coupling, K_y = K_x), so that a file without them is today's soil.
+        let kx = built
+            .params
+            .get("shear_modulus_m")
+            .and_then(serde_json::Value::as_f64);
+        let ky = shear_modulus_y_m.filter(|&ky| Some(ky) != kx);
+        if shear_coupling != ShearCoupling::Resultant || ky.is_some() {
+            let top_error = |e: ParamError| ParamsError::OutOfRange {
+                path: path.to_owned(),
+                line: doc.line(&[Step::Key(e.field())]),
+                table: "soil".into(),
+                source: e,
+            };
+            let Some(kx) = kx.or(ky.is_none().then_some(1.0)) else {
+                return Err(ParamsError::Invalid {
+                    path: path.to_owned(),
+                    line: doc.line(&[Step::Key("shear_modulus_y_m")]),
+                    key: Some("shear_modulus_y_m".into()),
+                    message: format!(
+                        "a lateral shear modulus needs the model's own `shear_modulus_m`, \
+                         which `[{kind}]` does not have"
+                    ),
+                });
+            };
+            // Without K_y the modulus only enters as the ratio K_x/K_y = 1.
+            let model = LateralShear::new(Arc::clone(&built.model), shear_coupling, kx, ky)
+                .map_err(top_error)?;
+            built.model = Arc::new(model);
+            if shear_coupling != ShearCoupling::Resultant {
+                params.insert(
+                    "shear_coupling".into(),
+                    serde_json::Value::from(shear_coupling.as_str()),
+                );
+            }
+            if let Some(ky) = ky {
+                params.insert("shear_modulus_y_m".into(), serde_json::Value::from(ky));
+            }
+        }
         params.insert(kind.clone(), built.params);
         if let Some(mp) = multi_pass {
             params.insert(

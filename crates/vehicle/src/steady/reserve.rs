@@ -177,11 +177,12 @@ impl Mobility {
 /// #     fn solve(&self, _: &dyn SoilModel, q: &ContactQuery, _: Option<WarmStart>)
 /// #         -> Result<ContactSolution, ContactError> {
 /// #         let (f, s) = (q.load_n, q.slip);
-/// #         Ok(ContactSolution { mode: TireMode::Rigid, query: *q, entry_angle_rad: 0.0,
-/// #             exit_angle_rad: 0.0, max_stress_angle_rad: 0.0, sinkage_m: 0.0,
-/// #             vertical_force_n: f, drawbar_pull_n: (-0.05 + 0.5 * s) * f,
-/// #             torque_nm: 0.4 * 0.5 * s * f, max_normal_stress_pa: 0.0,
-/// #             rolling_radius_m: 0.4, deflection_m: 0.0, slope_n_per_rad: 1.0 })
+/// #         let mut sol = ContactSolution::new(TireMode::Rigid, *q, 0.4);
+/// #         sol.vertical_force_n = f;
+/// #         sol.drawbar_pull_n = (-0.05 + 0.5 * s) * f;
+/// #         sol.torque_nm = 0.4 * 0.5 * s * f;
+/// #         sol.slope_n_per_rad = 1.0;
+/// #         Ok(sol)
 /// #     }
 /// #     fn mode(&self) -> TireMode { TireMode::Rigid }
 /// #     fn radius_m(&self) -> f64 { 0.4 }

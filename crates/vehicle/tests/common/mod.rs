@@ -107,20 +107,13 @@ impl TireModel for TestTire {
         if self.nan_torque_above_load_n.is_some_and(|l| f > l) {
             t = f64::NAN;
         }
-        Ok(ContactSolution {
-            mode: TireMode::Rigid,
-            query: *q,
-            entry_angle_rad: 0.0,
-            exit_angle_rad: 0.0,
-            max_stress_angle_rad: 0.0,
-            sinkage_m: 0.0,
-            vertical_force_n: f,
-            drawbar_pull_n: (-self.f_r + self.c_s * s) * f,
-            torque_nm: t,
-            max_normal_stress_pa: 0.0,
-            rolling_radius_m: self.radius_m,
-            deflection_m: 0.0,
-            slope_n_per_rad: 1.0,
+        Ok({
+            let mut sol = ContactSolution::new(TireMode::Rigid, *q, self.radius_m);
+            sol.vertical_force_n = f;
+            sol.drawbar_pull_n = (-self.f_r + self.c_s * s) * f;
+            sol.torque_nm = t;
+            sol.slope_n_per_rad = 1.0;
+            sol
         })
     }
     fn mode(&self) -> TireMode {
