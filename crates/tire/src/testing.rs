@@ -307,3 +307,225 @@ pub fn reference_gap(
         )))
     }
 }
+
+/// What [`check_lateral`] concluded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LateralVerdict {
+    /// Every lateral property holds.
+    Passed,
+    /// The model has no lateral model ([`TireModel::lateral`] is false): nothing was
+    /// checked, which is not a pass.
+    Skipped,
+}
+
+/// Slip angles \[deg\] of the lateral checks: dense near 0, up to 45°.
+const LATERAL_ANGLES_DEG: [f64; 10] = [0.0, 0.5, 1.0, 2.5, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0];
+/// Slips of the lateral checks: braking, free rolling, driving.
+const LATERAL_SLIPS: [f64; 4] = [-0.2, 0.0, 0.1, 0.3];
+/// Slip angles \[rad\] of the continuity check at `α → 0`.
+const SMALL_ANGLES_RAD: [f64; 3] = [1e-9, 1e-7, 1e-5];
+
+/// Checks the lateral contract of a tire with a slip angle on `soil` at vertical loads
+/// `0.5, 1 × load_n` \[N\] on virgin soil, over slips `−0.2, 0, 0.1, 0.3` and slip angles
+/// `±(0 … 45°)`. Every bound is relative with a floor of `1e-6 F_z`
+/// (`|Δ| ≤ 1e-6 max(|x|, F_z)`):
+/// * `F_y = 0` and `M_z = 0` at `α = 0`;
+/// * sign convention: `F_y < 0` for `α ≥ 1°` (the force opposes the lateral slip, so the
+///   cornering stiffness `C_α = −dF_y/dα` is positive);
+/// * symmetry (the soil must be laterally symmetric, as every built-in soil is): `F_y` and
+///   `M_z` odd in `α`, and `W`, `F_x`, `T`, `z_0` even;
+/// * `|F_y|` non-decreasing in `|α|` up to 45°;
+/// * continuity at `α → 0`: at `|α| ≤ 1e-5 rad`, `F_y` and `M_z` are within the bound of 0
+///   beyond the linear term `|F_y| ≤ 1e-6 F_z + C·|α|` with `C = 1e3 F_z/rad`, and `W`,
+///   `F_x`, `T`, `z_0` within the bound of their `α = 0` values;
+/// * on a soil of resultant coupling ([`terrain::ShearCoupling::Resultant`]): `F_x` at a
+///   fixed driving slip `s > 0` non-increasing in `|α|` (the lateral shear takes its share
+///   of the same strength), and the soil's resultant shear within its Mohr–Coulomb strength
+///   ([`SoilModel::shear_strength_pa`], when it states one) at the normal stresses of the
+///   solutions and displacements up to 1 m each way.
+///
+/// Returns [`LateralVerdict::Skipped`] for a tire without a lateral model.
+pub fn check_lateral(
+    tire: &dyn TireModel,
+    soil: &dyn SoilModel,
+    load_n: f64,
+) -> Result<LateralVerdict, ConformanceError> {
+    if !tire.lateral() {
+        return Ok(LateralVerdict::Skipped);
+    }
+    let resultant = soil.shear_coupling() == terrain::ShearCoupling::Resultant;
+    let mut sigma_max: f64 = 0.0;
+    for fraction in [0.5, 1.0] {
+        let fz = fraction * load_n;
+        for &s in &LATERAL_SLIPS {
+            let fail = |check: &'static str, detail: String| ConformanceError {
+                model: tire.name(),
+                check,
+                detail: format!("Fz = {fz} N, s = {s}: {detail}"),
+            };
+            let tol = |x: f64| 1e-6 * x.abs().max(fz);
+            let solve = |alpha_rad: f64| {
+                let q = ContactQuery::new(fz, s).with_slip_angle_rad(alpha_rad);
+                tire.solve(soil, &q, None).map_err(|e| {
+                    fail(
+                        "lateral solve succeeds",
+                        format!("α = {alpha_rad} rad: {e}"),
+                    )
+                })
+            };
+            let zero = solve(0.0)?;
+            sigma_max = sigma_max.max(zero.max_normal_stress_pa);
+            if zero.lateral_force_n.abs() > tol(0.0) || zero.aligning_moment_nm.abs() > tol(0.0) {
+                return Err(fail(
+                    "F_y = 0 at α = 0",
+                    format!(
+                        "Fy = {} N, Mz = {} N·m",
+                        zero.lateral_force_n, zero.aligning_moment_nm
+                    ),
+                ));
+            }
+            let planar = |sol: &ContactSolution| {
+                [
+                    ("W", sol.vertical_force_n),
+                    ("Fx", sol.drawbar_pull_n),
+                    ("T", sol.torque_nm / tire.radius_m()),
+                    ("z0", sol.sinkage_m * fz / tire.radius_m()),
+                ]
+            };
+            for &a in &SMALL_ANGLES_RAD {
+                for alpha in [a, -a] {
+                    let sol = solve(alpha)?;
+                    let linear = 1e3 * fz * a;
+                    if sol.lateral_force_n.abs() > tol(0.0) + linear
+                        || sol.aligning_moment_nm.abs() > (tol(0.0) + linear) * tire.radius_m()
+                    {
+                        return Err(fail(
+                            "continuity at α → 0",
+                            format!(
+                                "α = {alpha} rad: Fy = {} N, Mz = {} N·m",
+                                sol.lateral_force_n, sol.aligning_moment_nm
+                            ),
+                        ));
+                    }
+                    for ((name, x), (_, x0)) in planar(&sol).into_iter().zip(planar(&zero)) {
+                        if (x - x0).abs() > tol(x0) {
+                            return Err(fail(
+                                "continuity at α → 0",
+                                format!("α = {alpha} rad: {name} {x} vs {x0} at α = 0"),
+                            ));
+                        }
+                    }
+                }
+            }
+            let mut prev = zero;
+            for &deg in &LATERAL_ANGLES_DEG[1..] {
+                let alpha = deg.to_radians();
+                let (pos, neg) = (solve(alpha)?, solve(-alpha)?);
+                sigma_max = sigma_max.max(pos.max_normal_stress_pa);
+                if deg >= 1.0 && pos.lateral_force_n >= 0.0 {
+                    return Err(fail(
+                        "F_y opposes the lateral slip",
+                        format!("α = {deg} deg: Fy = {} N", pos.lateral_force_n),
+                    ));
+                }
+                let odd = [
+                    ("Fy", pos.lateral_force_n, neg.lateral_force_n),
+                    (
+                        "Mz/R",
+                        pos.aligning_moment_nm / tire.radius_m(),
+                        neg.aligning_moment_nm / tire.radius_m(),
+                    ),
+                ];
+                for (name, p, n) in odd {
+                    if (p + n).abs() > tol(p) {
+                        return Err(fail(
+                            "F_y odd in α",
+                            format!("{name}: {p} at {deg} deg, {n} at −{deg} deg"),
+                        ));
+                    }
+                }
+                for ((name, p), (_, n)) in planar(&pos).into_iter().zip(planar(&neg)) {
+                    if (p - n).abs() > tol(p) {
+                        return Err(fail(
+                            "F_y odd in α",
+                            format!("{name} not even: {p} at {deg} deg, {n} at −{deg} deg"),
+                        ));
+                    }
+                }
+                if pos.lateral_force_n.abs()
+                    < prev.lateral_force_n.abs() - tol(prev.lateral_force_n)
+                {
+                    return Err(fail(
+                        "|F_y| non-decreasing in |α|",
+                        format!(
+                            "|Fy| = {} N at {deg} deg < {} N at α = {} rad",
+                            pos.lateral_force_n.abs(),
+                            prev.lateral_force_n.abs(),
+                            prev.query.slip_angle_rad
+                        ),
+                    ));
+                }
+                if resultant
+                    && s > 0.0
+                    && pos.drawbar_pull_n > prev.drawbar_pull_n + tol(prev.drawbar_pull_n)
+                {
+                    return Err(fail(
+                        "F_x non-increasing in |α| (resultant)",
+                        format!(
+                            "Fx = {} N at {deg} deg > {} N at α = {} rad",
+                            pos.drawbar_pull_n, prev.drawbar_pull_n, prev.query.slip_angle_rad
+                        ),
+                    ));
+                }
+                prev = pos;
+            }
+        }
+    }
+    if resultant {
+        check_resultant_strength(tire, soil, sigma_max)?;
+    }
+    Ok(LateralVerdict::Passed)
+}
+
+/// The soil's resultant shear `|(τ_x, τ_y)|` within its strength at normal stresses
+/// `0 … sigma_max` \[Pa\] and displacements up to 1 m each way.
+fn check_resultant_strength(
+    tire: &dyn TireModel,
+    soil: &dyn SoilModel,
+    sigma_max: f64,
+) -> Result<(), ConformanceError> {
+    let at = soil
+        .prepare(terrain::SoilLoading::new(
+            tire.width_m(),
+            0.1,
+            PassHistory::VIRGIN,
+        ))
+        .map_err(|e| ConformanceError {
+            model: tire.name(),
+            check: "resultant shear within Mohr–Coulomb",
+            detail: e.to_string(),
+        })?;
+    let js = [-1.0, -0.1, -0.01, -1e-3, 0.0, 1e-3, 0.01, 0.05, 0.1, 1.0];
+    for k in 0..=8 {
+        let sigma = sigma_max * f64::from(k) / 8.0;
+        let Some(strength) = soil.shear_strength_pa(sigma, &at) else {
+            return Ok(());
+        };
+        for &jx in &js {
+            for &jy in &js {
+                let (tx, ty) = soil.shear_stress_xy(sigma, jx, jy, &at);
+                if tx.hypot(ty) > strength * (1.0 + 1e-12) {
+                    return Err(ConformanceError {
+                        model: tire.name(),
+                        check: "resultant shear within Mohr–Coulomb",
+                        detail: format!(
+                            "σ = {sigma} Pa, j = ({jx}, {jy}) m: |τ| = {} Pa > {strength} Pa",
+                            tx.hypot(ty)
+                        ),
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}

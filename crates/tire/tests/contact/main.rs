@@ -5,6 +5,7 @@
 mod bad_inputs;
 mod common;
 mod flexible;
+mod lateral;
 mod properties;
 mod proptests;
 mod reference;
