@@ -1036,3 +1036,132 @@ fn default_folders_are_those_of_the_current_directory() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&empty);
 }
+
+/// `wheel --slip-angle-deg`: the done-when solve prints `F_y` and `M_z` (the library's), the
+/// balance closes, `−α` mirrors `F_y` and `M_z`; without the option no lateral row is
+/// printed; `|α| ≥ 80°` is invalid input naming the field.
+#[test]
+fn wheel_with_a_slip_angle_prints_the_lateral_force() {
+    let soil_path = data_dir().join("soils/dry_sand_kphi_g.toml");
+    let tire_path = data_dir().join("tires/p265_70r17.toml");
+    let soil = load_soil(&soil_path).unwrap();
+    let wheel = RigidWheel::from_params(load_tire(&tire_path).unwrap().pair().unwrap()).unwrap();
+    let run = |extra: &[&str]| {
+        let mut a = vec![
+            "wheel",
+            "--soil",
+            s(&soil_path),
+            "--tire",
+            s(&tire_path),
+            "--load",
+            "7000",
+            "--slip",
+            "0.1",
+        ];
+        a.extend_from_slice(extra);
+        exe(&a)
+    };
+    let value = |printed: &[(String, String)], name: &str| -> Option<f64> {
+        printed
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.parse().unwrap())
+    };
+    let mut fy = Vec::new();
+    for deg in ["10", "-10"] {
+        let o = run(&["--slip-angle-deg", deg]);
+        assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+        let printed = wheel_values(&text(&o.stdout));
+        let alpha = deg.parse::<f64>().unwrap().to_radians();
+        let lib = wheel
+            .solve(
+                &soil.model,
+                &ContactQuery::new(7000.0, 0.1).with_slip_angle_rad(alpha),
+                None,
+            )
+            .unwrap();
+        let w = value(&printed, "vertical_force_n").unwrap();
+        assert!((w - 7000.0).abs() <= 1e-6 * 7000.0);
+        let (f, m) = (
+            value(&printed, "lateral_force_n").unwrap(),
+            value(&printed, "aligning_moment_nm").unwrap(),
+        );
+        assert!((f - lib.lateral_force_n).abs() <= 1e-12 * f.abs());
+        assert!((m - lib.aligning_moment_nm).abs() <= 1e-12 * m.abs());
+        assert!(
+            f * alpha < 0.0,
+            "F_y opposes the lateral slip: {f} at {deg} deg"
+        );
+        fy.push((f, m));
+    }
+    assert!((fy[0].0 + fy[1].0).abs() <= 1e-6 * 7000.0, "{fy:?}");
+    assert!((fy[0].1 + fy[1].1).abs() <= 1e-6 * 7000.0 * 0.4, "{fy:?}");
+    let planar = wheel_values(&text(&run(&[]).stdout));
+    assert!(value(&planar, "lateral_force_n").is_none());
+    assert!(value(&planar, "aligning_moment_nm").is_none());
+    for deg in ["80", "-95", "NaN"] {
+        let o = run(&["--slip-angle-deg", deg]);
+        assert_eq!(code(&o), 2, "{deg}");
+        assert!(
+            text(&o.stderr).contains("`slip_angle_rad`"),
+            "{}",
+            text(&o.stderr)
+        );
+    }
+}
+
+/// The lateral soil keys: an unknown coupling and a zero or negative `shear_modulus_y_m` are
+/// invalid input naming the file, the line and the field; valid ones are accepted; at their
+/// defaults they are left out of the resolved parameters (the metadata), and elsewhere
+/// recorded.
+#[test]
+fn lateral_soil_keys_are_validated_and_recorded_only_off_their_defaults() {
+    let dir = temp_dir("lateral-keys");
+    let nominal = std::fs::read_to_string(data_dir().join("soils/dry_sand_kphi_g.toml")).unwrap();
+    let with = |keys: &str| nominal.replacen("tire_mode = ", &format!("{keys}\ntire_mode = "), 1);
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    for (name, keys, field) in [
+        (
+            "coupling.toml",
+            "shear_coupling = \"sideways\"",
+            "shear_coupling",
+        ),
+        ("zero.toml", "shear_modulus_y_m = 0.0", "shear_modulus_y_m"),
+        (
+            "negative.toml",
+            "shear_modulus_y_m = -0.02",
+            "shear_modulus_y_m",
+        ),
+    ] {
+        let text_ = with(keys);
+        let p = write(name, &text_);
+        let o = exe(&["validate", s(&p)]);
+        assert_eq!(code(&o), 2);
+        let err = text(&o.stderr);
+        let line = line_of(&text_, field);
+        assert!(
+            err.contains(&format!("{name}:{line}")) && err.contains(field),
+            "{name}: {err}"
+        );
+    }
+    let base = load_soil(&data_dir().join("soils/dry_sand_kphi_g.toml")).unwrap();
+    let defaults = write(
+        "defaults.toml",
+        &with("shear_coupling = \"resultant\"\nshear_modulus_y_m = 0.015"),
+    );
+    assert_eq!(load_soil(&defaults).unwrap().params, base.params);
+    let p = write(
+        "per_axis.toml",
+        &with("shear_coupling = \"per_axis\"\nshear_modulus_y_m = 0.03"),
+    );
+    let o = exe(&["validate", s(&p)]);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    let soil = load_soil(&p).unwrap();
+    assert_eq!(soil.params["shear_coupling"], "per_axis");
+    assert_eq!(soil.params["shear_modulus_y_m"], 0.03);
+    assert_eq!(soil.model.shear_coupling(), terrain::ShearCoupling::PerAxis);
+}
