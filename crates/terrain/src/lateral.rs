@@ -240,7 +240,7 @@ mod tests {
         let tx0 = soil().shear_stress(sigma, 0.03, &at);
         for jy in [-0.2, -0.01, 0.0, 0.01, 0.2] {
             let (tx, ty) = s.shear_stress_xy(sigma, 0.03, jy, &at);
-            assert_eq!(tx, tx0);
+            assert_eq!(tx.to_bits(), tx0.to_bits());
             let want = soil().shear_stress(sigma, jy * kx / ky, &at);
             assert!((ty - want).abs() <= 1e-12 * (1000.0 + sigma));
         }

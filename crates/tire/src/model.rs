@@ -514,7 +514,7 @@ fn validate(q: &ContactQuery) -> Result<(), ContactError> {
     if !(q.slip.is_finite() && (-MAX_SLIP..=MAX_SLIP).contains(&q.slip)) {
         return bad("slip", q.slip, SLIP_RANGE_TEXT);
     }
-    if !(q.slip_angle_rad.abs() < MAX_SLIP_ANGLE_RAD) {
+    if !(q.slip_angle_rad.is_finite() && q.slip_angle_rad.abs() < MAX_SLIP_ANGLE_RAD) {
         return bad("slip_angle_rad", q.slip_angle_rad, SLIP_ANGLE_RANGE_TEXT);
     }
     if q.history.n_passes > 0
