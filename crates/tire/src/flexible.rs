@@ -537,7 +537,11 @@ impl<'a> FlexContact<'a> {
         let q = 1.0 - at.slip;
         let shift = shape.front_shift(q);
         let (sin_f, cos_f) = shape.theta_f_rad.sin_cos();
-        let lateral = shape.rolling_radius_m() * q * slip_angle_rad.tan();
+        let lateral = if slip_angle_rad == 0.0 {
+            0.0
+        } else {
+            shape.rolling_radius_m() * q * slip_angle_rad.tan()
+        };
         Self {
             tire,
             soil,

@@ -308,7 +308,7 @@ pub enum ContactError {
     NonFinite {
         /// The soil model's name.
         model: String,
-        /// Which integral became non-finite (`W`, `Fx`, `T`).
+        /// Which integral became non-finite (`W`, `Fx`, `T`, `Fy`).
         quantity: &'static str,
         /// Entry angle at which it happened \[rad\].
         entry_angle_rad: f64,

@@ -216,7 +216,7 @@ pub struct StressSample {
     pub theta_rad: f64,
     /// Normal stress `σ` \[Pa\].
     pub normal_stress_pa: f64,
-    /// Shear stress `τ` \[Pa\].
+    /// Shear stress `τ` \[Pa\] (at a slip angle, its component `τ_x` along the heading).
     pub shear_stress_pa: f64,
 }
 
@@ -343,7 +343,11 @@ impl RigidWheel {
         slip_angle_rad: f64,
     ) -> RigidContact<'a> {
         // j_y = R_l (1 − s)(θ_e − θ) tan α with R_l = R for the rigid wheel.
-        let lateral = self.radius_m * (1.0 - at.slip) * slip_angle_rad.tan();
+        let lateral = if slip_angle_rad == 0.0 {
+            0.0
+        } else {
+            self.radius_m * (1.0 - at.slip) * slip_angle_rad.tan()
+        };
         RigidContact {
             wheel: self,
             soil,

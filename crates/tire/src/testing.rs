@@ -1,4 +1,7 @@
-//! Conformance checks that every [`TireModel`] must pass, ours and users' alike.
+//! Conformance checks that every [`TireModel`] must pass, ours and users' alike:
+//! [`check_tire_model`] for the planar contract, [`check_against_reference`] for the fast
+//! rule's accuracy, and [`check_lateral`] for queries with a slip angle (a model without a
+//! lateral model is reported as [`LateralVerdict::Skipped`]).
 //!
 //! ```
 //! # use terrain::{BekkerReece, BekkerReeceParams, ExponentReading};

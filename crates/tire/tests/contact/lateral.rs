@@ -311,3 +311,18 @@ fn contacts_do_not_ignore_the_slip_angle() {
     );
     assert!(table.answers(&q.with_slip_angle_rad(0.0)));
 }
+
+/// The automatic tire (rigid where the pressure allows, flexible above) has the lateral
+/// model in both modes.
+#[test]
+fn the_automatic_tire_passes_the_lateral_kit() {
+    let auto = tire::AutoTire::from_params(&crate::common::tire_params()).unwrap();
+    for (name, soil) in soils(loam) {
+        let verdict = check_lateral(&auto, soil.as_ref(), LOAD_N);
+        assert_eq!(
+            verdict,
+            Ok(LateralVerdict::Passed),
+            "automatic tire on loam, {name}"
+        );
+    }
+}
