@@ -45,6 +45,11 @@ const NORMAL_STRESSES_PA: [f64; 7] = [0.0, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7];
 ///   non-decreasing in `σ` (Mohr–Coulomb: more normal stress never shears more easily);
 /// * where the model states a shear strength ([`SoilModel::shear_strength_pa`]), it is
 ///   finite, non-decreasing in `σ` and at least `|τ(σ, j)|` for every `j` checked;
+/// * in-plane shear ([`SoilModel::shear_stress_xy`]): with no lateral displacement it is
+///   `(τ(σ, j_x), 0)` bit for bit; both components finite, each of the sign of its own
+///   displacement, `τ_x` even and `τ_y` odd in `j_y` (a laterally symmetric soil); within the
+///   stated strength, as a resultant `|(τ_x, τ_y)|` for
+///   [`crate::ShearCoupling::Resultant`], per component for [`crate::ShearCoupling::PerAxis`];
 /// * every call is deterministic (bit-identical on repetition).
 pub fn check_soil_model(model: &dyn SoilModel) -> Result<(), ConformanceError> {
     let fail = |check: &'static str, detail: String| ConformanceError {
@@ -148,6 +153,7 @@ fn check_shear_stress(
         }
     }
     check_shear_strength(model, at, case)?;
+    check_in_plane_shear(model, at, case)?;
     for &j in &SHEAR_DISPLACEMENTS_M {
         let mut prev_tau = f64::NEG_INFINITY;
         for &sigma in &NORMAL_STRESSES_PA {
@@ -191,6 +197,63 @@ fn check_shear_strength(
             }
         }
         prev = strength;
+    }
+    Ok(())
+}
+
+fn check_in_plane_shear(
+    model: &dyn SoilModel,
+    at: &SoilLoading,
+    case: &str,
+) -> Result<(), Violation> {
+    let js = [-1.0, -0.05, -1e-3, -1e-6, 0.0, 1e-6, 1e-3, 0.05, 1.0];
+    let resultant = model.shear_coupling() == crate::ShearCoupling::Resultant;
+    for &sigma in &[0.0, 1e3, 1e5, 1e6] {
+        let strength = model.shear_strength_pa(sigma, at);
+        for &jx in &js {
+            let (tx0, ty0) = model.shear_stress_xy(sigma, jx, 0.0, at);
+            let planar = model.shear_stress(sigma, jx, at);
+            if tx0.to_bits() != planar.to_bits() || ty0 != 0.0 {
+                return Err((
+                    "in-plane shear at j_y = 0 is the planar law",
+                    format!("{case}, sigma = {sigma}, j_x = {jx}: ({tx0}, {ty0}) vs {planar}"),
+                ));
+            }
+            for &jy in &js {
+                let (tx, ty) = model.shear_stress_xy(sigma, jx, jy, at);
+                let (mx, my) = model.shear_stress_xy(sigma, jx, -jy, at);
+                let here = || format!("{case}, sigma = {sigma}, j = ({jx}, {jy})");
+                if !(tx.is_finite() && ty.is_finite()) {
+                    return Err(("in-plane shear finite", format!("{}: ({tx}, {ty})", here())));
+                }
+                if tx * jx < 0.0 || ty * jy < 0.0 {
+                    return Err((
+                        "in-plane shear along its displacement",
+                        format!("{}: ({tx}, {ty})", here()),
+                    ));
+                }
+                let scale = 1e-12 * tx.abs().max(ty.abs()).max(1.0);
+                if (tx - mx).abs() > scale || (ty + my).abs() > scale {
+                    return Err((
+                        "in-plane shear symmetric in j_y",
+                        format!("{}: ({tx}, {ty}) vs ({mx}, {my}) at -j_y", here()),
+                    ));
+                }
+                if let Some(strength) = strength {
+                    let over = if resultant {
+                        tx.hypot(ty) > strength * (1.0 + 1e-12)
+                    } else {
+                        tx.abs().max(ty.abs()) > strength * (1.0 + 1e-12)
+                    };
+                    if over {
+                        return Err((
+                            "shear strength bounds the in-plane shear",
+                            format!("{}: ({tx}, {ty}) against {strength}", here()),
+                        ));
+                    }
+                }
+            }
+        }
     }
     Ok(())
 }

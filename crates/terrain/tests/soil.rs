@@ -597,3 +597,53 @@ mod zero_pass_identity {
         }
     }
 }
+
+/// The lateral decorator conforms in both couplings, over Holm's history and without; the
+/// in-plane checks fail on a soil whose lateral shear breaks each property.
+#[test]
+fn lateral_shear_conforms_and_the_kit_catches_broken_in_plane_shear() {
+    use terrain::{LateralShear, ShearCoupling};
+    for soil in soils() {
+        let kx = soil.inner().params().shear_modulus_m;
+        for coupling in [ShearCoupling::Resultant, ShearCoupling::PerAxis] {
+            for ky in [None, Some(0.5 * kx), Some(3.0 * kx)] {
+                check_soil_model(&LateralShear::new(soil.clone(), coupling, kx, ky).unwrap())
+                    .unwrap();
+            }
+        }
+    }
+    #[derive(Debug)]
+    struct Broken(BekkerReece, u8);
+    impl SoilModel for Broken {
+        fn normal_stress(&self, z: f64, at: &SoilLoading) -> f64 {
+            self.0.normal_stress(z, at)
+        }
+        fn shear_stress(&self, sigma: f64, j: f64, at: &SoilLoading) -> f64 {
+            self.0.shear_stress(sigma, j, at)
+        }
+        fn shear_strength_pa(&self, sigma: f64, at: &SoilLoading) -> Option<f64> {
+            self.0.shear_strength_pa(sigma, at)
+        }
+        fn shear_stress_xy(&self, sigma: f64, jx: f64, jy: f64, at: &SoilLoading) -> (f64, f64) {
+            let tau = |j| self.0.shear_stress(sigma, j, at);
+            match self.1 {
+                // Per-axis laws while claiming the resultant coupling: over Mohr–Coulomb.
+                0 => (tau(jx), tau(jy)),
+                // A lateral bias: τ_y weaker to the left, not odd in j_y.
+                1 => (tau(jx), tau(jy) * if jy < 0.0 { 0.9 } else { 1.0 }),
+                // τ_x not reduced to the planar law at j_y = 0.
+                _ => (tau(jx) * (1.0 - 1e-9), tau(jy)),
+            }
+        }
+    }
+    let (p, _) = read_soil("dry_sand");
+    for (k, check) in [
+        (0, "shear strength bounds the in-plane shear"),
+        (1, "in-plane shear symmetric in j_y"),
+        (2, "in-plane shear at j_y = 0 is the planar law"),
+    ] {
+        let err =
+            check_soil_model(&Broken(BekkerReece::try_from(p.clone()).unwrap(), k)).unwrap_err();
+        assert_eq!(err.check, check, "{k}: {err}");
+    }
+}
