@@ -32,7 +32,7 @@ struct BenchRow {
     target: Target,
 }
 
-const BENCHES: [BenchRow; 13] = [
+const BENCHES: [BenchRow; 17] = [
     BenchRow {
         id: "contact_solve/rigid_dry_sand_7kN_s0.2_cold",
         label: "rigid wheel, dry sand, 7 kN, s = 0.2, cold",
@@ -52,6 +52,26 @@ const BENCHES: [BenchRow; 13] = [
         id: "contact_solve/flexible_moist_loam_7kN_s0.2_warm",
         label: "flexible tire, warm, the same step",
         target: Target::AtMostNs(3_000.0),
+    },
+    BenchRow {
+        id: "contact_solve/rigid_dry_sand_7kN_s0.2_alpha10_cold",
+        label: "rigid wheel at a 10° slip angle, cold (1.5 x the alpha = 0 target)",
+        target: Target::AtMostNs(7_500.0),
+    },
+    BenchRow {
+        id: "contact_solve/rigid_dry_sand_7kN_s0.2_alpha10_warm",
+        label: "rigid wheel at a 10° slip angle, warm, the same step",
+        target: Target::AtMostNs(1_500.0),
+    },
+    BenchRow {
+        id: "contact_solve/flexible_moist_loam_7kN_s0.2_alpha10_cold",
+        label: "flexible tire at a 10° slip angle, cold",
+        target: Target::AtMostNs(22_500.0),
+    },
+    BenchRow {
+        id: "contact_solve/flexible_moist_loam_7kN_s0.2_alpha10_warm",
+        label: "flexible tire at a 10° slip angle, warm, the same step",
+        target: Target::AtMostNs(4_500.0),
     },
     BenchRow {
         id: "contact_solve/tabulated_rigid_dry_sand_7kN_s0.2_virgin",

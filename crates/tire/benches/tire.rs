@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the contact solves. Targets (`cargo xtask bench` prints the medians
-//! against them): rigid cold <= 5 us, warm <= 1 us; flexible cold <= 15 us, warm <= 3 us.
+//! against them): rigid cold <= 5 us, warm <= 1 us; flexible cold <= 15 us, warm <= 3 us; the
+//! same solves at a slip angle of 10 degrees within 1.5 times those.
 #![allow(missing_docs, clippy::unwrap_used)] // benchmark harness
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -75,6 +76,31 @@ fn contact_solves(c: &mut Criterion) {
     g.bench_function("flexible_moist_loam_7kN_s0.2_warm", |b| {
         b.iter(|| {
             flex.solve(black_box(&loam), black_box(&q_near), Some(flex_warm))
+                .unwrap()
+        })
+    });
+    // The same solves at a slip angle of 10° (resultant coupling, the soils' default).
+    let alpha = 10f64.to_radians();
+    let qa = q.with_slip_angle_rad(alpha);
+    let qa_near = q_near.with_slip_angle_rad(alpha);
+    let rigid_warm_a = rigid.solve(&sand, &qa, None).unwrap().warm_start();
+    let flex_warm_a = flex.solve(&loam, &qa, None).unwrap().warm_start();
+    g.bench_function("rigid_dry_sand_7kN_s0.2_alpha10_cold", |b| {
+        b.iter(|| rigid.solve(black_box(&sand), black_box(&qa), None).unwrap())
+    });
+    g.bench_function("rigid_dry_sand_7kN_s0.2_alpha10_warm", |b| {
+        b.iter(|| {
+            rigid
+                .solve(black_box(&sand), black_box(&qa_near), Some(rigid_warm_a))
+                .unwrap()
+        })
+    });
+    g.bench_function("flexible_moist_loam_7kN_s0.2_alpha10_cold", |b| {
+        b.iter(|| flex.solve(black_box(&loam), black_box(&qa), None).unwrap())
+    });
+    g.bench_function("flexible_moist_loam_7kN_s0.2_alpha10_warm", |b| {
+        b.iter(|| {
+            flex.solve(black_box(&loam), black_box(&qa_near), Some(flex_warm_a))
                 .unwrap()
         })
     });
